@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Installs every Debian package gaitproof needs to build, test and run.
+# The package list lives here and nowhere else.
+set -euo pipefail
+PACKAGES=(
+  build-essential cmake pkg-config git
+  libeigen3-dev libsimbody-dev libsundials-dev liburdfdom-dev
+  catch2 libbenchmark-dev
+  libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libsqlite3-dev sqlite3
+  librandom123-dev libboost-math-dev libfmt-dev
+  libopenmpi-dev openmpi-bin
+)
+missing=()
+for p in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ "${#missing[@]}" -gt 0 ]; then
+  SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO="sudo"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi

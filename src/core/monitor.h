@@ -1,0 +1,63 @@
+#pragma once
+/// The one Monitor interface (architecture.md, monitors.md §4). A monitor observes Truth once
+/// per control period, never changes what it watches, and latches a verdict: its worst
+/// quantitative margin (signed, in its own unit; positive = satisfied, 0 passes), the time the
+/// worst margin was first attained, and the time of the first violation.
+#include <limits>
+#include <optional>
+#include <string>
+
+#include "core/seam.h"
+
+namespace gaitproof {
+
+struct Verdict {
+  std::string requirement_id;   ///< e.g. "ZMP-01"
+  std::string monitor;          ///< e.g. "zmp_in_support_polygon"
+  std::string unit{"m"};
+  bool passed{true};            ///< worst_margin >= 0 and no latched failure
+  double worst_margin{std::numeric_limits<double>::infinity()};
+  double t_worst_s{0.0};
+  std::optional<double> first_violation_s;
+  double violation_duration_s{0.0};  ///< Σ Δt over samples with margin < 0
+  double undefined_duration_s{0.0};  ///< samples with no defined margin (no support, NaN)
+  double char_scale{1.0};            ///< characteristic scale for normalised margins
+  long n_samples{0};
+  std::string reason;                ///< for latched verdicts (fall reason, solver status)
+};
+
+/// Keeps the running minimum of a margin signal with its timing (STL robustness of
+/// "always margin >= 0", monitors.md §4). Shared by all monitors.
+class MarginTracker {
+ public:
+  /// Records one sample at time t covering a period dt. A NaN margin is an undefined sample.
+  void Observe(double t_s, double margin, double dt_s);
+  /// Records a sample with no defined margin (e.g. no support).
+  void ObserveUndefined(double dt_s) { undefined_s_ += dt_s; }
+  /// Fills the margin fields of `v` (and passed = worst >= 0 unless already failed).
+  void FillVerdict(Verdict* v) const;
+  double worst() const { return worst_; }
+  long samples() const { return n_; }
+
+ private:
+  double worst_{std::numeric_limits<double>::infinity()};
+  double t_worst_{0.0};
+  std::optional<double> first_violation_;
+  double violation_s_{0.0};
+  double undefined_s_{0.0};
+  long n_{0};
+};
+
+class Monitor {
+ public:
+  virtual ~Monitor() = default;
+  /// Observes the plant's truth after a control period of length dt_s, with the command that
+  /// was applied during it.
+  virtual void Observe(const Truth& truth, const StepCommand& command, double dt_s) = 0;
+  /// The verdict so far.
+  virtual Verdict GetVerdict() const = 0;
+  /// True once the monitor has latched a condition that ends the episode (a fall).
+  virtual bool Terminal() const { return false; }
+};
+
+}  // namespace gaitproof

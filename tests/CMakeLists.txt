@@ -1,0 +1,36 @@
+# tests/: Catch2 tests mirroring the source folders, one executable per folder so that each
+# folder's tests build and run on their own; tests/bench holds the Google Benchmark programs.
+find_package(Catch2 2.13 REQUIRED)
+include(Catch)
+
+add_library(gaitproof_test_main STATIC test_main.cc)
+target_link_libraries(gaitproof_test_main PUBLIC Catch2::Catch2)
+target_compile_definitions(gaitproof_test_main PUBLIC GAITPROOF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  GAITPROOF_BINARY_DIR="${PROJECT_BINARY_DIR}")
+
+# gaitproof_add_tests(NAME DIR LIBS...): one test executable from the *.cc files of DIR.
+function(gaitproof_add_tests name dir)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cc)
+  if(NOT srcs)
+    return()
+  endif()
+  add_executable(${name} ${srcs})
+  target_link_libraries(${name} PRIVATE gaitproof_test_main ${ARGN} gaitproof_warnings)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  catch_discover_tests(${name} TEST_PREFIX "${dir}: " PROPERTIES LABELS "${dir}")
+endfunction()
+
+gaitproof_add_tests(tests_core core gaitproof_core)
+gaitproof_add_tests(tests_control control gaitproof_control)
+gaitproof_add_tests(tests_plants_lipm plants/lipm gaitproof_plant_lipm gaitproof_control)
+gaitproof_add_tests(tests_monitors monitors gaitproof_monitors)
+if(TARGET gaitproof_engine)
+  gaitproof_add_tests(tests_engine engine gaitproof_engine)
+endif()
+if(TARGET gaitproof_plant_gtx3)
+  gaitproof_add_tests(tests_plants_gtx3 plants/gtx3 gaitproof_plant_gtx3 gaitproof_control)
+endif()
+
+if(GAITPROOF_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,54 @@
+#include <catch2/catch.hpp>
+
+#include "core/config.h"
+#include "core/robot_spec.h"
+
+using namespace gaitproof;
+
+namespace {
+std::string SpecPath() { return std::string(GAITPROOF_SOURCE_DIR) + "/spec/robots/gtx3.yaml"; }
+}  // namespace
+
+TEST_CASE("GTX-III spec loads and derives the controller.md section 10 constants") {
+  const RobotSpec spec = LoadRobotSpec(SpecPath());
+  const GaitParameters g = DeriveGait(spec);
+  CHECK(g.C == Approx(6.190340257).epsilon(1e-9));
+  CHECK(g.tau0 == Approx(0.4));
+  CHECK(g.alpha == Approx(0.008347746).epsilon(1e-7));
+  CHECK(g.phi == Approx(0.052411004).epsilon(1e-7));
+  CHECK(g.vy_max == Approx(0.028863872).epsilon(1e-6));
+}
+
+TEST_CASE("Unknown keys, wrong types, out-of-range values and NaN are named errors") {
+  auto load = [](const std::string& text) {
+    RobotSpec s;
+    LoadValue(ParseYamlText(text, "robot.yaml"), s, Range::Any());
+    s.Validate("robot.yaml");
+    return s;
+  };
+  CHECK_THROWS_WITH(load("mass_kgg: 4.8\n"), Catch::Contains("robot.yaml") &&
+                                                 Catch::Contains("unknown key 'mass_kgg'"));
+  CHECK_THROWS_WITH(load("mass_kg: heavy\n"),
+                    Catch::Contains("key 'mass_kg'") && Catch::Contains("expected a number > 0"));
+  CHECK_THROWS_WITH(load("mass_kg: -1\n"), Catch::Contains("key 'mass_kg'"));
+  CHECK_THROWS_WITH(load("mass_kg: .nan\n"), Catch::Contains("key 'mass_kg'"));
+  CHECK_THROWS_WITH(load("foot: {length_m: [1]}\n"), Catch::Contains("key 'foot.length_m'"));
+  CHECK_THROWS_WITH(load("limits: {zmp_x_m: [0.1, -0.1]}\n"), Catch::Contains("limits.zmp_x_m"));
+  CHECK_THROWS_WITH(load("gait: {delta_m: 0.01}\n"), Catch::Contains("gait.delta_m"));
+  CHECK_NOTHROW(load("mass_kg: 5.0\n"));
+  CHECK_THROWS_AS(LoadRobotSpec("/nonexistent/robot.yaml"), InputError);
+}
+
+TEST_CASE("Resolved config round-trips through JSON and hashes stably") {
+  RobotSpec spec = LoadRobotSpec(SpecPath());
+  const nlohmann::json j = ToJson(spec);
+  RobotSpec back;
+  LoadValue(ParseYamlText(j.dump(), "resolved"), back, Range::Any());
+  CHECK(ToJson(back) == j);
+  CHECK(Sha256Hex(CanonicalJson(j)) == Sha256Hex(CanonicalJson(ToJson(back))));
+  // Known SHA-256 vectors.
+  CHECK(Sha256Hex("") == "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  CHECK(Sha256Hex("abc") == "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  spec.mass_kg = 4.9;
+  CHECK(Sha256Hex(CanonicalJson(ToJson(spec))) != Sha256Hex(CanonicalJson(j)));
+}
