@@ -1,0 +1,42 @@
+#pragma once
+/// The record of one episode, as streamed into the results store.
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/monitor.h"
+
+namespace gaitproof {
+
+/// Episode status (issue-level semantics): "ok", "solver_failure" (the plant threw or produced
+/// a NaN), "timeout" (the wall-clock budget was exceeded).
+struct EpisodeResult {
+  std::int64_t index{0};
+  std::uint64_t seed{0};             ///< the campaign seed (episode i is keyed by (seed, i))
+  /// Drawn parameters, deterministic. Shape:
+  ///   {"pushes": [{"t_s", "duration_s", "force_N": [x, y, z], "impulse_Ns", "support",
+  ///                "phase", "step"}...]}
+  /// where "phase" is t_since_exchange / nominal step time at the push start, "support" the
+  /// stance side ("right"/"left") and "step" the step count at the push start.
+  nlohmann::json params = nlohmann::json::object();
+  bool fell{false};
+  std::optional<double> t_fall_s;
+  std::string fall_reason;
+  std::string status{"ok"};
+  std::int64_t steps{0};             ///< support exchanges during the episode
+  double sim_time_s{0.0};            ///< simulated time reached
+  bool terminated_early{false};      ///< stopped at a fall before the campaign duration
+  /// Summary figures (deterministic): mean step time, mean forward speed, RMS deviation from
+  /// the planned path (sagittal, lateral), solver counters...
+  nlohmann::json figures = nlohmann::json::object();
+  std::vector<Verdict> verdicts;     ///< one per requirement, in requirement-set order
+  double wall_time_s{0.0};           ///< not deterministic: never exported
+};
+
+/// Deterministic JSON of a result (the `export` line): no wall time, host or path.
+/// Infinite margins are written as null.
+nlohmann::json ResultToJson(const EpisodeResult& r);
+
+}  // namespace gaitproof
