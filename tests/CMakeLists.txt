@@ -37,6 +37,10 @@ if(TARGET gaitproof_plant_gtx3)
   gaitproof_add_tests(tests_plants_gtx3 plants/gtx3 gaitproof_plant_gtx3 gaitproof_control)
 endif()
 
+if(TARGET gaitproof_report)
+  gaitproof_add_tests(tests_report report gaitproof_report)
+endif()
+
 if(GAITPROOF_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

@@ -3,8 +3,12 @@
 /// runs one episode at a time on one thread. Numerical failure never throws out of `Advance`:
 /// it is reported through `truth().solver`.
 #include <cstdint>
+#include <limits>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "core/error.h"
 
 #include "core/random.h"
 #include "core/seam.h"
@@ -16,6 +20,24 @@ struct PlantCounters {
   std::int64_t integrator_steps{0};
   std::int64_t rhs_evaluations{0};
   std::int64_t reinitialisations{0};
+};
+
+/// A fault acting on one of the plant's declared channels over [t_start_s, t_end_s). The
+/// campaign engine resolves the fault's distributions and triggers into this concrete form;
+/// the plant applies it to the signal named by `channel`.
+struct ChannelFault {
+  std::string channel;        ///< one of Plant::FaultChannels(), e.g. "imu.gyro", "servo.l_knee"
+  std::string type;           ///< "bias", "scale", "noise", "delay", "stuck", "dropout", ...
+  std::vector<double> value;  ///< parameters in the channel's units (one per component)
+  double t_start_s{0.0};
+  double t_end_s{std::numeric_limits<double>::infinity()};
+};
+
+/// Evidence that a fault took effect: when it first changed its signal and by how much.
+struct FaultEvidence {
+  std::size_t fault_index{0};           ///< order of AddChannelFault calls
+  std::optional<double> t_active_s;     ///< first time the fault changed the signal
+  double max_abs_effect{0.0};           ///< largest |faulted − clean| seen, channel units
 };
 
 /// The walking state a plant starts from.
@@ -48,6 +70,15 @@ class Plant {
 
   /// Schedules a push. Pushes may overlap; each is an interval of constant force.
   virtual void AddPush(const Push& push) = 0;
+
+  /// Adds a fault on a declared channel. Throws InputError naming the channel and type when
+  /// the plant does not support it (a fault is never accepted and silently ignored).
+  virtual void AddChannelFault(const ChannelFault& fault) {
+    throw InputError("plant '" + Name() + "' has no fault channel '" + fault.channel +
+                     "' accepting type '" + fault.type + "'");
+  }
+  /// Evidence for each fault added with AddChannelFault, in order.
+  virtual std::vector<FaultEvidence> Evidence() const { return {}; }
 
   /// Applies `command` and advances the plant by `dt_s` seconds. If the command's
   /// time_to_touchdown_s falls inside the interval, the support exchange happens inside it.
