@@ -1,6 +1,10 @@
-# src/: the core, the controller, the episode and campaign engine, the command line.
+# src/: the core, the controller, the results store, reports, the episode and campaign engine,
+# the command line. Arrows point one way: control and store depend on core; report reads the
+# store; engine drives plants and monitors through their interfaces and writes the store; the
+# command line ties them together.
 add_subdirectory(core)
 add_subdirectory(control)
+add_subdirectory(store)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/report/CMakeLists.txt)
   add_subdirectory(report)
 endif()

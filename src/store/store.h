@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/result.h"
+#include "store/result.h"
 
 struct sqlite3;
 
