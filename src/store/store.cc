@@ -1,0 +1,331 @@
+#include "store/store.h"
+
+#include <sqlite3.h>
+
+#include <cmath>
+#include <filesystem>
+#include <limits>
+
+#include "core/error.h"
+
+namespace gaitproof {
+
+namespace {
+
+constexpr const char* kSchema = R"SQL(
+CREATE TABLE manifest (
+  id INTEGER PRIMARY KEY CHECK (id = 1),
+  format TEXT NOT NULL,
+  campaign_name TEXT NOT NULL,
+  config_json TEXT NOT NULL,
+  config_hash TEXT NOT NULL,
+  code_version TEXT NOT NULL,
+  provenance_json TEXT NOT NULL,
+  episodes INTEGER NOT NULL,
+  seed INTEGER NOT NULL,
+  created_utc TEXT NOT NULL
+);
+CREATE TABLE episodes (
+  idx INTEGER PRIMARY KEY,
+  seed INTEGER NOT NULL,
+  params_json TEXT NOT NULL,
+  fell INTEGER NOT NULL,
+  t_fall_s REAL,
+  fall_reason TEXT NOT NULL,
+  status TEXT NOT NULL,
+  steps INTEGER NOT NULL,
+  sim_time_s REAL NOT NULL,
+  terminated_early INTEGER NOT NULL,
+  figures_json TEXT NOT NULL,
+  wall_time_s REAL NOT NULL
+);
+CREATE TABLE verdicts (
+  idx INTEGER NOT NULL,
+  requirement_id TEXT NOT NULL,
+  monitor TEXT NOT NULL,
+  unit TEXT NOT NULL,
+  passed INTEGER NOT NULL,
+  worst_margin REAL,
+  t_worst_s REAL NOT NULL,
+  first_violation_s REAL,
+  violation_duration_s REAL NOT NULL,
+  undefined_duration_s REAL NOT NULL,
+  char_scale REAL NOT NULL,
+  n_samples INTEGER NOT NULL,
+  reason TEXT NOT NULL,
+  PRIMARY KEY (idx, requirement_id)
+);
+)SQL";
+
+constexpr const char* kFormat = "gaitproof-results-1";
+
+/// RAII prepared statement.
+class Stmt {
+ public:
+  Stmt(sqlite3* db, const char* sql, const std::string& path) : db_(db) {
+    if (sqlite3_prepare_v2(db, sql, -1, &s_, nullptr) != SQLITE_OK)
+      throw RuntimeFailure(path + ": SQLite prepare failed: " + sqlite3_errmsg(db));
+  }
+  ~Stmt() { sqlite3_finalize(s_); }
+  Stmt(const Stmt&) = delete;
+  Stmt& operator=(const Stmt&) = delete;
+  sqlite3_stmt* get() { return s_; }
+  void Bind(int i, std::int64_t v) { sqlite3_bind_int64(s_, i, v); }
+  void Bind(int i, double v) {
+    // SQLite cannot store NaN; infinities are stored as NULL (read back as +inf margins).
+    if (std::isfinite(v)) sqlite3_bind_double(s_, i, v); else sqlite3_bind_null(s_, i);
+  }
+  void Bind(int i, const std::string& v) {
+    sqlite3_bind_text(s_, i, v.c_str(), static_cast<int>(v.size()), SQLITE_TRANSIENT);
+  }
+  void BindNull(int i) { sqlite3_bind_null(s_, i); }
+  bool Step(const std::string& path) {
+    const int rc = sqlite3_step(s_);
+    if (rc == SQLITE_ROW) return true;
+    if (rc == SQLITE_DONE) return false;
+    throw RuntimeFailure(path + ": SQLite step failed: " + sqlite3_errmsg(db_));
+  }
+  void Reset() {
+    sqlite3_reset(s_);
+    sqlite3_clear_bindings(s_);
+  }
+  std::int64_t Int(int c) { return sqlite3_column_int64(s_, c); }
+  double Real(int c) { return sqlite3_column_double(s_, c); }
+  bool IsNull(int c) { return sqlite3_column_type(s_, c) == SQLITE_NULL; }
+  std::string Text(int c) {
+    const unsigned char* t = sqlite3_column_text(s_, c);
+    return t ? std::string(reinterpret_cast<const char*>(t)) : std::string();
+  }
+
+ private:
+  sqlite3* db_;
+  sqlite3_stmt* s_{nullptr};
+};
+
+void Exec(sqlite3* db, const char* sql, const std::string& path) {
+  char* err = nullptr;
+  if (sqlite3_exec(db, sql, nullptr, nullptr, &err) != SQLITE_OK) {
+    std::string msg = err ? err : "unknown error";
+    sqlite3_free(err);
+    throw RuntimeFailure(path + ": SQLite: " + msg);
+  }
+}
+
+}  // namespace
+
+ResultStore::ResultStore(sqlite3* db, std::string path) : db_(db), path_(std::move(path)) {}
+
+ResultStore::~ResultStore() { sqlite3_close(db_); }
+
+std::unique_ptr<ResultStore> ResultStore::Create(const std::string& path, const Manifest& m) {
+  if (std::filesystem::exists(path)) throw InputError(path + ": results database already exists");
+  sqlite3* db = nullptr;
+  if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) !=
+      SQLITE_OK) {
+    const std::string msg = db ? sqlite3_errmsg(db) : "out of memory";
+    sqlite3_close(db);
+    throw RuntimeFailure(path + ": cannot create database: " + msg);
+  }
+  std::unique_ptr<ResultStore> store(new ResultStore(db, path));
+  Exec(db, "PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL;", path);
+  Exec(db, "BEGIN", path);
+  Exec(db, kSchema, path);
+  {
+    Stmt s(db,
+           "INSERT INTO manifest (id, format, campaign_name, config_json, config_hash, "
+           "code_version, provenance_json, episodes, seed, created_utc) "
+           "VALUES (1, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+           path);
+    s.Bind(1, std::string(kFormat));
+    s.Bind(2, m.campaign_name);
+    s.Bind(3, m.config.dump());
+    s.Bind(4, m.config_hash);
+    s.Bind(5, m.code_version);
+    s.Bind(6, m.provenance.dump());
+    s.Bind(7, m.episodes);
+    s.Bind(8, static_cast<std::int64_t>(m.seed));
+    s.Bind(9, m.created_utc);
+    s.Step(path);
+  }
+  Exec(db, "COMMIT", path);
+  return store;
+}
+
+std::unique_ptr<ResultStore> ResultStore::Open(const std::string& path, bool read_only) {
+  if (!std::filesystem::exists(path)) throw InputError(path + ": no such results database");
+  sqlite3* db = nullptr;
+  const int flags = read_only ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE;
+  if (sqlite3_open_v2(path.c_str(), &db, flags, nullptr) != SQLITE_OK) {
+    const std::string msg = db ? sqlite3_errmsg(db) : "out of memory";
+    sqlite3_close(db);
+    throw InputError(path + ": cannot open database: " + msg);
+  }
+  std::unique_ptr<ResultStore> store(new ResultStore(db, path));
+  sqlite3_busy_timeout(db, 10000);
+  try {
+    Stmt s(db, "SELECT format FROM manifest WHERE id = 1", path);
+    if (!s.Step(path) || s.Text(0) != kFormat)
+      throw InputError(path + ": not a gaitproof results database (no manifest)");
+  } catch (const RuntimeFailure&) {
+    throw InputError(path + ": not a gaitproof results database");
+  }
+  return store;
+}
+
+void ResultStore::Write(const std::vector<EpisodeResult>& results) {
+  if (results.empty()) return;
+  Exec(db_, "BEGIN IMMEDIATE", path_);
+  try {
+    Stmt e(db_,
+           "INSERT INTO episodes (idx, seed, params_json, fell, t_fall_s, fall_reason, status, "
+           "steps, sim_time_s, terminated_early, figures_json, wall_time_s) "
+           "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+           path_);
+    Stmt v(db_,
+           "INSERT INTO verdicts (idx, requirement_id, monitor, unit, passed, worst_margin, "
+           "t_worst_s, first_violation_s, violation_duration_s, undefined_duration_s, char_scale, "
+           "n_samples, reason) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+           path_);
+    for (const auto& r : results) {
+      e.Reset();
+      e.Bind(1, r.index);
+      e.Bind(2, static_cast<std::int64_t>(r.seed));
+      e.Bind(3, r.params.dump());
+      e.Bind(4, std::int64_t{r.fell ? 1 : 0});
+      if (r.t_fall_s) e.Bind(5, *r.t_fall_s); else e.BindNull(5);
+      e.Bind(6, r.fall_reason);
+      e.Bind(7, r.status);
+      e.Bind(8, r.steps);
+      e.Bind(9, r.sim_time_s);
+      e.Bind(10, std::int64_t{r.terminated_early ? 1 : 0});
+      e.Bind(11, r.figures.dump());
+      e.Bind(12, r.wall_time_s);
+      e.Step(path_);
+      for (const auto& vd : r.verdicts) {
+        v.Reset();
+        v.Bind(1, r.index);
+        v.Bind(2, vd.requirement_id);
+        v.Bind(3, vd.monitor);
+        v.Bind(4, vd.unit);
+        v.Bind(5, std::int64_t{vd.passed ? 1 : 0});
+        v.Bind(6, vd.worst_margin);
+        v.Bind(7, vd.t_worst_s);
+        if (vd.first_violation_s) v.Bind(8, *vd.first_violation_s); else v.BindNull(8);
+        v.Bind(9, vd.violation_duration_s);
+        v.Bind(10, vd.undefined_duration_s);
+        v.Bind(11, vd.char_scale);
+        v.Bind(12, static_cast<std::int64_t>(vd.n_samples));
+        v.Bind(13, vd.reason);
+        v.Step(path_);
+      }
+    }
+  } catch (...) {
+    sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+    throw;
+  }
+  Exec(db_, "COMMIT", path_);
+}
+
+Manifest ResultStore::ReadManifest() const {
+  Stmt s(db_,
+         "SELECT campaign_name, config_json, config_hash, code_version, provenance_json, "
+         "episodes, seed, created_utc FROM manifest WHERE id = 1",
+         path_);
+  if (!s.Step(path_)) throw InputError(path_ + ": database has no manifest");
+  Manifest m;
+  m.campaign_name = s.Text(0);
+  m.config = nlohmann::json::parse(s.Text(1));
+  m.config_hash = s.Text(2);
+  m.code_version = s.Text(3);
+  m.provenance = nlohmann::json::parse(s.Text(4));
+  m.episodes = s.Int(5);
+  m.seed = static_cast<std::uint64_t>(s.Int(6));
+  m.created_utc = s.Text(7);
+  return m;
+}
+
+std::vector<std::int64_t> ResultStore::Indices() const {
+  Stmt s(db_, "SELECT idx FROM episodes ORDER BY idx", path_);
+  std::vector<std::int64_t> out;
+  while (s.Step(path_)) out.push_back(s.Int(0));
+  return out;
+}
+
+std::int64_t ResultStore::Count() const {
+  Stmt s(db_, "SELECT COUNT(*) FROM episodes", path_);
+  s.Step(path_);
+  return s.Int(0);
+}
+
+namespace {
+constexpr const char* kSelectEpisodes =
+    "SELECT idx, seed, params_json, fell, t_fall_s, fall_reason, status, steps, sim_time_s, "
+    "terminated_early, figures_json, wall_time_s FROM episodes";
+constexpr const char* kSelectVerdicts =
+    "SELECT idx, requirement_id, monitor, unit, passed, worst_margin, t_worst_s, "
+    "first_violation_s, violation_duration_s, undefined_duration_s, char_scale, n_samples, "
+    "reason FROM verdicts";
+
+EpisodeResult ReadEpisodeRow(Stmt& s) {
+  EpisodeResult r;
+  r.index = s.Int(0);
+  r.seed = static_cast<std::uint64_t>(s.Int(1));
+  r.params = nlohmann::json::parse(s.Text(2));
+  r.fell = s.Int(3) != 0;
+  if (!s.IsNull(4)) r.t_fall_s = s.Real(4);
+  r.fall_reason = s.Text(5);
+  r.status = s.Text(6);
+  r.steps = s.Int(7);
+  r.sim_time_s = s.Real(8);
+  r.terminated_early = s.Int(9) != 0;
+  r.figures = nlohmann::json::parse(s.Text(10));
+  r.wall_time_s = s.Real(11);
+  return r;
+}
+
+Verdict ReadVerdictRow(Stmt& s) {
+  Verdict v;
+  v.requirement_id = s.Text(1);
+  v.monitor = s.Text(2);
+  v.unit = s.Text(3);
+  v.passed = s.Int(4) != 0;
+  v.worst_margin = s.IsNull(5) ? std::numeric_limits<double>::infinity() : s.Real(5);
+  v.t_worst_s = s.Real(6);
+  if (!s.IsNull(7)) v.first_violation_s = s.Real(7);
+  v.violation_duration_s = s.Real(8);
+  v.undefined_duration_s = s.Real(9);
+  v.char_scale = s.Real(10);
+  v.n_samples = static_cast<long>(s.Int(11));
+  v.reason = s.Text(12);
+  return v;
+}
+}  // namespace
+
+EpisodeResult ResultStore::Read(std::int64_t index) const {
+  Stmt s(db_, (std::string(kSelectEpisodes) + " WHERE idx = ?").c_str(), path_);
+  s.Bind(1, index);
+  if (!s.Step(path_)) throw InputError(path_ + ": no episode with index " + std::to_string(index));
+  EpisodeResult r = ReadEpisodeRow(s);
+  Stmt v(db_, (std::string(kSelectVerdicts) + " WHERE idx = ? ORDER BY rowid").c_str(), path_);
+  v.Bind(1, index);
+  while (v.Step(path_)) r.verdicts.push_back(ReadVerdictRow(v));
+  return r;
+}
+
+void ResultStore::ForEach(const std::function<void(const EpisodeResult&)>& fn) const {
+  // Two ordered cursors merged by index: one pass, memory flat in the number of episodes.
+  Stmt e(db_, (std::string(kSelectEpisodes) + " ORDER BY idx").c_str(), path_);
+  Stmt v(db_, (std::string(kSelectVerdicts) + " ORDER BY idx, rowid").c_str(), path_);
+  bool have_v = v.Step(path_);
+  while (e.Step(path_)) {
+    EpisodeResult r = ReadEpisodeRow(e);
+    while (have_v && v.Int(0) < r.index) have_v = v.Step(path_);
+    while (have_v && v.Int(0) == r.index) {
+      r.verdicts.push_back(ReadVerdictRow(v));
+      have_v = v.Step(path_);
+    }
+    fn(r);
+  }
+}
+
+}  // namespace gaitproof
