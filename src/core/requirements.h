@@ -16,6 +16,15 @@ struct Requirement {
   double max_failure_probability{0.01}; ///< bound `certify` checks the Clopper-Pearson bound against
   std::string description;
 
+  // Monitor parameters (monitors.md §2, §3). Each monitor reads only the fields of its kind;
+  // the defaults are the monitors.md recommendations for GTX-III.
+  int capture_steps{8};                 ///< N of the N-step box capture region (8 stands for ∞, §2.3)
+  double fall_tilt_max_rad{0.785398};   ///< θ_fall: tilt above this is a fall (45°, §3.2)
+  double fall_com_height_fraction{0.6}; ///< COM height below this fraction of z0 is a fall (§3.2)
+  double flight_time_max_s{0.05};       ///< t_flight: support lost for longer than this is a fall (§1.3)
+  int non_foot_contact_min_samples{2};  ///< debounce: consecutive samples of non-foot contact (§3.3)
+  double non_foot_contact_min_duration_s{0.005};  ///< debounce: and at least this long (§3.3)
+
   template <class A>
   void Visit(A& a) {
     a.Required("id", id);
@@ -24,6 +33,12 @@ struct Requirement {
     a.Field("safety_margin_m", safety_margin_m, Range::NonNegative());
     a.Field("max_failure_probability", max_failure_probability, Range::Closed(0.0, 1.0));
     a.Field("description", description);
+    a.Field("capture_steps", capture_steps, Range::Closed(0.0, 64.0));
+    a.Field("fall_tilt_max_rad", fall_tilt_max_rad, Range::Open(0.0, 3.141592653589793));
+    a.Field("fall_com_height_fraction", fall_com_height_fraction, Range::Open(0.0, 1.0));
+    a.Field("flight_time_max_s", flight_time_max_s, Range::Positive());
+    a.Field("non_foot_contact_min_samples", non_foot_contact_min_samples, Range::AtLeast(1.0));
+    a.Field("non_foot_contact_min_duration_s", non_foot_contact_min_duration_s, Range::NonNegative());
   }
 };
 

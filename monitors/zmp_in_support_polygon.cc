@@ -1,0 +1,44 @@
+#include "monitors/zmp_in_support_polygon.h"
+
+#include <algorithm>
+#include <limits>
+#include <sstream>
+
+#include "monitors/truth_view.h"
+
+namespace gaitproof {
+
+ZmpInSupportPolygonMonitor::ZmpInSupportPolygonMonitor(const Requirement& requirement, const RobotSpec& spec)
+    : requirement_id_(requirement.id),
+      safety_margin_m_(requirement.safety_margin_m),
+      foot_(spec.foot),
+      char_scale_m_(std::min({-spec.foot.x_back(), spec.foot.x_front(), -spec.foot.y_right(), spec.foot.y_left()})) {}
+
+double ZmpInSupportPolygonMonitor::Margin(const Truth& truth) const {
+  if (!truth.zmp_valid) return std::numeric_limits<double>::quiet_NaN();
+  // SignedDistance is NaN for an empty polygon (no foot in contact) or a non-finite point.
+  return SignedDistance(TruthSupportPolygon(foot_, truth), truth.zmp_W) - safety_margin_m_;
+}
+
+void ZmpInSupportPolygonMonitor::Observe(const Truth& truth, const StepCommand&, double dt_s) {
+  if (truth.zmp_saturated) ++saturated_samples_;
+  tracker_.Observe(truth.t_s, Margin(truth), dt_s);
+}
+
+Verdict ZmpInSupportPolygonMonitor::GetVerdict() const {
+  Verdict v;
+  v.requirement_id = requirement_id_;
+  v.monitor = "zmp_in_support_polygon";
+  v.unit = "m";
+  v.char_scale = char_scale_m_;
+  std::ostringstream os;
+  os.precision(9);
+  os << "params{safety_margin_m=" << safety_margin_m_ << " r_in_m=" << char_scale_m_
+     << "} zmp_saturated_samples=" << saturated_samples_;
+  if (tracker_.samples() == 0) os << "; no defined samples";
+  v.reason = os.str();
+  tracker_.FillVerdict(&v);
+  return v;
+}
+
+}  // namespace gaitproof
