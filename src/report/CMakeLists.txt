@@ -1,0 +1,15 @@
+# gaitproof_report: certification and comparison statistics, the campaign summary, the HTML,
+# Markdown, JSON and JUnit reports, and the `report`, `certify` and `compare` commands. Reads the
+# results store; never runs a simulation (a replayed trace comes in through a hook).
+file(GLOB GP_REPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+if(NOT GP_REPORT_SOURCES)
+  return()
+endif()
+add_library(gaitproof_report STATIC ${GP_REPORT_SOURCES})
+if(TARGET Boost::headers)
+  set(GP_BOOST_HEADERS Boost::headers)
+else()
+  set(GP_BOOST_HEADERS Boost::boost)
+endif()
+target_link_libraries(gaitproof_report PUBLIC gaitproof_store CLI11::CLI11
+  nlohmann_json::nlohmann_json ${GP_BOOST_HEADERS} PRIVATE gaitproof_warnings)
