@@ -1,0 +1,110 @@
+// zmp_in_support_polygon (monitors.md §1.2, §1.3): margin = sd(ZMP, polygon) − δ_safe, with
+// undefined samples counted and never passed.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <string>
+
+#include "core/robot_spec.h"
+#include "monitors/zmp_in_support_polygon.h"
+#include "truth_builders.h"
+
+using namespace gaitproof;
+using test::NominalTruth;
+
+namespace {
+Requirement ZmpRequirement(double safety_m) {
+  Requirement r;
+  r.id = "ZMP-01";
+  r.monitor = "zmp_in_support_polygon";
+  r.safety_margin_m = safety_m;
+  return r;
+}
+}  // namespace
+
+TEST_CASE("ZMP at the ankle has margin r_in - safety margin; verdict fields are filled") {
+  ZmpInSupportPolygonMonitor m(ZmpRequirement(0.005), RobotSpec{});
+  const double dt = 0.008;
+  for (int k = 0; k < 10; ++k) m.Observe(NominalTruth(k * dt), StepCommand{}, dt);
+  const Verdict v = m.GetVerdict();
+  CHECK(v.passed);
+  CHECK(v.requirement_id == "ZMP-01");
+  CHECK(v.monitor == "zmp_in_support_polygon");
+  CHECK(v.unit == "m");
+  CHECK(v.char_scale == Approx(0.040));
+  CHECK(v.worst_margin == Approx(0.035).margin(1e-12));
+  CHECK(v.n_samples == 10);
+  CHECK(v.reason.find("safety_margin_m=0.005") != std::string::npos);
+}
+
+TEST_CASE("ZMP margins follow the monitors.md 1.2 table on the true (rotated) foot") {
+  ZmpInSupportPolygonMonitor m(ZmpRequirement(0.0), RobotSpec{});
+  Truth tr = NominalTruth(0.0);
+  tr.feet[0].pose = Pose2{Vec2(0.10, -0.05), 0.3};
+  tr.zmp_W = Vec2(0.15, -0.02);
+  CHECK(m.Margin(tr) == Approx(0.003367569).margin(1e-9));
+  tr.zmp_W = Vec2(0.10, 0.0);
+  CHECK(m.Margin(tr) == Approx(-0.007766824).margin(1e-9));
+}
+
+TEST_CASE("ZMP outside the sole fails with first violation time and duration") {
+  ZmpInSupportPolygonMonitor m(ZmpRequirement(0.005), RobotSpec{});
+  const double dt = 0.01;
+  for (int k = 0; k < 10; ++k) {
+    Truth tr = NominalTruth(k * dt);
+    if (k >= 4 && k < 7) tr.zmp_W = Vec2(0.07, 0.0);  // 0.01 m beyond the toe
+    m.Observe(tr, StepCommand{}, dt);
+  }
+  const Verdict v = m.GetVerdict();
+  CHECK_FALSE(v.passed);
+  CHECK(v.worst_margin == Approx(-0.015).margin(1e-12));
+  REQUIRE(v.first_violation_s.has_value());
+  CHECK(*v.first_violation_s == Approx(0.04));
+  CHECK(v.t_worst_s == Approx(0.04));
+  CHECK(v.violation_duration_s == Approx(0.03));
+}
+
+TEST_CASE("Double support uses the hull of both true soles in contact") {
+  ZmpInSupportPolygonMonitor m(ZmpRequirement(0.0), RobotSpec{});
+  Truth tr = NominalTruth(0.0);
+  tr.feet[0].pose = Pose2{Vec2(0.0, -0.05), 0.0};
+  tr.feet[1].pose = Pose2{Vec2(0.05, 0.05), 0.0};
+  tr.feet[1].in_contact = true;
+  tr.zmp_W = Vec2(0.02, 0.0);
+  CHECK(m.Margin(tr) == Approx(0.076026311).margin(1e-9));
+  tr.feet[1].in_contact = false;  // single support on the right sole: (0.02, 0) is outside it
+  CHECK(m.Margin(tr) < 0.0);
+}
+
+TEST_CASE("Undefined ZMP samples (invalid, no contact, NaN) are counted, never a pass or a 0") {
+  ZmpInSupportPolygonMonitor m(ZmpRequirement(0.005), RobotSpec{});
+  const double dt = 0.01;
+  Truth invalid = NominalTruth(0.0);
+  invalid.zmp_valid = false;
+  m.Observe(invalid, StepCommand{}, dt);
+  Truth flying = NominalTruth(0.01);
+  flying.feet[0].in_contact = false;
+  m.Observe(flying, StepCommand{}, dt);
+  Truth nan = NominalTruth(0.02);
+  nan.zmp_W.x() = std::nan("");
+  m.Observe(nan, StepCommand{}, dt);
+  Verdict v = m.GetVerdict();
+  CHECK(v.n_samples == 0);
+  CHECK(v.undefined_duration_s == Approx(0.03));
+  CHECK_FALSE(v.passed);
+  CHECK(v.worst_margin == std::numeric_limits<double>::infinity());
+  m.Observe(NominalTruth(0.03), StepCommand{}, dt);
+  v = m.GetVerdict();
+  CHECK(v.passed);
+  CHECK(v.worst_margin == Approx(0.035));
+  CHECK(v.undefined_duration_s == Approx(0.03));
+}
+
+TEST_CASE("Saturated-ZMP samples are counted in the reason text") {
+  ZmpInSupportPolygonMonitor m(ZmpRequirement(0.005), RobotSpec{});
+  Truth tr = NominalTruth(0.0);
+  tr.zmp_saturated = true;
+  m.Observe(tr, StepCommand{}, 0.01);
+  m.Observe(tr, StepCommand{}, 0.01);
+  CHECK(m.GetVerdict().reason.find("zmp_saturated_samples=2") != std::string::npos);
+}
