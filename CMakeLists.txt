@@ -47,6 +47,8 @@ target_compile_options(gaitproof_warnings INTERFACE -Wall -Wextra -Wpedantic -Ws
 add_subdirectory(src)
 add_subdirectory(plants)
 add_subdirectory(monitors)
+add_subdirectory(src/engine)
+add_subdirectory(src/cli)
 
 if(GAITPROOF_BUILD_TESTS OR GAITPROOF_BUILD_BENCH)
   enable_testing()

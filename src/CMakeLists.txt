@@ -8,5 +8,4 @@ add_subdirectory(store)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/report/CMakeLists.txt)
   add_subdirectory(report)
 endif()
-add_subdirectory(engine)
-add_subdirectory(cli)
+# engine and cli are added from the top level, after plants/ and monitors/.

@@ -1,1 +1,10 @@
-
+# The gaitproof command line.
+if(NOT TARGET gaitproof_engine)
+  return()
+endif()
+add_executable(gaitproof main.cc)
+target_link_libraries(gaitproof PRIVATE gaitproof_engine CLI11::CLI11 gaitproof_warnings)
+if(TARGET gaitproof_report AND EXISTS ${PROJECT_SOURCE_DIR}/src/report/commands.h)
+  target_link_libraries(gaitproof PRIVATE gaitproof_report)
+  target_compile_definitions(gaitproof PRIVATE GAITPROOF_HAVE_REPORT=1)
+endif()

@@ -1,1 +1,18 @@
-# (engine: filled in below)
+# gaitproof_engine: campaigns, the plant registry, the episode loop, the runner.
+# Knows plants and monitors only through their interfaces and registries.
+file(GLOB GP_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+if(NOT TARGET gaitproof_control OR NOT TARGET gaitproof_plant_lipm OR NOT TARGET gaitproof_monitors)
+  message(STATUS "engine not built yet: controller, LIPM plant or monitors missing")
+  return()
+endif()
+add_library(gaitproof_engine STATIC ${GP_ENGINE_SOURCES})
+target_link_libraries(gaitproof_engine PUBLIC gaitproof_core gaitproof_control gaitproof_store
+  gaitproof_plant_lipm gaitproof_monitors Threads::Threads SUNDIALS::cvode PRIVATE gaitproof_warnings)
+target_compile_definitions(gaitproof_engine PRIVATE
+  GAITPROOF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  GAITPROOF_GIT_DESCRIBE="${GAITPROOF_GIT_DESCRIBE}"
+  GAITPROOF_CXX_FLAGS="${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_RELEASE}")
+if(TARGET gaitproof_plant_gtx3 AND EXISTS ${PROJECT_SOURCE_DIR}/plants/gtx3/gtx3_plant.h)
+  target_link_libraries(gaitproof_engine PUBLIC gaitproof_plant_gtx3)
+  target_compile_definitions(gaitproof_engine PRIVATE GAITPROOF_HAVE_GTX3=1)
+endif()

@@ -23,7 +23,8 @@ CREATE TABLE manifest (
   provenance_json TEXT NOT NULL,
   episodes INTEGER NOT NULL,
   seed INTEGER NOT NULL,
-  created_utc TEXT NOT NULL
+  created_utc TEXT NOT NULL,
+  complete INTEGER NOT NULL DEFAULT 0
 );
 CREATE TABLE episodes (
   idx INTEGER PRIMARY KEY,
@@ -224,6 +225,15 @@ void ResultStore::Write(const std::vector<EpisodeResult>& results) {
     throw;
   }
   Exec(db_, "COMMIT", path_);
+}
+
+void ResultStore::MarkComplete() {
+  Exec(db_, "UPDATE manifest SET complete = 1 WHERE id = 1", path_);
+}
+
+bool ResultStore::IsComplete() const {
+  Stmt s(db_, "SELECT complete FROM manifest WHERE id = 1", path_);
+  return s.Step(path_) && s.Int(0) != 0;
 }
 
 Manifest ResultStore::ReadManifest() const {

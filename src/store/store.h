@@ -2,7 +2,7 @@
 /// The embedded results store (SQLite). One database per campaign run:
 ///
 ///   manifest(id = 1, campaign_name, config_json, config_hash, code_version, provenance_json,
-///            episodes, seed, created_utc)
+///            episodes, seed, created_utc, complete)
 ///   episodes(idx PRIMARY KEY, seed, params_json, fell, t_fall_s, fall_reason, status, steps,
 ///            sim_time_s, terminated_early, figures_json, wall_time_s)
 ///   verdicts(idx, requirement_id, monitor, unit, passed, worst_margin, t_worst_s,
@@ -47,6 +47,11 @@ class ResultStore {
 
   /// Writes a batch of results in one transaction.
   void Write(const std::vector<EpisodeResult>& results);
+
+  /// Marks the run complete (every episode written). An incomplete database is a run that was
+  /// interrupted.
+  void MarkComplete();
+  bool IsComplete() const;
 
   Manifest ReadManifest() const;
   /// Indices present, ascending.

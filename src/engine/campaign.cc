@@ -1,0 +1,204 @@
+#include "engine/campaign.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <set>
+
+#include "engine/plants.h"
+
+namespace gaitproof {
+
+// ---------------------------------------------------------------------------------------------
+// Distribution
+
+double Distribution::Sample(RandomStream& rng) const {
+  if (kind == "fixed") return a;
+  if (kind == "uniform") return rng.Uniform(a, b);
+  if (kind == "normal") {
+    // Truncation by resampling; Load guarantees the window holds real mass (checked there).
+    for (int i = 0; i < 1000; ++i) {
+      const double v = a + b * rng.Normal();
+      if (v >= lo && v <= hi) return v;
+    }
+    return std::clamp(a, lo, hi);
+  }
+  if (kind == "choice") return choices[rng.UniformIndex(choices.size())];
+  GP_CHECK(false, "unknown distribution kind " << kind);
+  return 0.0;
+}
+
+double Distribution::Min() const {
+  if (kind == "fixed") return a;
+  if (kind == "uniform") return a;
+  if (kind == "normal") return lo;
+  return *std::min_element(choices.begin(), choices.end());
+}
+
+double Distribution::Max() const {
+  if (kind == "fixed") return a;
+  if (kind == "uniform") return b;
+  if (kind == "normal") return hi;
+  return *std::max_element(choices.begin(), choices.end());
+}
+
+void Distribution::Load(const ConfigNode& n) {
+  *this = Distribution{};
+  if (n.IsScalar()) {
+    kind = "fixed";
+    a = n.AsDouble();
+    return;
+  }
+  n.ExpectMapWithKeys({"fixed", "uniform", "normal", "choice"});
+  if (n.node().size() != 1)
+    n.Fail("expected exactly one of fixed, uniform, normal, choice");
+  if (n.node()["fixed"]) {
+    kind = "fixed";
+    a = n.Child("fixed").AsDouble();
+  } else if (n.node()["uniform"]) {
+    kind = "uniform";
+    const ConfigNode u = n.Child("uniform");
+    if (!u.IsSequence() || u.node().size() != 2) u.Fail("expected [lo, hi]");
+    a = u.Element(0).AsDouble();
+    b = u.Element(1).AsDouble();
+    if (!(a <= b)) u.Fail("expected lo <= hi");
+  } else if (n.node()["normal"]) {
+    kind = "normal";
+    const ConfigNode m = n.Child("normal");
+    m.ExpectMapWithKeys({"mean", "std", "min", "max"});
+    if (!m.node()["mean"] || !m.node()["std"]) m.Fail("expected mean and std");
+    a = m.Child("mean").AsDouble();
+    b = m.Child("std").AsDouble(Range::NonNegative());
+    if (m.node()["min"]) lo = m.Child("min").AsDouble();
+    if (m.node()["max"]) hi = m.Child("max").AsDouble();
+    if (!(lo <= hi)) m.Fail("expected min <= max");
+    // Resampling must terminate: the window must contain the mean or lie within 3 std of it.
+    const double dist = a < lo ? lo - a : (a > hi ? a - hi : 0.0);
+    if (dist > 3.0 * b) m.Fail("the [min, max] window lies more than 3 std from the mean");
+  } else {
+    kind = "choice";
+    const ConfigNode c = n.Child("choice");
+    if (!c.IsSequence() || c.node().size() == 0) c.Fail("expected a non-empty list of numbers");
+    for (std::size_t i = 0; i < c.node().size(); ++i) choices.push_back(c.Element(i).AsDouble());
+  }
+}
+
+nlohmann::json Distribution::ToJson() const {
+  if (kind == "fixed") return {{"fixed", a}};
+  if (kind == "uniform") return {{"uniform", {a, b}}};
+  if (kind == "normal") {
+    nlohmann::json j = {{"mean", a}, {"std", b}};
+    if (std::isfinite(lo)) j["min"] = lo;
+    if (std::isfinite(hi)) j["max"] = hi;
+    return {{"normal", j}};
+  }
+  return {{"choice", choices}};
+}
+
+// ---------------------------------------------------------------------------------------------
+// References to other files
+
+void RobotRef::Load(const ConfigNode& n) {
+  if (n.IsScalar()) {
+    const std::string path = ResolveRelative(n.file(), n.AsString());
+    spec = LoadRobotSpec(path);
+    return;
+  }
+  RobotSpec s;
+  LoadValue(n, s, Range::Any());
+  s.Validate(n.file() + " (key '" + n.path() + "')");
+  spec = s;
+}
+
+void RequirementsRef::Load(const ConfigNode& n) {
+  if (n.IsScalar()) {
+    const std::string path = ResolveRelative(n.file(), n.AsString());
+    set = LoadRequirementSet(path);
+    return;
+  }
+  RequirementSet s;
+  LoadValue(n, s, Range::Any());
+  s.Validate(n.file() + " (key '" + n.path() + "')");
+  set = s;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Campaign
+
+VelocityCommand Campaign::CommandAt(double t_s) const {
+  for (const auto& g : gait)
+    if (t_s < g.until_s) return {g.vx_mps, g.vy_mps, g.vyaw_radps};
+  const auto& g = gait.back();
+  return {g.vx_mps, g.vy_mps, g.vyaw_radps};
+}
+
+namespace {
+
+[[noreturn]] void Fail(const std::string& origin, const std::string& key, const std::string& what) {
+  throw InputError(origin + ": key '" + key + "': " + what);
+}
+
+void ValidateCampaign(const Campaign& c, const std::string& origin) {
+  if (c.name.empty()) Fail(origin, "name", "expected a non-empty name");
+  for (char ch : c.name)
+    if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '-' || ch == '_' || ch == '.'))
+      Fail(origin, "name", "expected letters, digits, '-', '_' or '.' (it names the output folder)");
+  c.lipm.Validate(origin);
+  if (c.gait.empty()) Fail(origin, "gait", "expected at least one velocity segment");
+  const GaitParameters gp = DeriveGait(c.robot.spec);
+  for (std::size_t i = 0; i < c.gait.size(); ++i) {
+    const std::string key = "gait[" + std::to_string(i) + "]";
+    if (i > 0 && !(c.gait[i].until_s > c.gait[i - 1].until_s))
+      Fail(origin, key + ".until_s", "expected segments in increasing time order");
+    if (std::abs(c.gait[i].vx_mps) > gp.vx_max * (1 + 1e-12))
+      Fail(origin, key + ".vx_mps", "expected |vx| <= the robot's vx_max_mps " + std::to_string(gp.vx_max));
+    if (std::abs(c.gait[i].vy_mps) > gp.vy_max * (1 + 1e-9))
+      Fail(origin, key + ".vy_mps", "expected |vy| <= the robot's maximum lateral speed " + std::to_string(gp.vy_max));
+    if (std::abs(c.gait[i].vyaw_radps) > gp.vyaw_max * (1 + 1e-12))
+      Fail(origin, key + ".vyaw_radps", "expected |vyaw| <= the robot's vyaw_max_radps " + std::to_string(gp.vyaw_max));
+  }
+  if (!(c.controller.period_s < c.duration_s)) Fail(origin, "controller.period_s", "expected less than duration_s");
+
+  const std::vector<std::string> channels = PlantChannels(c);
+  for (std::size_t i = 0; i < c.faults.size(); ++i) {
+    const FaultSpec& f = c.faults[i];
+    const std::string key = "faults[" + std::to_string(i) + "]";
+    if (std::find(channels.begin(), channels.end(), f.channel) == channels.end()) {
+      std::string list;
+      for (const auto& ch : channels) list += (list.empty() ? "" : ", ") + ch;
+      Fail(origin, key + ".channel",
+           "plant '" + c.plant + "' has no fault channel '" + f.channel + "' (it declares: " + list + ")");
+    }
+    const TriggerSpec& t = f.trigger;
+    if (t.at_s.has_value() == (t.every != "none"))
+      Fail(origin, key + ".trigger", "expected exactly one of at_s or every");
+    if (t.every == "period" && !(t.period_s > 0.0))
+      Fail(origin, key + ".trigger.period_s", "expected a positive period with every: period");
+    if (!(t.until_s > t.from_s)) Fail(origin, key + ".trigger.until_s", "expected until_s > from_s");
+    if (f.channel.rfind("push.", 0) == 0) {
+      if (!(f.duration_s.Min() > 0.0))
+        Fail(origin, key + ".duration_s", "expected a positive pulse duration");
+    }
+  }
+}
+
+}  // namespace
+
+Campaign LoadCampaign(const std::string& file) {
+  Campaign c = LoadYamlFile<Campaign>(file);
+  ValidateCampaign(c, file);
+  return c;
+}
+
+Campaign LoadResolvedCampaign(const nlohmann::json& resolved, const std::string& origin) {
+  Campaign c;
+  LoadValue(ParseYamlText(resolved.dump(), origin), c, Range::Any());
+  ValidateCampaign(c, origin);
+  return c;
+}
+
+nlohmann::json ResolvedJson(const Campaign& c) { return ToJson(c); }
+
+std::string ConfigHash(const Campaign& c) { return Sha256Hex(CanonicalJson(ResolvedJson(c))); }
+
+}  // namespace gaitproof
