@@ -1,0 +1,411 @@
+#include "report/analysis.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <set>
+
+#include "core/config.h"
+#include "core/error.h"
+
+namespace gaitproof {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kPi = 3.14159265358979323846;
+
+double NumberOr(const nlohmann::json& o, const char* key, double fallback) {
+  if (!o.is_object()) return fallback;
+  const auto it = o.find(key);
+  if (it == o.end() || !it->is_number()) return fallback;
+  return it->get<double>();
+}
+
+PushRecord ParsePush(const nlohmann::json& p) {
+  PushRecord r;
+  r.t_s = NumberOr(p, "t_s", 0.0);
+  r.duration_s = NumberOr(p, "duration_s", 0.0);
+  const auto f = p.find("force_N");
+  if (f != p.end() && f->is_array()) {
+    for (std::size_t i = 0; i < 3 && i < f->size(); ++i)
+      if ((*f)[i].is_number()) r.force_N[i] = (*f)[i].get<double>();
+  }
+  const double norm = std::sqrt(r.force_N[0] * r.force_N[0] + r.force_N[1] * r.force_N[1] +
+                                r.force_N[2] * r.force_N[2]);
+  r.impulse_Ns = NumberOr(p, "impulse_Ns", norm * r.duration_s);
+  double deg = std::atan2(r.force_N[1], r.force_N[0]) * 180.0 / kPi;
+  if (deg < 0.0) deg += 360.0;
+  if (deg >= 360.0) deg -= 360.0;
+  r.direction_deg = deg;
+  const auto ph = p.find("phase");
+  if (ph != p.end() && ph->is_number()) r.phase = ph->get<double>();
+  const auto s = p.find("support");
+  if (s != p.end() && s->is_string()) r.support = s->get<std::string>();
+  return r;
+}
+
+/// An episode as read, before the requirement list is settled.
+struct RawEpisode {
+  EpisodeDigest digest;
+  std::vector<Verdict> verdicts;
+};
+
+}  // namespace
+
+RequirementTargets TargetsFromJson(const nlohmann::json& set, const std::string& origin) {
+  if (!set.is_object())
+    throw InputError(origin + ": expected a requirement set object {confidence, requirements}");
+  RequirementTargets t;
+  t.origin = origin;
+  if (set.contains("confidence")) {
+    const auto& c = set["confidence"];
+    if (!c.is_number() || !(c.get<double>() > 0.0 && c.get<double>() < 1.0))
+      throw InputError(origin + ": key 'confidence': expected a number in (0, 1)");
+    t.confidence = c.get<double>();
+  }
+  const auto it = set.find("requirements");
+  if (it == set.end() || !it->is_array() || it->empty())
+    throw InputError(origin + ": key 'requirements': expected a non-empty list of requirements");
+  std::set<std::string> ids;
+  for (std::size_t i = 0; i < it->size(); ++i) {
+    const auto& r = (*it)[i];
+    const std::string key = "requirements[" + std::to_string(i) + "]";
+    if (!r.is_object()) throw InputError(origin + ": key '" + key + "': expected a map");
+    RequirementTarget target;
+    if (!r.contains("id") || !r["id"].is_string() || r["id"].get<std::string>().empty())
+      throw InputError(origin + ": key '" + key + ".id': expected a non-empty string");
+    target.id = r["id"].get<std::string>();
+    if (!ids.insert(target.id).second)
+      throw InputError(origin + ": key '" + key + ".id': duplicate id '" + target.id + "'");
+    if (r.contains("monitor")) {
+      if (!r["monitor"].is_string())
+        throw InputError(origin + ": key '" + key + ".monitor': expected a string");
+      target.monitor = r["monitor"].get<std::string>();
+    }
+    if (r.contains("max_failure_probability")) {
+      const auto& p = r["max_failure_probability"];
+      if (!p.is_number() || p.get<double>() < 0.0 || p.get<double>() > 1.0)
+        throw InputError(origin + ": key '" + key +
+                         ".max_failure_probability': expected a number in [0, 1]");
+      target.max_failure_probability = p.get<double>();
+    }
+    target.definition = r;
+    t.requirements.push_back(std::move(target));
+  }
+  return t;
+}
+
+RequirementTargets TargetsFromSet(const RequirementSet& set, const std::string& origin) {
+  return TargetsFromJson(ToJson(set), origin);
+}
+
+const EpisodeDigest* CampaignAnalysis::Find(std::int64_t index) const {
+  const auto it = std::lower_bound(
+      episodes.begin(), episodes.end(), index,
+      [](const EpisodeDigest& e, std::int64_t i) { return e.index < i; });
+  if (it == episodes.end() || it->index != index) return nullptr;
+  return &*it;
+}
+
+CampaignAnalysis Analyze(const ResultStore& store,
+                         const std::optional<RequirementTargets>& targets) {
+  CampaignAnalysis a;
+  a.db_path = store.path();
+  a.manifest = store.ReadManifest();
+  for (const char* s : {"ok", "solver_failure", "timeout"}) a.status_counts[s] = 0;
+
+  std::vector<RawEpisode> raw;
+  std::vector<std::string> seen_ids;  // in order of first appearance
+  std::map<std::string, std::pair<std::string, std::string>> seen_meta;  // id -> (monitor, unit)
+  store.ForEach([&](const EpisodeResult& r) {
+    RawEpisode e;
+    EpisodeDigest& d = e.digest;
+    d.index = r.index;
+    d.status = r.status;
+    d.fell = r.fell;
+    d.survived = !r.fell && r.status == "ok";
+    d.t_fall_s = r.t_fall_s;
+    d.fall_reason = r.fall_reason;
+    d.sim_time_s = r.sim_time_s;
+    const auto pushes = r.params.is_object() ? r.params.find("pushes") : r.params.end();
+    if (r.params.is_object() && pushes != r.params.end() && pushes->is_array()) {
+      for (const auto& p : *pushes)
+        if (p.is_object()) d.pushes.push_back(ParsePush(p));
+    }
+    if (r.fell && r.t_fall_s) {
+      for (std::size_t i = 0; i < d.pushes.size(); ++i)
+        if (d.pushes[i].t_s < *r.t_fall_s &&
+            (!d.fall_push || d.pushes[i].t_s >= d.pushes[*d.fall_push].t_s))
+          d.fall_push = i;
+    }
+    for (const auto& v : r.verdicts) {
+      if (seen_meta.emplace(v.requirement_id, std::make_pair(v.monitor, v.unit)).second)
+        seen_ids.push_back(v.requirement_id);
+    }
+    e.verdicts = r.verdicts;
+    raw.push_back(std::move(e));
+  });
+
+  RequirementTargets t;
+  if (targets) {
+    t = *targets;
+  } else {
+    const std::string origin = store.path() + " (manifest config.requirements)";
+    const auto it = a.manifest.config.find("requirements");
+    if (a.manifest.config.is_object() && it != a.manifest.config.end() && it->is_object()) {
+      t = TargetsFromJson(*it, origin);
+    } else {
+      // No resolved requirement set stored: judge what the monitors reported, bounds unknown.
+      t.origin = store.path() + " (verdicts; no requirement set in the manifest)";
+      for (const auto& id : seen_ids) {
+        RequirementTarget rt;
+        rt.id = id;
+        rt.monitor = seen_meta[id].first;
+        rt.definition = {{"id", id}, {"monitor", rt.monitor}};
+        t.requirements.push_back(std::move(rt));
+      }
+    }
+  }
+  a.confidence = t.confidence;
+  a.requirements_origin = t.origin;
+  for (const auto& rt : t.requirements) {
+    const auto m = seen_meta.find(rt.id);
+    if (!raw.empty() && m == seen_meta.end())
+      throw InputError(t.origin + ": requirement '" + rt.id + "' has no verdict in any episode of " +
+                       store.path() + " (a requirement set for another campaign?)");
+    if (m != seen_meta.end() && !rt.monitor.empty() && m->second.first != rt.monitor)
+      throw InputError(t.origin + ": requirement '" + rt.id + "' names monitor '" + rt.monitor +
+                       "' but " + store.path() + " judged it with '" + m->second.first + "'");
+    RequirementSummary s;
+    s.target = rt;
+    if (s.target.monitor.empty() && m != seen_meta.end()) s.target.monitor = m->second.first;
+    s.unit = m != seen_meta.end() ? m->second.second : "";
+    s.worst_margin = kInf;
+    a.requirements.push_back(std::move(s));
+  }
+
+  double worst_normalised = kInf;
+  std::map<std::size_t, std::vector<double>> violation_times;
+  for (auto& e : raw) {
+    EpisodeDigest& d = e.digest;
+    ++a.n;
+    ++a.status_counts[d.status];
+    if (d.fell) ++a.falls;
+    if (d.survived) ++a.survived;
+    if (d.fell && !d.fall_push) ++a.unattributed_falls;
+    d.outcomes.resize(a.requirements.size());
+    for (std::size_t j = 0; j < a.requirements.size(); ++j) {
+      RequirementSummary& s = a.requirements[j];
+      RequirementOutcome& o = d.outcomes[j];
+      const auto v = std::find_if(e.verdicts.begin(), e.verdicts.end(), [&](const Verdict& x) {
+        return x.requirement_id == s.target.id;
+      });
+      ++s.n;
+      if (v == e.verdicts.end()) {
+        o.present = false;
+        o.failed = true;
+        o.worst_margin = kInf;
+        ++s.missing;
+      } else {
+        o.present = true;
+        o.failed = !v->passed;
+        o.worst_margin = v->worst_margin;
+        o.t_worst_s = v->t_worst_s;
+        o.char_scale = v->char_scale;
+        o.first_violation_s = v->first_violation_s;
+        if (v->worst_margin < s.worst_margin) {
+          s.worst_margin = v->worst_margin;
+          s.worst_episode = d.index;
+          s.t_worst_s = v->t_worst_s;
+        }
+        const double scale = v->char_scale > 0.0 ? v->char_scale : 1.0;
+        const double normalised = v->worst_margin / scale;
+        if (std::isfinite(normalised) && normalised < worst_normalised) {
+          worst_normalised = normalised;
+          a.worst_episode = d.index;
+        }
+        if (v->first_violation_s) {
+          violation_times[j].push_back(*v->first_violation_s);
+          if (!s.earliest_violation_s || *v->first_violation_s < *s.earliest_violation_s) {
+            s.earliest_violation_s = v->first_violation_s;
+            s.earliest_violation_episode = d.index;
+          }
+        }
+      }
+      if (o.failed) {
+        ++s.k;
+        s.failing_episodes.push_back(d.index);
+      }
+    }
+    a.episodes.push_back(std::move(d));
+  }
+  if (!a.worst_episode) {
+    for (const auto& d : a.episodes)
+      if (d.fell) {
+        a.worst_episode = d.index;
+        break;
+      }
+  }
+  if (!a.worst_episode && !a.episodes.empty()) a.worst_episode = a.episodes.front().index;
+
+  for (std::size_t j = 0; j < a.requirements.size(); ++j) {
+    RequirementSummary& s = a.requirements[j];
+    auto& times = violation_times[j];
+    s.n_violation_times = static_cast<std::int64_t>(times.size());
+    if (!times.empty()) {
+      std::sort(times.begin(), times.end());
+      const std::size_t m = times.size();
+      s.median_violation_s = m % 2 == 1 ? times[m / 2] : 0.5 * (times[m / 2 - 1] + times[m / 2]);
+    }
+    s.upper_bound = stats::ClopperPearsonUpper(s.k, s.n, a.confidence);
+    if (s.target.max_failure_probability) {
+      s.meets = s.upper_bound <= *s.target.max_failure_probability;
+      s.still_needed =
+          stats::EpisodesStillNeeded(s.k, s.n, *s.target.max_failure_probability, a.confidence);
+    }
+  }
+  a.survival_interval = stats::ClopperPearsonInterval(a.survived, a.n, a.confidence);
+  return a;
+}
+
+CampaignAnalysis AnalyzeDatabase(const std::string& db_path,
+                                 const std::optional<RequirementTargets>& targets) {
+  const auto store = ResultStore::Open(db_path, true);
+  return Analyze(*store, targets);
+}
+
+std::vector<double> ChooseImpulseEdges(const CampaignAnalysis& a, int bins) {
+  double j_max = 0.0;
+  bool any = false;
+  for (const auto& e : a.episodes)
+    for (const auto& p : e.pushes) {
+      any = true;
+      if (std::isfinite(p.impulse_Ns)) j_max = std::max(j_max, p.impulse_Ns);
+    }
+  if (!any || bins < 1) return {};
+  double top = 1.0;
+  if (j_max > 0.0) {
+    // The smallest of 1, 2, 2.5, 5 × 10^m that is at least J_max.
+    const double decade = std::pow(10.0, std::floor(std::log10(j_max)));
+    top = 10.0 * decade;
+    for (double step : {1.0, 2.0, 2.5, 5.0})
+      if (step * decade >= j_max) {
+        top = step * decade;
+        break;
+      }
+  }
+  std::vector<double> edges;
+  for (int i = 0; i <= bins; ++i) edges.push_back(top * static_cast<double>(i) / bins);
+  return edges;
+}
+
+std::size_t BinOf(const std::vector<double>& edges, double impulse_Ns) {
+  if (edges.size() < 2) return 0;
+  const std::size_t last = edges.size() - 2;
+  const auto it = std::upper_bound(edges.begin(), edges.end(), impulse_Ns);
+  if (it == edges.begin()) return 0;
+  return std::min(last, static_cast<std::size_t>(it - edges.begin()) - 1);
+}
+
+std::vector<BinCount> CountImpulseBins(const CampaignAnalysis& a, const std::vector<double>& edges) {
+  std::vector<BinCount> out;
+  if (edges.size() < 2) return out;
+  for (std::size_t b = 0; b + 1 < edges.size(); ++b) {
+    BinCount c;
+    c.lo_Ns = edges[b];
+    c.hi_Ns = edges[b + 1];
+    out.push_back(c);
+  }
+  for (const auto& e : a.episodes) {
+    std::set<std::size_t> hit;
+    for (const auto& p : e.pushes) {
+      if (e.fell && e.t_fall_s && p.t_s >= *e.t_fall_s) continue;  // after the fall
+      hit.insert(BinOf(edges, p.impulse_Ns));
+    }
+    for (std::size_t b : hit) ++out[b].n;
+    if (e.fall_push) {
+      const std::size_t b = BinOf(edges, e.pushes[*e.fall_push].impulse_Ns);
+      ++out[b].k;
+      out[b].failing_episodes.push_back(e.index);
+    }
+  }
+  for (auto& c : out) c.survival_interval = stats::ClopperPearsonInterval(c.n - c.k, c.n, a.confidence);
+  return out;
+}
+
+nlohmann::json ProtocolOf(const nlohmann::json& config) {
+  auto get = [&](const char* key) -> nlohmann::json {
+    if (!config.is_object()) return nullptr;
+    const auto it = config.find(key);
+    return it == config.end() ? nlohmann::json(nullptr) : *it;
+  };
+  nlohmann::json p = nlohmann::json::object();
+  for (const char* key : {"plant", "plant_options", "gait", "duration_s", "faults", "seed"})
+    p[key] = get(key);
+  nlohmann::json robot = get("robot");
+  if (robot.is_object()) {
+    robot.erase("limits");
+    robot.erase("name");
+  }
+  p["robot"] = robot;
+  nlohmann::json reqs = nlohmann::json::array();
+  const nlohmann::json set = get("requirements");
+  if (set.is_object() && set.contains("requirements") && set["requirements"].is_array()) {
+    for (auto r : set["requirements"]) {
+      if (r.is_object()) {
+        r.erase("max_failure_probability");
+        r.erase("description");
+      }
+      reqs.push_back(r);
+    }
+  }
+  p["requirements"] = reqs;
+  return p;
+}
+
+std::string ProtocolHash(const nlohmann::json& protocol) {
+  return Sha256Hex(CanonicalJson(protocol));
+}
+
+namespace {
+void DiffInto(const nlohmann::json& a, const nlohmann::json& b, const std::string& path,
+              std::size_t limit, std::vector<std::string>* out) {
+  if (out->size() >= limit || a == b) return;
+  const std::string where = path.empty() ? "(root)" : path;
+  if (a.is_object() && b.is_object()) {
+    std::set<std::string> keys;
+    for (auto it = a.begin(); it != a.end(); ++it) keys.insert(it.key());
+    for (auto it = b.begin(); it != b.end(); ++it) keys.insert(it.key());
+    for (const auto& k : keys) {
+      const std::string sub = path.empty() ? k : path + "." + k;
+      if (!a.contains(k)) {
+        if (out->size() < limit) out->push_back(sub + ": <absent> vs " + b[k].dump());
+      } else if (!b.contains(k)) {
+        if (out->size() < limit) out->push_back(sub + ": " + a[k].dump() + " vs <absent>");
+      } else {
+        DiffInto(a[k], b[k], sub, limit, out);
+      }
+    }
+    return;
+  }
+  if (a.is_array() && b.is_array()) {
+    if (a.size() != b.size())
+      out->push_back(where + ": " + std::to_string(a.size()) + " vs " + std::to_string(b.size()) +
+                     " elements");
+    for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i)
+      DiffInto(a[i], b[i], path + "[" + std::to_string(i) + "]", limit, out);
+    return;
+  }
+  out->push_back(where + ": " + a.dump() + " vs " + b.dump());
+}
+}  // namespace
+
+std::vector<std::string> DiffJson(const nlohmann::json& a, const nlohmann::json& b,
+                                  std::size_t limit) {
+  std::vector<std::string> out;
+  DiffInto(a, b, "", limit, &out);
+  return out;
+}
+
+}  // namespace gaitproof

@@ -1,0 +1,27 @@
+#pragma once
+/// Output helpers shared by every report writer: atomic file writes, XML/HTML escaping and
+/// number formatting.
+#include <string>
+
+namespace gaitproof {
+
+/// Writes `content` to `path` so that a reader sees either the old file or the whole new one,
+/// never a part: the bytes go to a temporary file in the same folder, which is flushed and then
+/// renamed over `path`. On failure the temporary file is removed, `path` is left as it was,
+/// and RuntimeFailure names the file.
+void WriteFileAtomically(const std::string& path, const std::string& content);
+
+/// Reads a whole file; InputError naming it when it cannot be read.
+std::string ReadWholeFile(const std::string& path);
+
+/// Escapes &, <, >, " and ' for XML/HTML text and attribute values.
+std::string XmlEscape(const std::string& s);
+
+/// printf-style "%.*g" with `digits` significant digits ("inf", "-inf", "nan" spelled out).
+std::string FormatG(double v, int digits = 4);
+/// printf-style "%.*f".
+std::string FormatF(double v, int decimals);
+/// A probability for people: 3 significant digits, scientific below 1e-3 ("9.98e-04").
+std::string FormatProbability(double p);
+
+}  // namespace gaitproof

@@ -1,0 +1,149 @@
+#pragma once
+// Purpose-built results databases for the report tests: synthetic episodes written with
+// ResultStore::Create + Write, so that every count a test checks is known by construction.
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "store/store.h"
+
+namespace gaitproof {
+namespace testing {
+
+/// A fresh, empty folder under the temp directory.
+inline std::string FreshDir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / "gaitproof_report_test" / name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir.string();
+}
+
+/// The resolved campaign a synthetic database claims to come from (shape of the manifest's
+/// config), with an unknown extra key that readers must tolerate.
+inline nlohmann::json SyntheticConfig(std::int64_t episodes, std::uint64_t seed,
+                                      double fall_bound = 0.01, double zmp_bound = 0.01) {
+  return {
+      {"name", "synthetic"},
+      {"description", "purpose-built campaign for the report tests"},
+      {"plant", "lipm"},
+      {"plant_options", nlohmann::json::object()},
+      {"robot",
+       {{"name", "gtx3"},
+        {"mass_kg", 4.8},
+        {"com_height_m", 0.256},
+        {"foot", {{"length_m", 0.14}, {"width_m", 0.08}, {"ankle_forward_of_centre_m", 0.01}}},
+        {"gait", {{"step_time_s", 0.8}, {"beta_m", 0.05}}},
+        {"limits", {{"zmp_x_m", {-0.03, 0.03}}, {"zmp_y_m", {-0.015, 0.015}}}}}},
+      {"controller", {{"kind", "capture_step"}, {"period_s", 0.008}}},
+      {"gait", {{{"until_s", 20.0}, {"vx_mps", 0.0625}, {"vy_mps", 0.0}, {"vyaw_radps", 0.0}}}},
+      {"duration_s", 20.0},
+      {"episodes", episodes},
+      {"seed", seed},
+      {"requirements",
+       {{"confidence", 0.95},
+        {"requirements",
+         {{{"id", "ZMP-01"}, {"monitor", "zmp_in_support_polygon"}, {"safety_margin_m", 0.005},
+           {"max_failure_probability", zmp_bound}},
+          {{"id", "FALL-01"}, {"monitor", "fall"}, {"max_failure_probability", fall_bound}}}}}},
+      {"faults",
+       {{{"channel", "push.com"},
+         {"trigger", {{"every", "gait_cycle"}, {"from_s", 4.8}}},
+         {"force_N", {{"x", {{"uniform", {-20, 20}}}}, {"y", {{"uniform", {-20, 20}}}}}},
+         {"duration_s", 0.1}}}},
+      {"a_key_from_the_future", {{"anything", 1}}},
+  };
+}
+
+/// The push of episode i: impulse 0.05·(1 + i mod 40) N·s (0.05 … 2.0), direction 37·i mod 360
+/// degrees, phase (i mod 10)/10 + 0.05, 0.1 s long, at t = 5.0 s during right support.
+inline nlohmann::json SyntheticPush(std::int64_t i) {
+  const double impulse = 0.05 * static_cast<double>(1 + i % 40);
+  const double theta = static_cast<double>((37 * i) % 360) * 3.14159265358979323846 / 180.0;
+  const double force = impulse / 0.1;
+  return {{"t_s", 5.0},
+          {"duration_s", 0.1},
+          {"force_N", {force * std::cos(theta), force * std::sin(theta), 0.0}},
+          {"impulse_Ns", impulse},
+          {"support", "right"},
+          {"phase", static_cast<double>(i % 10) / 10.0 + 0.05},
+          {"step", 6}};
+}
+
+/// Episode i of a synthetic campaign; `fell` and `zmp_fails` decide its verdicts.
+inline EpisodeResult SyntheticEpisode(std::int64_t i, std::uint64_t seed, bool fell,
+                                      bool zmp_fails, const std::string& status = "ok") {
+  EpisodeResult r;
+  r.index = i;
+  r.seed = seed;
+  r.params = {{"pushes", {SyntheticPush(i)}}};
+  r.status = status;
+  r.fell = fell;
+  r.steps = fell ? 7 : 25;
+  r.sim_time_s = fell ? 5.5 : 20.0;
+  r.terminated_early = fell;
+  if (fell) {
+    r.t_fall_s = 5.5;
+    r.fall_reason = "icp_divergence";
+  }
+  const double impulse = 0.05 * static_cast<double>(1 + i % 40);
+  Verdict z;
+  z.requirement_id = "ZMP-01";
+  z.monitor = "zmp_in_support_polygon";
+  z.unit = "m";
+  z.worst_margin = zmp_fails ? -0.001 * (1.0 + static_cast<double>(i % 7)) : 0.025 - 0.01 * impulse;
+  z.passed = !zmp_fails;
+  z.t_worst_s = 5.1;
+  if (zmp_fails) z.first_violation_s = 5.05 + 0.01 * static_cast<double>(i % 5);
+  z.char_scale = 0.04;
+  z.n_samples = 2500;
+  Verdict f;
+  f.requirement_id = "FALL-01";
+  f.monitor = "fall";
+  f.unit = "rad";
+  f.worst_margin = fell ? -0.2 : 0.6 - 0.1 * impulse;
+  f.passed = !fell;
+  f.t_worst_s = fell ? 5.5 : 5.2;
+  if (fell) {
+    f.first_violation_s = 5.5;
+    f.reason = "icp_divergence";
+  }
+  f.char_scale = 0.785398;
+  f.n_samples = 2500;
+  r.verdicts = {z, f};
+  return r;
+}
+
+/// Writes a database of `episodes` synthetic episodes into `dir`/results.db.
+inline std::string BuildDb(const std::string& dir, std::int64_t episodes, std::uint64_t seed,
+                           const std::function<bool(std::int64_t)>& fell,
+                           const std::function<bool(std::int64_t)>& zmp_fails,
+                           nlohmann::json config = nullptr) {
+  Manifest m;
+  m.campaign_name = "synthetic";
+  m.config = config.is_null() ? SyntheticConfig(episodes, seed) : config;
+  m.config_hash = "hash-" + std::to_string(seed);
+  m.code_version = "test";
+  m.provenance = {{"generator", "report test fixture"}};
+  m.episodes = episodes;
+  m.seed = seed;
+  m.created_utc = "2025-01-01T00:00:00Z";
+  const std::string path = (std::filesystem::path(dir) / "results.db").string();
+  std::filesystem::remove(path);
+  auto store = ResultStore::Create(path, m);
+  std::vector<EpisodeResult> batch;
+  for (std::int64_t i = 0; i < episodes; ++i) {
+    batch.push_back(SyntheticEpisode(i, seed, fell(i), zmp_fails(i)));
+    if (batch.size() == 500) {
+      store->Write(batch);
+      batch.clear();
+    }
+  }
+  if (!batch.empty()) store->Write(batch);
+  return path;
+}
+
+}  // namespace testing
+}  // namespace gaitproof
