@@ -1,0 +1,137 @@
+#include "report/certify.h"
+
+#include <algorithm>
+#include <sstream>
+#include <vector>
+
+#include "core/error.h"
+#include "core/requirements.h"
+#include "report/io.h"
+#include "report/summary.h"
+
+namespace gaitproof {
+
+namespace {
+
+/// Left-aligned plain-text columns (ASCII only, so widths are character counts).
+std::string Columns(const std::vector<std::vector<std::string>>& rows) {
+  std::vector<std::size_t> width;
+  for (const auto& r : rows)
+    for (std::size_t c = 0; c < r.size(); ++c) {
+      if (width.size() <= c) width.push_back(0);
+      width[c] = std::max(width[c], r[c].size());
+    }
+  std::ostringstream os;
+  for (const auto& r : rows) {
+    std::string line;
+    for (std::size_t c = 0; c < r.size(); ++c) {
+      line += r[c];
+      if (c + 1 < r.size()) line += std::string(width[c] - r[c].size() + 2, ' ');
+    }
+    os << line << "\n";
+  }
+  return os.str();
+}
+
+std::string NeededText(const RequirementSummary& r) {
+  if (!r.target.max_failure_probability) return "-";
+  if (!r.still_needed) return "unreachable";
+  if (*r.still_needed == 0) return "0";
+  return ">= " + std::to_string(*r.still_needed);
+}
+
+}  // namespace
+
+RequirementTargets LoadSpecTargets(const std::string& spec_file) {
+  const RequirementSet set = LoadRequirementSet(spec_file);
+  return TargetsFromSet(set, spec_file);
+}
+
+bool Certified(const CampaignAnalysis& a) {
+  if (a.requirements.empty()) return false;
+  return std::all_of(a.requirements.begin(), a.requirements.end(),
+                     [](const RequirementSummary& r) { return r.meets && *r.meets; });
+}
+
+std::string CertifyTable(const CampaignAnalysis& a) {
+  std::ostringstream os;
+  os << "certify " << CampaignLine(a) << "\n";
+  os << "database " << a.db_path << ": " << a.n << " episodes";
+  if (a.n != a.manifest.episodes) os << " (INCOMPLETE: " << a.manifest.episodes << " planned)";
+  os << ", seed " << a.manifest.seed << ", config " << a.manifest.config_hash << "\n";
+  os << "requirements from " << a.requirements_origin << "\n";
+  os << "bound: exact one-sided Clopper-Pearson upper bound on the failure probability at "
+     << FormatG(100.0 * a.confidence, 4) << " % confidence\n\n";
+  std::vector<std::vector<std::string>> rows;
+  rows.push_back({"requirement", "monitor", "k / n", "p_U", "allowed", "verdict",
+                  "further failure-free episodes needed"});
+  for (const auto& r : a.requirements) {
+    std::string kn = std::to_string(r.k) + " / " + std::to_string(r.n);
+    if (r.missing) kn += " (" + std::to_string(r.missing) + " w/o verdict)";
+    rows.push_back({r.target.id, r.target.monitor, kn, FormatProbability(r.upper_bound),
+                    r.target.max_failure_probability
+                        ? FormatProbability(*r.target.max_failure_probability)
+                        : "-",
+                    !r.meets ? "no bound" : (*r.meets ? "meets" : "FAILS"), NeededText(r)});
+  }
+  os << Columns(rows) << "\n";
+  const auto failing = std::count_if(a.requirements.begin(), a.requirements.end(),
+                                     [](const RequirementSummary& r) { return r.meets && !*r.meets; });
+  if (Certified(a))
+    os << "CERTIFIED: every requirement meets its bound.\n";
+  else
+    os << "NOT CERTIFIED: " << failing << " of " << a.requirements.size()
+       << " requirements exceed their bound.\n";
+  return os.str();
+}
+
+nlohmann::json CertifyJson(const CampaignAnalysis& a) {
+  nlohmann::json j;
+  j["format"] = "gaitproof-certify-1";
+  j["database"] = a.db_path;
+  j["campaign"] = a.manifest.campaign_name;
+  j["config_hash"] = a.manifest.config_hash;
+  j["episodes"] = a.n;
+  j["episodes_planned"] = a.manifest.episodes;
+  j["confidence"] = a.confidence;
+  j["method"] = "exact one-sided Clopper-Pearson upper bound";
+  j["requirements_origin"] = a.requirements_origin;
+  j["passed"] = Certified(a);
+  nlohmann::json reqs = nlohmann::json::array();
+  for (const auto& r : a.requirements) {
+    nlohmann::json o;
+    o["id"] = r.target.id;
+    o["monitor"] = r.target.monitor;
+    o["k"] = r.k;
+    o["n"] = r.n;
+    o["missing"] = r.missing;
+    o["upper_bound"] = r.upper_bound;
+    o["max_failure_probability"] = r.target.max_failure_probability
+                                       ? nlohmann::json(*r.target.max_failure_probability)
+                                       : nlohmann::json(nullptr);
+    o["meets"] = r.meets ? nlohmann::json(*r.meets) : nlohmann::json(nullptr);
+    o["episodes_still_needed"] = r.still_needed ? nlohmann::json(*r.still_needed) : nlohmann::json(nullptr);
+    reqs.push_back(std::move(o));
+  }
+  j["requirements"] = std::move(reqs);
+  return j;
+}
+
+int RunCertify(const CertifyOptions& options, std::ostream& out) {
+  std::optional<RequirementTargets> targets;
+  if (!options.spec_file.empty()) targets = LoadSpecTargets(options.spec_file);
+  const CampaignAnalysis a = AnalyzeDatabase(options.db_path, targets);
+  for (const auto& r : a.requirements)
+    if (!r.target.max_failure_probability)
+      throw InputError(a.requirements_origin + ": requirement '" + r.target.id +
+                       "' has no max_failure_probability to certify against; pass --spec FILE");
+  if (a.requirements.empty())
+    throw InputError(options.db_path + ": no requirements to certify (no verdicts and no requirement set)");
+  if (options.json)
+    out << CertifyJson(a).dump(2) << "\n";
+  else
+    out << CertifyTable(a);
+  return Certified(a) ? 0 : 1;
+}
+
+}  // namespace gaitproof

@@ -1,0 +1,37 @@
+#pragma once
+/// `gaitproof certify DB [--spec FILE] [--json]` (monitors.md §5.1): per requirement, k failures
+/// in n episodes, the exact one-sided Clopper-Pearson upper bound p_U at the spec's confidence,
+/// the bound the spec allows, and the further failure-free episodes that would be needed to
+/// meet it (a lower bound: it assumes none of them fails). Passes when p_U ≤ bound for every
+/// requirement.
+#include <nlohmann/json.hpp>
+#include <ostream>
+#include <string>
+
+#include "report/analysis.h"
+
+namespace gaitproof {
+
+struct CertifyOptions {
+  std::string db_path;
+  /// spec/requirements/*.yaml overriding the manifest's requirement set; empty = the manifest's.
+  std::string spec_file;
+  bool json{false};  ///< JSON on the output instead of the table
+};
+
+/// Loads the targets of `spec_file` (LoadRequirementSet; bad files are InputErrors).
+RequirementTargets LoadSpecTargets(const std::string& spec_file);
+
+/// The certification table for people.
+std::string CertifyTable(const CampaignAnalysis& a);
+/// The same as JSON ("format": "gaitproof-certify-1", "passed", "requirements": [...]).
+nlohmann::json CertifyJson(const CampaignAnalysis& a);
+/// True when every requirement has a bound and meets it.
+bool Certified(const CampaignAnalysis& a);
+
+/// Runs the command: writes the table (or JSON) to `out`, returns the exit code (0 certified,
+/// 1 not). Throws InputError for a missing or foreign database, a bad spec, or a requirement
+/// set without bounds.
+int RunCertify(const CertifyOptions& options, std::ostream& out);
+
+}  // namespace gaitproof
