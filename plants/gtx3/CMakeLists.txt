@@ -1,0 +1,22 @@
+# gaitproof_plant_gtx3: the GTX-III as built, in Simbody 3.7 (model from gtx3.urdf via urdfdom),
+# with its robot-side software (pattern generator, leg IK, estimator) behind the Plant interface.
+file(GLOB GP_GTX3_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+if(NOT GP_GTX3_SOURCES)
+  return()
+endif()
+if(NOT TARGET SimTKsimbody)
+  message(FATAL_ERROR "gtx3 plant: Simbody target SimTKsimbody not found (install libsimbody-dev)")
+endif()
+if(NOT TARGET urdfdom::urdfdom_model)
+  message(FATAL_ERROR "gtx3 plant: urdfdom::urdfdom_model not found (install liburdfdom-dev)")
+endif()
+add_library(gaitproof_plant_gtx3 STATIC ${GP_GTX3_SOURCES})
+target_include_directories(gaitproof_plant_gtx3 PUBLIC ${PROJECT_SOURCE_DIR})
+# Simbody's and urdfdom's headers are third-party: include them as SYSTEM so that our warning
+# flags apply to our code only.
+get_target_property(GP_SIMBODY_INC SimTKsimbody INTERFACE_INCLUDE_DIRECTORIES)
+if(GP_SIMBODY_INC)
+  target_include_directories(gaitproof_plant_gtx3 SYSTEM PRIVATE ${GP_SIMBODY_INC})
+endif()
+target_link_libraries(gaitproof_plant_gtx3 PUBLIC gaitproof_core SimTKsimbody urdfdom::urdfdom_model
+  PRIVATE gaitproof_warnings)

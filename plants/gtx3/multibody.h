@@ -1,0 +1,83 @@
+#pragma once
+/// The GTX-III as built: a Simbody system made from the RobotModel (free-floating torso, one
+/// pin per revolute joint, fixed links merged), with
+///   * one position servo per joint (ServoSpec; reflected rotor inertia per armature_model),
+///   * compliant sphere/half-space contact on every model sphere (ContactSpec), ground z = 0,
+///   * an external push on the torso COM and a model-error load (mass, COM offset),
+///   * gravity −z.
+/// Inputs (servo targets, push, model error, friction scale) are held constant between calls
+/// and changed only through the setters, each of which restarts the integrator
+/// (Integrator::reinitialize), the way a sampled controller must (gtx3-software.md 4.3).
+/// Numerical failure is reported by StepTo's return value, never thrown.
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/multibody_spec.h"
+#include "core/plant.h"
+#include "core/seam.h"
+#include "plants/gtx3/kinematics.h"
+
+namespace gaitproof::gtx3 {
+
+/// One contact sphere's ground force at the current state.
+struct SphereContact {
+  V3 point_W{V3::Zero()};   ///< contact point on the ground plane
+  V3 force_W{V3::Zero()};   ///< force of the ground on the body
+  int foot{-1};             ///< FootIndex of its foot, −1 for a non-foot body
+};
+
+/// IMU reading (ideal, before the sensor model): torso-frame angular velocity and specific force.
+struct ImuIdeal {
+  V3 gyro_radps{V3::Zero()};
+  V3 specific_force_mps2{V3::Zero()};
+};
+
+class Multibody {
+ public:
+  Multibody(const Kinematics& kin, const MultibodySpec& spec, double gravity_mps2);
+  ~Multibody();
+  Multibody(const Multibody&) = delete;
+  Multibody& operator=(const Multibody&) = delete;
+
+  /// Sets the configuration and velocity (torso pose, twist in {W}; joints in servo order),
+  /// sets the servo targets to q, clears push and model error, and (re)starts the integrator
+  /// at time t_s.
+  void SetState(double t_s, const Iso3& X_WT, const V3& omega_W, const V3& v_W, const JointVector& q,
+                const JointVector& qdot);
+
+  /// Integrates to t_s. Returns kOk, kFailure (integrator error) or kNonFinite.
+  SolverStatus StepTo(double t_s);
+  double time_s() const;
+
+  void SetServoTargets(const JointVector& q_cmd);
+  void SetServoTorqueScale(const JointVector& scale);
+  void SetPushForce(const V3& force_W);
+  /// Extra mass `dm_kg` at torso-frame point `at_T` and a shift `com_shift_T` of the torso COM,
+  /// both as static gravity loads on the torso (their inertia is not modelled).
+  void SetModelError(double dm_kg, const V3& at_T, const V3& com_shift_T);
+  void SetFrictionScale(double scale);
+
+  // Outputs at the current time.
+  JointVector q() const;
+  JointVector qdot() const;
+  Iso3 TorsoPose() const;
+  Iso3 LinkPose(int model_link) const;
+  V3 Com() const;
+  V3 ComVelocity() const;
+  double TotalMass() const;
+  ImuIdeal Imu() const;   ///< at the model frame MultibodyNames::imu_link
+  void Contacts(std::vector<SphereContact>* out) const;
+  const PlantCounters& counters() const { return counters_; }
+  /// Message of the last integrator failure (empty if none).
+  const std::string& last_error() const { return last_error_; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  PlantCounters counters_;
+  std::string last_error_;
+};
+
+}  // namespace gaitproof::gtx3
