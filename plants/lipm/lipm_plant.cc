@@ -71,7 +71,8 @@ class LipmPlant final : public Plant {
     frozen_ = false;
     tick_saturated_ = false;
     closed_form_segments_ = 0;
-    last_inputs_ = InputsFor(feet_[FootIndex(support_)].p_W, Vec3(0.0, 0.0, 0.0));
+    pivot_W_ = feet_[FootIndex(support_)].p_W;
+    last_inputs_ = InputsFor(pivot_W_, Vec3(0.0, 0.0, 0.0));
     last_g_eff_mps2_ = spec_.gravity_mps2;
     if (cvode_) {
       cvode_->Restart(c_W_, v_W_, last_inputs_, /*continues=*/false);
@@ -202,7 +203,7 @@ class LipmPlant final : public Plant {
     t.com_W = Vec3(c_W_.x(), c_W_.y(), spec_.com_height_m);
     t.com_vel_W = Vec3(v_W_.x(), v_W_.y(), 0.0);
     t.omega0_radps = std::sqrt(spec_.gravity_mps2 / spec_.com_height_m);
-    t.zmp_W = last_inputs_.pivot_W;
+    t.zmp_W = pivot_W_;
     t.g_eff_mps2 = last_g_eff_mps2_;
     t.zmp_valid = last_g_eff_mps2_ > 0.0;
     t.zmp_saturated = tick_saturated_;
@@ -231,6 +232,7 @@ class LipmPlant final : public Plant {
   bool tick_saturated_{false};     // a saturated pivot was applied during the last Advance
   std::int64_t closed_form_segments_{0};
   lipm::SegmentInputs last_inputs_;  // inputs of the last segment integrated
+  Vec2 pivot_W_{0.0, 0.0};           // pivot in effect at t_s_ (the new ankle after an exchange)
   double last_g_eff_mps2_{0.0};
   Truth truth_;
 };
@@ -288,6 +290,7 @@ void LipmPlant::Advance(const StepCommand& command, double dt_s) {
       break;
     }
   }
+  pivot_W_ = pivot_W;
   t_s_ = t_end;
   UpdateTruth();
 }

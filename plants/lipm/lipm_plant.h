@@ -43,6 +43,10 @@
 /// fall. Keep the guard above z0·tan(45°) so the fall monitor's 45° lean limit is crossed before
 /// the freeze (the default 0.5 m gives 63° for z0 = 0.256 m).
 ///
+/// Truth after Advance describes the end of the interval: zmp_W is the pivot in effect then
+/// (the new ankle if the exchange fell on the end), g_eff and zmp_valid those of the last
+/// segment, zmp_saturated whether any segment of the interval applied a saturated pivot.
+///
 /// Threading and memory: one instance runs one episode at a time on one thread. One CVODE
 /// instance per plant, created by MakeLipmPlant and reused across episodes through Reset;
 /// Advance allocates nothing.
@@ -68,10 +72,12 @@ struct LipmOptions {
   /// CVODE nonlinear solver: "fixed_point" (functional iteration, no Jacobian) or "newton"
   /// (dense direct linear solver with the analytic Jacobian).
   std::string nonlinear_solver{"fixed_point"};
-  /// CVODE relative tolerance. Tighter is slower; 1e-9 m per 8 ms segment needs ≲ 1e-8.
-  double rtol{1e-8};
+  /// CVODE relative tolerance. The per-segment error is about rtol × the lean |c − p|:
+  /// 1e-9 keeps 8 ms segments within 1e-10 m at 0.1 m lean (1e-8 already misses 1e-9 m
+  /// there); each factor 10 costs about 10 % more steps.
+  double rtol{1e-9};
   /// CVODE absolute tolerance on every state component [m, m/s].
-  double atol{1e-10};
+  double atol{1e-11};
   /// Maximum method order (Adams ≤ 12, BDF ≤ 5). Every reinit restarts at order 1.
   int max_order{12};
   /// Start each reinitialised segment with the initial step CVODE chose for the previous one
