@@ -182,7 +182,7 @@ std::string SummaryMarkdown(const CampaignAnalysis& a) {
        << FormatProbability(r.upper_bound) << " | "
        << (r.target.max_failure_probability ? FormatProbability(*r.target.max_failure_probability) : "—")
        << " | " << VerdictWord(r) << " | "
-       << (r.still_needed ? "≥ " + std::to_string(*r.still_needed) : "—") << " | "
+       << (r.still_needed ? (*r.still_needed ? "≥ " + std::to_string(*r.still_needed) : std::string("0")) : "—") << " | "
        << (std::isfinite(r.worst_margin) ? FormatG(r.worst_margin, 4) + " " + r.unit : "—") << " | "
        << (r.worst_episode ? std::to_string(*r.worst_episode) : "—") << " | ";
     if (r.earliest_violation_s)

@@ -271,13 +271,13 @@ std::string SvgPlot::Render() const {
      << "\" overflow=\"hidden\">" << body_ << "</svg>";
   os << "</g>";
   os << "<text class=\"axis-label x-label\" x=\"" << Px(left_ + pw / 2) << "\" y=\""
-     << height_ - 12 << "\" font-size=\"12\" text-anchor=\"middle\">" << XmlEscape(x_.label)
+     << Px(top_ + ph + 34) << "\" font-size=\"12\" text-anchor=\"middle\">" << XmlEscape(x_.label)
      << "</text>";
   os << "<text class=\"axis-label y-label\" transform=\"translate(16," << Px(top_ + ph / 2)
      << ") rotate(-90)\" font-size=\"12\" text-anchor=\"middle\">" << XmlEscape(y_.label)
      << "</text>";
   if (!note_.empty())
-    os << "<text x=\"" << width_ - right_ << "\" y=\"" << height_ - 12
+    os << "<text x=\"" << width_ - right_ << "\" y=\"" << height_ - 3
        << "\" font-size=\"9\" fill=\"#666\" text-anchor=\"end\">" << XmlEscape(note_) << "</text>";
   os << "</svg>";
   return os.str();

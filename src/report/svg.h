@@ -50,7 +50,12 @@ class SvgPlot {
   /// Text centred at a data point.
   void Label(double x, double y, const std::string& text, int size_px = 10,
              const std::string& color = "#333");
-  /// A free note under the plot title.
+  /// A legend entry with no data of its own (e.g. for a colour scale); `kind` is "line",
+  /// "dash", "band", "point" or "cross".
+  void Legend(const std::string& text, const std::string& color, const std::string& kind) {
+    AddLegend(text, color, kind);
+  }
+  /// A free note in the bottom-right corner.
   void Note(const std::string& text) { note_ = text; }
 
   /// The <svg> element, with role="img", an aria-label and a <title>.
@@ -70,7 +75,7 @@ class SvgPlot {
   int left_{70};
   int right_{20};
   int top_{44};
-  int bottom_{52};
+  int bottom_{58};
   std::string body_;
   struct LegendEntry {
     std::string text;

@@ -147,3 +147,45 @@ inline std::string BuildDb(const std::string& dir, std::int64_t episodes, std::u
 
 }  // namespace testing
 }  // namespace gaitproof
+
+#include "store/trace.h"
+
+namespace gaitproof {
+namespace testing {
+
+/// A walking-like trace with every column the episode loop writes (store/trace.h): steps of
+/// 0.8 s alternating ±0.05 m laterally and 0.05 m forward, a COM swaying between the feet, a
+/// capture point leading it, and a push on [5.0, 5.1) s; if `t_fall_s` > 0 the trace ends there
+/// with the COM drifting away.
+inline Trace SyntheticTrace(double t_fall_s = 0.0) {
+  Trace tr;
+  tr.columns = {"t", "lambda", "t_step", "T_nominal_remaining", "est_cx", "est_vx", "est_cy",
+                "est_vy", "y_offset", "dT", "L_y", "x_offset", "L_x", "true_cx", "true_vx",
+                "true_cy", "true_vy", "zmp_x", "zmp_y", "cp_x", "cp_y", "step_count", "foot_x_W",
+                "foot_y_W", "foot_yaw_W", "com_x_W", "com_y_W", "zmp_x_W", "zmp_y_W", "cp_x_W",
+                "cp_y_W", "push_x_N", "push_y_N", "push_z_N"};
+  const double dt = 0.008, T = 0.8, pi = 3.14159265358979323846;
+  const double end = t_fall_s > 0.0 ? t_fall_s : 20.0;
+  for (int k = 0; k * dt < end; ++k) {
+    const double t = k * dt;
+    const int step = static_cast<int>(t / T);
+    const double lambda = step % 2 == 0 ? 1.0 : -1.0;
+    const double foot_x = 0.05 * step, foot_y = -0.05 * lambda;
+    const double cx = 0.0625 * t;
+    double cy = 0.04 * std::cos(pi * (t - step * T) / T) * (-lambda);
+    if (t_fall_s > 0.0 && t > 5.0) cy += 0.3 * (t - 5.0) * (t - 5.0);
+    const double vy = 0.04 * pi / T * std::sin(pi * (t - step * T) / T) * lambda;
+    const double cpx = cx + 0.0625 / 6.19, cpy = cy + vy / 6.19;
+    const bool push = t >= 5.0 && t < 5.1;
+    const double zx = foot_x + 0.005 * std::sin(7.0 * t), zy = foot_y + 0.003 * lambda;
+    tr.rows.push_back({t, lambda, t - step * T, T - (t - step * T), cx - foot_x, 0.0625,
+                       cy - foot_y, vy, 0.0, T - (t - step * T), 0.1 * lambda, 0.0, 0.05,
+                       cx - foot_x, 0.0625, cy - foot_y, vy, zx - foot_x, zy - foot_y,
+                       cpx - foot_x, cpy - foot_y, static_cast<double>(step), foot_x, foot_y,
+                       0.0, cx, cy, zx, zy, cpx, cpy, push ? 8.0 : 0.0, push ? 12.0 : 0.0, 0.0});
+  }
+  return tr;
+}
+
+}  // namespace testing
+}  // namespace gaitproof
