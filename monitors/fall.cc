@@ -53,7 +53,7 @@ void FallMonitor::Observe(const Truth& truth, const StepCommand&, double dt_s) {
   }
 
   // Prediction: the capture region (time-aware, box model) no longer contains ξ.
-  if (!t_predicted_s_) {
+  if (!t_predicted_s_ && truth.omega0_radps > 0.0) {
     const double capture = BoxCaptureMargin(capture_limits_, truth.support, capture_steps_, truth.t_since_exchange_s,
                                             CapturePointInStanceFrame(truth), truth.omega0_radps);
     if (capture < 0.0) t_predicted_s_ = t;

@@ -22,6 +22,7 @@
 /// fall_predicted (§3.1, §3.3): the first sample time at which the time-aware box capture margin
 /// (capture_point_bounded without safety margin, N = capture_steps) is < 0; reported by
 /// fall_predicted_s() and in the reason text together with the lead time t_fall − t_pred.
+/// Samples with ω0 ≤ 0 make no prediction.
 #include <array>
 #include <optional>
 

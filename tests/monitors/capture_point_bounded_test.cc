@@ -164,3 +164,22 @@ TEST_CASE("capture_point_bounded subtracts the safety margin") {
   const CapturePointBoundedMonitor monitor(r, RobotSpec{});
   CHECK(monitor.Margin(NominalTruth(0.0)) == Approx(0.015702 - 0.002).margin(1e-6));
 }
+
+TEST_CASE("The monitor's isotropic diagnostic is the trace's iso d_1 column when N = 1") {
+  Requirement r = CaptureRequirement();
+  r.capture_steps = 1;
+  const CapturePointBoundedMonitor monitor(r, RobotSpec{});
+  const double rows[][2] = {{0.0, 0.024301}, {0.2, 0.047079}, {0.4, 0.125640}, {0.6, 0.102719},
+                            {0.8, 0.023663}};
+  for (const auto& w : rows) {
+    INFO("t = " << w[0]);
+    CHECK(monitor.IsotropicMargin(NominalTruth(w[0])) == Approx(w[1]).margin(1e-6));
+  }
+  CapturePointBoundedMonitor running(r, RobotSpec{});
+  for (int k = 0; k <= 100; ++k) running.Observe(NominalTruth(k * 0.008), StepCommand{}, 0.008);
+  // The worst isotropic margin of the step is just before the next exchange (0.023663 at
+  // t = 0.8), reported as a diagnostic.
+  const std::string reason = running.GetVerdict().reason;
+  CHECK(reason.find("iso_worst_m=0.02366") != std::string::npos);
+  CHECK(reason.find("iso_t_worst_s=0.8") != std::string::npos);
+}

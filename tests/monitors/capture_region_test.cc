@@ -117,3 +117,23 @@ TEST_CASE("First-step delay is the time to the earliest touchdown") {
   CHECK(FirstStepDelay(0.4, 0.25) == Approx(0.15));
   CHECK(FirstStepDelay(0.4, 0.7) == 0.0);
 }
+
+TEST_CASE("Box lateral recursion alternates the stance side (asymmetric CoP limits)") {
+  // CoP λZ_y ∈ [−0.01, 0.02], steps λL_y ∈ [0, 0.16], T = 0.4, E = e^{ω0 T}. By hand, in
+  // mirrored coordinates, with the next stance's region seen as [−J.hi, −J.lo]:
+  //   J_1 = [−0.01 − 0.01/E, 0.02 + 0.15/E] = [−0.0108407, 0.0326101]
+  //   J_2 = [−0.01 + (−J_1.hi + 0.01)/E, 0.02 + (−J_1.lo + 0.14)/E] = [−0.0119008, 0.0326808]
+  //   I_3(Δt_1 = 0) = hull(CoP, [−J_2.hi, −J_2.lo + 0.16]) = [−0.0326808, 0.1719008]
+  BoxCaptureLimits lim;
+  lim.cop_y_m = {-0.01, 0.02};
+  lim.step_y_m = {0.0, 0.16};
+  const CaptureBox now = BoxCaptureRegion(lim, Side::kRight, 3, 0.0, kOmega0);
+  CHECK(now.y_m.lo == Approx(-0.0326808).margin(1e-6));
+  CHECK(now.y_m.hi == Approx(0.1719008).margin(1e-6));
+  const CaptureBox later = BoxCaptureRegion(lim, Side::kRight, 3, 0.4, kOmega0);
+  CHECK(later.y_m.lo == Approx(-0.0119067).margin(1e-6));
+  CHECK(later.y_m.hi == Approx(0.0327699).margin(1e-6));
+  const CaptureBox left = BoxCaptureRegion(lim, Side::kLeft, 3, 0.0, kOmega0);
+  CHECK(left.y_m.lo == Approx(-0.1719008).margin(1e-6));
+  CHECK(left.y_m.hi == Approx(0.0326808).margin(1e-6));
+}

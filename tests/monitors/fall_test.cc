@@ -185,3 +185,13 @@ TEST_CASE("Fall thresholds come from the requirement") {
   CHECK(m.reason() == FallMonitor::Reason::kTilt);
   CHECK(m.GetVerdict().reason.find("tilt_max_rad=0.5") != std::string::npos);
 }
+
+TEST_CASE("A sample without a pendulum constant makes no prediction and does not throw") {
+  FallMonitor m(FallRequirement(), RobotSpec{});
+  Run(m, 3, 0.01, [](int, Truth& tr) {
+    tr.omega0_radps = 0.0;
+    tr.com_vel_W.y() = -0.2;
+  });
+  CHECK_FALSE(m.fallen());
+  CHECK_FALSE(m.fall_predicted_s().has_value());
+}
