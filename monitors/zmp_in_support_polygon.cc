@@ -15,7 +15,8 @@ ZmpInSupportPolygonMonitor::ZmpInSupportPolygonMonitor(const Requirement& requir
       char_scale_m_(std::min({-spec.foot.x_back(), spec.foot.x_front(), -spec.foot.y_right(), spec.foot.y_left()})) {}
 
 double ZmpInSupportPolygonMonitor::Margin(const Truth& truth) const {
-  if (!truth.zmp_valid) return std::numeric_limits<double>::quiet_NaN();
+  // No ZMP exists without support: flight (g_eff ≤ 0) is the fall monitor's "support lost" (§1.3).
+  if (!truth.zmp_valid || !(truth.g_eff_mps2 > 0.0)) return std::numeric_limits<double>::quiet_NaN();
   // SignedDistance is NaN for an empty polygon (no foot in contact) or a non-finite point.
   return SignedDistance(TruthSupportPolygon(foot_, truth), truth.zmp_W) - safety_margin_m_;
 }

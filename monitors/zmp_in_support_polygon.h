@@ -6,8 +6,8 @@
 ///
 /// p_W is Truth.zmp_W (the applied pivot on the LIPM, the COP on the multibody plant); P_W is
 /// built from the *true* foot poses and contact flags (§1.1); sd is the exact signed Euclidean
-/// distance of §1.2. A sample with zmp_valid false, no foot in contact or a non-finite ZMP is
-/// undefined: it adds to undefined_duration_s and is never a pass or a 0 (§1.3).
+/// distance of §1.2. A sample with zmp_valid false, g_eff ≤ 0 (flight), no foot in contact or
+/// a non-finite ZMP is undefined: it adds to undefined_duration_s and is never a pass or a 0 (§1.3).
 /// Verdict: unit "m", char_scale = r_in, the inscribed radius of the sole about the ankle (§4);
 /// the reason text records safety_margin_m and how many samples the plant flagged zmp_saturated.
 #include "core/monitor.h"

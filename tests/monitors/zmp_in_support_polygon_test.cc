@@ -76,7 +76,7 @@ TEST_CASE("Double support uses the hull of both true soles in contact") {
   CHECK(m.Margin(tr) < 0.0);
 }
 
-TEST_CASE("Undefined ZMP samples (invalid, no contact, NaN) are counted, never a pass or a 0") {
+TEST_CASE("Undefined ZMP samples (invalid, no contact, NaN, flight) are counted, never a pass or a 0") {
   ZmpInSupportPolygonMonitor m(ZmpRequirement(0.005), RobotSpec{});
   const double dt = 0.01;
   Truth invalid = NominalTruth(0.0);
@@ -88,16 +88,19 @@ TEST_CASE("Undefined ZMP samples (invalid, no contact, NaN) are counted, never a
   Truth nan = NominalTruth(0.02);
   nan.zmp_W.x() = std::nan("");
   m.Observe(nan, StepCommand{}, dt);
+  Truth lifted = NominalTruth(0.025);
+  lifted.g_eff_mps2 = -0.5;  // a vertical push beyond m·g: flight, not a ZMP margin
+  m.Observe(lifted, StepCommand{}, dt);
   Verdict v = m.GetVerdict();
   CHECK(v.n_samples == 0);
-  CHECK(v.undefined_duration_s == Approx(0.03));
+  CHECK(v.undefined_duration_s == Approx(0.04));
   CHECK_FALSE(v.passed);
   CHECK(v.worst_margin == std::numeric_limits<double>::infinity());
   m.Observe(NominalTruth(0.03), StepCommand{}, dt);
   v = m.GetVerdict();
   CHECK(v.passed);
   CHECK(v.worst_margin == Approx(0.035));
-  CHECK(v.undefined_duration_s == Approx(0.03));
+  CHECK(v.undefined_duration_s == Approx(0.04));
 }
 
 TEST_CASE("Saturated-ZMP samples are counted in the reason text") {
