@@ -1,0 +1,53 @@
+#include "report/commands.h"
+
+#include <iostream>
+#include <memory>
+
+#include "report/certify.h"
+#include "report/compare.h"
+#include "report/report.h"
+
+namespace gaitproof {
+
+void RegisterReportCommands(CLI::App& app, const ReportHooks& hooks, int& exit_code) {
+  auto report = std::make_shared<ReportOptions>();
+  auto* rep = app.add_subcommand(
+      "report", "write report.html, summary.json, summary.md and junit.xml for a results database");
+  rep->add_option("db", report->db_path, "results database (DIR/results.db)")->required();
+  rep->add_option("--out", report->out_dir, "output folder (default: the database's folder)");
+  rep->add_option("--baseline", report->baseline_file,
+                  "also write a baseline JSON for `compare` (commit it under reports/baselines/)");
+  rep->callback([report, hooks, &exit_code] {
+    TraceProvider provider;
+    if (hooks.replay_trace) {
+      const std::string db = report->db_path;
+      const auto replay = hooks.replay_trace;
+      provider = [db, replay](std::int64_t index) { return replay(db, index); };
+    }
+    RunReport(*report, provider, std::cout);
+    exit_code = 0;
+  });
+
+  auto certify = std::make_shared<CertifyOptions>();
+  auto* cer = app.add_subcommand(
+      "certify", "one-sided Clopper-Pearson bound per requirement against the spec; exit 1 if any fails");
+  cer->add_option("db", certify->db_path, "results database")->required();
+  cer->add_option("--spec", certify->spec_file,
+                  "requirement set (spec/requirements/*.yaml) instead of the one stored in the run");
+  cer->add_flag("--json", certify->json, "print JSON instead of the table");
+  cer->callback([certify, &exit_code] { exit_code = RunCertify(*certify, std::cout); });
+
+  auto compare = std::make_shared<CompareOptions>();
+  auto* cmp = app.add_subcommand(
+      "compare", "compare a run against a baseline (database or baseline JSON); exit 1 on a regression");
+  cmp->add_option("baseline", compare->baseline, "baseline: results database or baseline JSON")->required();
+  cmp->add_option("results", compare->results_db, "tonight's results database")->required();
+  cmp->add_option("--alpha", compare->alpha,
+                  "family-wise significance level (Holm over requirements and impulse bins)")
+      ->check(CLI::Range(1e-12, 0.999999))
+      ->capture_default_str();
+  cmp->add_option("--out", compare->out_dir, "folder for compare.md and compare.html (default: the results' folder)");
+  cmp->callback([compare, &exit_code] { exit_code = RunCompare(*compare, std::cout); });
+}
+
+}  // namespace gaitproof

@@ -1,0 +1,76 @@
+#pragma once
+/// `gaitproof compare BASELINE RESULTS.db [--alpha A] [--out DIR]` (monitors.md §5.2): tonight's
+/// run against a baseline (another results database or a baseline JSON), per requirement and
+/// per impulse bin.
+///
+/// * Refuses (InputError) runs of different protocols (analysis.h ProtocolOf), naming each
+///   differing key. The controller and robot.limits may differ: that is what is compared.
+/// * Per row: the failure counts, Fisher's exact one-sided p_> ("tonight worse", the gate) and
+///   two-sided p; per requirement also the change in worst margin, McNemar's exact test on the
+///   episodes both runs share (same seed and index = same scenario) and the newly failing
+///   episode indices, each with its replay command.
+/// * Multiple comparisons: Holm's step-down adjustment over the whole family (every requirement
+///   and every impulse bin with episodes on both sides) controls the family-wise error at α.
+///   A regression is a row whose Holm-adjusted p_> ≤ α; the command then exits 1.
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "report/baseline.h"
+#include "report/stats.h"
+
+namespace gaitproof {
+
+struct CompareRow {
+  std::string kind;   ///< "requirement" or "impulse bin"
+  std::string label;  ///< requirement id or "[lo, hi) N·s"
+  std::string unit;
+  std::int64_t k_base{0}, n_base{0}, k_new{0}, n_new{0};
+  stats::FisherResult fisher;
+  double p_holm{1.0};  ///< Holm-adjusted one-sided p_>
+  bool regression{false};
+  std::optional<double> worst_base, worst_new;  ///< worst margins (requirements only)
+  std::optional<stats::McNemarResult> mcnemar;  ///< on shared indices (requirements only)
+  std::vector<std::int64_t> newly_failing;      ///< fail now, passed before (shared indices)
+  std::vector<std::int64_t> newly_passing;
+};
+
+struct Comparison {
+  RunSide baseline;
+  RunSide tonight;
+  std::string tonight_db;
+  double alpha{0.05};
+  std::int64_t shared_episodes{0};
+  std::vector<std::string> allowed_differences;  ///< controller / limits lines, informational
+  std::vector<CompareRow> rows;
+  bool regression{false};
+};
+
+/// Throws InputError naming every differing protocol key (at most 20) unless the protocols of
+/// the two sides are equal.
+void CheckSameProtocol(const RunSide& baseline, const RunSide& tonight);
+
+/// Compares; `tonight` must come from `tonight_analysis` (its impulse bins are recounted with
+/// the baseline's edges). Throws InputError for α outside (0, 1) or different protocols.
+Comparison Compare(const RunSide& baseline, const CampaignAnalysis& tonight_analysis, double alpha);
+
+/// Reads BASELINE: a results database (by its SQLite header) or a baseline JSON.
+RunSide LoadBaseline(const std::string& file);
+
+std::string CompareMarkdown(const Comparison& c, std::size_t list_limit);
+std::string CompareHtml(const Comparison& c);
+
+struct CompareOptions {
+  std::string baseline;
+  std::string results_db;
+  double alpha{0.05};
+  std::string out_dir;  ///< empty: the folder of results_db
+};
+
+/// Runs the command: writes compare.md and compare.html, prints the Markdown (lists shortened)
+/// to `out`, returns 1 on a significant regression, 0 otherwise.
+int RunCompare(const CompareOptions& options, std::ostream& out);
+
+}  // namespace gaitproof
