@@ -61,6 +61,8 @@ CvodeLipm::CvodeLipm(const LipmOptions& options) : reuse_step_size_(options.reus
   Check(CVodeSetUserData(cvode_, &inputs_), "CVodeSetUserData");
   Check(CVodeSetMaxOrd(cvode_, options.max_order), "CVodeSetMaxOrd");
   Check(CVodeSetMaxNumSteps(cvode_, options.max_steps_per_segment), "CVodeSetMaxNumSteps");
+  Check(CVodeSetNonlinConvCoef(cvode_, options.nonlinear_convergence_coef),
+        "CVodeSetNonlinConvCoef");
   if (options.nonlinear_solver == "newton") {
     matrix_ = SUNDenseMatrix(kStateSize, kStateSize, context_);
     if (matrix_ == nullptr) throw RuntimeFailure("SUNDenseMatrix failed");

@@ -25,6 +25,8 @@ void LipmOptions::Validate(const std::string& origin) const {
     fail("nonlinear_solver", "expected one of fixed_point, newton");
   if (!(rtol > 0.0 && rtol < 1.0)) fail("rtol", "expected a number in (0, 1)");
   if (!(atol > 0.0 && std::isfinite(atol))) fail("atol", "expected a number > 0");
+  if (!(nonlinear_convergence_coef > 0.0 && std::isfinite(nonlinear_convergence_coef)))
+    fail("nonlinear_convergence_coef", "expected a number > 0");
   const int order_limit = cvode_method == "bdf" ? 5 : 12;
   if (max_order < 1 || max_order > order_limit)
     fail("max_order", "expected 1.." + std::to_string(order_limit) + " for " + cvode_method);

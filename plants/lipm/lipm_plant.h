@@ -78,6 +78,10 @@ struct LipmOptions {
   double rtol{1e-9};
   /// CVODE absolute tolerance on every state component [m, m/s].
   double atol{1e-11};
+  /// Safety factor of the corrector's convergence test (CVodeSetNonlinConvCoef; CVODE's own
+  /// default is 0.1). The local error test still bounds the error; 0.5 saves about a third of
+  /// the RHS evaluations (about one corrector iteration per step) at equal accuracy.
+  double nonlinear_convergence_coef{0.5};
   /// Maximum method order (Adams ≤ 12, BDF ≤ 5). Every reinit restarts at order 1.
   int max_order{12};
   /// Start each reinitialised segment with the initial step CVODE chose for the previous one
@@ -99,6 +103,7 @@ struct LipmOptions {
     a.Choice("nonlinear_solver", nonlinear_solver, {"fixed_point", "newton"});
     a.Field("rtol", rtol, Range::Open(0.0, 1.0));
     a.Field("atol", atol, Range::Positive());
+    a.Field("nonlinear_convergence_coef", nonlinear_convergence_coef, Range::Positive());
     a.Field("max_order", max_order, Range::Closed(1.0, 12.0));
     a.Field("reuse_step_size", reuse_step_size);
     a.Field("max_steps_per_segment", max_steps_per_segment, Range::Closed(1.0, 1.0e9));

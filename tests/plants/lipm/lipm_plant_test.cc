@@ -14,6 +14,7 @@
 #include "core/config.h"
 #include "core/lipm.h"
 #include "core/robot_spec.h"
+#include "control/controller.h"
 #include "plants/lipm/lipm_plant.h"
 
 using namespace gaitproof;
@@ -665,4 +666,43 @@ TEST_CASE("LipmOptions load strictly from YAML and validate") {
   const nlohmann::json j = ToJson(LipmOptions{});
   CHECK(j.at("integrator") == "cvode");
   CHECK(j.contains("divergence_guard_m"));
+}
+
+TEST_CASE("CVODE matches the closed form per 8 ms tick while walking, exchanges included") {
+  // The oracle for each tick is a closed-form plant reset to the CVODE plant's feedback (in
+  // {A}, so frame-free) and given the same command; Feedback is compared in the current {A}.
+  const RobotSpec spec = Spec();
+  const double w = Omega(spec);
+  auto cv = MakeLipmPlant(spec, LipmOptions{});
+  auto cf = MakeLipmPlant(spec, Options("closed_form"));
+  ControllerOptions co;
+  co.kind = "open_loop";  // the paper's Section 2 walk: realistic leans and exchange timing
+  auto controller = MakeController(co, spec);
+  const VelocityCommand v{0.0625, 0.0, 0.0};
+  SteppingLaw law{w};
+  const bool paper_gait = GENERATE(true, false);
+  INFO((paper_gait ? "open-loop paper gait" : "test stepping law"));
+  cv->Reset(paper_gait ? controller->NominalStart(v) : Start(Vec2(0.0, 0.01), Vec2(0.05, 0.0)),
+            RandomStream());
+  controller->Reset(cv->GetFeedback(), v);
+  double worst_m = 0.0, worst_mps = 0.0;
+  int exchanges_inside = 0;
+  for (int k = 0; k < 1250; ++k) {  // 10 s
+    const Feedback fb = cv->GetFeedback();
+    const StepCommand c = paper_gait ? controller->Update(fb, v) : law.Update(fb);
+    if (c.time_to_touchdown_s > 0.0 && c.time_to_touchdown_s < kDt) ++exchanges_inside;
+    cf->Reset(Start(fb.com_A, fb.com_vel_A, fb.support), RandomStream());
+    cv->Advance(c, kDt);
+    cf->Advance(c, kDt);
+    const Feedback a = cv->GetFeedback(), b = cf->GetFeedback();
+    REQUIRE(a.support == b.support);
+    worst_m = std::max(worst_m, MaxDiff(a.com_A, b.com_A));
+    worst_mps = std::max(worst_mps, MaxDiff(a.com_vel_A, b.com_vel_A));
+    REQUIRE(cv->GetTruth().tilt_rad < 0.5);  // still walking: the guard never trips here
+  }
+  INFO("worst per-tick error " << worst_m << " m, " << worst_mps << " m/s; " << exchanges_inside
+                               << " exchanges inside a tick");
+  CHECK(cv->GetTruth().step_count >= 12);
+  CHECK(worst_m < kSegmentTolM);
+  CHECK(worst_mps < kSegmentTolMps);
 }

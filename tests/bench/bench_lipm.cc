@@ -1,0 +1,150 @@
+// LIPM plant cost per simulated second (plants/lipm/lipm_plant.h), CVODE variants against the
+// closed form, with a ZMP that changes on every 8 ms control tick (so CVODE reinitialises on
+// every tick, as in a campaign). One benchmark iteration is one simulated second; episodes of
+// 20 s are restarted with Reset as a campaign would. Reported time per iteration is therefore
+// the cost per simulated second; the counters are CVODE work per simulated second.
+//
+//   ./bench_lipm --benchmark_min_time=0.5
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "control/controller.h"
+#include "core/robot_spec.h"
+#include "plants/lipm/lipm_plant.h"
+
+namespace {
+
+using namespace gaitproof;
+
+constexpr double kPeriodS = 0.008;        // campaign control period
+constexpr int kTicksPerSecond = 125;      // 1 s / 8 ms
+constexpr int kSecondsPerEpisode = 20;
+
+RobotSpec Spec() { return LoadRobotSpec(std::string(GAITPROOF_SOURCE_DIR) + "/spec/robots/gtx3.yaml"); }
+
+struct Variant {
+  const char* label;
+  LipmOptions options;
+};
+
+std::vector<Variant> Variants() {
+  std::vector<Variant> v;
+  auto add = [&](const char* label, auto edit) {
+    LipmOptions o;
+    edit(o);
+    v.push_back({label, o});
+  };
+  add("closed_form", [](LipmOptions& o) { o.integrator = "closed_form"; });
+  add("cvode defaults (adams fixed-point rtol 1e-9 reuse nlscoef 0.5)", [](LipmOptions&) {});
+  add("adams fixed-point rtol 1e-8", [](LipmOptions& o) { o.rtol = 1e-8; o.atol = 1e-10; });
+  add("adams fixed-point rtol 1e-10", [](LipmOptions& o) { o.rtol = 1e-10; o.atol = 1e-12; });
+  add("adams fixed-point no step reuse", [](LipmOptions& o) { o.reuse_step_size = false; });
+  add("adams fixed-point nlscoef 0.1 (CVODE default)",
+      [](LipmOptions& o) { o.nonlinear_convergence_coef = 0.1; });
+  add("adams fixed-point max_order 3", [](LipmOptions& o) { o.max_order = 3; });
+  add("adams newton/dense", [](LipmOptions& o) { o.nonlinear_solver = "newton"; });
+  add("bdf newton/dense", [](LipmOptions& o) {
+    o.cvode_method = "bdf";
+    o.nonlinear_solver = "newton";
+    o.max_order = 5;
+  });
+  return v;
+}
+
+// Standing on one foot with a new ZMP every tick: p = 1.5 ξ + a small deterministic
+// perturbation (bounded state, pivot inside the sole).
+struct StandingLaw {
+  double omega;
+  unsigned seed{12345u};
+  StepCommand Update(const Feedback& fb) {
+    seed = seed * 1664525u + 1013904223u;
+    const double u = static_cast<double>(seed >> 8) / 16777216.0 * 2.0 - 1.0;
+    const Vec2 xi = fb.com_A + fb.com_vel_A / omega;
+    StepCommand c;
+    c.support = fb.support;
+    c.time_to_touchdown_s = 1e3;
+    c.zmp_A = Vec2(std::clamp(1.5 * xi.x() + 0.005 * u, -0.03, 0.03),
+                   std::clamp(1.5 * xi.y() - 0.005 * u, -0.03, 0.03));
+    return c;
+  }
+};
+
+// CVODE work per simulated second, summed over the episodes run.
+void ReportWork(benchmark::State& state, const PlantCounters& total, std::int64_t seconds) {
+  const double s = static_cast<double>(std::max<std::int64_t>(seconds, 1));
+  state.counters["steps_per_sim_s"] = static_cast<double>(total.integrator_steps) / s;
+  state.counters["rhs_per_sim_s"] = static_cast<double>(total.rhs_evaluations) / s;
+  state.counters["reinits_per_sim_s"] = static_cast<double>(total.reinitialisations) / s;
+}
+
+void Accumulate(PlantCounters* total, const PlantCounters& episode) {
+  total->integrator_steps += episode.integrator_steps;
+  total->rhs_evaluations += episode.rhs_evaluations;
+  total->reinitialisations += episode.reinitialisations;
+}
+
+void BM_LipmPlantStanding(benchmark::State& state) {
+  const RobotSpec spec = Spec();
+  const Variant variant = Variants()[static_cast<std::size_t>(state.range(0))];
+  auto plant = MakeLipmPlant(spec, variant.options);
+  const double omega = std::sqrt(spec.gravity_mps2 / spec.com_height_m);
+  InitialState init;
+  init.com_A = Vec2(0.01, 0.02);
+  init.com_vel_A = Vec2(0.05, -0.1);
+  StandingLaw law{omega};
+  std::int64_t second = 0;
+  PlantCounters total;
+  for (auto _ : state) {
+    if (second % kSecondsPerEpisode == 0) {
+      if (second > 0) Accumulate(&total, plant->Counters());  // counters are per episode
+      plant->Reset(init, RandomStream());
+      law = StandingLaw{omega};
+    }
+    for (int k = 0; k < kTicksPerSecond; ++k)
+      plant->Advance(law.Update(plant->GetFeedback()), kPeriodS);
+    ++second;
+  }
+  Accumulate(&total, plant->Counters());
+  ReportWork(state, total, second);
+  state.SetLabel(variant.label);
+  if (plant->GetTruth().solver != SolverStatus::kOk) state.SkipWithError("solver failure");
+}
+BENCHMARK(BM_LipmPlantStanding)->DenseRange(0, 8)->Unit(benchmark::kMicrosecond);
+
+// The whole control loop with the paper's open-loop (Section 2) walk at 0.0625 m/s: controller
+// plus plant, so "closed_form" here is the closed-form loop that CVODE is held against.
+void BM_LipmWalkingLoop(benchmark::State& state) {
+  const RobotSpec spec = Spec();
+  LipmOptions options;
+  options.integrator = state.range(0) == 0 ? "closed_form" : "cvode";
+  auto plant = MakeLipmPlant(spec, options);
+  ControllerOptions co;
+  co.kind = "open_loop";
+  auto controller = MakeController(co, spec);
+  const VelocityCommand v{0.0625, 0.0, 0.0};
+  std::int64_t second = 0;
+  PlantCounters total;
+  for (auto _ : state) {
+    if (second % kSecondsPerEpisode == 0) {
+      if (second > 0) Accumulate(&total, plant->Counters());
+      plant->Reset(controller->NominalStart(v), RandomStream());
+      controller->Reset(plant->GetFeedback(), v);
+    }
+    for (int k = 0; k < kTicksPerSecond; ++k)
+      plant->Advance(controller->Update(plant->GetFeedback(), v), kPeriodS);
+    ++second;
+  }
+  Accumulate(&total, plant->Counters());
+  ReportWork(state, total, second);
+  state.SetLabel(options.integrator + " + open-loop controller");
+  if (plant->GetTruth().solver != SolverStatus::kOk) state.SkipWithError("solver failure");
+}
+BENCHMARK(BM_LipmWalkingLoop)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
