@@ -307,7 +307,7 @@ Multibody::Multibody(const Kinematics& kin, const MultibodySpec& spec, double gr
     m.integ = std::make_unique<SimTK::CPodesIntegrator>(m.system, SimTK::CPodes::BDF, SimTK::CPodes::Newton);
   }
   m.integ->setAccuracy(is.accuracy);
-  m.integ->setAllowInterpolation(false);
+  m.integ->setAllowInterpolation(true);
   if (is.max_step_s > 0.0) m.integ->setMaximumStepSize(is.max_step_s);
   if (is.constraint_tolerance > 0.0) m.integ->setConstraintTolerance(is.constraint_tolerance);
 }
@@ -339,13 +339,14 @@ void Multibody::SetState(double t_s, const Iso3& X_WT, const V3& omega_W, const 
   counters_ = PlantCounters{};
 }
 
-SolverStatus Multibody::StepTo(double t_s) {
+SolverStatus Multibody::StepTo(double report_s, double hard_s) {
+  const double t_s = report_s;
   Impl& m = *impl_;
   try {
     int guard = 0;
     constexpr int kMaxCalls = 100000;
     while (m.integ->getTime() < t_s - 1e-12) {
-      m.integ->stepTo(t_s);
+      m.integ->stepTo(t_s, hard_s);
       if (m.integ->isSimulationOver() || ++guard > kMaxCalls) return SolverStatus::kFailure;
     }
   } catch (const std::exception& e) {

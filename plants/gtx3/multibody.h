@@ -47,8 +47,11 @@ class Multibody {
   void SetState(double t_s, const Iso3& X_WT, const V3& omega_W, const V3& v_W, const JointVector& q,
                 const JointVector& qdot);
 
-  /// Integrates to t_s. Returns kOk, kFailure (integrator error) or kNonFinite.
-  SolverStatus StepTo(double t_s);
+  /// Integrates to the report time `report_s` without stepping past `hard_s` (the next input
+  /// change): between them the state is interpolated (read-only); at `hard_s` it is exact.
+  /// Returns kOk, kFailure (integrator error) or kNonFinite.
+  SolverStatus StepTo(double report_s, double hard_s);
+  SolverStatus StepTo(double t_s) { return StepTo(t_s, t_s); }
   double time_s() const;
 
   void SetServoTargets(const JointVector& q_cmd);

@@ -25,3 +25,45 @@ limits:
   t_eps_s: 0.02
   step_yaw_max_rad: 0.3
   com_x_max_m: 0            # 0: the optional sagittal timing bound is off
+multibody:                  # the Simbody plant (plants/gtx3); every key has a default in src/core/multibody_spec.h
+  urdf: plants/gtx3/gtx3.urdf
+  control_period_s: 0.008
+  servo:
+    kp_Nm_per_rad: 30.9     # 21.1 (XM430) x 6.0/4.1 for MX-64
+    kd_Nms_per_rad: 1.1
+    stall_torque_Nm: 6.0
+    no_load_speed_radps: 6.6
+    coulomb_friction_Nm: 0.03
+    coulomb_velocity_radps: 0.01
+    backlash_rad: 0.00576   # 0.33 deg peak to peak
+    encoder_counts_per_rev: 4096
+    latency_s: 0.0085       # one 8 ms bus cycle + 0.5 ms status return
+    armature_kgm2: 0.045
+    gear_ratio: 200
+    rotor_mass_kg: 0.005
+    armature_model: link_inertia   # geared_rotor is the reference model but ~10x slower in Simbody 3.7
+  imu:
+    rate_hz: 500
+    gyro_noise_density_radps_per_sqrtHz: 8.7e-5
+    accel_noise_density_mps2_per_sqrtHz: 3.9e-3
+    gyro_bias_sigma_radps: 0.00873
+    accel_bias_sigma_mps2: 0.02
+    gyro_bias_walk_radps_per_sqrts: 2.0e-6
+    accel_bias_walk_mps2_per_sqrts: 1.0e-4
+  contact:
+    stiffness_Pa: 1.0e7
+    dissipation_s_per_m: 1.5
+    static_friction: 0.9
+    dynamic_friction: 0.8
+    viscous_friction_s_per_m: 0.0
+    transition_velocity_mps: 0.01
+  integrator:
+    method: rkm
+    accuracy: 1.0e-3
+  pattern:
+    com_height_m: 0.245
+    lift_height_m: 0.025
+    com_correction_gain: 0.0
+    command_preview_s: 0.045
+  estimator:
+    preview_s: 0.02

@@ -153,7 +153,7 @@ struct PatternGeneratorSpec {
   double max_target_change_m{0.01};  ///< per tick, on the foothold target
   double max_yaw_change_rad{0.02};   ///< per tick, on the foothold yaw
   double lift_slew_mps{0.5};         ///< bound on the lift reference rate
-  double com_correction_gain{0.1};   ///< k_c: COM reference pulled towards the estimate per tick
+  double com_correction_gain{0.0};   ///< k_c: COM reference pulled towards the estimate per tick (0.1 diverged)
   double zmp_sole_margin_m{0.005};   ///< the pivot is clamped to the sole minus this
   double command_preview_s{0.045};   ///< joint commands are taken this far ahead on the reference
   double knee_min_rad{0.1};          ///< IK soft stop off the straight-knee singularity

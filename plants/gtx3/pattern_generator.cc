@@ -1,0 +1,197 @@
+#include "plants/gtx3/pattern_generator.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace gaitproof::gtx3 {
+
+void LipmAdvance(double omega, double h, double z, double* x, double* v) {
+  const double ch = std::cosh(omega * h), sh = std::sinh(omega * h);
+  const double dx = *x - z;
+  *x = z + dx * ch + (*v / omega) * sh;
+  *v = dx * omega * sh + *v * ch;
+}
+
+void Quintic::Plan(double p, double v, double a, double target, double tau) {
+  const double D = target - p;
+  c[0] = p;
+  c[1] = v;
+  c[2] = 0.5 * a;
+  c[3] = (20.0 * D - 12.0 * v * tau - 3.0 * a * tau * tau) / (2.0 * tau * tau * tau);
+  c[4] = (-30.0 * D + 16.0 * v * tau + 3.0 * a * tau * tau) / (2.0 * tau * tau * tau * tau);
+  c[5] = (12.0 * D - 6.0 * v * tau - a * tau * tau) / (2.0 * tau * tau * tau * tau * tau);
+  tau_s = tau;
+  t_s = 0.0;
+}
+void Quintic::Hold(double p) {
+  for (double& ci : c) ci = 0.0;
+  c[0] = p;
+  tau_s = 0.0;
+  t_s = 0.0;
+}
+double Quintic::Pos(double t) const {
+  const double s = std::min(t, tau_s);
+  return c[0] + s * (c[1] + s * (c[2] + s * (c[3] + s * (c[4] + s * c[5]))));
+}
+double Quintic::Vel(double t) const {
+  if (t >= tau_s) return 0.0;
+  return c[1] + t * (2 * c[2] + t * (3 * c[3] + t * (4 * c[4] + t * 5 * c[5])));
+}
+double Quintic::Acc(double t) const {
+  if (t >= tau_s) return 0.0;
+  return 2 * c[2] + t * (6 * c[3] + t * (12 * c[4] + t * 20 * c[5]));
+}
+
+PatternGenerator::PatternGenerator(const Kinematics& kin, const RobotSpec& spec)
+    : kin_(kin), p_(spec.multibody.pattern), foot_(spec.foot), omega_(DeriveGait(spec).C) {}
+
+void PatternGenerator::Reset(Side support, const Vec2& com_A, const Vec2& com_vel_A, const Vec2& swing_start_A) {
+  support_ = support;
+  r_ = com_A;
+  rd_ = com_vel_A;
+  sx_.Hold(swing_start_A.x());
+  sy_.Hold(swing_start_A.y());
+  syaw_.Hold(0.0);
+  target_ = swing_start_A;
+  target_yaw_ = 0.0;
+  z_ = 0.0;
+  t_swing_s_ = 0.0;
+  phase_ = 0.0;
+  time_reached_ = false;
+  zmp_saturated_ = false;
+  ik_saturated_ = false;
+  pivot_A_ = Vec2(0, 0);
+  torso_guess_A_ = Iso3::Identity();
+  torso_guess_A_.translation() = V3(com_A.x(), com_A.y(), p_.com_height_m + 0.03);
+  torso_now_A_ = torso_guess_A_;
+  PostureNow();
+}
+
+JointVector PatternGenerator::Solve(const Vec2& com_A, const Vec2& swing_A, double swing_yaw, double swing_z,
+                                    Iso3* torso_A) {
+  const double h_a = kin_.ankle_height_m();
+  Iso3 X_sup = Iso3::Identity();
+  X_sup.translation() = V3(0, 0, h_a);
+  Iso3 X_sw = Iso3::Identity();
+  X_sw.linear() = RotZ(swing_yaw);
+  X_sw.translation() = V3(swing_A.x(), swing_A.y(), h_a + swing_z);
+  Iso3 X_T = *torso_A;
+  X_T.linear() = RotZ(0.5 * swing_yaw);
+  const V3 c_ref(com_A.x(), com_A.y(), p_.com_height_m);
+  JointVector q = JointVector::Zero();
+  const Side other = Other(support_);
+  bool sat = false;
+  for (int it = 0; it <= p_.com_iterations; ++it) {
+    sat = kin_.LegIk(support_, X_T, X_sup, &q);
+    sat |= kin_.LegIk(other, X_T, X_sw, &q);
+    if (it == p_.com_iterations) break;
+    const V3 e = c_ref - kin_.Com(X_T, q);
+    if (e.norm() < p_.com_tolerance_m) break;
+    X_T.translation() += p_.com_iteration_gain * e;
+  }
+  ik_saturated_ = sat;
+  *torso_A = X_T;
+  return q;
+}
+
+JointVector PatternGenerator::PostureNow() {
+  return Solve(r_, swing_ref_A(), swing_yaw_ref_rad(), z_, &torso_now_A_);
+}
+
+JointVector PatternGenerator::Tick(const StepCommand& cmd, const Vec2& com_est_A, const Vec2& com_vel_est_A,
+                                   double dt_s) {
+  // Pivot, clamped to the sole minus the margin.
+  const double m = p_.zmp_sole_margin_m;
+  Vec2 z = cmd.zmp_A;
+  const Vec2 zc(std::clamp(z.x(), foot_.x_back() + m, foot_.x_front() - m),
+                std::clamp(z.y(), foot_.y_right() + m, foot_.y_left() - m));
+  zmp_saturated_ = (zc - z).norm() > 0.0;
+  pivot_A_ = zc;
+  // COM reference.
+  r_ += p_.com_correction_gain * (com_est_A - r_);
+  rd_ += p_.com_correction_gain * (com_vel_est_A - rd_);
+  double rx = r_.x(), vx = rd_.x(), ry = r_.y(), vy = rd_.y();
+  LipmAdvance(omega_, dt_s, zc.x(), &rx, &vx);
+  LipmAdvance(omega_, dt_s, zc.y(), &ry, &vy);
+  r_ = Vec2(rx, ry);
+  rd_ = Vec2(vx, vy);
+
+  // Swing foot. Commands computed for another support side are ignored (held target).
+  t_swing_s_ += dt_s;
+  const bool cmd_valid = cmd.support == support_ && std::isfinite(cmd.time_to_touchdown_s);
+  const double t_lift = std::max(0.0, t_swing_s_ - p_.ds_time_s);  // time since lift-off
+  double t_rem = cmd_valid ? cmd.time_to_touchdown_s - dt_s : 0.0;
+  t_rem = std::max(t_rem, p_.min_swing_s - t_swing_s_);
+  if (cmd_valid) {
+    const Vec2 d = cmd.step_A - target_;
+    const double dn = d.norm();
+    target_ += dn > p_.max_target_change_m ? Vec2(d * (p_.max_target_change_m / dn)) : d;
+    target_yaw_ += std::clamp(cmd.step_yaw_rad - target_yaw_, -p_.max_yaw_change_rad, p_.max_yaw_change_rad);
+  }
+  const bool in_ds = t_swing_s_ <= p_.ds_time_s;
+  auto advance = [&](Quintic& qn, double target) {
+    const double t1 = qn.t_s + dt_s;
+    if (!in_ds && t_rem > p_.freeze_s) {
+      qn.Plan(qn.Pos(t1), qn.Vel(t1), qn.Acc(t1), target, t_rem);
+    } else {
+      qn.t_s = t1;
+    }
+  };
+  if (!in_ds) {
+    advance(sx_, target_.x());
+    advance(sy_, target_.y());
+    advance(syaw_, target_yaw_);
+  }
+  time_reached_ = t_rem <= 0.0;
+  phase_ = in_ds ? 0.0 : std::clamp(t_lift / std::max(t_lift + t_rem, 1e-9), 0.0, 1.0);
+  auto lift = [&](double s) {
+    if (s >= 1.0) return -p_.touchdown_depth_m;
+    const double b = s * (1.0 - s);
+    return p_.lift_height_m * 64.0 * b * b * b - p_.touchdown_depth_m * s * s * s;
+  };
+  const double z_target = in_ds ? 0.0 : lift(phase_);
+  const double dz_max = p_.lift_slew_mps * dt_s;
+  z_ += std::clamp(z_target - z_, -dz_max, dz_max);
+
+  torso_now_A_ = torso_guess_A_;
+  PostureNow();
+  torso_guess_A_ = torso_now_A_;
+  // Commands for the reference `preview` seconds ahead (servo and bus lag compensation).
+  const double pv = p_.command_preview_s;
+  double px = r_.x(), pvx = rd_.x(), py = r_.y(), pvy = rd_.y();
+  LipmAdvance(omega_, pv, zc.x(), &px, &pvx);
+  LipmAdvance(omega_, pv, zc.y(), &py, &pvy);
+  const Vec2 sw_pv = in_ds ? swing_ref_A() : Vec2(sx_.Pos(sx_.t_s + pv), sy_.Pos(sy_.t_s + pv));
+  const double yaw_pv = in_ds ? swing_yaw_ref_rad() : syaw_.Pos(syaw_.t_s + pv);
+  const double s_pv = in_ds ? 0.0 : std::clamp((t_lift + pv) / std::max(t_lift + t_rem, 1e-9), 0.0, 1.0);
+  const double z_pv = in_ds ? 0.0 : z_ + std::clamp(lift(s_pv) - z_, -dz_max * pv / dt_s, dz_max * pv / dt_s);
+  Iso3 torso_pv = torso_now_A_;
+  const JointVector q = Solve(Vec2(px, py), sw_pv, yaw_pv, z_pv, &torso_pv);
+  return q;
+}
+
+void PatternGenerator::Exchange() {
+  const Vec2 L = swing_ref_A();
+  const double psi = swing_yaw_ref_rad();
+  r_ = Rotate(-psi, r_ - L);
+  rd_ = Rotate(-psi, rd_);
+  const Vec2 old_support = Rotate(-psi, -L);
+  sx_.Hold(old_support.x());
+  sy_.Hold(old_support.y());
+  syaw_.Hold(-psi);
+  target_ = old_support;
+  target_yaw_ = -psi;
+  support_ = Other(support_);
+  z_ = 0.0;
+  t_swing_s_ = 0.0;
+  phase_ = 0.0;
+  time_reached_ = false;
+  Iso3 X = Iso3::Identity();
+  X.linear() = RotZ(-psi);
+  X.translation() = V3(-L.x(), -L.y(), 0.0);
+  X.translation() = X.linear() * X.translation();
+  torso_guess_A_ = X * torso_guess_A_;
+  torso_now_A_ = torso_guess_A_;
+}
+
+}  // namespace gaitproof::gtx3

@@ -1,0 +1,169 @@
+// The GTX-III plant: standing, estimator against truth, falls, faults, walking with the
+// unchanged controller.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+#include "plants/gtx3/multibody.h"
+#include "plants/gtx3/pattern_generator.h"
+#include "walk_util.h"
+
+using namespace gaitproof;
+using namespace gaitproof::gtx3;
+
+namespace {
+/// A fixed command: pivot at `pivot_A`, swing foot to (0, 0.1) in 0.8 s (balance on one leg).
+StepCommand OneLegCommand(const Vec2& pivot_A) {
+  StepCommand cmd;
+  cmd.support = Side::kRight;
+  cmd.zmp_A = pivot_A;
+  cmd.time_to_touchdown_s = 0.8;
+  cmd.step_A = Vec2(0.0, 0.1);
+  return cmd;
+}
+}  // namespace
+
+TEST_CASE("gtx3 standing still 10 s drifts the COM less than 5 mm", "[gtx3][plant]") {
+  const RobotSpec spec = gtx3_test::Spec();
+  const Kinematics kin(LoadRobotModel(std::string(GAITPROOF_SOURCE_DIR) + "/" + spec.multibody.urdf),
+                       spec.multibody.names, spec.multibody.pattern.knee_min_rad);
+  PatternGenerator pg(kin, spec);
+  pg.Reset(Side::kRight, Vec2(0.0, 0.05), Vec2(0, 0), Vec2(0.0, 0.1));  // double support, COM midway
+  const JointVector q = pg.PostureNow();
+  Multibody mb(kin, spec.multibody, spec.gravity_mps2);
+  mb.SetState(0.0, pg.torso_A(), V3::Zero(), V3::Zero(), q, JointVector::Zero());
+  REQUIRE(mb.StepTo(0.5) == SolverStatus::kOk);  // settle onto the compliant contact
+  const V3 c0 = mb.Com();
+  double max_drift = 0.0;
+  for (int k = 1; k <= 1250; ++k) {
+    REQUIRE(mb.StepTo(0.5 + 0.008 * k) == SolverStatus::kOk);
+    max_drift = std::max(max_drift, (mb.Com() - c0).head<2>().norm());
+  }
+  INFO("COM at settle " << c0.transpose() << ", max horizontal drift " << max_drift << " m");
+  CHECK(max_drift < 0.005);
+  CHECK(c0.z() > 0.2);
+}
+
+TEST_CASE("gtx3 estimator fed noise-free sensors matches truth", "[gtx3][plant]") {
+  RobotSpec spec = gtx3_test::Spec();
+  ImuSpec& imu = spec.multibody.imu;
+  imu.gyro_noise_density_radps_per_sqrtHz = imu.accel_noise_density_mps2_per_sqrtHz = 0.0;
+  imu.gyro_bias_sigma_radps = imu.accel_bias_sigma_mps2 = 0.0;
+  imu.gyro_bias_walk_radps_per_sqrts = imu.accel_bias_walk_mps2_per_sqrts = 0.0;
+  spec.multibody.estimator.preview_s = 0.0;
+  auto plant = MakeGtx3Plant(spec, GAITPROOF_SOURCE_DIR);
+  InitialState init;
+  init.com_A = Vec2(0.0, 0.0);
+  plant->Reset(init, RandomStream(3, 0, "plant"));
+  double max_err = 0.0;
+  for (int k = 0; k < 250; ++k) {
+    plant->Advance(OneLegCommand(Vec2(0, 0)), 0.008);
+    const Feedback fb = plant->GetFeedback();
+    const Truth& tr = plant->GetTruth();
+    REQUIRE(tr.solver == SolverStatus::kOk);
+    const Vec2 c_true_A = tr.feet[static_cast<std::size_t>(FootIndex(fb.support))].pose.ToLocal(tr.com_W.head<2>());
+    max_err = std::max(max_err, (fb.com_A - c_true_A).norm());
+  }
+  INFO("max |estimated − true COM| in {A}: " << max_err << " m");
+  CHECK(max_err < 0.01);  // foot roll, quantisation and attitude lag remain without noise
+}
+
+TEST_CASE("gtx3 hard push ends in a detected fall on the floor, not through it", "[gtx3][plant]") {
+  const RobotSpec spec = gtx3_test::Spec();
+  auto plant = MakeGtx3Plant(spec, GAITPROOF_SOURCE_DIR);
+  InitialState init;
+  plant->Reset(init, RandomStream(4, 0, "plant"));
+  Push push;
+  push.t_start_s = 0.3;
+  push.duration_s = 0.1;
+  push.force_W = Vec3(0.0, 60.0, 0.0);
+  plant->AddPush(push);
+  bool fell = false, torso_down = false;
+  double min_com_z = 1.0;
+  for (int k = 0; k < 375; ++k) {
+    plant->Advance(OneLegCommand(Vec2(0, 0)), 0.008);
+    const Truth& tr = plant->GetTruth();
+    REQUIRE(tr.solver == SolverStatus::kOk);
+    fell |= tr.tilt_rad > 0.785;
+    torso_down |= tr.non_foot_contact;
+    min_com_z = std::min(min_com_z, tr.com_height_m);
+  }
+  INFO("min COM height " << min_com_z);
+  CHECK(fell);
+  CHECK(torso_down);
+  CHECK(min_com_z > 0.03);  // lying on the floor: contact spheres carry it
+}
+
+TEST_CASE("gtx3 faults: declared channels accepted with evidence, others refused", "[gtx3][plant]") {
+  const RobotSpec spec = gtx3_test::Spec();
+  auto plant = MakeGtx3Plant(spec, GAITPROOF_SOURCE_DIR);
+  plant->Reset(InitialState{}, RandomStream(5, 0, "plant"));
+  const auto ch = plant->FaultChannels();
+  CHECK(std::find(ch.begin(), ch.end(), "servo.r_knee") != ch.end());
+  CHECK(std::find(ch.begin(), ch.end(), "push.com") != ch.end());
+  CHECK_THROWS_AS(plant->AddChannelFault({"imu.magnetometer", "bias", {1.0}, 0.0, 1.0}), InputError);
+  CHECK_THROWS_AS(plant->AddChannelFault({"imu.gyro", "stuck", {1.0}, 0.0, 1.0}), InputError);
+  CHECK_THROWS_AS(plant->AddChannelFault({"imu.gyro", "bias", {1.0}, 0.0, 1.0}), InputError);
+  plant->AddChannelFault({"imu.gyro", "bias", {0.01, 0.0, 0.0}, 0.1, 1.0});
+  plant->AddChannelFault({"servo.r_knee", "delay", {0.016}, 0.05, 1.0});
+  plant->AddChannelFault({"model.mass", "bias", {0.3}, 0.0, 1.0});
+  plant->AddChannelFault({"ground.friction", "scale", {0.5}, 0.2, 1.0});
+  plant->AddChannelFault({"imu.accel", "noise", {3.0}, 2.0, 3.0});  // after the run: no evidence
+  for (int k = 0; k < 50; ++k) plant->Advance(OneLegCommand(Vec2(0, 0)), 0.008);
+  const auto ev = plant->Evidence();
+  REQUIRE(ev.size() == 5);
+  REQUIRE(ev[0].t_active_s);
+  CHECK(*ev[0].t_active_s == Approx(0.1).margin(0.003));
+  CHECK(ev[0].max_abs_effect == Approx(0.01).margin(1e-9));
+  REQUIRE(ev[1].t_active_s);
+  CHECK(ev[1].max_abs_effect > 0.0);
+  REQUIRE(ev[2].t_active_s);
+  CHECK(ev[2].max_abs_effect == Approx(0.3));
+  REQUIRE(ev[3].t_active_s);
+  CHECK(*ev[3].t_active_s == Approx(0.2).margin(1e-6));
+  CHECK_FALSE(ev[4].t_active_s);
+}
+
+namespace {
+void CheckWalk(const VelocityCommand& v, double duration_s, double settle_s) {
+  const RobotSpec spec = gtx3_test::Spec();
+  const gtx3_test::WalkResult r = gtx3_test::Walk(v, duration_s, settle_s);
+  INFO("fell " << r.fell << " at " << r.t_fall_s << " s; steps " << r.step_times_s.size() << " mean step "
+               << r.mean_step_time_s << " s; min COP margin " << r.min_cop_margin_m << " m over " << r.cop_samples
+               << " samples");
+  REQUIRE_FALSE(r.fell);
+  CHECK(r.min_cop_margin_m > -1e-3);
+  REQUIRE(r.step_times_s.size() >= 2);
+  CHECK(std::abs(r.mean_step_time_s - spec.gait.step_time_s) < 0.1 * spec.gait.step_time_s);
+  const Vec3 d = r.com_end_W - r.com_start_W;
+  const double T = r.t_measured_s;
+  if (v.vx_mps != 0.0) CHECK(std::abs(d.x() / T - v.vx_mps) < 0.25 * std::abs(v.vx_mps));
+  if (v.vy_mps != 0.0) CHECK(std::abs(d.y() / T - v.vy_mps) < 0.25 * std::abs(v.vy_mps));
+  if (v.vyaw_radps != 0.0)
+    CHECK(std::abs((r.yaw_end_rad - r.yaw_start_rad) / T - v.vyaw_radps) < 0.25 * std::abs(v.vyaw_radps));
+}
+}  // namespace
+
+// Walking without pushes (short versions; the 20 s versions run as campaigns).
+TEST_CASE("gtx3 walks forward at 0.0625 m/s", "[gtx3][walk][.long]") {
+  VelocityCommand v;
+  v.vx_mps = 0.0625;
+  CheckWalk(v, 6.4, 1.6);
+}
+TEST_CASE("gtx3 walks laterally", "[gtx3][walk][.long]") {
+  VelocityCommand v;
+  v.vy_mps = 0.03;
+  CheckWalk(v, 6.4, 1.6);
+}
+TEST_CASE("gtx3 walks diagonally", "[gtx3][walk][.long]") {
+  VelocityCommand v;
+  v.vx_mps = 0.05;
+  v.vy_mps = 0.02;
+  CheckWalk(v, 6.4, 1.6);
+}
+TEST_CASE("gtx3 turns in place", "[gtx3][walk][.long]") {
+  VelocityCommand v;
+  v.vyaw_radps = 0.15;
+  CheckWalk(v, 6.4, 1.6);
+}
