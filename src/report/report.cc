@@ -310,7 +310,10 @@ std::string TraceFigures(const CampaignAnalysis& a, const EpisodeDigest& e, cons
                 "COM, capture point ξ = c + ċ/ω0 and ZMP in the world frame, with the support-foot "
                 "soles at each foothold (equal scales on both axes).");
 
-  // Against time, lateral and sagittal.
+  // Against time, lateral and sagittal; the axis reaches past the fall so that its line shows.
+  double t_end = std::max(ts.back(), ts.front() + 1e-3);
+  if (e.fell && e.t_fall_s) t_end = std::max(t_end, *e.t_fall_s);
+  t_end += 0.01 * (t_end - ts.front());
   for (const auto& axis : {std::make_pair(std::string("y"), std::string("lateral")),
                            std::make_pair(std::string("x"), std::string("sagittal"))}) {
     const bool lat = axis.first == "y";
@@ -323,7 +326,7 @@ std::string TraceFigures(const CampaignAnalysis& a, const EpisodeDigest& e, cons
     double v0 = 0.0, v1 = 0.0;
     ExpandToFit(vals, &v0, &v1);
     SvgPlot p("Episode " + std::to_string(e.index) + ", " + axis.second + " (" + axis.first + ") against time",
-              {ts.front(), std::max(ts.back(), ts.front() + 1e-3), "time t (s)"},
+              {ts.front(), t_end, "time t (s)"},
               {v0, v1, axis.first + " in the world frame {W} (m)"}, 900, 300);
     for (const auto& [p0, p1] : pushes) p.Rect(p0, v0, p1, v1, kPushColor, "none", "push", 0.18);
     if (!pushes.empty()) p.Legend("push active", kPushColor, "band");
