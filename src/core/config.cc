@@ -102,8 +102,10 @@ std::string ConfigNode::AsString() const {
 
 void ConfigNode::ExpectMapWithKeys(const std::set<std::string>& allowed) const {
   if (!node_.IsMap()) Fail("expected a map of keys, got " + ScalarText(node_));
+  std::set<std::string> keys;
   for (const auto& kv : node_) {
     const std::string key = kv.first.as<std::string>();
+    if (!keys.insert(key).second) Child(key).Fail("duplicate key '" + key + "'");
     if (!allowed.count(key)) {
       std::string list;
       for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
@@ -135,8 +137,10 @@ void YamlLoader::Choice(const char* key, std::string& value, const std::vector<s
 }
 
 void YamlLoader::CheckNoUnknownKeys() const {
+  std::set<std::string> keys;
   for (const auto& kv : node_.node()) {
     const std::string key = kv.first.as<std::string>();
+    if (!keys.insert(key).second) node_.Child(key).Fail("duplicate key '" + key + "'");
     if (!seen_.count(key)) {
       std::string list;
       for (const auto& s : seen_) list += (list.empty() ? "" : ", ") + s;

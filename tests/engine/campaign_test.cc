@@ -1,0 +1,98 @@
+#include <catch2/catch.hpp>
+
+#include "engine/campaign.h"
+#include "engine/engine_test_util.h"
+
+using namespace gaitproof;
+using gaitproof::testing::ScratchDir;
+using gaitproof::testing::WriteCampaign;
+
+namespace {
+const char* kBase =
+    "name: unit\nplant: lipm\ngait:\n  - {until_s: 4.0, vx_mps: 0.0625}\nduration_s: 4.0\n"
+    "episodes: 4\nseed: 3\n";
+}
+
+TEST_CASE("The shipped campaigns load, validate and hash stably") {
+  const std::string root = GAITPROOF_SOURCE_DIR;
+  for (const char* f : {"/campaigns/smoke_lipm.yaml", "/campaigns/paper_lipm.yaml",
+                        "/campaigns/paper_lipm_open_loop.yaml"}) {
+    const Campaign c = LoadCampaign(root + f);
+    const Campaign again = LoadResolvedCampaign(ResolvedJson(c), "resolved");
+    CHECK(ConfigHash(again) == ConfigHash(c));
+    CHECK(ResolvedJson(again) == ResolvedJson(c));
+  }
+  const Campaign paper = LoadCampaign(root + "/campaigns/paper_lipm.yaml");
+  CHECK(paper.faults.size() == 1);
+  CHECK(paper.faults[0].trigger.every == "gait_cycle");
+  CHECK(paper.faults[0].trigger.from_s == 4.8);
+  CHECK(paper.faults[0].force_N.x.kind == "uniform");
+  CHECK(paper.faults[0].force_N.z.Max() == 10.0);
+  CHECK(paper.faults[0].duration_s.a == 0.05);
+}
+
+TEST_CASE("Campaign errors name the file, the key and what was expected") {
+  const auto dir = ScratchDir("campaign_errors");
+  auto expect_error = [&](const std::string& body, const std::string& key, const std::string& what) {
+    const std::string path = WriteCampaign(dir, "c.yaml", body);
+    INFO(body);
+    CHECK_THROWS_WITH(LoadCampaign(path), Catch::Contains(path) && Catch::Contains(key) &&
+                                              Catch::Contains(what));
+  };
+  expect_error(std::string(kBase) + "episods: 3\n", "episods", "unknown key");
+  expect_error(std::string(kBase) + "duration_s: 4.0\n", "duration_s", "duplicate key");
+  expect_error("name: unit\nplant: lipm\ngait:\n  - {until_s: 4.0}\nduration_s: long\n", "duration_s",
+               "expected a number > 0");
+  expect_error("name: unit\nplant: lipm\ngait:\n  - {until_s: 4.0}\nduration_s: .nan\n", "duration_s",
+               "expected a number > 0");
+  expect_error(std::string(kBase) + "controller: {period_s: -0.1}\n", "controller.period_s", "expected");
+  expect_error(std::string(kBase) + "controller: {kind: pid}\n", "controller.kind", "capture_step");
+  expect_error(std::string(kBase) + "faults:\n  - {channel: imu.gyro, trigger: {at_s: 1.0}}\n",
+               "faults[0].channel", "no fault channel 'imu.gyro'");
+  expect_error(std::string(kBase) + "faults:\n  - {channel: push.com, trigger: {at_s: 1.0, every: step}}\n",
+               "faults[0].trigger", "exactly one of");
+  expect_error(std::string(kBase) + "faults:\n  - {channel: push.com, trigger: {at_s: 1.0}, force_N: {x: {uniform: [3, 1]}}}\n",
+               "faults[0].force_N.x.uniform", "lo <= hi");
+  expect_error(std::string(kBase) + "faults:\n  - {channel: push.com, trigger: {at_s: 1.0}, force_N: {x: {gauss: 1}}}\n",
+               "faults[0].force_N.x", "unknown key 'gauss'");
+  expect_error("name: unit\nplant: lipm\ngait:\n  - {until_s: 4.0, vx_mps: 0.5}\n", "gait[0].vx_mps", "vx_max");
+  expect_error("name: unit\nplant: mujoco\ngait:\n  - {until_s: 4.0}\n", "plant", "lipm");
+  expect_error("name: unit\nplant: lipm\n", "", "missing required key 'gait'");
+  expect_error(std::string(kBase) + "lipm: {rtol: 2}\n", "lipm.rtol", "expected");
+
+  // A missing referenced file names that file.
+  const auto path = dir / "missing.yaml";
+  {
+    std::ofstream out(path);
+    out << "name: unit\nplant: lipm\nrobot: nowhere/robot.yaml\nrequirements: r.yaml\ngait:\n  - {until_s: 1.0}\n";
+  }
+  CHECK_THROWS_WITH(LoadCampaign(path.string()), Catch::Contains("nowhere/robot.yaml") &&
+                                                     Catch::Contains("cannot open"));
+  CHECK_THROWS_AS(LoadCampaign((dir / "absent.yaml").string()), InputError);
+}
+
+TEST_CASE("Distributions sample inside their support and are reproducible") {
+  Distribution u;
+  u.Load(ParseYamlText("{uniform: [-10, 10]}", "d"));
+  Distribution n;
+  n.Load(ParseYamlText("{normal: {mean: 0, std: 2, min: -1, max: 1}}", "d"));
+  Distribution ch;
+  ch.Load(ParseYamlText("{choice: [0.05, 0.1]}", "d"));
+  RandomStream a(1, 2, "x"), b(1, 2, "x");
+  for (int i = 0; i < 1000; ++i) {
+    const double x = u.Sample(a);
+    REQUIRE(x >= -10.0);
+    REQUIRE(x < 10.0);
+    REQUIRE(x == u.Sample(b));
+    const double y = n.Sample(a);
+    REQUIRE(y >= -1.0);
+    REQUIRE(y <= 1.0);
+    REQUIRE(y == n.Sample(b));
+    const double z = ch.Sample(a);
+    REQUIRE((z == 0.05 || z == 0.1));
+    REQUIRE(z == ch.Sample(b));
+  }
+  Distribution bad;
+  CHECK_THROWS_WITH(bad.Load(ParseYamlText("{normal: {mean: 0, std: 0.1, min: 5, max: 6}}", "d")),
+                    Catch::Contains("3 std"));
+}
