@@ -13,19 +13,7 @@
 namespace gaitproof::lipm {
 namespace {
 
-constexpr sunindextype kStateSize = 4;  // (c_x, c_y, ċ_x, ċ_y)
-
-// ẏ = f(y) for y = (c − p, ċ): the model of lipm_dynamics.h, c̈ = ω²(c − p) + a.
-int Rhs(realtype /*t*/, N_Vector y, N_Vector ydot, void* user_data) {
-  const auto& in = *static_cast<const SegmentInputs*>(user_data);
-  const realtype* s = N_VGetArrayPointer(y);
-  realtype* d = N_VGetArrayPointer(ydot);
-  d[0] = s[2];
-  d[1] = s[3];
-  d[2] = in.omega_sq * s[0] + in.accel_W.x();
-  d[3] = in.omega_sq * s[1] + in.accel_W.y();
-  return 0;
-}
+constexpr sunindextype kStateSize = 4;  // (c_x − p_x, c_y − p_y, ċ_x, ċ_y)
 
 // ∂f/∂y, constant within a segment.
 int Jacobian(realtype /*t*/, N_Vector /*y*/, N_Vector /*fy*/, SUNMatrix J, void* user_data,
@@ -39,12 +27,25 @@ int Jacobian(realtype /*t*/, N_Vector /*y*/, N_Vector /*fy*/, SUNMatrix J, void*
   return 0;
 }
 
-// CVODE's default handler prints to stderr; a failure here is a typed status recorded in the
-// episode (plant.h), so the text is dropped rather than flooding a campaign's log.
+}  // namespace
+
+int SegmentRhs(double /*t*/, N_Vector y, N_Vector ydot, void* user_data) {
+  const auto& in = *static_cast<const SegmentInputs*>(user_data);
+  const realtype* s = N_VGetArrayPointer(y);
+  realtype* d = N_VGetArrayPointer(ydot);
+  d[0] = s[2];
+  d[1] = s[3];
+  d[2] = in.omega_sq * s[0] + in.accel_W.x();
+  d[3] = in.omega_sq * s[1] + in.accel_W.y();
+  return 0;
+}
+
 void SilentErrorHandler(int /*code*/, const char* /*module*/, const char* /*function*/,
                         char* /*msg*/, void* /*data*/) {}
 
-}  // namespace
+std::unique_ptr<SegmentIntegrator> MakeCvodeIntegrator(const LipmOptions& options) {
+  return std::make_unique<CvodeLipm>(options);
+}
 
 CvodeLipm::CvodeLipm(const LipmOptions& options) : reuse_step_size_(options.reuse_step_size) {
   if (SUNContext_Create(nullptr, &context_) != 0 || context_ == nullptr)
@@ -55,7 +56,7 @@ CvodeLipm::CvodeLipm(const LipmOptions& options) : reuse_step_size_(options.reus
   const int method = options.cvode_method == "bdf" ? CV_BDF : CV_ADAMS;
   cvode_ = CVodeCreate(method, context_);
   if (cvode_ == nullptr) throw RuntimeFailure("CVodeCreate failed");
-  Check(CVodeInit(cvode_, Rhs, 0.0, y_), "CVodeInit");
+  Check(CVodeInit(cvode_, SegmentRhs, 0.0, y_), "CVodeInit");
   Check(CVodeSetErrHandlerFn(cvode_, SilentErrorHandler, nullptr), "CVodeSetErrHandlerFn");
   Check(CVodeSStolerances(cvode_, options.rtol, options.atol), "CVodeSStolerances");
   Check(CVodeSetUserData(cvode_, &inputs_), "CVodeSetUserData");

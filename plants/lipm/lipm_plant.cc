@@ -4,11 +4,10 @@
 #include <array>
 #include <cmath>
 #include <limits>
-#include <optional>
 #include <vector>
 
 #include "core/error.h"
-#include "plants/lipm/cvode_lipm.h"
+#include "plants/lipm/segment_integrator.h"
 #include "plants/lipm/lipm_dynamics.h"
 
 namespace gaitproof {
@@ -17,8 +16,8 @@ void LipmOptions::Validate(const std::string& origin) const {
   auto fail = [&](const char* key, const std::string& what) {
     throw InputError(origin + ": key '" + key + "': " + what);
   };
-  if (integrator != "cvode" && integrator != "closed_form")
-    fail("integrator", "expected one of cvode, closed_form");
+  if (integrator != "cvode" && integrator != "closed_form" && integrator != "arkode_erk")
+    fail("integrator", "expected one of cvode, arkode_erk, closed_form");
   if (cvode_method != "adams" && cvode_method != "bdf")
     fail("cvode_method", "expected one of adams, bdf");
   if (nonlinear_solver != "fixed_point" && nonlinear_solver != "newton")
@@ -42,10 +41,11 @@ namespace {
 class LipmPlant final : public Plant {
  public:
   LipmPlant(const RobotSpec& spec, const LipmOptions& options)
-      : spec_(spec), options_(options), use_cvode_(options.integrator == "cvode") {
+      : spec_(spec), options_(options) {
     GP_CHECK(spec.mass_kg > 0.0 && spec.com_height_m > 0.0 && spec.gravity_mps2 > 0.0,
              "robot spec '" << spec.name << "' needs positive mass, COM height and gravity");
-    if (use_cvode_) cvode_.emplace(options_);
+    if (options_.integrator == "cvode") solver_ = lipm::MakeCvodeIntegrator(options_);
+    if (options_.integrator == "arkode_erk") solver_ = lipm::MakeErkIntegrator(options_);
     pushes_.reserve(kPushCapacity);
     Reset(InitialState{}, RandomStream{});
   }
@@ -76,10 +76,10 @@ class LipmPlant final : public Plant {
     pivot_W_ = feet_[FootIndex(support_)].p_W;
     last_inputs_ = InputsFor(pivot_W_, Vec3(0.0, 0.0, 0.0));
     last_g_eff_mps2_ = spec_.gravity_mps2;
-    if (cvode_) {
-      cvode_->Restart(c_W_, v_W_, last_inputs_, /*continues=*/false);
-      cvode_inputs_ = last_inputs_;
-      cvode_->ZeroCounters();
+    if (solver_) {
+      solver_->Restart(c_W_, v_W_, last_inputs_, /*continues=*/false);
+      solver_inputs_ = last_inputs_;
+      solver_->ZeroCounters();
     }
     UpdateTruth();
   }
@@ -108,7 +108,7 @@ class LipmPlant final : public Plant {
   const Truth& GetTruth() const override { return truth_; }
 
   PlantCounters Counters() const override {
-    if (cvode_) return cvode_->Counters();
+    if (solver_) return solver_->Counters();
     PlantCounters c;
     c.integrator_steps = closed_form_segments_;
     return c;
@@ -167,12 +167,12 @@ class LipmPlant final : public Plant {
 
   // Integrates (c_W_, v_W_) over one segment; false (and status set) on failure.
   bool IntegrateSegment(const lipm::SegmentInputs& in, double h_s) {
-    if (cvode_) {
-      if (!in.SameAs(cvode_inputs_)) {
-        cvode_->Restart(c_W_, v_W_, in, /*continues=*/true);
-        cvode_inputs_ = in;
+    if (solver_) {
+      if (!in.SameAs(solver_inputs_)) {
+        solver_->Restart(c_W_, v_W_, in, /*continues=*/true);
+        solver_inputs_ = in;
       }
-      if (!cvode_->Integrate(h_s, &c_W_, &v_W_)) {
+      if (!solver_->Integrate(h_s, &c_W_, &v_W_)) {
         status_ = SolverStatus::kFailure;
         return false;
       }
@@ -217,9 +217,8 @@ class LipmPlant final : public Plant {
 
   RobotSpec spec_;
   LipmOptions options_;
-  bool use_cvode_;
-  std::optional<lipm::CvodeLipm> cvode_;
-  lipm::SegmentInputs cvode_inputs_;  // inputs CVODE was last (re)started with
+  std::unique_ptr<lipm::SegmentIntegrator> solver_;  // null for "closed_form"
+  lipm::SegmentInputs solver_inputs_;  // inputs the solver was last (re)started with
 
   double t_s_{0.0};
   Side support_{Side::kRight};

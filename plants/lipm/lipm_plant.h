@@ -28,12 +28,13 @@
 ///
 /// Integration. The interval handed to Advance is cut into segments of constant input at the
 /// exchange and at every push edge (start and end of each push, pushes may overlap). Each
-/// segment is integrated either by SUNDIALS CVODE (stop time at the segment end, CVodeReInit
-/// at the segment start whenever its inputs differ in any bit from the previous segment's) or
-/// by the closed form lipm::Propagate plus the constant-force term (the reference).
+/// segment is integrated by SUNDIALS CVODE (stop time at the segment end, CVodeReInit at the
+/// segment start whenever its inputs differ in any bit from the previous segment's), by ARKODE's
+/// explicit Runge-Kutta in the same way, or by the closed form lipm::Propagate plus the
+/// constant-force term (the reference).
 ///
 /// Failure. Numerical trouble never throws out of Advance: a non-finite command or state gives
-/// Truth::solver = kNonFinite, a CVODE error flag kFailure; the physics then stops (state,
+/// Truth::solver = kNonFinite, a solver error flag kFailure; the physics then stops (state,
 /// support and counters freeze) while the clock keeps following the control ticks. Misuse
 /// (dt_s ≤ 0 or non-finite, a command for the other support side, a non-finite push) throws
 /// InputError at the boundary.
@@ -47,9 +48,9 @@
 /// (the new ankle if the exchange fell on the end), g_eff and zmp_valid those of the last
 /// segment, zmp_saturated whether any segment of the interval applied a saturated pivot.
 ///
-/// Threading and memory: one instance runs one episode at a time on one thread. One CVODE
-/// instance per plant, created by MakeLipmPlant and reused across episodes through Reset;
-/// Advance allocates nothing.
+/// Threading and memory: one instance runs one episode at a time on one thread. One CVODE (or
+/// ARKODE) instance per plant, created by MakeLipmPlant and reused across episodes through
+/// Reset; Advance allocates nothing.
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -64,19 +65,21 @@ namespace gaitproof {
 /// commit log): the cheapest CVODE variant that keeps the per-segment error against the closed
 /// form below 1e-9 m for 8 ms segments.
 struct LipmOptions {
-  /// "cvode": SUNDIALS CVODE. "closed_form": the exact per-segment solution (reference, and
-  /// the fast path when the LIPM is only a stand-in).
+  /// "cvode": SUNDIALS CVODE (the design's integrator). "arkode_erk": SUNDIALS ARKODE explicit
+  /// Dormand–Prince 5(4), which restarts at full order and so usually takes one step per 8 ms
+  /// segment (about 5x cheaper than CVODE at the same tolerances, bench_lipm). "closed_form":
+  /// the exact per-segment solution (the reference, and the cheapest).
   std::string integrator{"cvode"};
   /// CVODE linear multistep family: "adams" (non-stiff; the LIPM is not stiff) or "bdf".
   std::string cvode_method{"adams"};
   /// CVODE nonlinear solver: "fixed_point" (functional iteration, no Jacobian) or "newton"
   /// (dense direct linear solver with the analytic Jacobian).
   std::string nonlinear_solver{"fixed_point"};
-  /// CVODE relative tolerance. The per-segment error is about rtol × the lean |c − p|:
+  /// Relative tolerance (CVODE and ARKODE). The per-segment error is about rtol × the lean |c − p|:
   /// 1e-9 keeps 8 ms segments within 1e-10 m at 0.1 m lean (1e-8 already misses 1e-9 m
   /// there); each factor 10 costs about 10 % more steps.
   double rtol{1e-9};
-  /// CVODE absolute tolerance on every state component [m, m/s].
+  /// Absolute tolerance on every state component [m, m/s] (CVODE and ARKODE).
   double atol{1e-11};
   /// Safety factor of the corrector's convergence test (CVodeSetNonlinConvCoef; CVODE's own
   /// default is 0.1). The local error test still bounds the error; 0.5 saves about a third of
@@ -88,7 +91,8 @@ struct LipmOptions {
   /// (CVodeSetInitStep) instead of a new estimate (which costs RHS evaluations). The first
   /// segment of an episode always estimates, so episodes stay independent.
   bool reuse_step_size{true};
-  /// CVODE work limit per segment (CVodeSetMaxNumSteps); hitting it is a kFailure.
+  /// Solver work limit per segment (CVodeSetMaxNumSteps, ERKStepSetMaxNumSteps); hitting it is
+  /// a kFailure.
   int max_steps_per_segment{500};
   /// Freeze the state once the COM is further than this from the stance ankle [m].
   double divergence_guard_m{0.5};
@@ -98,7 +102,7 @@ struct LipmOptions {
 
   template <class A>
   void Visit(A& a) {
-    a.Choice("integrator", integrator, {"cvode", "closed_form"});
+    a.Choice("integrator", integrator, {"cvode", "arkode_erk", "closed_form"});
     a.Choice("cvode_method", cvode_method, {"adams", "bdf"});
     a.Choice("nonlinear_solver", nonlinear_solver, {"fixed_point", "newton"});
     a.Field("rtol", rtol, Range::Open(0.0, 1.0));

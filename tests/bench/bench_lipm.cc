@@ -52,6 +52,7 @@ std::vector<Variant> Variants() {
     o.nonlinear_solver = "newton";
     o.max_order = 5;
   });
+  add("arkode_erk (dormand-prince 5(4), rtol 1e-9)", [](LipmOptions& o) { o.integrator = "arkode_erk"; });
   return v;
 }
 
@@ -113,14 +114,15 @@ void BM_LipmPlantStanding(benchmark::State& state) {
   state.SetLabel(variant.label);
   if (plant->GetTruth().solver != SolverStatus::kOk) state.SkipWithError("solver failure");
 }
-BENCHMARK(BM_LipmPlantStanding)->DenseRange(0, 8)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_LipmPlantStanding)->DenseRange(0, 9)->Unit(benchmark::kMicrosecond);
 
 // The whole control loop with the paper's open-loop (Section 2) walk at 0.0625 m/s: controller
 // plus plant, so "closed_form" here is the closed-form loop that CVODE is held against.
 void BM_LipmWalkingLoop(benchmark::State& state) {
   const RobotSpec spec = Spec();
   LipmOptions options;
-  options.integrator = state.range(0) == 0 ? "closed_form" : "cvode";
+  const char* integrators[] = {"closed_form", "cvode", "arkode_erk"};
+  options.integrator = integrators[state.range(0)];
   auto plant = MakeLipmPlant(spec, options);
   ControllerOptions co;
   co.kind = "open_loop";
@@ -143,7 +145,7 @@ void BM_LipmWalkingLoop(benchmark::State& state) {
   state.SetLabel(options.integrator + " + open-loop controller");
   if (plant->GetTruth().solver != SolverStatus::kOk) state.SkipWithError("solver failure");
 }
-BENCHMARK(BM_LipmWalkingLoop)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_LipmWalkingLoop)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

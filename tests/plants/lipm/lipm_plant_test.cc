@@ -107,6 +107,7 @@ TEST_CASE("CVODE matches the closed form restarted at every 8 ms segment to 1e-9
     opt.atol = 1e-11;
   }
   SECTION("adams, no step reuse") { opt.reuse_step_size = false; }
+  SECTION("arkode_erk") { opt.integrator = "arkode_erk"; }
   auto plant = MakeLipmPlant(spec, opt);
   plant->Reset(Start(Vec2(0.01, 0.02), Vec2(0.05, -0.1)), RandomStream());
   Lcg rng;
@@ -127,7 +128,7 @@ TEST_CASE("CVODE matches the closed form restarted at every 8 ms segment to 1e-9
   CHECK(worst_mps < kSegmentTolMps);
   const PlantCounters n = plant->Counters();
   CHECK(n.reinitialisations >= ticks - 1);  // the pivot changed on (nearly) every tick
-  CHECK(n.integrator_steps > ticks);
+  CHECK(n.integrator_steps >= ticks);
   CHECK(n.rhs_evaluations > n.integrator_steps);
 }
 
@@ -154,7 +155,7 @@ TEST_CASE("A loose CVODE tolerance is caught by the per-segment comparison") {
 
 TEST_CASE("TV-9: the closed form S2 through the plant") {
   const RobotSpec spec = Spec();
-  for (const char* integrator : {"cvode", "closed_form"}) {
+  for (const char* integrator : {"cvode", "arkode_erk", "closed_form"}) {
     INFO(integrator);
     auto plant = MakeLipmPlant(spec, Options(integrator));
     // x axis: p = 0; y axis: p = 0.01; both from (0.02, 0.1).
@@ -173,7 +174,7 @@ TEST_CASE("An impulse J = F d gives the exact pendulum response and dv -> J/m as
   const RobotSpec spec = Spec();
   const double w = Omega(spec), m = spec.mass_kg;
   const double F = 20.0;  // N, along x
-  for (const char* integrator : {"cvode", "closed_form"}) {
+  for (const char* integrator : {"cvode", "arkode_erk", "closed_form"}) {
     INFO(integrator);
     double previous_gap = std::numeric_limits<double>::infinity();
     for (double d : {0.05, 0.01, 0.001}) {
@@ -215,7 +216,7 @@ TEST_CASE("An impulse J = F d gives the exact pendulum response and dv -> J/m as
 TEST_CASE("A vertical push changes g_eff and the horizontal divergence rate; g_eff <= 0 is flight") {
   const RobotSpec spec = Spec();
   const double m = spec.mass_kg, z0 = spec.com_height_m, g = spec.gravity_mps2;
-  const std::string integrator = GENERATE(as<std::string>{}, "cvode", "closed_form");
+  const std::string integrator = GENERATE(as<std::string>{}, "cvode", "arkode_erk", "closed_form");
   INFO(integrator);
   {
     SECTION("upward push: slower divergence") {
@@ -271,7 +272,7 @@ TEST_CASE("The support exchange happens at exactly t + dT with the TV-10 frame c
   const double w = Omega(spec);
   const Vec2 L(0.05, 0.1);
   const double psi = 0.2;
-  const std::string integrator = GENERATE(as<std::string>{}, "cvode", "closed_form");
+  const std::string integrator = GENERATE(as<std::string>{}, "cvode", "arkode_erk", "closed_form");
   INFO(integrator);
   {
     auto plant = MakeLipmPlant(spec, Options(integrator));
@@ -357,7 +358,7 @@ TEST_CASE("A pivot commanded outside the sole is saturated to it and flagged") {
   const RobotSpec spec = Spec();
   const double w = Omega(spec);
   const FootSpec& f = spec.foot;
-  for (const char* integrator : {"cvode", "closed_form"}) {
+  for (const char* integrator : {"cvode", "arkode_erk", "closed_form"}) {
     INFO(integrator);
     auto plant = MakeLipmPlant(spec, Options(integrator));
     const Planar s0{Vec2(0.01, 0.02), Vec2(0.0, 0.0)};
@@ -401,7 +402,7 @@ TEST_CASE("Overlapping pushes with edges inside and on tick boundaries match a p
   const int exchange_tick = 3;          // tick [0.024, 0.032)
   const double exchange_dT = 0.0061;    // at 0.0301, inside three pushes
   const Planar s0{Vec2(0.005, 0.03), Vec2(0.05, -0.02)};
-  for (const char* integrator : {"cvode", "closed_form"}) {
+  for (const char* integrator : {"cvode", "arkode_erk", "closed_form"}) {
     INFO(integrator);
     const bool exact = std::string(integrator) == "closed_form";
     const double tol_m = exact ? kExactTol : kSegmentTolM;
@@ -484,10 +485,12 @@ struct SteppingLaw {
 
 }  // namespace
 
-TEST_CASE("cvode and closed_form agree over a 5 s closed-loop run with steps") {
+TEST_CASE("cvode (and arkode_erk) and closed_form agree over a 5 s closed-loop run with steps") {
   const RobotSpec spec = Spec();
   const double w = Omega(spec);
-  auto cv = MakeLipmPlant(spec, Options("cvode"));
+  const std::string integrator = GENERATE(as<std::string>{}, "cvode", "arkode_erk");
+  INFO(integrator);
+  auto cv = MakeLipmPlant(spec, Options(integrator));
   auto cf = MakeLipmPlant(spec, Options("closed_form"));
   const InitialState s0 = Start(Vec2(0.0, 0.01), Vec2(0.05, 0.0));
   cv->Reset(s0, RandomStream());
@@ -515,7 +518,7 @@ TEST_CASE("cvode and closed_form agree over a 5 s closed-loop run with steps") {
 TEST_CASE("Numerical failure is a status, not an exception") {
   const RobotSpec spec = Spec();
   SECTION("a NaN command gives kNonFinite, the state freezes, the clock runs") {
-    for (const char* integrator : {"cvode", "closed_form"}) {
+    for (const char* integrator : {"cvode", "arkode_erk", "closed_form"}) {
       INFO(integrator);
       auto plant = MakeLipmPlant(spec, Options(integrator));
       plant->Reset(Start(Vec2(0.01, 0.02), Vec2(0.0, 0.0)), RandomStream());
@@ -536,8 +539,10 @@ TEST_CASE("Numerical failure is a status, not an exception") {
       CHECK(plant->GetTruth().solver == SolverStatus::kNonFinite);
     }
   }
-  SECTION("a CVODE error flag (work limit) gives kFailure") {
+  SECTION("a solver error flag (work limit) gives kFailure") {
     LipmOptions opt;
+    opt.integrator = GENERATE(as<std::string>{}, "cvode", "arkode_erk");
+    INFO(opt.integrator);
     opt.max_steps_per_segment = 1;
     opt.rtol = 1e-12;
     opt.atol = 1e-14;
@@ -576,7 +581,7 @@ TEST_CASE("The divergence guard freezes a fallen point mass") {
 TEST_CASE("Reset places the feet, clears pushes, and episodes replay bit for bit") {
   const RobotSpec spec = Spec();
   const double w = Omega(spec);
-  for (const char* integrator : {"cvode", "closed_form"}) {
+  for (const char* integrator : {"cvode", "arkode_erk", "closed_form"}) {
     INFO(integrator);
     auto plant = MakeLipmPlant(spec, Options(integrator));
     CHECK(plant->Name() == "lipm");
@@ -673,7 +678,8 @@ TEST_CASE("CVODE matches the closed form per 8 ms tick while walking, exchanges 
   // {A}, so frame-free) and given the same command; Feedback is compared in the current {A}.
   const RobotSpec spec = Spec();
   const double w = Omega(spec);
-  auto cv = MakeLipmPlant(spec, LipmOptions{});
+  const std::string integrator = GENERATE(as<std::string>{}, "cvode", "arkode_erk");
+  auto cv = MakeLipmPlant(spec, Options(integrator));
   auto cf = MakeLipmPlant(spec, Options("closed_form"));
   ControllerOptions co;
   co.kind = "open_loop";  // the paper's Section 2 walk: realistic leans and exchange timing
@@ -681,7 +687,7 @@ TEST_CASE("CVODE matches the closed form per 8 ms tick while walking, exchanges 
   const VelocityCommand v{0.0625, 0.0, 0.0};
   SteppingLaw law{w};
   const bool paper_gait = GENERATE(true, false);
-  INFO((paper_gait ? "open-loop paper gait" : "test stepping law"));
+  INFO((paper_gait ? "open-loop paper gait" : "test stepping law") << ", " << integrator);
   cv->Reset(paper_gait ? controller->NominalStart(v) : Start(Vec2(0.0, 0.01), Vec2(0.05, 0.0)),
             RandomStream());
   controller->Reset(cv->GetFeedback(), v);
