@@ -39,6 +39,13 @@ if(TARGET gaitproof)
   gaitproof_add_tests(tests_cli cli gaitproof_core)
   add_dependencies(tests_cli gaitproof)
   target_compile_definitions(tests_cli PRIVATE GAITPROOF_EXE="$<TARGET_FILE:gaitproof>")
+  if(TARGET gaitproof_report)
+    add_test(NAME "cli: smoke run against its committed baseline, report renders in a browser"
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/baseline_gate.sh $<TARGET_FILE:gaitproof>
+                     ${PROJECT_SOURCE_DIR})
+    set_tests_properties("cli: smoke run against its committed baseline, report renders in a browser"
+                         PROPERTIES LABELS "cli;report" TIMEOUT 600)
+  endif()
 endif()
 if(TARGET gaitproof_plant_gtx3)
   gaitproof_add_tests(tests_plants_gtx3 plants/gtx3 gaitproof_plant_gtx3 gaitproof_control)
