@@ -2,6 +2,8 @@
 /// Inputs and closed-form solution of the LIPM with a constant external force, shared by the
 /// plant's two integrators ("closed_form" and the CVODE right-hand side) so the model exists
 /// once (lipm_plant.h states the model).
+#include <cmath>
+
 #include "core/lipm.h"
 #include "core/types.h"
 

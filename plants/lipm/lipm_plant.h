@@ -61,9 +61,9 @@
 
 namespace gaitproof {
 
-/// Options of the LIPM plant. Defaults were chosen by measurement (bench_lipm, report in the
-/// commit log): the cheapest CVODE variant that keeps the per-segment error against the closed
-/// form below 1e-9 m for 8 ms segments.
+/// Options of the LIPM plant. The CVODE defaults were chosen by measurement (figures in
+/// tests/bench/bench_lipm.cc): the cheapest variant that keeps the per-segment error against
+/// the closed form well below 1e-9 m for 8 ms segments at walking leans.
 struct LipmOptions {
   /// "cvode": SUNDIALS CVODE (the design's integrator). "arkode_erk": SUNDIALS ARKODE explicit
   /// Dormand–Prince 5(4), which restarts at full order and so usually takes one step per 8 ms

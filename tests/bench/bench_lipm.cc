@@ -4,7 +4,32 @@
 // 20 s are restarted with Reset as a campaign would. Reported time per iteration is therefore
 // the cost per simulated second; the counters are CVODE work per simulated second.
 //
-//   ./bench_lipm --benchmark_min_time=0.5
+//   ./bench_lipm --benchmark_min_time=1
+//
+// Measured (Release, g++ 12, SUNDIALS 6.4.1, the 2-core campaign machine under load from other
+// builds; CPU time per simulated second, wall time was about 2x under that load). Per-segment
+// error: worst |CVODE − closed form restarted at each 8 ms tick| of the standing run in
+// tests/plants/lipm (walking runs: cvode 1.1e-10 m, arkode_erk 2.1e-13 m).
+//
+//   variant                                   µs/sim-s  steps/s  RHS/s   error [m]
+//   closed_form                                   18-25      125      0   (exact)
+//   cvode defaults (adams fp rtol 1e-9, reuse,     1008     1362   1824   4.7e-11
+//     nlscoef 0.5)
+//   adams fp rtol 1e-8                             1013     1312   1971   1.8e-10 (1.2e-9 at
+//                                                                          a 0.1 m lean: fails)
+//   adams fp rtol 1e-10                            1241     1623   2238   1.7e-12
+//   adams fp, no step reuse                        1088     1375   2122   4.7e-11
+//   adams fp, nlscoef 0.1 (CVODE's default)        1183     1296   2626   1.8e-11
+//   adams fp, max_order 3                           962     1368   1829   (same as defaults)
+//   adams newton/dense                             1491     1276   2118   1.6e-11
+//   bdf newton/dense (rtol 1e-9)                   2534     2753   3312   6.2e-11
+//   arkode_erk (Dormand–Prince 5(4), rtol 1e-9)     186      125   1000   7.4e-14
+//   loop with the open-loop controller: closed_form 40, cvode 1113 (28x), arkode_erk 211 (5.3x)
+//
+// Campaign arithmetic (10,000 episodes x 20 s = 2e5 simulated seconds, 2 cores): the cvode loop
+// needs about 223 CPU-s (~110 s wall), arkode_erk about 42 CPU-s (~21 s), closed_form about
+// 8 CPU-s. CVODE restarts at order 1 after every reinit and then needs ~11 steps per 8 ms tick
+// at 1e-9 m; each step costs ~0.75 µs of vector-operation overhead for four states.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
