@@ -115,6 +115,7 @@ class LipmPlant final : public Plant {
   }
 
  private:
+  // Pushes an episode may add before AddPush reallocates (AddPush is not on the hot path).
   static constexpr std::size_t kPushCapacity = 64;
 
   // g_eff = g − F_z/m: an upward push lowers the effective gravity.
