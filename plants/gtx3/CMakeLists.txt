@@ -20,3 +20,10 @@ if(GP_SIMBODY_INC)
 endif()
 target_link_libraries(gaitproof_plant_gtx3 PUBLIC gaitproof_core SimTKsimbody urdfdom::urdfdom_model
   PRIVATE gaitproof_warnings)
+
+# Exploratory trace driver (plants/gtx3/tools/README.md); not part of the tests.
+if(TARGET gaitproof_control)
+  add_executable(gtx3_trace ${CMAKE_CURRENT_SOURCE_DIR}/tools/gtx3_trace.cc)
+  target_compile_definitions(gtx3_trace PRIVATE GAITPROOF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(gtx3_trace PRIVATE gaitproof_plant_gtx3 gaitproof_control gaitproof_warnings)
+endif()

@@ -51,7 +51,8 @@ class Gtx3Plant final : public Plant {
         pg_(kin_, spec),
         est_(kin_, spec),
         imu_(spec.multibody.imu),
-        omega0_(DeriveGait(spec).C) {
+        omega0_(DeriveGait(spec).C),
+        model_feedback_(spec.multibody.estimator.feedback == "model_blend") {
     const auto& names = spec.multibody.names;
     for (const auto& n : names.right_leg_joints) servo_names_.push_back(n);
     for (const auto& n : names.left_leg_joints) servo_names_.push_back(n);
@@ -112,7 +113,16 @@ class Gtx3Plant final : public Plant {
     UpdateTruth(SolverStatus::kOk);
   }
 
-  Feedback GetFeedback() override { return est_.MakeFeedback(t_, step_count_, pg_.pivot_A()); }
+  Feedback GetFeedback() override {
+    if (!model_feedback_) return est_.MakeFeedback(t_, step_count_, pg_.pivot_A());
+    Feedback fb;
+    fb.t_s = t_;
+    fb.support = pg_.support();
+    fb.step_count = step_count_;
+    fb.com_A = pg_.com_ref_A();
+    fb.com_vel_A = pg_.com_ref_vel_A();
+    return fb;
+  }
 
   void AddPush(const Push& push) override { pushes_.push_back(push); }
 
@@ -175,7 +185,7 @@ class Gtx3Plant final : public Plant {
       return;
     }
     JointVector q_cmd = last_cmd_;
-    if (!fall_hold_) q_cmd = pg_.Tick(command, est_.com_A(), est_.com_vel_A(), dt_s);
+    if (!fall_hold_) q_cmd = pg_.Tick(command, dt_s);
     last_cmd_ = q_cmd;
     delay_.push_back({t_, q_cmd});
     SolverStatus st = SolverStatus::kOk;
@@ -200,6 +210,7 @@ class Gtx3Plant final : public Plant {
         est_.Exchange(q_enc);
         ++step_count_;
       }
+      if (!fall_hold_) pg_.Correct(est_.com_A(), est_.com_vel_A());
       const EstimatorSpec& es = spec_.multibody.estimator;
       fall_ticks_ = est_.tilt_rad() > es.fall_tilt_rad && est_.last_gyro().norm() > es.fall_rate_radps ? fall_ticks_ + 1
                                                                                                        : 0;
@@ -213,6 +224,21 @@ class Gtx3Plant final : public Plant {
   const Truth& GetTruth() const override { return truth_; }
 
   PlantCounters Counters() const override { return mb_.counters(); }
+
+  void Internals(Gtx3Internals* out) const {
+    out->pg_support = pg_.support();
+    out->com_ref_A = pg_.com_ref_A();
+    out->com_ref_vel_A = pg_.com_ref_vel_A();
+    out->pivot_A = pg_.pivot_A();
+    out->swing_ref_A = pg_.swing_ref_A();
+    out->swing_phase = pg_.swing_phase();
+    out->ik_saturated = pg_.ik_saturated();
+    out->est_com_A = est_.com_A();
+    out->est_com_vel_A = est_.com_vel_A();
+    out->est_tilt_rad = est_.tilt_rad();
+    out->est_swing_height_m = est_.swing_height_m();
+    out->fall_hold = fall_hold_;
+  }
 
  private:
   JointVector Encoders(const JointVector& q) const {
@@ -417,6 +443,7 @@ class Gtx3Plant final : public Plant {
   Estimator est_;
   ImuModel imu_;
   double omega0_;
+  bool model_feedback_;
   std::vector<std::string> servo_names_;
 
   double t_{0.0};
@@ -450,6 +477,13 @@ class Gtx3Plant final : public Plant {
 
 std::unique_ptr<Plant> MakeGtx3Plant(const RobotSpec& spec, const std::string& repo_root) {
   return std::make_unique<gtx3::Gtx3Plant>(spec, repo_root);
+}
+
+bool ReadGtx3Internals(const Plant& plant, Gtx3Internals* out) {
+  const auto* p = dynamic_cast<const gtx3::Gtx3Plant*>(&plant);
+  if (!p) return false;
+  p->Internals(out);
+  return true;
 }
 
 }  // namespace gaitproof

@@ -16,4 +16,25 @@ namespace gaitproof {
 /// relative to `repo_root`). Throws InputError for an unreadable or unsuitable URDF.
 std::unique_ptr<Plant> MakeGtx3Plant(const RobotSpec& spec, const std::string& repo_root);
 
+/// The robot-side software's internal state after the last tick, for diagnostics and the
+/// exploratory trace tool (plants/gtx3/tools). All planar quantities are in the plant's
+/// current support frame {A}.
+struct Gtx3Internals {
+  Side pg_support{Side::kRight};
+  Vec2 com_ref_A{0.0, 0.0};       ///< pattern generator's COM reference
+  Vec2 com_ref_vel_A{0.0, 0.0};
+  Vec2 pivot_A{0.0, 0.0};         ///< pivot after clamping to the sole
+  Vec2 swing_ref_A{0.0, 0.0};     ///< swing ankle reference (horizontal)
+  double swing_phase{0.0};
+  bool ik_saturated{false};
+  Vec2 est_com_A{0.0, 0.0};       ///< estimator state before the latency preview
+  Vec2 est_com_vel_A{0.0, 0.0};
+  double est_tilt_rad{0.0};
+  double est_swing_height_m{0.0};
+  bool fall_hold{false};
+};
+
+/// Copies the internals of `plant` if it is a gtx3 plant; false otherwise.
+bool ReadGtx3Internals(const Plant& plant, Gtx3Internals* out);
+
 }  // namespace gaitproof

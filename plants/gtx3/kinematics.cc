@@ -101,6 +101,37 @@ Iso3 Kinematics::FootPose(Side s, const Iso3& X_T, const JointVector& q) const {
   return X;
 }
 
+JointVector Kinematics::StaticTorques(const Iso3& X_T, const JointVector& q, Side support, const V3& grf_point,
+                                      const V3& grf_W, double g) const {
+  thread_local std::vector<Iso3> poses;
+  LinkPoses(X_T, q, &poses);
+  JointVector tau = JointVector::Zero();
+  const V3 weight(0.0, 0.0, -g);
+  for (Side s : {Side::kRight, Side::kLeft}) {
+    // Walk the leg from the foot up, accumulating the distal subtree's force and its moment
+    // about the origin; each joint then takes the moment about its own point.
+    V3 force = V3::Zero(), moment = V3::Zero();
+    if (s == support) {
+      force += grf_W;
+      moment += grf_point.cross(grf_W);
+    }
+    for (int k = kJointsPerLeg - 1; k >= 0; --k) {
+      const int si = ServoIndex(s, k);
+      const int link = model_.joints[static_cast<std::size_t>(servo_joints_[static_cast<std::size_t>(si)])].link;
+      const ModelLink& L = model_.links[static_cast<std::size_t>(link)];
+      const Iso3& X = poses[static_cast<std::size_t>(link)];
+      const V3 f = L.mass_kg * weight;
+      const V3 c = X * L.com_L;
+      force += f;
+      moment += c.cross(f);
+      const V3 p = X.translation();
+      const V3 axis = X.linear() * L.axis_L;
+      tau[si] = -axis.dot(moment - p.cross(force));
+    }
+  }
+  return tau;
+}
+
 bool Kinematics::LegIk(Side s, const Iso3& X_T, const Iso3& X_F, JointVector* q) const {
   const double A = thigh_m_, B = shank_m_;
   const V3 H = X_T * hip_point_T_[static_cast<std::size_t>(FootIndex(s))];

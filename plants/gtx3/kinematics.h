@@ -47,6 +47,13 @@ class Kinematics {
   /// X_F with the torso at X_T. Returns true when it had to saturate (reach or joint limits).
   bool LegIk(Side s, const Iso3& X_T, const Iso3& X_F, JointVector* q) const;
 
+  /// Quasi-static joint torques (servo order; the torque each servo applies to its distal
+  /// link) that hold the posture (X_T, q) with the whole ground reaction `grf_W` acting at
+  /// `grf_point` on the foot of side `support`, and gravity `g` (−z) on every link. Per
+  /// joint: τ = −axis·Σ over the distal subtree of (p − p_joint) × F.
+  JointVector StaticTorques(const Iso3& X_T, const JointVector& q, Side support, const V3& grf_point,
+                            const V3& grf_W, double g) const;
+
   double thigh_m() const { return thigh_m_; }
   double shank_m() const { return shank_m_; }
   /// Height of the ankle-axis intersection above the sole (from the foot contact spheres).

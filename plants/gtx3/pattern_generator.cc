@@ -43,7 +43,8 @@ double Quintic::Acc(double t) const {
 }
 
 PatternGenerator::PatternGenerator(const Kinematics& kin, const RobotSpec& spec)
-    : kin_(kin), p_(spec.multibody.pattern), foot_(spec.foot), omega_(DeriveGait(spec).C) {}
+    : kin_(kin), p_(spec.multibody.pattern), servo_(spec.multibody.servo), foot_(spec.foot),
+      omega_(DeriveGait(spec).C), mass_kg_(kin.model().TotalMass()), g_(spec.gravity_mps2) {}
 
 void PatternGenerator::Reset(Side support, const Vec2& com_A, const Vec2& com_vel_A, const Vec2& swing_start_A) {
   support_ = support;
@@ -98,8 +99,12 @@ JointVector PatternGenerator::PostureNow() {
   return Solve(r_, swing_ref_A(), swing_yaw_ref_rad(), z_, &torso_now_A_);
 }
 
-JointVector PatternGenerator::Tick(const StepCommand& cmd, const Vec2& com_est_A, const Vec2& com_vel_est_A,
-                                   double dt_s) {
+void PatternGenerator::Correct(const Vec2& com_est_A, const Vec2& com_vel_est_A) {
+  r_ += p_.com_correction_gain * (com_est_A - r_);
+  rd_ += p_.com_velocity_correction_gain * (com_vel_est_A - rd_);
+}
+
+JointVector PatternGenerator::Tick(const StepCommand& cmd, double dt_s) {
   // Pivot, clamped to the sole minus the margin.
   const double m = p_.zmp_sole_margin_m;
   Vec2 z = cmd.zmp_A;
@@ -107,9 +112,7 @@ JointVector PatternGenerator::Tick(const StepCommand& cmd, const Vec2& com_est_A
                 std::clamp(z.y(), foot_.y_right() + m, foot_.y_left() - m));
   zmp_saturated_ = (zc - z).norm() > 0.0;
   pivot_A_ = zc;
-  // COM reference.
-  r_ += p_.com_correction_gain * (com_est_A - r_);
-  rd_ += p_.com_correction_gain * (com_vel_est_A - rd_);
+  // COM reference (the model state; Correct() blends the estimate in after each tick).
   double rx = r_.x(), vx = rd_.x(), ry = r_.y(), vy = rd_.y();
   LipmAdvance(omega_, dt_s, zc.x(), &rx, &vx);
   LipmAdvance(omega_, dt_s, zc.y(), &ry, &vy);
@@ -144,10 +147,14 @@ JointVector PatternGenerator::Tick(const StepCommand& cmd, const Vec2& com_est_A
   }
   time_reached_ = t_rem <= 0.0;
   phase_ = in_ds ? 0.0 : std::clamp(t_lift / std::max(t_lift + t_rem, 1e-9), 0.0, 1.0);
+  // Lift bump h·64s³(1 − s)³ (peak h at s = ½), and the landing depth blended in with a
+  // smoothstep over the last touchdown_ramp_phase of the swing so that the foot does not
+  // reach the ground before the planned touchdown.
   auto lift = [&](double s) {
     if (s >= 1.0) return -p_.touchdown_depth_m;
     const double b = s * (1.0 - s);
-    return p_.lift_height_m * 64.0 * b * b * b - p_.touchdown_depth_m * s * s * s;
+    const double w = std::clamp((s - (1.0 - p_.touchdown_ramp_phase)) / p_.touchdown_ramp_phase, 0.0, 1.0);
+    return p_.lift_height_m * 64.0 * b * b * b - p_.touchdown_depth_m * w * w * (3.0 - 2.0 * w);
   };
   const double z_target = in_ds ? 0.0 : lift(phase_);
   const double dz_max = p_.lift_slew_mps * dt_s;
@@ -156,17 +163,54 @@ JointVector PatternGenerator::Tick(const StepCommand& cmd, const Vec2& com_est_A
   torso_now_A_ = torso_guess_A_;
   PostureNow();
   torso_guess_A_ = torso_now_A_;
-  // Commands for the reference `preview` seconds ahead (servo and bus lag compensation).
+  // Commands for the reference `preview` seconds ahead (bus latency and the tick's hold).
   const double pv = p_.command_preview_s;
-  double px = r_.x(), pvx = rd_.x(), py = r_.y(), pvy = rd_.y();
-  LipmAdvance(omega_, pv, zc.x(), &px, &pvx);
-  LipmAdvance(omega_, pv, zc.y(), &py, &pvy);
-  const Vec2 sw_pv = in_ds ? swing_ref_A() : Vec2(sx_.Pos(sx_.t_s + pv), sy_.Pos(sy_.t_s + pv));
-  const double yaw_pv = in_ds ? swing_yaw_ref_rad() : syaw_.Pos(syaw_.t_s + pv);
-  const double s_pv = in_ds ? 0.0 : std::clamp((t_lift + pv) / std::max(t_lift + t_rem, 1e-9), 0.0, 1.0);
-  const double z_pv = in_ds ? 0.0 : z_ + std::clamp(lift(s_pv) - z_, -dz_max * pv / dt_s, dz_max * pv / dt_s);
-  Iso3 torso_pv = torso_now_A_;
-  const JointVector q = Solve(Vec2(px, py), sw_pv, yaw_pv, z_pv, &torso_pv);
+  auto posture_at = [&](double ahead, Iso3* torso, Vec2* com) {
+    double px = r_.x(), pvx = rd_.x(), py = r_.y(), pvy = rd_.y();
+    LipmAdvance(omega_, ahead, zc.x(), &px, &pvx);
+    LipmAdvance(omega_, ahead, zc.y(), &py, &pvy);
+    *com = Vec2(px, py);
+    const Vec2 sw = in_ds ? swing_ref_A() : Vec2(sx_.Pos(sx_.t_s + ahead), sy_.Pos(sy_.t_s + ahead));
+    const double yaw = in_ds ? swing_yaw_ref_rad() : syaw_.Pos(syaw_.t_s + ahead);
+    const double s_a = in_ds ? 0.0 : std::clamp((t_lift + ahead) / std::max(t_lift + t_rem, 1e-9), 0.0, 1.0);
+    const double dz = dz_max * std::abs(ahead) / dt_s;
+    const double z_a = in_ds ? 0.0 : z_ + std::clamp(lift(s_a) - z_, -dz, dz);
+    *torso = torso_now_A_;
+    return Solve(*com, sw, yaw, z_a, torso);
+  };
+  Iso3 torso_pv;
+  Vec2 com_pv;
+  JointVector q = posture_at(pv, &torso_pv, &com_pv);
+  if (p_.torque_feedforward_gain > 0.0 || p_.dynamic_feedforward_gain > 0.0) {
+    // Inverse servo model (servo compliance compensation): each servo is commanded past the
+    // IK angle by the error its P gain needs for the expected torque: the quasi-static joint
+    // torque under the LIPM ground reaction at the pivot on the support foot and gravity on
+    // the links, plus the servo's own rotor inertia, damping and friction along the planned
+    // joint motion (central differences over one tick), plus half the backlash.
+    const V3 grf(mass_kg_ * omega_ * omega_ * (com_pv.x() - zc.x()),
+                 mass_kg_ * omega_ * omega_ * (com_pv.y() - zc.y()), mass_kg_ * g_);
+    JointVector tau =
+        p_.torque_feedforward_gain * kin_.StaticTorques(torso_pv, q, support_, V3(zc.x(), zc.y(), 0.0), grf, g_);
+    if (p_.dynamic_feedforward_gain > 0.0) {
+      const double d = dt_s;
+      Iso3 t_m, t_p;
+      Vec2 c_m, c_p;
+      const JointVector q_m = posture_at(pv - d, &t_m, &c_m);
+      const JointVector q_p = posture_at(pv + d, &t_p, &c_p);
+      const JointVector qd = (q_p - q_m) / (2.0 * d);
+      const JointVector qdd = (q_p - 2.0 * q + q_m) / (d * d);
+      for (int i = 0; i < kNumServos; ++i) {
+        tau[i] += p_.dynamic_feedforward_gain *
+                  (servo_.armature_kgm2 * qdd[i] + servo_.kd_Nms_per_rad * qd[i] +
+                   servo_.coulomb_friction_Nm * std::tanh(qd[i] / servo_.coulomb_velocity_radps));
+      }
+    }
+    const double hb = 0.5 * servo_.backlash_rad;
+    for (int i = 0; i < kNumServos; ++i) {
+      const double e = tau[i] / servo_.kp_Nm_per_rad;
+      q[i] += e + (hb > 0.0 ? hb * std::tanh(e / hb) : 0.0);
+    }
+  }
   return q;
 }
 

@@ -36,9 +36,11 @@ class PatternGenerator {
   void Reset(Side support, const Vec2& com_A, const Vec2& com_vel_A, const Vec2& swing_start_A);
 
   /// One control tick of `dt_s`: advances the references under `cmd` and returns the joint
-  /// commands (servo order) for the reference `preview` seconds ahead. `com_est_A` is the
-  /// estimate used for the k_c correction (pass the reference itself to disable it).
-  JointVector Tick(const StepCommand& cmd, const Vec2& com_est_A, const Vec2& com_vel_est_A, double dt_s);
+  /// commands (servo order) for the reference `preview` seconds ahead.
+  JointVector Tick(const StepCommand& cmd, double dt_s);
+  /// The adaptation blend of the model state towards the estimate (gtx3-software.md 3.4):
+  /// r ← r + k_c·(ĉ − r), ṙ ← ṙ + k_v·(ĉ̇ − ṙ), with k_c, k_v from the spec (per tick).
+  void Correct(const Vec2& com_est_A, const Vec2& com_vel_est_A);
 
   /// The support exchange: the swing foot becomes the support; references re-expressed.
   void Exchange();
@@ -68,8 +70,11 @@ class PatternGenerator {
 
   const Kinematics& kin_;
   PatternGeneratorSpec p_;
+  ServoSpec servo_;
   FootSpec foot_;
   double omega_{0.0};
+  double mass_kg_{0.0};
+  double g_{0.0};
   Side support_{Side::kRight};
   Vec2 r_{0, 0}, rd_{0, 0};
   Quintic sx_, sy_, syaw_;

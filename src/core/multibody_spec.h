@@ -146,17 +146,26 @@ struct IntegratorSpec {
 struct PatternGeneratorSpec {
   double com_height_m{0.245};        ///< walking-posture COM height (knees bent)
   double lift_height_m{0.025};       ///< swing-foot apex above the ground
-  double touchdown_depth_m{0.002};   ///< the swing reference ends this far below the ground
+  double touchdown_depth_m{0.002};   ///< the swing reference ends this far below the ground ...
+  double touchdown_ramp_phase{0.05}; ///< ... reached over this last fraction of the swing phase
   double ds_time_s{0.016};           ///< after an exchange the new swing foot stays down
   double min_swing_s{0.25};          ///< never touch down sooner than this after lift-off
   double freeze_s{0.04};             ///< stop re-planning the swing this close to touchdown
   double max_target_change_m{0.01};  ///< per tick, on the foothold target
   double max_yaw_change_rad{0.02};   ///< per tick, on the foothold yaw
   double lift_slew_mps{0.5};         ///< bound on the lift reference rate
-  double com_correction_gain{0.0};   ///< k_c: COM reference pulled towards the estimate per tick (0.1 diverged)
+  /// k_c, k_v: per tick, the model state (COM reference) is pulled towards the estimate by
+  /// these fractions of the position and velocity differences (gtx3-software.md 3.4).
+  double com_correction_gain{0.0};
+  double com_velocity_correction_gain{0.0};
   double zmp_sole_margin_m{0.005};   ///< the pivot is clamped to the sole minus this
   double command_preview_s{0.045};   ///< joint commands are taken this far ahead on the reference
   double knee_min_rad{0.1};          ///< IK soft stop off the straight-knee singularity
+  /// Servo compliance compensation: commands offset by gain·τ_expected/Kp (+ half backlash),
+  /// τ_expected from the model's statics under the LIPM ground reaction; 0 turns it off.
+  double torque_feedforward_gain{0.0};
+  /// ... and by gain·(J_a·q̈ + Kd·q̇ + friction)/Kp along the planned joint motion.
+  double dynamic_feedforward_gain{0.0};
   int com_iterations{4};             ///< whole-body COM fixed-point iterations per tick
   double com_iteration_gain{1.25};
   double com_tolerance_m{1.0e-4};
@@ -167,6 +176,7 @@ struct PatternGeneratorSpec {
     a.Field("com_height_m", com_height_m, Range::Positive());
     a.Field("lift_height_m", lift_height_m, Range::NonNegative());
     a.Field("touchdown_depth_m", touchdown_depth_m, Range::NonNegative());
+    a.Field("touchdown_ramp_phase", touchdown_ramp_phase, Range::OpenClosed(0.0, 1.0));
     a.Field("ds_time_s", ds_time_s, Range::Closed(0.0, 0.2));
     a.Field("min_swing_s", min_swing_s, Range::NonNegative());
     a.Field("freeze_s", freeze_s, Range::NonNegative());
@@ -174,9 +184,12 @@ struct PatternGeneratorSpec {
     a.Field("max_yaw_change_rad", max_yaw_change_rad, Range::Positive());
     a.Field("lift_slew_mps", lift_slew_mps, Range::Positive());
     a.Field("com_correction_gain", com_correction_gain, Range::Closed(0.0, 1.0));
+    a.Field("com_velocity_correction_gain", com_velocity_correction_gain, Range::Closed(0.0, 1.0));
     a.Field("zmp_sole_margin_m", zmp_sole_margin_m, Range::NonNegative());
     a.Field("command_preview_s", command_preview_s, Range::Closed(0.0, 0.2));
     a.Field("knee_min_rad", knee_min_rad, Range::Closed(0.0, 1.0));
+    a.Field("torque_feedforward_gain", torque_feedforward_gain, Range::Closed(0.0, 1.5));
+    a.Field("dynamic_feedforward_gain", dynamic_feedforward_gain, Range::Closed(0.0, 1.5));
     a.Field("com_iterations", com_iterations, Range::Closed(0, 20));
     a.Field("com_iteration_gain", com_iteration_gain, Range::Open(0.0, 2.0));
     a.Field("com_tolerance_m", com_tolerance_m, Range::Positive());
@@ -194,7 +207,11 @@ struct EstimatorSpec {
   double touchdown_height_m{0.003};    ///< swing ankle this close to the support ankle height ⇒ down
   double min_swing_phase{0.6};         ///< exchange accepted only past this swing phase
   double lock_separation_m{0.005};     ///< re-arm the detector after the feet separate this much
-  double preview_s{0.02};              ///< feedback forward-predicted by this latency
+  double preview_s{0.02};              ///< feedback forward-predicted by this latency (estimate only)
+  /// What the Feedback reports: "estimate" (the Kalman filter, forward-predicted by
+  /// preview_s) or "model_blend" (the pattern generator's model state after the adaptation
+  /// blend towards the estimate, the state the joint commands realise; gtx3-software.md 3.4).
+  std::string feedback{"estimate"};
   double fall_tilt_rad{0.52};          ///< robot-side fall detector: tilt above this ...
   double fall_rate_radps{1.0};         ///< ... and |gyro| above this ...
   int fall_ticks{3};                   ///< ... for this many ticks ⇒ servos hold
@@ -210,6 +227,7 @@ struct EstimatorSpec {
     a.Field("min_swing_phase", min_swing_phase, Range::Closed(0.0, 1.0));
     a.Field("lock_separation_m", lock_separation_m, Range::NonNegative());
     a.Field("preview_s", preview_s, Range::Closed(0.0, 0.2));
+    a.Choice("feedback", feedback, {"estimate", "model_blend"});
     a.Field("fall_tilt_rad", fall_tilt_rad, Range::Positive());
     a.Field("fall_rate_radps", fall_rate_radps, Range::NonNegative());
     a.Field("fall_ticks", fall_ticks, Range::Closed(1, 1000));
