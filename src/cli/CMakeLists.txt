@@ -1,4 +1,5 @@
-# The gaitproof command line.
+# The gaitproof command line. MPI is optional: with it, `mpirun -np R gaitproof run ...` splits
+# a campaign over R ranks; without it, such a launch is refused (use --shard K/N instead).
 if(NOT TARGET gaitproof_engine)
   return()
 endif()
@@ -7,4 +8,13 @@ target_link_libraries(gaitproof PRIVATE gaitproof_engine CLI11::CLI11 gaitproof_
 if(TARGET gaitproof_report AND EXISTS ${PROJECT_SOURCE_DIR}/src/report/commands.h)
   target_link_libraries(gaitproof PRIVATE gaitproof_report)
   target_compile_definitions(gaitproof PRIVATE GAITPROOF_HAVE_REPORT=1)
+endif()
+option(GAITPROOF_WITH_MPI "Build MPI support into the command line when MPI is found" ON)
+if(GAITPROOF_WITH_MPI AND TARGET MPI::MPI_CXX)
+  target_link_libraries(gaitproof PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(gaitproof PRIVATE GAITPROOF_HAVE_MPI=1
+    GAITPROOF_MPI_VERSION="MPI standard ${MPI_CXX_VERSION}")
+  message(STATUS "gaitproof: MPI support on (MPI ${MPI_CXX_VERSION})")
+else()
+  message(STATUS "gaitproof: MPI support off")
 endif()

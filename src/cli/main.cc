@@ -2,21 +2,32 @@
 // plants, in seeded Monte Carlo campaigns watched by runtime monitors.
 //
 // Exit codes: 0 success, 1 a verdict failed where a command judges, 2 bad input or usage,
-// 3 a runtime failure.
+// 3 a runtime failure, 130 a run interrupted by SIGINT/SIGTERM (its finished episodes are
+// committed; `run ... --resume` continues it).
 #include <CLI/CLI.hpp>
 
+#include <signal.h>
+#include <unistd.h>
+
+#include <atomic>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <string>
+#include <thread>
 
 #include "core/error.h"
 #include "engine/campaign.h"
 #include "engine/episode.h"
+#include "engine/faults.h"
 #include "engine/runner.h"
 #include "store/store.h"
 #ifdef GAITPROOF_HAVE_REPORT
 #include "report/commands.h"
+#endif
+#ifdef GAITPROOF_HAVE_MPI
+#include <mpi.h>
 #endif
 
 namespace gp = gaitproof;
@@ -45,33 +56,313 @@ gp::EpisodeResult ReplayEpisode(const std::string& db_path, std::int64_t index, 
   return runner.Run(index, trace);
 }
 
-int CmdRun(const std::string& campaign_file, std::string out_dir, int threads,
-           std::int64_t episodes, std::int64_t seed, bool quiet) {
-  gp::Campaign c = gp::LoadCampaign(campaign_file);
-  if (episodes > 0) c.episodes = episodes;
-  if (seed >= 0) c.seed = static_cast<std::uint64_t>(seed);
-  if (out_dir.empty()) out_dir = (fs::path("reports") / "out" / c.name).string();
-  const std::string db = (fs::path(out_dir) / "results.db").string();
-  if (fs::exists(db))
-    throw gp::InputError(db + ": a results database already exists; choose another --out or remove it");
-  fs::create_directories(out_dir);
-  gp::RunOptions opt;
-  opt.db_path = db;
-  opt.threads = threads;
-  opt.progress = !quiet;
-  const gp::RunSummary s = gp::RunCampaign(c, opt);
-  {
-    auto store = gp::ResultStore::Open(db, false);
-    store->MarkComplete();
-#ifdef GAITPROOF_HAVE_REPORT
-    gp::WriteSummaryFiles(*store, out_dir);
-#endif
-  }
-  std::printf("%s: %lld episodes, %lld falls (survival %.2f %%), %lld solver failures, %.1f s wall\n",
-              c.name.c_str(), static_cast<long long>(s.episodes), static_cast<long long>(s.falls),
-              s.episodes ? 100.0 * static_cast<double>(s.episodes - s.falls) / static_cast<double>(s.episodes) : 0.0,
-              static_cast<long long>(s.failures), s.wall_time_s);
+constexpr int kExitInterrupted = 130;
+
+// Set by SIGINT/SIGTERM during `run`; a second signal kills at once (SA_RESETHAND).
+std::atomic<bool> g_stop{false};
+static_assert(std::atomic<bool>::is_always_lock_free, "the signal handler needs a lock-free flag");
+
+extern "C" void OnStopSignal(int) {
+  g_stop.store(true);
+  const char msg[] = "\ngaitproof: stopping: finishing the episodes in flight (signal again to kill)\n";
+  const ssize_t ignored = write(STDERR_FILENO, msg, sizeof msg - 1);
+  (void)ignored;
+}
+
+void InstallStopHandlers() {
+  struct sigaction sa {};
+  sa.sa_handler = OnStopSignal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESETHAND;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+struct RunArgs {
+  std::string campaign_file, out_dir, shard;
+  int threads{0};
+  std::int64_t episodes{0}, seed{-1};
+  bool quiet{false}, resume{false};
+};
+
+/// The command that continues an interrupted run.
+std::string ResumeCommand(const RunArgs& a, const std::string& out_dir) {
+  std::string cmd = "gaitproof run " + a.campaign_file + " --out " + out_dir + " --resume";
+  if (!a.shard.empty()) cmd += " --shard " + a.shard;
+  if (a.episodes > 0) cmd += " --episodes " + std::to_string(a.episodes);
+  if (a.seed >= 0) cmd += " --seed " + std::to_string(a.seed);
+  if (a.threads > 0) cmd += " --threads " + std::to_string(a.threads);
+  return cmd;
+}
+
+/// The number of processes of the MPI job this process belongs to (1 outside one).
+int MpiWorldSizeFromEnv() {
+  for (const char* var : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"})
+    if (const char* v = std::getenv(var)) return std::max(1, std::atoi(v));
+  return 1;
+}
+
+int MpiRankFromEnv() {
+  for (const char* var : {"OMPI_COMM_WORLD_RANK", "PMI_RANK", "PMIX_RANK"})
+    if (const char* v = std::getenv(var)) return std::atoi(v);
+  return 0;
+}
+
+int LocalProcessesFromEnv() {
+  if (const char* v = std::getenv("OMPI_COMM_WORLD_LOCAL_SIZE")) return std::max(1, std::atoi(v));
+  return MpiWorldSizeFromEnv();
+}
+
+/// Prints the warning line for every fault that never took effect; returns their number.
+std::size_t WarnIneffective(const nlohmann::json& coverage) {
+  if (!coverage.is_object()) return 0;
+  const auto& bad = coverage["ineffective"];
+  for (const auto& key : bad)
+    std::fprintf(stderr, "WARNING: fault %s never took effect in any of %lld episodes (no signal changed); "
+                         "recorded in run_info.fault_coverage.ineffective\n",
+                 key.get<std::string>().c_str(), static_cast<long long>(coverage["episodes"].get<std::int64_t>()));
+  return bad.size();
+}
+
+void PrintSummary(const std::string& name, const std::string& db, const gp::StoreTotals& t, double wall_s) {
+  std::printf("%s: %lld episodes, %lld falls (survival %.2f %%), %lld solver failures, %lld timeouts, %.1f s wall\n",
+              name.c_str(), static_cast<long long>(t.episodes), static_cast<long long>(t.falls),
+              t.episodes ? 100.0 * static_cast<double>(t.episodes - t.falls) / static_cast<double>(t.episodes) : 0.0,
+              static_cast<long long>(t.not_ok - t.timeouts), static_cast<long long>(t.timeouts), wall_s);
   std::printf("results: %s\n", db.c_str());
+  std::fflush(stdout);
+}
+
+nlohmann::json CliProvenance() {
+  nlohmann::json p;
+  p["cli11"] = CLI11_VERSION;
+#ifdef GAITPROOF_HAVE_MPI
+  p["mpi_build"] = GAITPROOF_MPI_VERSION;
+#else
+  p["mpi_build"] = "not built";
+#endif
+  return p;
+}
+
+/// Writes the summary files of a complete whole-campaign database.
+void FinishOutputs(const std::string& db, const std::string& out_dir) {
+#ifdef GAITPROOF_HAVE_REPORT
+  auto store = gp::ResultStore::Open(db, false);
+  gp::WriteSummaryFiles(*store, out_dir);
+#else
+  (void)db;
+  (void)out_dir;
+#endif
+}
+
+/// Merges shard databases into `out_db`, recording the campaign's fault coverage in it.
+nlohmann::json MergeInto(const std::string& out_db, const std::vector<std::string>& shards) {
+  nlohmann::json coverage;
+  gp::ResultStore::Merge(out_db, shards, [&](gp::ResultStore& store) {
+    const gp::Manifest m = store.ReadManifest();
+    const gp::Campaign c = gp::LoadResolvedCampaign(m.config, out_db + " (manifest)");
+    coverage = gp::RecordFaultCoverage(c, store);
+  });
+  return coverage;
+}
+
+/// One process's part of `run` (the whole campaign, a --shard, or an MPI rank's shard).
+struct LocalRun {
+  int code{kExitOk};
+  std::string error;
+  gp::RunSummary summary;
+};
+
+LocalRun RunLocal(const gp::Campaign& c, const gp::RunOptions& opt) {
+  LocalRun r;
+  try {
+    r.summary = gp::RunCampaign(c, opt);
+    if (r.summary.interrupted) r.code = kExitInterrupted;
+  } catch (const gp::InputError& e) {
+    r.code = kExitInput;
+    r.error = std::string("error: ") + e.what();
+  } catch (const std::exception& e) {
+    r.code = kExitRuntime;
+    r.error = std::string("runtime failure: ") + e.what();
+  }
+  return r;
+}
+
+int CmdRun(const RunArgs& a) {
+  gp::Campaign c = gp::LoadCampaign(a.campaign_file);
+  if (a.episodes > 0) c.episodes = a.episodes;
+  if (a.seed >= 0) c.seed = static_cast<std::uint64_t>(a.seed);
+  const std::string out_dir = a.out_dir.empty() ? (fs::path("reports") / "out" / c.name).string() : a.out_dir;
+  const int world = MpiWorldSizeFromEnv();
+  gp::ShardSpec shard;
+  if (!a.shard.empty()) shard = gp::ShardSpec::Parse(a.shard, "--shard");
+  if (world > 1 && !a.shard.empty())
+    throw gp::InputError("--shard " + a.shard + " under mpirun: the ranks already split the campaign; drop --shard");
+#ifndef GAITPROOF_HAVE_MPI
+  if (world > 1)
+    throw gp::InputError("launched as one of " + std::to_string(world) +
+                         " MPI processes, but this gaitproof was built without MPI: every process would "
+                         "run the whole campaign (rebuild with libopenmpi-dev, or use --shard K/N)");
+#endif
+  const std::string db = (fs::path(out_dir) / "results.db").string();
+  const std::string shard_db =
+      (fs::path(out_dir) / ("shard-" + std::to_string(shard.k) + "-of-" + std::to_string(shard.n) + ".db")).string();
+  const std::string my_db = shard.n > 1 ? shard_db : db;
+  if (world == 1 && !a.resume && fs::exists(my_db))
+    throw gp::InputError(my_db + ": a results database already exists; choose another --out, remove it, or continue it with --resume");
+
+  gp::RunOptions opt;
+  opt.threads = a.threads;
+  opt.progress = !a.quiet;
+  opt.resume = a.resume;
+  opt.stop = &g_stop;
+  opt.extra_provenance = CliProvenance();
+
+  if (world == 1) {
+    fs::create_directories(out_dir);
+    opt.db_path = my_db;
+    opt.shard = shard;
+    InstallStopHandlers();
+    const LocalRun r = RunLocal(c, opt);
+    if (!r.error.empty()) std::fprintf(stderr, "%s\n", r.error.c_str());
+    if (r.code != kExitOk && r.code != kExitInterrupted) return r.code;
+    auto store = gp::ResultStore::Open(my_db, true);
+    PrintSummary(c.name + (shard.n > 1 ? " shard " + a.shard : std::string()), my_db, store->Totals(), r.summary.wall_time_s);
+    store.reset();
+    if (r.code == kExitInterrupted) {
+      std::fprintf(stderr, "interrupted: %lld of %lld episodes stored in %s; continue with:\n  %s\n",
+                   static_cast<long long>(r.summary.episodes), static_cast<long long>(r.summary.expected),
+                   my_db.c_str(), ResumeCommand(a, out_dir).c_str());
+      return kExitInterrupted;
+    }
+    WarnIneffective(r.summary.fault_coverage);
+    if (shard.n == 1) FinishOutputs(db, out_dir);
+    return kExitOk;
+  }
+
+#ifdef GAITPROOF_HAVE_MPI
+  // Under mpirun: rank r runs shard r of R into its own database under out/shards/, and rank 0
+  // merges them into out/results.db once every rank has finished (the same code path and the
+  // same completeness check as --shard and `merge`; no results travel over MPI).
+  if (fs::exists(db)) {
+    auto store = gp::ResultStore::Open(db, true);
+    const gp::Manifest m = store->ReadManifest();
+    if (!a.resume)
+      throw gp::InputError(db + ": a results database already exists; choose another --out, remove it, or continue it with --resume");
+    if (m.config_hash != gp::ConfigHash(c))
+      throw gp::InputError(db + ": cannot resume: the database holds config hash " + m.config_hash +
+                           ", the campaign given now hashes to " + gp::ConfigHash(c));
+    if (!store->IsComplete())
+      throw gp::InputError(db + ": a partial single-process run; continue it without mpirun");
+    if (MpiRankFromEnv() == 0) PrintSummary(c.name, db, store->Totals(), 0.0);
+    return kExitOk;
+  }
+  int provided = 0;
+  MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
+  int rank = 0, size = 1;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  char lib[MPI_MAX_LIBRARY_VERSION_STRING];
+  int lib_len = 0;
+  MPI_Get_library_version(lib, &lib_len);
+  std::string lib_version(lib, static_cast<std::size_t>(lib_len));
+  while (!lib_version.empty() && (lib_version.back() == '\n' || lib_version.back() == '\0')) lib_version.pop_back();
+  opt.extra_provenance["mpi_runtime"] = lib_version;
+  opt.extra_provenance["mpi_ranks"] = size;
+
+  const fs::path shard_dir = fs::path(out_dir) / "shards";
+  opt.shard = {rank, size};
+  opt.db_path = (shard_dir / ("rank-" + std::to_string(rank) + "-of-" + std::to_string(size) + ".db")).string();
+  if (a.threads == 0) {
+    const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    opt.threads = std::max(1, hw / LocalProcessesFromEnv());
+  }
+  opt.progress = !a.quiet && rank == 0;
+  opt.progress_label = "rank 0/" + std::to_string(size) + ": ";
+  LocalRun r;
+  try {
+    fs::create_directories(shard_dir);
+  } catch (const std::exception& e) {
+    r.code = kExitRuntime;
+    r.error = std::string("runtime failure: ") + e.what();
+  }
+  if (r.code == kExitOk) {
+    InstallStopHandlers();
+    r = RunLocal(c, opt);
+  }
+  if (!r.error.empty()) std::fprintf(stderr, "rank %d: %s\n", rank, r.error.c_str());
+  int worst = 0;
+  MPI_Allreduce(&r.code, &worst, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  int merged = worst;
+  nlohmann::json coverage;
+  if (worst == kExitOk && rank == 0) {
+    std::vector<std::string> shards;
+    for (int k = 0; k < size; ++k)
+      shards.push_back((shard_dir / ("rank-" + std::to_string(k) + "-of-" + std::to_string(size) + ".db")).string());
+    try {
+      coverage = MergeInto(db, shards);
+      for (const auto& s : shards) {
+        fs::remove(s);
+        fs::remove(s + "-wal");
+        fs::remove(s + "-shm");
+      }
+      fs::remove(shard_dir);  // only if empty
+    } catch (const gp::InputError& e) {
+      std::fprintf(stderr, "error: %s\n", e.what());
+      merged = kExitInput;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "runtime failure: %s\n", e.what());
+      merged = kExitRuntime;
+    }
+  }
+  MPI_Bcast(&merged, 1, MPI_INT, 0, MPI_COMM_WORLD);
+  MPI_Finalize();
+  if (rank != 0) return merged;
+  if (worst == kExitInterrupted) {
+    std::fprintf(stderr, "interrupted: the ranks' finished episodes are stored under %s; continue with:\n  mpirun -np %d %s\n",
+                 shard_dir.string().c_str(), size, ResumeCommand(a, out_dir).c_str());
+    return kExitInterrupted;
+  }
+  if (merged != kExitOk) return merged;
+  {
+    auto store = gp::ResultStore::Open(db, true);
+    PrintSummary(c.name + " (" + std::to_string(size) + " MPI ranks)", db, store->Totals(), r.summary.wall_time_s);
+  }
+  WarnIneffective(coverage);
+  FinishOutputs(db, out_dir);
+  return kExitOk;
+#else
+  return kExitInput;  // unreachable: refused above
+#endif
+}
+
+int CmdMerge(const std::string& out_db, const std::vector<std::string>& shards) {
+  const nlohmann::json coverage = MergeInto(out_db, shards);
+  auto store = gp::ResultStore::Open(out_db, true);
+  PrintSummary(store->ReadManifest().campaign_name + " (merged from " + std::to_string(shards.size()) + " shards)",
+               out_db, store->Totals(), 0.0);
+  store.reset();
+  WarnIneffective(coverage);
+  FinishOutputs(out_db, fs::path(out_db).parent_path().empty() ? std::string(".") : fs::path(out_db).parent_path().string());
+  return kExitOk;
+}
+
+int CmdStatus(const std::string& db_path) {
+  auto store = gp::ResultStore::Open(db_path, true);
+  const gp::Manifest m = store->ReadManifest();
+  const auto shard = store->GetInfo("shard");
+  gp::ShardSpec s;
+  if (shard) s = {(*shard)["k"].get<std::int64_t>(), (*shard)["n"].get<std::int64_t>()};
+  const gp::StoreTotals t = store->Totals();
+  std::printf("%s: campaign '%s', config hash %s\n", db_path.c_str(), m.campaign_name.c_str(), m.config_hash.c_str());
+  std::printf("episodes: %lld of %lld stored%s, %s\n", static_cast<long long>(t.episodes),
+              static_cast<long long>(s.Size(m.episodes)),
+              shard ? (" (shard " + std::to_string(s.k) + "/" + std::to_string(s.n) + ")").c_str() : "",
+              store->IsComplete() ? "complete" : "incomplete");
+  std::printf("falls: %lld, not ok: %lld (timeouts %lld)\n", static_cast<long long>(t.falls),
+              static_cast<long long>(t.not_ok), static_cast<long long>(t.timeouts));
+  if (const auto cov = store->GetInfo("fault_coverage"))
+    for (const auto& k : (*cov)["ineffective"]) std::printf("ineffective fault: %s\n", k.get<std::string>().c_str());
   return kExitOk;
 }
 
@@ -118,19 +409,41 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   int exit_code = kExitOk;
 
-  std::string campaign_file, out_dir, db_path, trace_file;
-  int threads = 0;
-  std::int64_t episodes = 0, seed = -1, episode = -1;
-  bool quiet = false;
+  std::string campaign_file, db_path, trace_file, merge_out;
+  std::vector<std::string> merge_inputs;
+  RunArgs ra;
+  std::int64_t episode = -1;
 
   auto* run = app.add_subcommand("run", "run a campaign and write its results database and summary");
-  run->add_option("campaign", campaign_file, "campaign file (YAML)")->required();
-  run->add_option("--out", out_dir, "output folder (default reports/out/<campaign name>/)");
-  run->add_option("--threads", threads, "worker threads (default: all cores)")->check(CLI::Range(1, 1024));
-  run->add_option("--episodes", episodes, "override the campaign's episode count")->check(CLI::Range(std::int64_t{1}, std::int64_t{1000000000000}));
-  run->add_option("--seed", seed, "override the campaign's seed")->check(CLI::Range(std::int64_t{0}, std::int64_t{9007199254740992}));
-  run->add_flag("--quiet", quiet, "no progress output");
-  run->callback([&] { exit_code = CmdRun(campaign_file, out_dir, threads, episodes, seed, quiet); });
+  run->footer(
+      "Exit codes: 0 done, 2 bad input (nothing written), 3 runtime failure, 130 interrupted by\n"
+      "SIGINT/SIGTERM: the episodes in flight finish and are committed, and the resume command is\n"
+      "printed. --resume continues a run (killed, even by SIGKILL, or interrupted): only the absent\n"
+      "episodes run; a database of another config hash is refused, naming both hashes.\n"
+      "--shard K/N runs the episodes i with i mod N == K (0 <= K < N) into OUT/shard-K-of-N.db;\n"
+      "`gaitproof merge OUT/results.db OUT/shard-*.db` joins them. Under `mpirun -np R` the R ranks\n"
+      "split the campaign the same way and rank 0 merges into OUT/results.db.\n"
+      "A fault that never took effect in any episode prints a WARNING line (exit code unchanged)\n"
+      "and is listed in the database's run_info 'fault_coverage' entry, key 'ineffective'.");
+  run->add_option("campaign", ra.campaign_file, "campaign file (YAML)")->required();
+  run->add_option("--out", ra.out_dir, "output folder (default reports/out/<campaign name>/)");
+  run->add_option("--threads", ra.threads, "worker threads (default: all cores, shared among MPI ranks)")->check(CLI::Range(1, 1024));
+  run->add_option("--episodes", ra.episodes, "override the campaign's episode count")->check(CLI::Range(std::int64_t{1}, std::int64_t{1000000000000}));
+  run->add_option("--seed", ra.seed, "override the campaign's seed")->check(CLI::Range(std::int64_t{0}, std::int64_t{9007199254740992}));
+  run->add_option("--shard", ra.shard, "run only shard K of N (K/N, 0 <= K < N, strided: i mod N == K)");
+  run->add_flag("--resume", ra.resume, "continue the run stored in --out (start it if absent)");
+  run->add_flag("--quiet", ra.quiet, "no progress output");
+  run->callback([&] { exit_code = CmdRun(ra); });
+
+  auto* merge = app.add_subcommand("merge", "join shard databases into one, checking every episode is present exactly once");
+  merge->footer("Refuses (exit 2, writing nothing) shards of different config hashes, a missing index or a doubled one.");
+  merge->add_option("out", merge_out, "merged results database to write (must not exist)")->required();
+  merge->add_option("shards", merge_inputs, "shard databases")->required();
+  merge->callback([&] { exit_code = CmdMerge(merge_out, merge_inputs); });
+
+  auto* status = app.add_subcommand("status", "how far a (possibly running) results database is");
+  status->add_option("db", db_path, "results database")->required();
+  status->callback([&] { exit_code = CmdStatus(db_path); });
 
   auto* replay = app.add_subcommand("replay", "re-run one episode alone, check it reproduces its row, write its trace");
   replay->add_option("db", db_path, "results database")->required();

@@ -8,11 +8,18 @@ endif()
 add_library(gaitproof_engine STATIC ${GP_ENGINE_SOURCES})
 target_link_libraries(gaitproof_engine PUBLIC gaitproof_core gaitproof_control gaitproof_store
   gaitproof_plant_lipm gaitproof_monitors Threads::Threads SUNDIALS::cvode PRIVATE gaitproof_warnings)
+string(TOUPPER "${CMAKE_BUILD_TYPE}" GP_BUILD_TYPE_UPPER)
 target_compile_definitions(gaitproof_engine PRIVATE
   GAITPROOF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GAITPROOF_GIT_DESCRIBE="${GAITPROOF_GIT_DESCRIBE}"
-  GAITPROOF_CXX_FLAGS="${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_RELEASE}")
+  GAITPROOF_CXX_FLAGS="${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${GP_BUILD_TYPE_UPPER}}"
+  GAITPROOF_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
+  GAITPROOF_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
+  GAITPROOF_YAML_CPP_VERSION="${yaml-cpp_VERSION}"
+  GAITPROOF_SIMBODY_VERSION="$<IF:$<BOOL:${Simbody_FOUND}>,${Simbody_VERSION},not found>"
+  GAITPROOF_URDFDOM_VERSION="$<IF:$<BOOL:${urdfdom_FOUND}>,${urdfdom_VERSION},not found>"
+  GAITPROOF_BOOST_VERSION="${Boost_VERSION}")
 if(TARGET gaitproof_plant_gtx3 AND EXISTS ${PROJECT_SOURCE_DIR}/plants/gtx3/gtx3_plant.h)
   target_link_libraries(gaitproof_engine PUBLIC gaitproof_plant_gtx3)
-  target_compile_definitions(gaitproof_engine PRIVATE GAITPROOF_HAVE_GTX3=1)
+  target_compile_definitions(gaitproof_engine PRIVATE GAITPROOF_HAVE_GTX3=1 GAITPROOF_GTX3_BUILT=1)
 endif()

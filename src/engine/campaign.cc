@@ -5,6 +5,7 @@
 #include <cmath>
 #include <set>
 
+#include "engine/faults.h"
 #include "engine/plants.h"
 
 namespace gaitproof {
@@ -96,6 +97,44 @@ nlohmann::json Distribution::ToJson() const {
 }
 
 // ---------------------------------------------------------------------------------------------
+// VectorDistribution
+
+std::vector<double> VectorDistribution::Sample(RandomStream& rng, std::size_t n) const {
+  std::vector<double> out;
+  if (broadcast) {
+    out.assign(n, components.front().Sample(rng));
+  } else {
+    for (const auto& d : components) out.push_back(d.Sample(rng));
+  }
+  return out;
+}
+
+void VectorDistribution::Load(const ConfigNode& n) {
+  components.clear();
+  if (n.IsSequence()) {
+    if (n.node().size() == 0) n.Fail("expected a non-empty list of distributions");
+    broadcast = false;
+    for (std::size_t i = 0; i < n.node().size(); ++i) {
+      Distribution d;
+      d.Load(n.Element(i));
+      components.push_back(d);
+    }
+    return;
+  }
+  broadcast = true;
+  Distribution d;
+  d.Load(n);
+  components.push_back(d);
+}
+
+nlohmann::json VectorDistribution::ToJson() const {
+  if (broadcast) return components.front().ToJson();
+  nlohmann::json a = nlohmann::json::array();
+  for (const auto& d : components) a.push_back(d.ToJson());
+  return a;
+}
+
+// ---------------------------------------------------------------------------------------------
 // References to other files
 
 void RobotRef::Load(const ConfigNode& n) {
@@ -159,27 +198,8 @@ void ValidateCampaign(const Campaign& c, const std::string& origin) {
   }
   if (!(c.controller.period_s < c.duration_s)) Fail(origin, "controller.period_s", "expected less than duration_s");
 
-  const std::vector<std::string> channels = PlantChannels(c);
-  for (std::size_t i = 0; i < c.faults.size(); ++i) {
-    const FaultSpec& f = c.faults[i];
-    const std::string key = "faults[" + std::to_string(i) + "]";
-    if (std::find(channels.begin(), channels.end(), f.channel) == channels.end()) {
-      std::string list;
-      for (const auto& ch : channels) list += (list.empty() ? "" : ", ") + ch;
-      Fail(origin, key + ".channel",
-           "plant '" + c.plant + "' has no fault channel '" + f.channel + "' (it declares: " + list + ")");
-    }
-    const TriggerSpec& t = f.trigger;
-    if (t.at_s.has_value() == (t.every != "none"))
-      Fail(origin, key + ".trigger", "expected exactly one of at_s or every");
-    if (t.every == "period" && !(t.period_s > 0.0))
-      Fail(origin, key + ".trigger.period_s", "expected a positive period with every: period");
-    if (!(t.until_s > t.from_s)) Fail(origin, key + ".trigger.until_s", "expected until_s > from_s");
-    if (f.channel.rfind("push.", 0) == 0) {
-      if (!(f.duration_s.Min() > 0.0))
-        Fail(origin, key + ".duration_s", "expected a positive pulse duration");
-    }
-  }
+  if (c.episode_timeout_s < 0) Fail(origin, "episode_timeout_s", "expected >= 0 (0: no budget)");
+  ValidateFaults(c, origin);
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 #include "core/random.h"
 #include "core/requirements.h"
 #include "core/robot_spec.h"
+#include "engine/plants.h"
 #include "plants/lipm/lipm_plant.h"
 
 namespace gaitproof {
@@ -52,18 +53,63 @@ struct Vec3Distribution {
   }
 };
 
-/// When a fault acts. Exactly one of `at_s` or `every` (≠ "none") is given.
-///   at_s: once, at that time.
+/// A vector of distributions, one per component of a channel:
+///   0.01 | {uniform: [a, b]} | ...          one draw, used for every component
+///   [0.01, {normal: {...}}, 0, 0]          one distribution per component (length = channel's)
+struct VectorDistribution {
+  std::vector<Distribution> components;
+  bool broadcast{true};
+
+  static VectorDistribution Fixed(double v) {
+    VectorDistribution d;
+    d.components = {Distribution::Fixed(v)};
+    return d;
+  }
+  /// `n` values (n = the channel's dimension; ignored for a per-component list).
+  std::vector<double> Sample(RandomStream& rng, std::size_t n) const;
+  void Load(const ConfigNode& n);
+  nlohmann::json ToJson() const;
+};
+
+/// Writes `key` only when `value` differs from `def` (loading always reads it). Fields added
+/// after the first campaign format use it, so campaigns that do not use them keep their
+/// resolved JSON and config hash.
+template <class A, class T>
+void FieldUnlessDefault(A& a, const char* key, T& value, const T& def, const Range& range = Range::Any()) {
+  if constexpr (A::kLoading) {
+    a.Field(key, value, range);
+  } else {
+    if (ToJson(value) != ToJson(def)) a.Field(key, value, range);
+  }
+}
+
+/// When a fault acts.
+///
+/// Pushes (push.* channels) are events. Exactly one of:
+///   at_s: once, at that time;
 ///   every: gait_cycle — at the start of each gait cycle of two steps (the support exchanges
 ///          that begin a right-support step), from from_s on;
 ///          step — at every support exchange from from_s on;
-///          period — every period_s seconds from from_s on.
+///          period — every period_s seconds from from_s on;
+///   gait state (step / support / phase): once each time the gait state enters the condition
+///          (e.g. {step: 3, phase: [0.25, 1]} pushes once, a quarter into step 3).
+/// Every other channel is a gate: the fault acts while t ∈ [from_s, until_s) (at_s is a
+/// synonym of from_s for them) and the gait state meets step / support / phase.
+///   step: K — during step K only (K support exchanges since the start);
+///   support: any | single | double | left | right — support state (truth: both feet in
+///          contact is double support; the LIPM's exchange is instantaneous, so it never is);
+///   phase: [lo, hi] — time since the last exchange over the nominal step time, in [lo, hi).
 struct TriggerSpec {
   std::optional<double> at_s;
   std::string every{"none"};
   double period_s{0.0};
   double from_s{0.0};
   double until_s{std::numeric_limits<double>::infinity()};
+  std::optional<std::int64_t> step;
+  std::string support{"any"};
+  std::vector<double> phase;  ///< empty: any phase
+
+  bool HasGaitCondition() const { return step.has_value() || support != "any" || !phase.empty(); }
 
   template <class A>
   void Visit(A& a) {
@@ -76,22 +122,84 @@ struct TriggerSpec {
     if (std::isfinite(until_s)) u = until_s;
     a.Field("until_s", u, Range::NonNegative());
     if constexpr (A::kLoading) until_s = u ? *u : std::numeric_limits<double>::infinity();
+    FieldUnlessDefault(a, "step", step, std::optional<std::int64_t>{}, Range::NonNegative());
+    if constexpr (A::kLoading) {
+      a.Choice("support", support, {"any", "single", "double", "left", "right"});
+    } else if (support != "any") {
+      a.Choice("support", support, {});
+    }
+    FieldUnlessDefault(a, "phase", phase, std::vector<double>{}, Range::Closed(0.0, 10.0));
   }
 };
 
-/// One fault of the campaign, addressed to a channel the plant declares.
+/// One fault of the campaign, addressed to a channel the plant or the engine declares.
+///
+/// `type` and its parameters (each a distribution, drawn once per episode from the stream
+/// (seed, episode, "fault/<i>/params")):
+///   push (push.*)       force_N {x, y, z} [N], or magnitude_N (or impulse_Ns) with
+///                       direction_deg (azimuth in {W}, 0 = +x, 90 = +y) and elevation_deg;
+///                       duration_s [s]; profile rect (constant force) or half_sine (peak
+///                       magnitude, impulse = peak·duration·2/π, applied as 8 constant pieces)
+///   off (= dropout)     the signal reads zero
+///   stuck               the signal holds its last value before the fault
+///   bias                signal + offset            (offset: per component, channel units)
+///   scale               signal · factor            (factor: per component)
+///   noise               signal + N(0, std²) per sample, own stream (std: per component)
+///   delay               the signal as it was delay_s [s] earlier
+///   intermittent        lost (the consumer keeps the last delivered sample) for the first
+///                       duty·period_s of every period_s from activation
+///   non_finite          the signal reads NaN (a plant must turn it into solver_failure)
+/// `probability`: the fault is present in an episode with this probability (drawn from
+/// (seed, episode, "fault/<i>/present")); absent episodes record present: false.
 struct FaultSpec {
-  std::string channel;                    ///< e.g. "push.com"
+  std::string channel;                    ///< e.g. "push.com", "feedback.com", "command.zmp"
+  std::string type{"push"};
   TriggerSpec trigger;
   Vec3Distribution force_N;               ///< pushes: force through the COM / on the torso [N]
   Distribution duration_s{Distribution::Fixed(0.05)};  ///< pushes: pulse duration [s]
+  std::optional<Distribution> magnitude_N;
+  std::optional<Distribution> impulse_Ns;
+  std::optional<Distribution> direction_deg;
+  std::optional<Distribution> elevation_deg;
+  std::string profile{"rect"};
+  std::optional<VectorDistribution> offset;
+  std::optional<VectorDistribution> factor;
+  std::optional<VectorDistribution> noise_std;  ///< key "std"
+  std::optional<Distribution> delay_s;
+  std::optional<Distribution> period_s;
+  std::optional<Distribution> duty;
+  double probability{1.0};
+
+  bool IsPush() const { return type == "push"; }
 
   template <class A>
   void Visit(A& a) {
     a.Required("channel", channel);
+    if constexpr (A::kLoading) {
+      a.Choice("type", type, {"push", "off", "dropout", "stuck", "bias", "scale", "noise", "delay",
+                              "intermittent", "non_finite"});
+    } else if (type != "push") {
+      a.Choice("type", type, {});
+    }
     a.Required("trigger", trigger);
     a.Field("force_N", force_N);
     a.Field("duration_s", duration_s);
+    FieldUnlessDefault(a, "magnitude_N", magnitude_N, std::optional<Distribution>{});
+    FieldUnlessDefault(a, "impulse_Ns", impulse_Ns, std::optional<Distribution>{});
+    FieldUnlessDefault(a, "direction_deg", direction_deg, std::optional<Distribution>{});
+    FieldUnlessDefault(a, "elevation_deg", elevation_deg, std::optional<Distribution>{});
+    if constexpr (A::kLoading) {
+      a.Choice("profile", profile, {"rect", "half_sine"});
+    } else if (profile != "rect") {
+      a.Choice("profile", profile, {});
+    }
+    FieldUnlessDefault(a, "offset", offset, std::optional<VectorDistribution>{});
+    FieldUnlessDefault(a, "factor", factor, std::optional<VectorDistribution>{});
+    FieldUnlessDefault(a, "std", noise_std, std::optional<VectorDistribution>{});
+    FieldUnlessDefault(a, "delay_s", delay_s, std::optional<Distribution>{});
+    FieldUnlessDefault(a, "period_s", period_s, std::optional<Distribution>{});
+    FieldUnlessDefault(a, "duty", duty, std::optional<Distribution>{});
+    FieldUnlessDefault(a, "probability", probability, 1.0, Range::Closed(0.0, 1.0));
   }
 };
 
@@ -138,12 +246,19 @@ struct Campaign {
   std::uint64_t seed{0};
   RequirementsRef requirements;
   std::vector<FaultSpec> faults;
+  /// Wall-clock budget of one episode [s]; 0 = none. An episode over budget is recorded with
+  /// status "timeout" (the watchdog is the engine's only use of the wall clock).
+  double episode_timeout_s{0.0};
 
   template <class A>
   void Visit(A& a) {
     a.Required("name", name);
     a.Field("description", description);
-    a.Choice("plant", plant, {"lipm", "gtx3"}, true);
+    if constexpr (A::kLoading) {
+      a.Choice("plant", plant, PlantNames(), true);
+    } else {
+      a.Choice("plant", plant, {}, true);
+    }
     a.Field("lipm", lipm);
     a.Required("robot", robot);
     a.Field("controller", controller);
@@ -153,6 +268,7 @@ struct Campaign {
     a.Field("seed", seed, Range::Closed(0.0, 9.007199254740992e15));
     a.Required("requirements", requirements);
     a.Field("faults", faults);
+    FieldUnlessDefault(a, "episode_timeout_s", episode_timeout_s, 0.0, Range::NonNegative());
   }
 
   /// The velocity command at time t (the first segment whose until_s exceeds t; the last one

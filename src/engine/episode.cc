@@ -4,6 +4,11 @@
 #include <cmath>
 #include <exception>
 
+#include <limits>
+#include <optional>
+
+#include "core/fault_signal.h"
+#include "engine/faults.h"
 #include "engine/plants.h"
 #include "monitors/registry.h"
 
@@ -31,7 +36,46 @@ struct TriggerState {
   std::int64_t occurrences{0};
   double next_time_s{0.0};   // for at_s / period triggers
   bool done{false};
+  bool gate_was_open{false}; // for gait-state push triggers (fire on entry)
 };
+
+/// Evidence of a push fault: its first start and its largest force.
+struct PushEvidence {
+  std::optional<double> t_first_s;
+  double max_force_N{0.0};
+};
+
+/// Which seam signal an engine-channel fault transforms.
+enum class Seam { kFeedbackCom, kCommandZmp, kCommandStep };
+
+Seam SeamOf(const std::string& channel) {
+  if (channel == "feedback.com") return Seam::kFeedbackCom;
+  if (channel == "command.zmp") return Seam::kCommandZmp;
+  return Seam::kCommandStep;
+}
+
+/// The gait-state part of a trigger (step, support, phase) at the state `tr`.
+bool GaitConditionHolds(const TriggerSpec& ts, const Truth& tr, double nominal_step_s) {
+  if (ts.step && tr.step_count != *ts.step) return false;
+  if (ts.support != "any") {
+    const bool both = tr.feet[0].in_contact && tr.feet[1].in_contact;
+    if (ts.support == "single" && both) return false;
+    if (ts.support == "double" && !both) return false;
+    if (ts.support == "left" && tr.support != Side::kLeft) return false;
+    if (ts.support == "right" && tr.support != Side::kRight) return false;
+  }
+  if (!ts.phase.empty()) {
+    const double phase = tr.t_since_exchange_s / nominal_step_s;
+    if (phase < ts.phase[0] || phase >= ts.phase[1]) return false;
+  }
+  return true;
+}
+
+nlohmann::json OptionalTime(const std::optional<double>& t) {
+  return t ? nlohmann::json(*t) : nlohmann::json(nullptr);
+}
+
+bool IsFinite(const Vec3& v) { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); }
 
 /// A push in effect, for the trace's push columns.
 struct ActivePush {
@@ -61,12 +105,48 @@ EpisodeResult EpisodeRunner::Run(std::int64_t index, Trace* trace) {
   const InitialState init = controller->NominalStart(v0);
   plant_->Reset(init, RandomStream(c.seed, static_cast<std::uint64_t>(index), "plant"));
 
-  std::vector<TriggerState> triggers(c.faults.size());
-  for (std::size_t i = 0; i < c.faults.size(); ++i) {
-    const TriggerSpec& t = c.faults[i].trigger;
+  // Per-episode fault state: built here, dropped at the end, never shared between episodes.
+  const std::size_t n_faults = c.faults.size();
+  std::vector<TriggerState> triggers(n_faults);
+  std::vector<bool> present(n_faults, false);
+  std::vector<PushEvidence> push_evidence(n_faults);
+  std::vector<std::optional<FaultSignal>> signals(n_faults);
+  std::vector<Seam> seams(n_faults, Seam::kFeedbackCom);
+  std::vector<std::optional<ChannelFault>> plant_faults(n_faults);
+  std::vector<std::size_t> plant_slot(n_faults, 0);
+  std::size_t plant_fault_count = 0;
+  bool any_seam[3] = {false, false, false};
+  for (std::size_t i = 0; i < n_faults; ++i) {
+    const FaultSpec& f = c.faults[i];
+    const TriggerSpec& t = f.trigger;
     triggers[i].next_time_s = t.at_s ? *t.at_s : t.from_s;
+    present[i] = FaultPresent(c, i, index);
+    if (!present[i] || f.IsPush()) continue;
+    if (const EngineChannel* ch = FindEngineChannel(f.channel)) {
+      signals[i].emplace(DrawChannelFault(c, i, index, ch->dimension), ch->dimension, i,
+                         RandomStream(c.seed, static_cast<std::uint64_t>(index),
+                                      "fault/" + std::to_string(i) + "/noise"));
+      seams[i] = SeamOf(f.channel);
+      any_seam[static_cast<int>(seams[i])] = true;
+    } else {
+      plant_faults[i] = DrawChannelFault(c, i, index, 0);
+      plant_->AddChannelFault(*plant_faults[i]);
+      plant_slot[i] = plant_fault_count++;
+    }
   }
+  // Applies the faults of one seam to the sample x (in place); true if any acted on it.
+  auto apply_seam = [&](Seam seam, double t_now, const Truth& tr, double* x) {
+    bool acted = false;
+    for (std::size_t i = 0; i < n_faults; ++i) {
+      if (!signals[i] || seams[i] != seam) continue;
+      signals[i]->Apply(t_now, x, GaitConditionHolds(c.faults[i].trigger, tr, nominal_step_s));
+      acted = acted || signals[i]->active();
+    }
+    return acted;
+  };
   std::vector<ActivePush> active;
+  const double timeout_s = c.episode_timeout_s;
+  bool timed_out = false;
 
   // Counters are differences over this episode: the plant is reused across episodes.
   const PlantCounters counters_start = plant_->Counters();
@@ -83,25 +163,26 @@ EpisodeResult EpisodeRunner::Run(std::int64_t index, Trace* trace) {
 
   // Adds occurrence k of fault i, starting at t_start; the draws depend only on (i, k).
   auto fire = [&](std::size_t i, double t_start, const Truth& truth_now, double t_now) {
-    const FaultSpec& f = c.faults[i];
     TriggerState& st = triggers[i];
-    RandomStream rng(c.seed, static_cast<std::uint64_t>(index),
-                     "fault/" + std::to_string(i) + "/" + std::to_string(st.occurrences));
-    Push p;
-    p.t_start_s = t_start;
-    p.force_W = Vec3(f.force_N.x.Sample(rng), f.force_N.y.Sample(rng), f.force_N.z.Sample(rng));
-    p.duration_s = f.duration_s.Sample(rng);
-    plant_->AddPush(p);
-    active.push_back({p.t_start_s, p.t_start_s + p.duration_s, p.force_W});
+    const DrawnPush p = DrawPush(c, i, index, st.occurrences, t_start);
+    for (const Push& piece : p.pieces) {
+      plant_->AddPush(piece);
+      active.push_back({piece.t_start_s, piece.t_start_s + piece.duration_s, piece.force_W});
+    }
+    PushEvidence& ev = push_evidence[i];
+    if (!ev.t_first_s) ev.t_first_s = t_start;
+    ev.max_force_N = std::max(ev.max_force_N, p.force_W.norm());
     const double t_in_step = truth_now.t_since_exchange_s + (t_start - t_now);
-    pushes.push_back({{"fault", i},
-                      {"t_s", p.t_start_s},
-                      {"duration_s", p.duration_s},
-                      {"force_N", {p.force_W.x(), p.force_W.y(), p.force_W.z()}},
-                      {"impulse_Ns", p.force_W.norm() * p.duration_s},
-                      {"support", SideName(truth_now.support)},
-                      {"phase", t_in_step / nominal_step_s},
-                      {"step", truth_now.step_count}});
+    nlohmann::json entry = {{"fault", i},
+                            {"t_s", t_start},
+                            {"duration_s", p.duration_s},
+                            {"force_N", {p.force_W.x(), p.force_W.y(), p.force_W.z()}},
+                            {"impulse_Ns", p.impulse_Ns},
+                            {"support", SideName(truth_now.support)},
+                            {"phase", t_in_step / nominal_step_s},
+                            {"step", truth_now.step_count}};
+    if (c.faults[i].profile != "rect") entry["profile"] = c.faults[i].profile;
+    pushes.push_back(std::move(entry));
     ++st.occurrences;
   };
 
@@ -112,6 +193,11 @@ EpisodeResult EpisodeRunner::Run(std::int64_t index, Trace* trace) {
   try {
     for (; k < n_ticks; ++k) {
       t = static_cast<double>(k) * dt;
+      if (timeout_s > 0.0 &&
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count() > timeout_s) {
+        timed_out = true;
+        break;
+      }
       const Truth& truth0 = plant_->GetTruth();
       fb = plant_->GetFeedback();
 
@@ -124,7 +210,14 @@ EpisodeResult EpisodeRunner::Run(std::int64_t index, Trace* trace) {
       for (std::size_t i = 0; i < c.faults.size(); ++i) {
         const TriggerSpec& ts = c.faults[i].trigger;
         TriggerState& st = triggers[i];
-        if (st.done) continue;
+        if (st.done || !present[i] || !c.faults[i].IsPush()) continue;
+        if (ts.HasGaitCondition()) {
+          const bool open = t + 0.5 * dt >= ts.from_s && t < ts.until_s &&
+                            GaitConditionHolds(ts, truth0, nominal_step_s);
+          if (open && !st.gate_was_open) fire(i, t, truth0, t);
+          st.gate_was_open = open;
+          continue;
+        }
         if (ts.every == "step" || ts.every == "gait_cycle") {
           if (!exchanged) continue;
           const double t_ex = truth0.t_s - truth0.t_since_exchange_s;
@@ -143,8 +236,29 @@ EpisodeResult EpisodeRunner::Run(std::int64_t index, Trace* trace) {
         }
       }
 
+      // Engine seam channels: what the controller reads, then what it sends.
+      if (any_seam[static_cast<int>(Seam::kFeedbackCom)]) {
+        const Pose2& foot = truth0.feet[FootIndex(fb.support)].pose;
+        const Vec2 c_W = foot.ToWorld(fb.com_A), v_W = foot.DirToWorld(fb.com_vel_A);
+        double x[4] = {c_W.x(), c_W.y(), v_W.x(), v_W.y()};
+        if (apply_seam(Seam::kFeedbackCom, t, truth0, x)) {
+          fb.com_A = foot.ToLocal(Vec2(x[0], x[1]));
+          fb.com_vel_A = foot.DirToLocal(Vec2(x[2], x[3]));
+        }
+      }
       const VelocityCommand v = c.CommandAt(t);
-      const StepCommand cmd = controller->Update(fb, v);
+      StepCommand cmd = controller->Update(fb, v);
+      if (any_seam[static_cast<int>(Seam::kCommandZmp)]) {
+        double x[2] = {cmd.zmp_A.x(), cmd.zmp_A.y()};
+        if (apply_seam(Seam::kCommandZmp, t, truth0, x)) cmd.zmp_A = Vec2(x[0], x[1]);
+      }
+      if (any_seam[static_cast<int>(Seam::kCommandStep)]) {
+        double x[3] = {cmd.step_A.x(), cmd.step_A.y(), cmd.step_yaw_rad};
+        if (apply_seam(Seam::kCommandStep, t, truth0, x)) {
+          cmd.step_A = Vec2(x[0], x[1]);
+          cmd.step_yaw_rad = x[2];
+        }
+      }
 
       if (trace) {
         const Pose2& foot = truth0.SupportFoot().pose;
@@ -180,6 +294,11 @@ EpisodeResult EpisodeRunner::Run(std::int64_t index, Trace* trace) {
         result.status = "solver_failure";
         error = SolverStatusName(truth.solver);
         stopped = true;
+      } else if (!IsFinite(truth.com_W) || !IsFinite(truth.com_vel_W)) {
+        // A plant that lets a NaN through without flagging it is caught here.
+        result.status = "solver_failure";
+        error = "non-finite plant state";
+        stopped = true;
       }
       if (terminal) stopped = true;
       if (stopped) {
@@ -193,6 +312,18 @@ EpisodeResult EpisodeRunner::Run(std::int64_t index, Trace* trace) {
     result.status = "solver_failure";
     error = e.what();
     stopped = true;
+  }
+
+  if (timed_out) {
+    // Where the budget ran out depends on the machine: keep nothing of the partial run, so the
+    // row is the same whenever the episode times out.
+    EpisodeResult out;
+    out.index = index;
+    out.seed = c.seed;
+    out.status = "timeout";
+    out.figures = {{"error", "wall-clock budget episode_timeout_s = " + std::to_string(timeout_s) + " s exceeded"}};
+    out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    return out;
   }
 
   const Truth& truth = plant_->GetTruth();
@@ -209,6 +340,41 @@ EpisodeResult EpisodeRunner::Run(std::int64_t index, Trace* trace) {
     result.verdicts.push_back(std::move(v));
   }
   result.params = {{"pushes", std::move(pushes)}};
+  if (n_faults > 0) {
+    // Evidence, one entry per fault of the campaign: when it became active and how far it
+    // moved its signal (pushes: the force they applied [N]; channels: max |faulted − clean|).
+    const std::vector<FaultEvidence> plant_evidence = plant_fault_count ? plant_->Evidence() : std::vector<FaultEvidence>{};
+    nlohmann::json evidence = nlohmann::json::array();
+    for (std::size_t i = 0; i < n_faults; ++i) {
+      const FaultSpec& f = c.faults[i];
+      nlohmann::json e = {{"fault", i}, {"channel", f.channel}, {"type", f.type}, {"present", present[i]}};
+      std::optional<double> t_open, t_active;
+      double effect = 0.0;
+      if (present[i] && f.IsPush()) {
+        t_open = t_active = push_evidence[i].t_first_s;
+        effect = push_evidence[i].max_force_N;
+      } else if (signals[i]) {
+        e["value"] = signals[i]->fault().value;
+        t_open = signals[i]->t_open_s();
+        t_active = signals[i]->evidence().t_active_s;
+        effect = signals[i]->evidence().max_abs_effect;
+      } else if (plant_faults[i]) {
+        e["value"] = plant_faults[i]->value;
+        if (plant_faults[i]->t_start_s < result.sim_time_s) t_open = plant_faults[i]->t_start_s;
+        for (const auto& pe : plant_evidence)
+          if (pe.fault_index == plant_slot[i]) {
+            t_active = pe.t_active_s;
+            effect = pe.max_abs_effect;
+          }
+      }
+      e["t_open_s"] = OptionalTime(t_open);
+      e["t_active_s"] = OptionalTime(t_active);
+      e["max_abs_effect"] = std::isfinite(effect) ? nlohmann::json(effect) : nlohmann::json(nullptr);
+      if (!std::isfinite(effect)) e["non_finite"] = true;
+      evidence.push_back(std::move(e));
+    }
+    result.params["faults"] = std::move(evidence);
+  }
 
   nlohmann::json fig = nlohmann::json::object();
   if (exchange_times.size() >= 2) {

@@ -1,5 +1,6 @@
 #pragma once
 /// The plant registry: one line per plant. The engine knows plants only through this.
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -9,6 +10,15 @@
 namespace gaitproof {
 
 struct Campaign;
+
+using PlantFactory = std::function<std::unique_ptr<Plant>(const Campaign&)>;
+
+/// Registers a plant under `name` (the campaign's `plant:` key). The built-in plants register
+/// themselves; tests register purpose-built plants. Not thread-safe: register before running.
+void RegisterPlant(const std::string& name, PlantFactory factory);
+
+/// Names of the registered plants (the values `plant:` accepts), in registration order.
+std::vector<std::string> PlantNames();
 
 /// Creates the campaign's plant. Throws InputError for a plant this build does not have.
 std::unique_ptr<Plant> MakePlant(const Campaign& campaign);

@@ -15,8 +15,15 @@
 #include <sundials/sundials_config.h>
 #include <yaml-cpp/yaml.h>
 
+#include <filesystem>
+
 #include "engine/episode.h"
+#include "engine/faults.h"
+#include "engine/plants.h"
 #include "store/store.h"
+
+#include <boost/version.hpp>
+#include <sqlite3.h>
 
 #ifndef GAITPROOF_GIT_DESCRIBE
 #define GAITPROOF_GIT_DESCRIBE "unknown"
@@ -30,16 +37,48 @@ namespace gaitproof {
 nlohmann::json BuildProvenance() {
   nlohmann::json p;
   p["code_version"] = GAITPROOF_GIT_DESCRIBE;
-  p["compiler"] = std::string("g++ ") + __VERSION__;
+  p["compiler"] = std::string(GAITPROOF_COMPILER) + " (" + __VERSION__ + ")";
+  p["build_type"] = GAITPROOF_BUILD_TYPE;
   p["cxx_flags"] = GAITPROOF_CXX_FLAGS;
+  p["cxx_standard"] = static_cast<std::int64_t>(__cplusplus);
   p["eigen"] = std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) +
                "." + std::to_string(EIGEN_MINOR_VERSION);
   p["sundials"] = SUNDIALS_VERSION;
+  p["yaml_cpp"] = GAITPROOF_YAML_CPP_VERSION;
+  p["sqlite"] = {{"runtime", sqlite3_libversion()}, {"headers", SQLITE_VERSION}, {"source_id", sqlite3_sourceid()}};
+  p["boost"] = BOOST_LIB_VERSION;
   p["nlohmann_json"] = std::to_string(NLOHMANN_JSON_VERSION_MAJOR) + "." +
                        std::to_string(NLOHMANN_JSON_VERSION_MINOR) + "." +
                        std::to_string(NLOHMANN_JSON_VERSION_PATCH);
+#ifdef GAITPROOF_GTX3_BUILT
+  p["simbody"] = GAITPROOF_SIMBODY_VERSION;
+  p["urdfdom"] = GAITPROOF_URDFDOM_VERSION;
+#else
+  p["simbody"] = "not built (GTX-III plant off)";
+  p["urdfdom"] = "not built (GTX-III plant off)";
+#endif
+  p["plants"] = PlantNames();
   p["random_generator"] = "Random123 Philox4x64-10, key (seed, episode), counter (n, purpose hash)";
   return p;
+}
+
+ShardSpec ShardSpec::Parse(const std::string& text, const std::string& what) {
+  const auto slash = text.find('/');
+  auto bad = [&]() -> ShardSpec {
+    throw InputError(what + " '" + text + "': expected K/N with 0 <= K < N (e.g. 0/4)");
+  };
+  if (slash == std::string::npos) return bad();
+  try {
+    std::size_t a = 0, b = 0;
+    const std::string ks = text.substr(0, slash), ns = text.substr(slash + 1);
+    ShardSpec s;
+    s.k = std::stoll(ks, &a);
+    s.n = std::stoll(ns, &b);
+    if (a != ks.size() || b != ns.size() || s.n < 1 || s.k < 0 || s.k >= s.n) return bad();
+    return s;
+  } catch (const std::logic_error&) {
+    return bad();
+  }
 }
 
 namespace {
@@ -51,61 +90,101 @@ std::string UtcNow() {
   return buf;
 }
 
-/// Progress on stderr: a live line on a terminal, a plain line every 10 % otherwise.
-class Progress {
- public:
-  Progress(std::int64_t total, bool enabled)
-      : total_(total), enabled_(enabled), tty_(isatty(STDERR_FILENO) != 0),
-        start_(std::chrono::steady_clock::now()) {}
-  void Update(std::int64_t done, std::int64_t falls) {
-    if (!enabled_) return;
-    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    const double rate = el > 0 ? static_cast<double>(done) / el : 0.0;
-    const double eta = rate > 0 ? static_cast<double>(total_ - done) / rate : 0.0;
-    if (tty_) {
-      if (done != total_ && el - last_print_ < 0.2) return;
-      last_print_ = el;
-      std::fprintf(stderr, "\r%lld/%lld episodes  %.1f/s  ETA %.0f s  falls %lld   ",
-                   static_cast<long long>(done), static_cast<long long>(total_), rate, eta,
-                   static_cast<long long>(falls));
-      if (done == total_) std::fputc('\n', stderr);
-    } else {
-      const std::int64_t decile = total_ > 0 ? (done * 10) / total_ : 10;
-      if (decile <= last_decile_) return;
-      last_decile_ = decile;
-      std::fprintf(stderr, "%lld/%lld episodes (%lld%%), %.1f/s, ETA %.0f s, falls %lld\n",
-                   static_cast<long long>(done), static_cast<long long>(total_),
-                   static_cast<long long>(decile * 10), rate, eta, static_cast<long long>(falls));
-    }
-  }
-
- private:
-  std::int64_t total_;
-  bool enabled_, tty_;
-  std::chrono::steady_clock::time_point start_;
-  double last_print_{-1.0};
-  std::int64_t last_decile_{0};
-};
+double SteadySeconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
 
 }  // namespace
 
-RunSummary RunCampaign(const Campaign& campaign, const RunOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
+Progress::Progress(std::int64_t total, std::int64_t already_done, bool enabled, std::FILE* out,
+                   bool tty, std::string label)
+    : total_(total), start_done_(already_done), enabled_(enabled), tty_(tty), out_(out),
+      label_(std::move(label)), start_s_(SteadySeconds()),
+      last_decile_(total > 0 ? (already_done * 10) / total : 10) {}
+
+void Progress::Update(std::int64_t done, std::int64_t falls) {
+  if (!enabled_) return;
+  const double el = SteadySeconds() - start_s_;
+  const double rate = el > 0 ? static_cast<double>(done - start_done_) / el : 0.0;
+  const double eta = rate > 0 ? static_cast<double>(total_ - done) / rate : 0.0;
+  if (tty_) {
+    if (done != total_ && el - last_print_ < 0.2) return;
+    last_print_ = el;
+    std::fprintf(out_, "\r%s%lld/%lld episodes  %.1f/s  ETA %.0f s  falls %lld   ", label_.c_str(),
+                 static_cast<long long>(done), static_cast<long long>(total_), rate, eta,
+                 static_cast<long long>(falls));
+    if (done == total_) std::fputc('\n', out_);
+  } else {
+    const std::int64_t decile = total_ > 0 ? (done * 10) / total_ : 10;
+    if (decile <= last_decile_) return;
+    last_decile_ = decile;
+    std::fprintf(out_, "%s%lld/%lld episodes (%lld%%), %.1f/s, ETA %.0f s, falls %lld\n", label_.c_str(),
+                 static_cast<long long>(done), static_cast<long long>(total_),
+                 static_cast<long long>(decile * 10), rate, eta, static_cast<long long>(falls));
+  }
+  std::fflush(out_);
+}
+
+namespace {
+
+/// Opens the database to continue, or creates it; checks that an existing one is this run's.
+std::unique_ptr<ResultStore> OpenRunStore(const Campaign& campaign, const RunOptions& options) {
   Manifest m;
   m.campaign_name = campaign.name;
   m.config = ResolvedJson(campaign);
   m.config_hash = Sha256Hex(CanonicalJson(m.config));
   m.code_version = GAITPROOF_GIT_DESCRIBE;
   m.provenance = BuildProvenance();
+  m.provenance.update(options.extra_provenance);
   m.episodes = campaign.episodes;
   m.seed = campaign.seed;
   m.created_utc = UtcNow();
-  auto store = ResultStore::Create(options.db_path, m);
+  nlohmann::json info = nlohmann::json::object();
+  if (options.shard.n > 1) info["shard"] = options.shard.ToJson();
+  if (!options.resume || !std::filesystem::exists(options.db_path))
+    return ResultStore::Create(options.db_path, m, info);
+
+  auto store = ResultStore::Open(options.db_path, false);
+  const Manifest old = store->ReadManifest();
+  if (old.config_hash != m.config_hash)
+    throw InputError(options.db_path + ": cannot resume: the database holds campaign '" + old.campaign_name +
+                     "' with config hash " + old.config_hash + ", the campaign given now hashes to " +
+                     m.config_hash + " (the campaign file, --episodes or --seed changed)");
+  const auto old_shard = store->GetInfo("shard");
+  const nlohmann::json want = options.shard.n > 1 ? options.shard.ToJson() : nlohmann::json(nullptr);
+  const nlohmann::json have = old_shard ? *old_shard : nlohmann::json(nullptr);
+  if (want != have)
+    throw InputError(options.db_path + ": cannot resume: the database is " +
+                     (have.is_null() ? std::string("the whole campaign") : "shard " + have.dump()) +
+                     ", this run asks for " +
+                     (want.is_null() ? std::string("the whole campaign") : "shard " + want.dump()));
+  return store;
+}
+
+}  // namespace
+
+RunSummary RunCampaign(const Campaign& campaign, const RunOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  auto store = OpenRunStore(campaign, options);
+
+  // The shard's indices that are not stored yet, ascending.
+  std::vector<std::int64_t> pending;
+  {
+    const std::vector<std::int64_t> have = store->Indices();
+    std::size_t h = 0;
+    for (std::int64_t i = options.shard.k; i < campaign.episodes; i += options.shard.n) {
+      while (h < have.size() && have[h] < i) ++h;
+      if (h < have.size() && have[h] == i) continue;
+      pending.push_back(i);
+    }
+  }
+  const std::int64_t expected = options.shard.Size(campaign.episodes);
+  const auto n_pending = static_cast<std::int64_t>(pending.size());
 
   int threads = options.threads > 0 ? options.threads
                                     : static_cast<int>(std::thread::hardware_concurrency());
   if (threads < 1) threads = 1;
-  if (threads > campaign.episodes) threads = static_cast<int>(campaign.episodes);
+  if (threads > n_pending) threads = static_cast<int>(std::max<std::int64_t>(n_pending, 1));
 
   std::atomic<std::int64_t> next{0};
   std::mutex mu;
@@ -113,14 +192,16 @@ RunSummary RunCampaign(const Campaign& campaign, const RunOptions& options) {
   std::deque<EpisodeResult> queue;
   int workers_left = threads;
   std::exception_ptr worker_error;
+  auto stop_requested = [&] { return options.stop && options.stop->load(); };
 
   auto worker = [&]() {
     try {
       EpisodeRunner runner(campaign);
       for (;;) {
-        const std::int64_t i = next.fetch_add(1);
-        if (i >= campaign.episodes) break;
-        EpisodeResult r = runner.Run(i);
+        if (stop_requested()) break;
+        const std::int64_t j = next.fetch_add(1);
+        if (j >= n_pending) break;
+        EpisodeResult r = runner.Run(pending[static_cast<std::size_t>(j)]);
         std::lock_guard<std::mutex> lock(mu);
         queue.push_back(std::move(r));
         cv.notify_one();
@@ -128,18 +209,24 @@ RunSummary RunCampaign(const Campaign& campaign, const RunOptions& options) {
     } catch (...) {
       std::lock_guard<std::mutex> lock(mu);
       if (!worker_error) worker_error = std::current_exception();
-      next.store(campaign.episodes);  // stop the others
+      next.store(n_pending);  // stop the others
     }
     std::lock_guard<std::mutex> lock(mu);
     --workers_left;
     cv.notify_one();
   };
 
-  std::vector<std::thread> pool;
-  for (int i = 0; i < threads; ++i) pool.emplace_back(worker);
-
   RunSummary summary;
-  Progress progress(campaign.episodes, options.progress);
+  summary.expected = expected;
+  StoreTotals totals = store->Totals();
+  std::vector<std::thread> pool;
+  if (n_pending > 0)
+    for (int i = 0; i < threads; ++i) pool.emplace_back(worker);
+  else
+    workers_left = 0;
+
+  Progress progress(expected, totals.episodes, options.progress, stderr, isatty(STDERR_FILENO) != 0,
+                    options.progress_label);
   std::vector<EpisodeResult> batch;
   for (;;) {
     {
@@ -155,23 +242,35 @@ RunSummary RunCampaign(const Campaign& campaign, const RunOptions& options) {
       try {
         store->Write(batch);
       } catch (...) {
-        next.store(campaign.episodes);
+        next.store(n_pending);
         for (auto& th : pool) th.join();
         throw;
       }
       for (const auto& r : batch) {
-        ++summary.episodes;
-        if (r.fell) ++summary.falls;
-        if (r.status != "ok") ++summary.failures;
+        ++summary.ran;
+        ++totals.episodes;
+        if (r.fell) ++totals.falls;
       }
       batch.clear();
-      progress.Update(summary.episodes, summary.falls);
+      progress.Update(totals.episodes, totals.falls);
     }
     std::lock_guard<std::mutex> lock(mu);
     if (workers_left == 0 && queue.empty()) break;
   }
   for (auto& th : pool) th.join();
   if (worker_error) std::rethrow_exception(worker_error);
+
+  totals = store->Totals();
+  summary.episodes = totals.episodes;
+  summary.falls = totals.falls;
+  summary.failures = totals.not_ok;
+  summary.timeouts = totals.timeouts;
+  summary.complete = totals.episodes == expected;
+  summary.interrupted = !summary.complete && stop_requested();
+  if (summary.complete) {
+    store->MarkComplete();
+    summary.fault_coverage = RecordFaultCoverage(campaign, *store);
+  }
   summary.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;
 }

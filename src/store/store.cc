@@ -2,9 +2,12 @@
 
 #include <sqlite3.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <map>
+#include <sstream>
 
 #include "core/error.h"
 
@@ -55,6 +58,10 @@ CREATE TABLE verdicts (
   n_samples INTEGER NOT NULL,
   reason TEXT NOT NULL,
   PRIMARY KEY (idx, requirement_id)
+);
+CREATE TABLE run_info (
+  key TEXT PRIMARY KEY,
+  value_json TEXT NOT NULL
 );
 )SQL";
 
@@ -118,37 +125,72 @@ ResultStore::ResultStore(sqlite3* db, std::string path) : db_(db), path_(std::mo
 
 ResultStore::~ResultStore() { sqlite3_close(db_); }
 
-std::unique_ptr<ResultStore> ResultStore::Create(const std::string& path, const Manifest& m) {
-  if (std::filesystem::exists(path)) throw InputError(path + ": results database already exists");
+namespace {
+
+sqlite3* OpenOrThrow(const std::string& path, int flags) {
   sqlite3* db = nullptr;
-  if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) !=
-      SQLITE_OK) {
+  if (sqlite3_open_v2(path.c_str(), &db, flags, nullptr) != SQLITE_OK) {
     const std::string msg = db ? sqlite3_errmsg(db) : "out of memory";
     sqlite3_close(db);
-    throw RuntimeFailure(path + ": cannot create database: " + msg);
+    throw RuntimeFailure(path + ": cannot open database: " + msg);
   }
+  sqlite3_busy_timeout(db, 10000);
+  return db;
+}
+
+void WriteInfo(sqlite3* db, const std::string& path, const std::string& key, const nlohmann::json& value) {
+  Stmt s(db, "INSERT OR REPLACE INTO run_info (key, value_json) VALUES (?, ?)", path);
+  s.Bind(1, key);
+  s.Bind(2, value.dump());
+  s.Step(path);
+}
+
+/// Writes the schema, the manifest and `info` into a fresh database at `part`, then renames it
+/// to `path`: a crash leaves either nothing at `path` or a database with its manifest.
+void CreateAtomically(const std::string& path, const std::string& part, const Manifest& m,
+                      const nlohmann::json& info) {
+  std::filesystem::remove(part);  // left by a creation that was killed: it never held results
+  sqlite3* db = OpenOrThrow(part, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+  try {
+    Exec(db, "BEGIN", part);
+    Exec(db, kSchema, part);
+    {
+      Stmt s(db,
+             "INSERT INTO manifest (id, format, campaign_name, config_json, config_hash, "
+             "code_version, provenance_json, episodes, seed, created_utc) "
+             "VALUES (1, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+             part);
+      s.Bind(1, std::string(kFormat));
+      s.Bind(2, m.campaign_name);
+      s.Bind(3, m.config.dump());
+      s.Bind(4, m.config_hash);
+      s.Bind(5, m.code_version);
+      s.Bind(6, m.provenance.dump());
+      s.Bind(7, m.episodes);
+      s.Bind(8, static_cast<std::int64_t>(m.seed));
+      s.Bind(9, m.created_utc);
+      s.Step(part);
+    }
+    for (auto it = info.begin(); it != info.end(); ++it) WriteInfo(db, part, it.key(), it.value());
+    Exec(db, "COMMIT", part);
+  } catch (...) {
+    sqlite3_close(db);
+    std::filesystem::remove(part);
+    throw;
+  }
+  sqlite3_close(db);
+  std::filesystem::rename(part, path);
+}
+
+}  // namespace
+
+std::unique_ptr<ResultStore> ResultStore::Create(const std::string& path, const Manifest& m,
+                                                 const nlohmann::json& info) {
+  if (std::filesystem::exists(path)) throw InputError(path + ": results database already exists");
+  CreateAtomically(path, path + ".part", m, info);
+  sqlite3* db = OpenOrThrow(path, SQLITE_OPEN_READWRITE);
   std::unique_ptr<ResultStore> store(new ResultStore(db, path));
   Exec(db, "PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL;", path);
-  Exec(db, "BEGIN", path);
-  Exec(db, kSchema, path);
-  {
-    Stmt s(db,
-           "INSERT INTO manifest (id, format, campaign_name, config_json, config_hash, "
-           "code_version, provenance_json, episodes, seed, created_utc) "
-           "VALUES (1, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
-           path);
-    s.Bind(1, std::string(kFormat));
-    s.Bind(2, m.campaign_name);
-    s.Bind(3, m.config.dump());
-    s.Bind(4, m.config_hash);
-    s.Bind(5, m.code_version);
-    s.Bind(6, m.provenance.dump());
-    s.Bind(7, m.episodes);
-    s.Bind(8, static_cast<std::int64_t>(m.seed));
-    s.Bind(9, m.created_utc);
-    s.Step(path);
-  }
-  Exec(db, "COMMIT", path);
   return store;
 }
 
@@ -163,6 +205,7 @@ std::unique_ptr<ResultStore> ResultStore::Open(const std::string& path, bool rea
   }
   std::unique_ptr<ResultStore> store(new ResultStore(db, path));
   sqlite3_busy_timeout(db, 10000);
+  if (!read_only) Exec(db, "PRAGMA synchronous=NORMAL;", path);
   try {
     Stmt s(db, "SELECT format FROM manifest WHERE id = 1", path);
     if (!s.Step(path) || s.Text(0) != kFormat)
@@ -265,6 +308,174 @@ std::int64_t ResultStore::Count() const {
   Stmt s(db_, "SELECT COUNT(*) FROM episodes", path_);
   s.Step(path_);
   return s.Int(0);
+}
+
+StoreTotals ResultStore::Totals() const {
+  Stmt s(db_,
+         "SELECT COUNT(*), COALESCE(SUM(fell), 0), COALESCE(SUM(status != 'ok'), 0), "
+         "COALESCE(SUM(status = 'timeout'), 0) FROM episodes",
+         path_);
+  s.Step(path_);
+  return {s.Int(0), s.Int(1), s.Int(2), s.Int(3)};
+}
+
+std::vector<FaultTally> ResultStore::FaultTallies() const {
+  // One pass in SQL over the evidence arrays: no episode is parsed in C++.
+  Stmt s(db_,
+         "SELECT json_extract(f.value, '$.fault') AS i, "
+         "SUM(json_extract(f.value, '$.present')), "
+         "SUM(json_extract(f.value, '$.t_active_s') IS NOT NULL), "
+         "MAX(COALESCE(json_extract(f.value, '$.max_abs_effect'), 0.0)) "
+         "FROM episodes, json_each(episodes.params_json, '$.faults') AS f "
+         "GROUP BY i ORDER BY i",
+         path_);
+  std::vector<FaultTally> out;
+  while (s.Step(path_)) out.push_back({s.Int(0), s.Int(1), s.Int(2), s.Real(3)});
+  return out;
+}
+
+void ResultStore::SetInfo(const std::string& key, const nlohmann::json& value) {
+  // Databases written before run_info existed get the table on first use.
+  Exec(db_, "CREATE TABLE IF NOT EXISTS run_info (key TEXT PRIMARY KEY, value_json TEXT NOT NULL)", path_);
+  WriteInfo(db_, path_, key, value);
+}
+
+std::optional<nlohmann::json> ResultStore::GetInfo(const std::string& key) const {
+  {
+    Stmt t(db_, "SELECT 1 FROM sqlite_master WHERE type = 'table' AND name = 'run_info'", path_);
+    if (!t.Step(path_)) return std::nullopt;
+  }
+  Stmt s(db_, "SELECT value_json FROM run_info WHERE key = ?", path_);
+  s.Bind(1, key);
+  if (!s.Step(path_)) return std::nullopt;
+  return nlohmann::json::parse(s.Text(0));
+}
+
+namespace {
+
+/// "3, 5-9, 12 ..." for a sorted list, at most `limit` items.
+std::string DescribeIndices(const std::vector<std::int64_t>& v, std::size_t limit = 20) {
+  std::ostringstream os;
+  std::size_t items = 0;
+  for (std::size_t i = 0; i < v.size();) {
+    std::size_t j = i;
+    while (j + 1 < v.size() && v[j + 1] == v[j] + 1) ++j;
+    if (items == limit) {
+      os << ", ...";
+      break;
+    }
+    os << (items ? ", " : "") << v[i];
+    if (j > i) os << "-" << v[j];
+    ++items;
+    i = j + 1;
+  }
+  return os.str();
+}
+
+}  // namespace
+
+void ResultStore::Merge(const std::string& out_path, const std::vector<std::string>& shard_paths,
+                        const std::function<void(ResultStore&)>& finish) {
+  if (shard_paths.empty()) throw InputError("merge: no shard databases given");
+  if (std::filesystem::exists(out_path))
+    throw InputError(out_path + ": results database already exists; merge writes a new one");
+  struct Shard {
+    std::string path;
+    Manifest manifest;
+    std::optional<nlohmann::json> shard;
+    std::vector<std::int64_t> indices;
+  };
+  std::vector<Shard> shards;
+  for (const auto& p : shard_paths) {
+    auto s = Open(p, true);
+    shards.push_back({p, s->ReadManifest(), s->GetInfo("shard"), s->Indices()});
+  }
+  const Manifest& first = shards.front().manifest;
+  for (const auto& s : shards) {
+    if (s.manifest.config_hash != first.config_hash)
+      throw InputError("merge refused: " + s.path + " has config hash " + s.manifest.config_hash +
+                       " but " + shards.front().path + " has " + first.config_hash +
+                       " (shards of different campaigns)");
+    if (s.manifest.episodes != first.episodes)
+      throw InputError("merge refused: " + s.path + " has " + std::to_string(s.manifest.episodes) +
+                       " episodes, " + shards.front().path + " " + std::to_string(first.episodes));
+  }
+  // Completeness: every index 0..n-1 exactly once.
+  const std::int64_t n = first.episodes;
+  std::vector<int> seen(static_cast<std::size_t>(n), -1);
+  std::map<std::int64_t, std::vector<std::string>> doubled;
+  for (std::size_t k = 0; k < shards.size(); ++k) {
+    for (std::int64_t i : shards[k].indices) {
+      if (i < 0 || i >= n)
+        throw InputError("merge refused: " + shards[k].path + " holds index " + std::to_string(i) +
+                         " outside [0, " + std::to_string(n) + ")");
+      int& owner = seen[static_cast<std::size_t>(i)];
+      if (owner >= 0) {
+        auto& where = doubled[i];
+        if (where.empty()) where.push_back(shards[static_cast<std::size_t>(owner)].path);
+        where.push_back(shards[k].path);
+      } else {
+        owner = static_cast<int>(k);
+      }
+    }
+  }
+  std::vector<std::int64_t> missing;
+  for (std::int64_t i = 0; i < n; ++i)
+    if (seen[static_cast<std::size_t>(i)] < 0) missing.push_back(i);
+  if (!missing.empty() || !doubled.empty()) {
+    std::string msg = "merge refused (nothing written):";
+    if (!missing.empty())
+      msg += " " + std::to_string(missing.size()) + " of " + std::to_string(n) +
+             " episodes missing (indices " + DescribeIndices(missing) + ")";
+    if (!doubled.empty()) {
+      msg += std::string(missing.empty() ? "" : ";") + " " + std::to_string(doubled.size()) +
+             " episodes present more than once (";
+      std::size_t shown = 0;
+      for (const auto& [i, where] : doubled) {
+        if (shown++ == 5) {
+          msg += ", ...";
+          break;
+        }
+        msg += (shown > 1 ? "; " : "") + std::string("index ") + std::to_string(i) + " in";
+        for (const auto& w : where) msg += " " + w;
+      }
+      msg += ")";
+    }
+    throw InputError(msg);
+  }
+
+  nlohmann::json merged_from = nlohmann::json::array();
+  for (const auto& s : shards)
+    merged_from.push_back({{"path", s.path},
+                           {"code_version", s.manifest.code_version},
+                           {"created_utc", s.manifest.created_utc},
+                           {"shard", s.shard ? *s.shard : nlohmann::json(nullptr)},
+                           {"episodes", s.indices.size()}});
+  const std::string part = out_path + ".part";
+  CreateAtomically(part + ".db", part, first, {{"merged_from", merged_from}});
+  // The merged database is filled under a temporary name and appears only when complete.
+  const std::string tmp = part + ".db";
+  try {
+    sqlite3* db = OpenOrThrow(tmp, SQLITE_OPEN_READWRITE);
+    std::unique_ptr<ResultStore> out(new ResultStore(db, tmp));
+    Exec(db, "PRAGMA synchronous=OFF", tmp);
+    for (const auto& s : shards) {
+      Stmt a(db, "ATTACH DATABASE ? AS shard", tmp);
+      a.Bind(1, s.path);
+      a.Step(tmp);
+      Exec(db, "BEGIN", tmp);
+      Exec(db, "INSERT INTO episodes SELECT * FROM shard.episodes", tmp);
+      Exec(db, "INSERT INTO verdicts SELECT * FROM shard.verdicts ORDER BY idx, rowid", tmp);
+      Exec(db, "COMMIT", tmp);
+      Exec(db, "DETACH DATABASE shard", tmp);
+    }
+    out->MarkComplete();
+    if (finish) finish(*out);
+  } catch (...) {
+    std::filesystem::remove(tmp);
+    throw;
+  }
+  std::filesystem::rename(tmp, out_path);
 }
 
 namespace {

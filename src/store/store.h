@@ -8,12 +8,20 @@
 ///   verdicts(idx, requirement_id, monitor, unit, passed, worst_margin, t_worst_s,
 ///            first_violation_s, violation_duration_s, undefined_duration_s, char_scale,
 ///            n_samples, reason, PRIMARY KEY (idx, requirement_id))
+///   run_info(key PRIMARY KEY, value_json)    facts about the run that are not the campaign:
+///            "shard" {k, n} (a shard database), "fault_coverage" (engine/coverage.h),
+///            "merged_from" [{path, code_version, created_utc, shard}] (a merged database)
+///
+/// A database is created atomically (written as `<path>.part`, then renamed): it either does
+/// not exist or holds its manifest. An episode row is written once (idx is the primary key):
+/// a resumed run writes only the indices that are absent, so none is counted twice.
 ///
 /// `config_json` is the fully resolved campaign (robot spec and requirement set inlined,
 /// defaults included); `config_hash` its SHA-256. Writes are batched in transactions; a reader
 /// never sees a half-written episode. Not thread-safe: one writer thread owns a ResultStore.
 #include <functional>
 #include <memory>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -35,10 +43,30 @@ struct Manifest {
   std::string created_utc;
 };
 
+/// Counts over the stored episodes.
+struct StoreTotals {
+  std::int64_t episodes{0};
+  std::int64_t falls{0};
+  std::int64_t not_ok{0};     ///< status != "ok" (solver_failure, timeout)
+  std::int64_t timeouts{0};
+};
+
+/// Per fault of the campaign, over the stored episodes: in how many episodes it was present
+/// (drawn to act), in how many it took effect (moved its signal), its largest effect. Read from
+/// params_json's "faults" evidence array (engine/episode.h).
+struct FaultTally {
+  std::int64_t fault{0};
+  std::int64_t present{0};
+  std::int64_t effective{0};
+  double max_abs_effect{0.0};
+};
+
 class ResultStore {
  public:
-  /// Creates a new database at `path` (fails if it exists) and writes the manifest.
-  static std::unique_ptr<ResultStore> Create(const std::string& path, const Manifest& manifest);
+  /// Creates a new database at `path` (fails if it exists) and writes the manifest and the
+  /// run_info entries of `info` (an object), all in one step.
+  static std::unique_ptr<ResultStore> Create(const std::string& path, const Manifest& manifest,
+                                             const nlohmann::json& info = nlohmann::json::object());
   /// Opens an existing database. Throws InputError if missing or not a gaitproof database.
   static std::unique_ptr<ResultStore> Open(const std::string& path, bool read_only);
   ~ResultStore();
@@ -61,6 +89,20 @@ class ResultStore {
   /// Calls `fn` for every episode in index order.
   void ForEach(const std::function<void(const EpisodeResult&)>& fn) const;
   std::int64_t Count() const;
+  StoreTotals Totals() const;
+  std::vector<FaultTally> FaultTallies() const;
+
+  /// run_info entries (see the schema above).
+  void SetInfo(const std::string& key, const nlohmann::json& value);
+  std::optional<nlohmann::json> GetInfo(const std::string& key) const;
+
+  /// Merges shard databases into a new database at `out_path`. Refuses (InputError, writing
+  /// nothing) unless every shard holds the same config hash and episode count n and every
+  /// index 0..n-1 is present in exactly one shard; the message names the shards, the missing
+  /// and the doubled indices. `finish` runs on the merged store before it appears at
+  /// `out_path` (the engine records its fault coverage there). The result is marked complete.
+  static void Merge(const std::string& out_path, const std::vector<std::string>& shard_paths,
+                    const std::function<void(ResultStore&)>& finish = {});
 
   const std::string& path() const { return path_; }
 

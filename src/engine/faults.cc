@@ -1,0 +1,263 @@
+#include "engine/faults.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/fault_signal.h"
+#include "engine/plants.h"
+#include "store/store.h"
+
+namespace gaitproof {
+
+const std::vector<EngineChannel>& EngineChannels() {
+  static const std::vector<EngineChannel> kChannels = {
+      {"feedback.com", 4, "(c_x, c_y, v_x, v_y) in {W}"},
+      {"command.zmp", 2, "(x_offset, y_offset) in {A}"},
+      {"command.step", 3, "(L_x, L_y, yaw) in {A}"},
+  };
+  return kChannels;
+}
+
+const EngineChannel* FindEngineChannel(const std::string& name) {
+  for (const auto& ch : EngineChannels())
+    if (ch.name == name) return &ch;
+  return nullptr;
+}
+
+namespace {
+
+[[noreturn]] void Fail(const std::string& origin, const std::string& key, const std::string& what) {
+  throw InputError(origin + ": key '" + key + "': " + what);
+}
+
+bool IsDefault(const nlohmann::json& a, const nlohmann::json& b) { return a == b; }
+
+/// The type-specific parameter keys a fault gives (those that differ from absent).
+std::vector<std::string> GivenParameters(const FaultSpec& f) {
+  std::vector<std::string> g;
+  const FaultSpec d;
+  if (!IsDefault(ToJson(f.force_N), ToJson(d.force_N))) g.push_back("force_N");
+  if (!IsDefault(ToJson(f.duration_s), ToJson(d.duration_s))) g.push_back("duration_s");
+  if (f.magnitude_N) g.push_back("magnitude_N");
+  if (f.impulse_Ns) g.push_back("impulse_Ns");
+  if (f.direction_deg) g.push_back("direction_deg");
+  if (f.elevation_deg) g.push_back("elevation_deg");
+  if (f.profile != "rect") g.push_back("profile");
+  if (f.offset) g.push_back("offset");
+  if (f.factor) g.push_back("factor");
+  if (f.noise_std) g.push_back("std");
+  if (f.delay_s) g.push_back("delay_s");
+  if (f.period_s) g.push_back("period_s");
+  if (f.duty) g.push_back("duty");
+  return g;
+}
+
+/// The parameter keys a type needs (required) and accepts (allowed).
+void ParametersOf(const std::string& type, std::vector<std::string>* required,
+                  std::vector<std::string>* allowed) {
+  if (type == "push") {
+    *allowed = {"force_N", "duration_s", "magnitude_N", "impulse_Ns", "direction_deg", "elevation_deg", "profile"};
+  } else if (type == "bias") {
+    *required = *allowed = {"offset"};
+  } else if (type == "scale") {
+    *required = *allowed = {"factor"};
+  } else if (type == "noise") {
+    *required = *allowed = {"std"};
+  } else if (type == "delay") {
+    *required = *allowed = {"delay_s"};
+  } else if (type == "intermittent") {
+    *required = *allowed = {"period_s", "duty"};
+  }
+}
+
+bool Contains(const std::vector<std::string>& v, const std::string& s) {
+  return std::find(v.begin(), v.end(), s) != v.end();
+}
+
+void CheckVector(const std::optional<VectorDistribution>& v, const std::string& origin,
+                 const std::string& key, std::size_t dimension) {
+  if (!v || v->broadcast || dimension == 0) return;
+  if (v->components.size() != dimension)
+    Fail(origin, key, "expected one value or a list of " + std::to_string(dimension) + " (the channel's components)");
+}
+
+}  // namespace
+
+void ValidateFaults(const Campaign& c, const std::string& origin) {
+  if (c.faults.empty()) return;
+  std::unique_ptr<Plant> probe = MakePlant(c);
+  const std::vector<std::string> plant_channels = probe->FaultChannels();
+  for (std::size_t i = 0; i < c.faults.size(); ++i) {
+    const FaultSpec& f = c.faults[i];
+    const std::string key = "faults[" + std::to_string(i) + "]";
+    const EngineChannel* engine = FindEngineChannel(f.channel);
+    const bool in_plant = Contains(plant_channels, f.channel);
+    if (!engine && !in_plant) {
+      std::string list;
+      for (const auto& ch : plant_channels) list += (list.empty() ? "" : ", ") + ch;
+      for (const auto& ch : EngineChannels()) list += ", " + ch.name;
+      Fail(origin, key + ".channel",
+           "plant '" + c.plant + "' has no fault channel '" + f.channel + "' (it declares: " + list + ")");
+    }
+    const bool push_channel = f.channel.rfind("push.", 0) == 0;
+    if (push_channel != f.IsPush())
+      Fail(origin, key + ".type",
+           push_channel ? "channel '" + f.channel + "' takes only type 'push'"
+                        : "type 'push' applies to push.* channels, not '" + f.channel + "'");
+    // Parameters: those of the type, and no other.
+    std::vector<std::string> required, allowed;
+    ParametersOf(f.type, &required, &allowed);
+    const std::vector<std::string> given = GivenParameters(f);
+    for (const auto& g : given)
+      if (!Contains(allowed, g)) Fail(origin, key + "." + g, "fault type '" + f.type + "' takes no '" + g + "'");
+    for (const auto& r : required)
+      if (!Contains(given, r)) Fail(origin, key, "fault type '" + f.type + "' needs '" + r + "'");
+
+    const TriggerSpec& t = f.trigger;
+    if (!(t.until_s > t.from_s)) Fail(origin, key + ".trigger.until_s", "expected until_s > from_s");
+    if (!t.phase.empty() && (t.phase.size() != 2 || !(t.phase[0] < t.phase[1])))
+      Fail(origin, key + ".trigger.phase", "expected [lo, hi] with lo < hi (fractions of the nominal step time)");
+    if (f.IsPush()) {
+      const int forms = (t.at_s ? 1 : 0) + (t.every != "none" ? 1 : 0) + (t.HasGaitCondition() ? 1 : 0);
+      if (forms != 1)
+        Fail(origin, key + ".trigger", "expected exactly one of at_s, every, or a gait state (step, support, phase)");
+      if (t.every == "period" && !(t.period_s > 0.0))
+        Fail(origin, key + ".trigger.period_s", "expected a positive period with every: period");
+      if (!(f.duration_s.Min() > 0.0)) Fail(origin, key + ".duration_s", "expected a positive pulse duration");
+      const bool polar = f.magnitude_N || f.impulse_Ns;
+      if (f.magnitude_N && f.impulse_Ns) Fail(origin, key + ".impulse_Ns", "expected magnitude_N or impulse_Ns, not both");
+      if (polar && Contains(given, "force_N")) Fail(origin, key + ".force_N", "expected force_N or magnitude_N/impulse_Ns with direction_deg, not both");
+      if (polar && !f.direction_deg) Fail(origin, key, "magnitude_N / impulse_Ns need direction_deg");
+      if (!polar && (f.direction_deg || f.elevation_deg))
+        Fail(origin, key + ".direction_deg", "direction_deg needs magnitude_N or impulse_Ns");
+      if (f.magnitude_N && f.magnitude_N->Min() < 0) Fail(origin, key + ".magnitude_N", "expected a magnitude >= 0");
+      if (f.impulse_Ns && f.impulse_Ns->Min() < 0) Fail(origin, key + ".impulse_Ns", "expected an impulse >= 0");
+      continue;
+    }
+    if (t.every != "none")
+      Fail(origin, key + ".trigger.every",
+           "'every' applies to pushes; a '" + f.type + "' fault acts over a window (from_s/at_s, until_s) "
+           "gated by step, support or phase (use intermittent for an on/off fault)");
+    if (t.at_s && t.from_s != 0.0) Fail(origin, key + ".trigger.at_s", "expected at_s or from_s, not both");
+    if (f.delay_s && f.delay_s->Min() < 0) Fail(origin, key + ".delay_s", "expected a delay >= 0 s");
+    if (f.period_s && !(f.period_s->Min() > 0)) Fail(origin, key + ".period_s", "expected a period > 0 s");
+    if (f.duty && (f.duty->Min() < 0 || f.duty->Max() > 1)) Fail(origin, key + ".duty", "expected a duty in [0, 1]");
+    if (f.noise_std)
+      for (const auto& d : f.noise_std->components)
+        if (d.Min() < 0) Fail(origin, key + ".std", "expected std >= 0");
+    const std::size_t dim = engine ? engine->dimension : 0;
+    CheckVector(f.offset, origin, key + ".offset", dim);
+    CheckVector(f.factor, origin, key + ".factor", dim);
+    CheckVector(f.noise_std, origin, key + ".std", dim);
+    if (engine) continue;
+    // A plant channel: the window is all the Plant interface carries.
+    if (t.HasGaitCondition())
+      Fail(origin, key + ".trigger",
+           "plant channel '" + f.channel + "' takes a time window (at_s/from_s, until_s); gait-state "
+           "conditions (step, support, phase) apply to pushes and to the engine's feedback.*/command.* channels");
+    ChannelFault cf = DrawChannelFault(c, i, 0, 1);
+    cf.t_start_s = cf.t_end_s = std::numeric_limits<double>::infinity();
+    try {
+      probe->AddChannelFault(cf);
+    } catch (const InputError& e) {
+      Fail(origin, key + ".type", e.what());
+    }
+  }
+}
+
+bool FaultPresent(const Campaign& c, std::size_t i, std::int64_t index) {
+  const double p = c.faults[i].probability;
+  if (p >= 1.0) return true;
+  RandomStream rng(c.seed, static_cast<std::uint64_t>(index), "fault/" + std::to_string(i) + "/present");
+  return rng.Uniform01() < p;
+}
+
+ChannelFault DrawChannelFault(const Campaign& c, std::size_t i, std::int64_t index, std::size_t dimension) {
+  const FaultSpec& f = c.faults[i];
+  RandomStream rng(c.seed, static_cast<std::uint64_t>(index), "fault/" + std::to_string(i) + "/params");
+  ChannelFault cf;
+  cf.channel = f.channel;
+  cf.type = f.type == "dropout" ? "off" : f.type;
+  cf.t_start_s = f.trigger.at_s ? *f.trigger.at_s : f.trigger.from_s;
+  cf.t_end_s = f.trigger.until_s;
+  if (f.type == "bias") cf.value = f.offset->Sample(rng, dimension);
+  if (f.type == "scale") cf.value = f.factor->Sample(rng, dimension);
+  if (f.type == "noise") cf.value = f.noise_std->Sample(rng, dimension);
+  if (f.type == "delay") cf.value = {f.delay_s->Sample(rng)};
+  if (f.type == "intermittent") {
+    const double period = f.period_s->Sample(rng);
+    cf.value = {period, f.duty->Sample(rng)};
+  }
+  return cf;
+}
+
+DrawnPush DrawPush(const Campaign& c, std::size_t i, std::int64_t index, std::int64_t k, double t_start_s) {
+  const FaultSpec& f = c.faults[i];
+  RandomStream rng(c.seed, static_cast<std::uint64_t>(index), "fault/" + std::to_string(i) + "/" + std::to_string(k));
+  DrawnPush p;
+  if (f.magnitude_N || f.impulse_Ns) {
+    const double m = f.magnitude_N ? f.magnitude_N->Sample(rng) : f.impulse_Ns->Sample(rng);
+    const double az = f.direction_deg->Sample(rng) * M_PI / 180.0;
+    const double el = f.elevation_deg ? f.elevation_deg->Sample(rng) * M_PI / 180.0 : 0.0;
+    p.duration_s = f.duration_s.Sample(rng);
+    // impulse_Ns fixes the impulse: the peak force follows from the profile and the duration.
+    const double shape = f.profile == "half_sine" ? 2.0 / M_PI : 1.0;
+    const double peak = f.impulse_Ns ? m / (shape * p.duration_s) : m;
+    p.force_W = peak * Vec3(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+  } else {
+    p.force_W = Vec3(f.force_N.x.Sample(rng), f.force_N.y.Sample(rng), f.force_N.z.Sample(rng));
+    p.duration_s = f.duration_s.Sample(rng);
+  }
+  if (f.profile == "half_sine") {
+    // Eight constant pieces at the sine's midpoints, scaled to the exact half-sine impulse.
+    constexpr int kPieces = 8;
+    double sum = 0.0;
+    for (int j = 0; j < kPieces; ++j) sum += std::sin(M_PI * (j + 0.5) / kPieces);
+    const double scale = (2.0 / M_PI) * kPieces / sum;
+    const double dt = p.duration_s / kPieces;
+    for (int j = 0; j < kPieces; ++j) {
+      Push piece;
+      piece.t_start_s = t_start_s + j * dt;
+      piece.duration_s = dt;
+      piece.force_W = p.force_W * (scale * std::sin(M_PI * (j + 0.5) / kPieces));
+      p.pieces.push_back(piece);
+    }
+    p.impulse_Ns = p.force_W.norm() * p.duration_s * 2.0 / M_PI;
+  } else {
+    Push whole;
+    whole.t_start_s = t_start_s;
+    whole.duration_s = p.duration_s;
+    whole.force_W = p.force_W;
+    p.pieces.push_back(whole);
+    p.impulse_Ns = p.force_W.norm() * p.duration_s;
+  }
+  return p;
+}
+
+nlohmann::json FaultCoverage(const Campaign& c, const ResultStore& store) {
+  const std::vector<FaultTally> tallies = store.FaultTallies();
+  nlohmann::json faults = nlohmann::json::array();
+  nlohmann::json ineffective = nlohmann::json::array();
+  for (std::size_t i = 0; i < c.faults.size(); ++i) {
+    FaultTally t;
+    t.fault = static_cast<std::int64_t>(i);
+    for (const auto& x : tallies)
+      if (x.fault == t.fault) t = x;
+    const std::string key = "faults[" + std::to_string(i) + "]: " + c.faults[i].channel + " " + c.faults[i].type;
+    faults.push_back({{"fault", i},
+                      {"key", key},
+                      {"episodes_present", t.present},
+                      {"episodes_effective", t.effective},
+                      {"max_abs_effect", std::isfinite(t.max_abs_effect) ? nlohmann::json(t.max_abs_effect) : nlohmann::json(nullptr)}});
+    if (t.effective == 0) ineffective.push_back(key);
+  }
+  return {{"episodes", store.Count()}, {"faults", faults}, {"ineffective", ineffective}};
+}
+
+nlohmann::json RecordFaultCoverage(const Campaign& c, ResultStore& store) {
+  nlohmann::json cov = FaultCoverage(c, store);
+  store.SetInfo("fault_coverage", cov);
+  return cov;
+}
+
+}  // namespace gaitproof

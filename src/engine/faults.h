@@ -1,0 +1,65 @@
+#pragma once
+/// The engine's side of fault injection: the seam channels the engine owns for every plant,
+/// validation of a campaign's faults against the channels, the per-episode draws, and the
+/// campaign-level record of which faults took effect.
+///
+/// Engine channels, applied in the episode loop between plant and controller:
+///   feedback.com   4: (c_x, c_y, ċ_x, ċ_y) of the COM estimate the controller reads, in {W}
+///                     [m, m/s] (converted from and back to the current support frame {A}, so a
+///                     delayed or stuck estimate stays a point in the world across exchanges)
+///   command.zmp    2: the commanded ZMP offset (x, y) in {A} [m]
+///   command.step   3: the commanded next foothold (L_x, L_y) in {A} [m] and yaw ψ [rad]
+#include <cstddef>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "core/plant.h"
+#include "engine/campaign.h"
+
+namespace gaitproof {
+
+class ResultStore;
+
+struct EngineChannel {
+  std::string name;
+  std::size_t dimension;
+  std::string components;  ///< what the components are, for messages
+};
+
+/// The engine's seam channels, in order.
+const std::vector<EngineChannel>& EngineChannels();
+/// The engine channel named `name`, or nullptr.
+const EngineChannel* FindEngineChannel(const std::string& name);
+
+/// Validates every fault of `c` (channel declared by the plant or the engine, type the channel
+/// takes, the type's parameters and nothing else, trigger form). Throws InputError naming
+/// `origin` and the key. Plant channels are probed with Plant::AddChannelFault on a plant made
+/// for the purpose, so a type the plant does not take is refused before the run.
+void ValidateFaults(const Campaign& c, const std::string& origin);
+
+/// Fault `i`'s parameters for episode `index`, as the ChannelFault its channel applies:
+/// window [at_s | from_s, until_s), values drawn from (seed, index, "fault/<i>/params").
+ChannelFault DrawChannelFault(const Campaign& c, std::size_t i, std::int64_t index, std::size_t dimension);
+
+/// Whether fault `i` is present in episode `index` (its `probability`).
+bool FaultPresent(const Campaign& c, std::size_t i, std::int64_t index);
+
+/// One push occurrence: the constant-force pieces to schedule and what to record.
+struct DrawnPush {
+  std::vector<Push> pieces;
+  Vec3 force_W{0.0, 0.0, 0.0};  ///< peak force
+  double duration_s{0.0};
+  double impulse_Ns{0.0};
+};
+/// Draws occurrence `k` of push fault `i` starting at t_start_s, from (seed, index,
+/// "fault/<i>/<k>") (the draws of force_N pushes are those of the first campaign format).
+DrawnPush DrawPush(const Campaign& c, std::size_t i, std::int64_t index, std::int64_t k, double t_start_s);
+
+/// Per fault, over the episodes stored: present, effective, largest effect; and "ineffective",
+/// the keys ("faults[i]: <channel> <type>") of faults that never took effect in any episode.
+/// Stored in run_info under "fault_coverage".
+nlohmann::json FaultCoverage(const Campaign& c, const ResultStore& store);
+nlohmann::json RecordFaultCoverage(const Campaign& c, ResultStore& store);
+
+}  // namespace gaitproof
