@@ -41,7 +41,9 @@ multibody:                  # the Simbody plant (plants/gtx3); every key has a d
     armature_kgm2: 0.045
     gear_ratio: 200
     rotor_mass_kg: 0.005
-    armature_model: link_inertia   # geared_rotor is the reference model but ~10x slower in Simbody 3.7
+    # none: no reflected inertia (plants/gtx3/README.md: link_inertia distorts the body
+    # dynamics and the robot falls; geared_rotor walks too but costs ~7x more with CPodes)
+    armature_model: none
   imu:
     rate_hz: 500
     gyro_noise_density_radps_per_sqrtHz: 8.7e-5
@@ -58,12 +60,20 @@ multibody:                  # the Simbody plant (plants/gtx3); every key has a d
     viscous_friction_s_per_m: 0.0
     transition_velocity_mps: 0.01
   integrator:
-    method: rkm
+    method: cpodes          # BDF: the servo damping on light links is stiff (RKM ~8x slower)
     accuracy: 1.0e-3
   pattern:
     com_height_m: 0.245
     lift_height_m: 0.025
-    com_correction_gain: 0.0
-    command_preview_s: 0.045
+    com_correction_gain: 0.01           # adaptation blend of the model state towards the estimate, per tick
+    com_velocity_correction_gain: 0.01
+    command_preview_s: 0.0125           # bus latency 8.5 ms + half the 8 ms hold
+    torque_feedforward_gain: 1.0        # inverse servo model: static torques / Kp
+    dynamic_feedforward_gain: 1.0       # ... and (J_a q'' + Kd q' + friction) / Kp
+    touchdown_depth_m: 0.002
+    touchdown_ramp_phase: 0.05
   estimator:
     preview_s: 0.02
+    feedback: model_blend   # the controller reads the blended model state (gtx3-software.md 3.4)
+    min_swing_phase: 0.95
+    touchdown_height_m: 0.002

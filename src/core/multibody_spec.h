@@ -52,7 +52,7 @@ struct ServoSpec {
   /// "geared_rotor": a rotor body per joint on the parent, coupled q_r = N·q (reference);
   /// "link_inertia": J_a added to the child body (cheap, distorts the body dynamics);
   /// "none": no reflected inertia (stiff).
-  std::string armature_model{"link_inertia"};
+  std::string armature_model{"none"};
 
   template <class A>
   void Visit(A& a) {
@@ -104,8 +104,11 @@ struct ContactSpec {
   double viscous_friction_s_per_m{0.0};
   double transition_velocity_mps{0.01};  ///< slip speed at which static friction peaks
   double non_foot_threshold_N{1.0};      ///< non-foot contact above this ⇒ Truth.non_foot_contact
-  double foot_on_N{3.0};                 ///< foot in contact above this normal force ...
-  double foot_off_N{1.5};                ///< ... and out of contact below this (hysteresis)
+  /// Foot in contact above foot_on_N, out below foot_off_N (hysteresis). Kept small: a foot
+  /// carrying F while not "in contact" moves the COP off the reported polygon by up to
+  /// F/(m·g) × the foot spacing (3 N ⇒ ≈ 6 mm at 0.1 m).
+  double foot_on_N{0.5};
+  double foot_off_N{0.2};
   double zmp_valid_on_weight_fraction{0.10};   ///< monitors.md 1.3: valid above 0.10·m·g
   double zmp_valid_off_weight_fraction{0.05};  ///< invalid below 0.05·m·g
 
@@ -128,7 +131,7 @@ struct ContactSpec {
 /// Simbody integrator for the sampled 8 ms loop (gtx3-software.md 4.3; choice measured, see
 /// plants/gtx3/README.md).
 struct IntegratorSpec {
-  std::string method{"rkm"};   ///< "rkm" Runge-Kutta-Merson, "rk3", "cpodes" (BDF), "see2"
+  std::string method{"cpodes"};  ///< "rkm" Runge-Kutta-Merson, "rk3", "cpodes" (BDF), "see2"
   double accuracy{1.0e-3};
   double max_step_s{0.0};      ///< 0: no limit
   double constraint_tolerance{0.0};  ///< rotor coupler tolerance; 0: Simbody's default
@@ -156,16 +159,16 @@ struct PatternGeneratorSpec {
   double lift_slew_mps{0.5};         ///< bound on the lift reference rate
   /// k_c, k_v: per tick, the model state (COM reference) is pulled towards the estimate by
   /// these fractions of the position and velocity differences (gtx3-software.md 3.4).
-  double com_correction_gain{0.0};
-  double com_velocity_correction_gain{0.0};
+  double com_correction_gain{0.01};
+  double com_velocity_correction_gain{0.01};
   double zmp_sole_margin_m{0.005};   ///< the pivot is clamped to the sole minus this
-  double command_preview_s{0.045};   ///< joint commands are taken this far ahead on the reference
+  double command_preview_s{0.0125};  ///< commands are for the reference this far ahead: bus latency + half a tick
   double knee_min_rad{0.1};          ///< IK soft stop off the straight-knee singularity
   /// Servo compliance compensation: commands offset by gain·τ_expected/Kp (+ half backlash),
   /// τ_expected from the model's statics under the LIPM ground reaction; 0 turns it off.
-  double torque_feedforward_gain{0.0};
+  double torque_feedforward_gain{1.0};
   /// ... and by gain·(J_a·q̈ + Kd·q̇ + friction)/Kp along the planned joint motion.
-  double dynamic_feedforward_gain{0.0};
+  double dynamic_feedforward_gain{1.0};
   int com_iterations{4};             ///< whole-body COM fixed-point iterations per tick
   double com_iteration_gain{1.25};
   double com_tolerance_m{1.0e-4};
@@ -204,14 +207,14 @@ struct EstimatorSpec {
   double accel_trust_tolerance{0.15};  ///< K_tol: accel trusted while ||a| − g| < K_tol·g
   double kf_accel_sigma_mps2{0.5};     ///< process noise (white acceleration)
   double kf_position_sigma_m{0.0025};  ///< kinematic COM measurement noise
-  double touchdown_height_m{0.003};    ///< swing ankle this close to the support ankle height ⇒ down
-  double min_swing_phase{0.6};         ///< exchange accepted only past this swing phase
+  double touchdown_height_m{0.002};    ///< swing ankle this close to the support ankle height ⇒ down
+  double min_swing_phase{0.95};        ///< exchange accepted only past this swing phase (earlier: the controller's dT rules)
   double lock_separation_m{0.005};     ///< re-arm the detector after the feet separate this much
   double preview_s{0.02};              ///< feedback forward-predicted by this latency (estimate only)
   /// What the Feedback reports: "estimate" (the Kalman filter, forward-predicted by
   /// preview_s) or "model_blend" (the pattern generator's model state after the adaptation
   /// blend towards the estimate, the state the joint commands realise; gtx3-software.md 3.4).
-  std::string feedback{"estimate"};
+  std::string feedback{"model_blend"};
   double fall_tilt_rad{0.52};          ///< robot-side fall detector: tilt above this ...
   double fall_rate_radps{1.0};         ///< ... and |gyro| above this ...
   int fall_ticks{3};                   ///< ... for this many ticks ⇒ servos hold

@@ -92,7 +92,11 @@ TEST_CASE("gtx3 leg IK and FK round trip, and FK matches Simbody", "[gtx3][model
 TEST_CASE("gtx3 free-floating impulse changes linear momentum by J", "[gtx3][model]") {
   const RobotSpec spec = Spec();
   const Kinematics kin = Kin(spec);
-  Multibody mb(kin, spec.multibody, 0.0);  // no gravity; 1 m up, so no contact
+  // The oracle checks the model's force application, so integrate it tightly (the default
+  // accuracy is tuned for walking, not for a 1e-4 momentum balance).
+  MultibodySpec ms = spec.multibody;
+  ms.integrator.accuracy = 1e-7;
+  Multibody mb(kin, ms, 0.0);  // no gravity; 1 m up, so no contact
   JointVector q = JointVector::Zero();
   q[ServoIndex(Side::kRight, 3)] = q[ServoIndex(Side::kLeft, 3)] = 0.5;
   mb.SetState(0.0, Translation(0, 0, 1.0), V3::Zero(), V3::Zero(), q, JointVector::Zero());

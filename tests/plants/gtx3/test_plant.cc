@@ -62,11 +62,13 @@ TEST_CASE("gtx3 estimator fed noise-free sensors matches truth", "[gtx3][plant]"
     const Feedback fb = plant->GetFeedback();
     const Truth& tr = plant->GetTruth();
     REQUIRE(tr.solver == SolverStatus::kOk);
+    Gtx3Internals in;
+    REQUIRE(ReadGtx3Internals(*plant, &in));
     const Vec2 c_true_A = tr.feet[static_cast<std::size_t>(FootIndex(fb.support))].pose.ToLocal(tr.com_W.head<2>());
-    max_err = std::max(max_err, (fb.com_A - c_true_A).norm());
+    max_err = std::max(max_err, (in.est_com_A - c_true_A).norm());
   }
   INFO("max |estimated − true COM| in {A}: " << max_err << " m");
-  CHECK(max_err < 0.01);  // foot roll, quantisation and attitude lag remain without noise
+  CHECK(max_err < 0.004);  // the 4 mm of the design budget (gtx3-software.md 3.2)
 }
 
 TEST_CASE("gtx3 hard push ends in a detected fall on the floor, not through it", "[gtx3][plant]") {
@@ -138,6 +140,7 @@ void CheckWalk(const VelocityCommand& v, double duration_s, double settle_s) {
   CHECK(std::abs(r.mean_step_time_s - spec.gait.step_time_s) < 0.1 * spec.gait.step_time_s);
   const Vec3 d = r.com_end_W - r.com_start_W;
   const double T = r.t_measured_s;
+  REQUIRE(T > 0.0);
   if (v.vx_mps != 0.0) CHECK(std::abs(d.x() / T - v.vx_mps) < 0.25 * std::abs(v.vx_mps));
   if (v.vy_mps != 0.0) CHECK(std::abs(d.y() / T - v.vy_mps) < 0.25 * std::abs(v.vy_mps));
   if (v.vyaw_radps != 0.0)
@@ -146,23 +149,23 @@ void CheckWalk(const VelocityCommand& v, double duration_s, double settle_s) {
 }  // namespace
 
 // Walking without pushes (short versions; the 20 s versions run as campaigns).
-TEST_CASE("gtx3 walks forward at 0.0625 m/s", "[gtx3][walk][.long]") {
+TEST_CASE("gtx3 walks forward at 0.0625 m/s", "[gtx3][walk]") {
   VelocityCommand v;
   v.vx_mps = 0.0625;
   CheckWalk(v, 6.4, 1.6);
 }
-TEST_CASE("gtx3 walks laterally", "[gtx3][walk][.long]") {
+TEST_CASE("gtx3 walks laterally", "[gtx3][walk]") {
   VelocityCommand v;
   v.vy_mps = 0.03;
   CheckWalk(v, 6.4, 1.6);
 }
-TEST_CASE("gtx3 walks diagonally", "[gtx3][walk][.long]") {
+TEST_CASE("gtx3 walks diagonally", "[gtx3][walk]") {
   VelocityCommand v;
   v.vx_mps = 0.05;
   v.vy_mps = 0.02;
   CheckWalk(v, 6.4, 1.6);
 }
-TEST_CASE("gtx3 turns in place", "[gtx3][walk][.long]") {
+TEST_CASE("gtx3 turns in place", "[gtx3][walk]") {
   VelocityCommand v;
   v.vyaw_radps = 0.15;
   CheckWalk(v, 6.4, 1.6);

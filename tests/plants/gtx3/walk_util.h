@@ -84,6 +84,8 @@ inline WalkResult Walk(const gaitproof::VelocityCommand& v, double duration_s, d
   const double dt = opt.period_s;
   std::int64_t last_steps = 0;
   double t_last_exchange = -1.0;
+  int n_cycle_marks = 0;
+  double t_start = 0.0;
   const int n = static_cast<int>(std::lround(duration_s / dt));
   for (int k = 0; k < n; ++k) {
     const StepCommand cmd = ctrl->Update(fb, v);
@@ -118,14 +120,22 @@ inline WalkResult Walk(const gaitproof::VelocityCommand& v, double duration_s, d
       if (t_last_exchange >= settle_s) r.step_times_s.push_back(fb.t_s - t_last_exchange);
       t_last_exchange = fb.t_s;
       last_steps = fb.step_count;
+      // Speed is measured between exchanges of the same support side (whole gait cycles),
+      // so that the lateral sway does not enter it.
+      if (fb.t_s >= settle_s) {
+        const double yaw = 0.5 * (tr.feet[0].pose.yaw_rad + tr.feet[1].pose.yaw_rad);
+        if (n_cycle_marks == 0) {
+          r.com_start_W = tr.com_W;
+          r.yaw_start_rad = yaw;
+          t_start = tr.t_s;
+        } else if (n_cycle_marks % 2 == 0) {
+          r.com_end_W = tr.com_W;
+          r.yaw_end_rad = yaw;
+          r.t_measured_s = tr.t_s - t_start;
+        }
+        ++n_cycle_marks;
+      }
     }
-    if (std::abs(tr.t_s - settle_s) < 0.5 * dt) {
-      r.com_start_W = tr.com_W;
-      r.yaw_start_rad = 0.5 * (tr.feet[0].pose.yaw_rad + tr.feet[1].pose.yaw_rad);
-    }
-    r.com_end_W = tr.com_W;
-    r.yaw_end_rad = 0.5 * (tr.feet[0].pose.yaw_rad + tr.feet[1].pose.yaw_rad);
-    r.t_measured_s = tr.t_s - settle_s;
   }
   double sum = 0.0;
   for (double s : r.step_times_s) sum += s;
