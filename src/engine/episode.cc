@@ -129,7 +129,7 @@ EpisodeResult EpisodeRunner::Run(std::int64_t index, Trace* trace) {
       seams[i] = SeamOf(f.channel);
       any_seam[static_cast<int>(seams[i])] = true;
     } else {
-      plant_faults[i] = DrawChannelFault(c, i, index, 0);
+      plant_faults[i] = DrawChannelFault(c, i, index, 1);  // a plant channel: one value per given component
       plant_->AddChannelFault(*plant_faults[i]);
       plant_slot[i] = plant_fault_count++;
     }

@@ -40,6 +40,8 @@ void ValidateFaults(const Campaign& c, const std::string& origin);
 
 /// Fault `i`'s parameters for episode `index`, as the ChannelFault its channel applies:
 /// window [at_s | from_s, until_s), values drawn from (seed, index, "fault/<i>/params").
+/// `dimension` is the engine channel's; for a plant channel pass 1: a single value is passed
+/// as one value and a list as its values, and the plant interprets them.
 ChannelFault DrawChannelFault(const Campaign& c, std::size_t i, std::int64_t index, std::size_t dimension);
 
 /// Whether fault `i` is present in episode `index` (its `probability`).
