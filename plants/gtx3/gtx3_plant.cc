@@ -194,7 +194,8 @@ class Gtx3Plant final : public Plant {
       ApplyInputs(now);
       const double hard = std::min(t_end, NextEdge(now));
       while (next_imu_t_ <= hard + kTimeEps && st == SolverStatus::kOk) {
-        st = mb_.StepTo(next_imu_t_, hard);
+        // The sample clock accumulates rounding: never ask for a report past the hard stop.
+        st = mb_.StepTo(std::min(next_imu_t_, hard), hard);
         if (st == SolverStatus::kOk) SampleImu(next_imu_t_);
         next_imu_t_ += imu_.period_s();
       }
