@@ -183,3 +183,26 @@ TEST_CASE("Progress: a plain line every 10 % off a terminal, a live line on one"
   CHECK(std::ftell(f) == 0);
   std::fclose(f);
 }
+
+TEST_CASE("The manifest records where the results came from") {
+  const auto dir = ScratchDir("provenance");
+  const Campaign c = Smoke();
+  RunOptions o = Options((dir / "r.db").string(), 1);
+  o.extra_provenance = {{"cli11", "x.y"}};
+  RunCampaign(c, o);
+  const Manifest m = ResultStore::Open(o.db_path, true)->ReadManifest();
+  for (const char* key : {"code_version", "compiler", "build_type", "cxx_flags", "eigen", "sundials", "yaml_cpp",
+                          "sqlite", "boost", "nlohmann_json", "simbody", "urdfdom", "plants", "random_generator"}) {
+    INFO(key);
+    CHECK(m.provenance.contains(key));
+  }
+  CHECK(m.provenance["cli11"] == "x.y");
+  CHECK(m.provenance["sqlite"]["runtime"].get<std::string>().rfind("3.", 0) == 0);
+  CHECK(m.provenance["sundials"].get<std::string>().rfind("6.", 0) == 0);
+  CHECK(m.provenance["random_generator"].get<std::string>().find("Philox") != std::string::npos);
+  // The fully resolved campaign (defaults included) and its hash.
+  CHECK(m.config == ResolvedJson(c));
+  CHECK(m.config_hash == ConfigHash(c));
+  CHECK(m.config["controller"].contains("period_s"));
+  CHECK(m.config["lipm"].is_object());
+}
