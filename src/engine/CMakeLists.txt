@@ -7,7 +7,7 @@ if(NOT TARGET gaitproof_control OR NOT TARGET gaitproof_plant_lipm OR NOT TARGET
 endif()
 add_library(gaitproof_engine STATIC ${GP_ENGINE_SOURCES})
 target_link_libraries(gaitproof_engine PUBLIC gaitproof_core gaitproof_control gaitproof_store
-  gaitproof_plant_lipm gaitproof_monitors Threads::Threads SUNDIALS::cvode PRIVATE gaitproof_warnings)
+  gaitproof_plant_lipm gaitproof_monitors Threads::Threads PRIVATE gaitproof_warnings)
 string(TOUPPER "${CMAKE_BUILD_TYPE}" GP_BUILD_TYPE_UPPER)
 target_compile_definitions(gaitproof_engine PRIVATE
   GAITPROOF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
