@@ -47,8 +47,12 @@ FaultSignal::FaultSignal(ChannelFault fault, std::size_t dimension, std::size_t 
       clean_(dimension), last_clean_(dimension), last_out_(dimension), stuck_(dimension) {
   Check(fault_, n_);
   if (fault_.type == "dropout") fault_.type = "off";
+  const std::string& t = fault_.type;
+  kind_ = t == "off" ? Kind::kOff : t == "stuck" ? Kind::kStuck : t == "bias" ? Kind::kBias
+        : t == "scale" ? Kind::kScale : t == "noise" ? Kind::kNoise : t == "delay" ? Kind::kDelay
+        : t == "intermittent" ? Kind::kIntermittent : Kind::kNonFinite;
   evidence_.fault_index = fault_index;
-  if (fault_.type == "delay") {
+  if (kind_ == Kind::kDelay) {
     ring_t_.resize(16);
     ring_x_.resize(16 * n_);
   }
@@ -92,7 +96,7 @@ const double* FaultSignal::Delayed(double t_s) const {
 
 void FaultSignal::Apply(double t_s, double* x, bool gate) {
   std::copy_n(x, n_, clean_.data());
-  if (fault_.type == "delay") Remember(t_s, x);
+  if (kind_ == Kind::kDelay) Remember(t_s, x);
   const bool open = gate && t_s >= fault_.t_start_s && t_s < fault_.t_end_s;
   if (open && !t_open_s_) {
     t_open_s_ = t_s;
@@ -101,26 +105,34 @@ void FaultSignal::Apply(double t_s, double* x, bool gate) {
   }
   active_ = open;
   if (open) {
-    const std::string& type = fault_.type;
     const auto& v = fault_.value;
-    if (type == "off") {
-      std::fill_n(x, n_, 0.0);
-    } else if (type == "stuck") {
-      std::copy_n(stuck_.data(), n_, x);
-    } else if (type == "bias") {
-      for (std::size_t i = 0; i < n_; ++i) x[i] += v[i];
-    } else if (type == "scale") {
-      for (std::size_t i = 0; i < n_; ++i) x[i] *= v[i];
-    } else if (type == "noise") {
-      for (std::size_t i = 0; i < n_; ++i) x[i] += v[i] * noise_.Normal();
-    } else if (type == "delay") {
-      std::copy_n(Delayed(t_s), n_, x);
-    } else if (type == "intermittent") {
-      const double period = v[0];
-      const double phase = std::fmod(t_s - *t_open_s_, period);
-      if (phase < v[1] * period && have_last_) std::copy_n(last_out_.data(), n_, x);
-    } else if (type == "non_finite") {
-      std::fill_n(x, n_, std::numeric_limits<double>::quiet_NaN());
+    switch (kind_) {
+      case Kind::kOff:
+        std::fill_n(x, n_, 0.0);
+        break;
+      case Kind::kStuck:
+        std::copy_n(stuck_.data(), n_, x);
+        break;
+      case Kind::kBias:
+        for (std::size_t i = 0; i < n_; ++i) x[i] += v[i];
+        break;
+      case Kind::kScale:
+        for (std::size_t i = 0; i < n_; ++i) x[i] *= v[i];
+        break;
+      case Kind::kNoise:
+        for (std::size_t i = 0; i < n_; ++i) x[i] += v[i] * noise_.Normal();
+        break;
+      case Kind::kDelay:
+        std::copy_n(Delayed(t_s), n_, x);
+        break;
+      case Kind::kIntermittent: {
+        const double phase = std::fmod(t_s - *t_open_s_, v[0]);
+        if (phase < v[1] * v[0] && have_last_) std::copy_n(last_out_.data(), n_, x);
+        break;
+      }
+      case Kind::kNonFinite:
+        std::fill_n(x, n_, std::numeric_limits<double>::quiet_NaN());
+        break;
     }
     double effect = 0.0;
     for (std::size_t i = 0; i < n_; ++i) {

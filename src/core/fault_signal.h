@@ -56,7 +56,10 @@ class FaultSignal {
   void Remember(double t_s, const double* x);
   const double* Delayed(double t_s) const;
 
+  enum class Kind { kOff, kStuck, kBias, kScale, kNoise, kDelay, kIntermittent, kNonFinite };
+
   ChannelFault fault_;
+  Kind kind_{Kind::kOff};
   std::size_t n_;
   RandomStream noise_;
   FaultEvidence evidence_;
