@@ -39,12 +39,22 @@ if(TARGET gaitproof)
   gaitproof_add_tests(tests_cli cli gaitproof_core)
   add_dependencies(tests_cli gaitproof)
   target_compile_definitions(tests_cli PRIVATE GAITPROOF_EXE="$<TARGET_FILE:gaitproof>")
+  if(TARGET gaitproof_plant_gtx3)
+    target_compile_definitions(tests_cli PRIVATE GAITPROOF_TEST_GTX3=1)
+  endif()
   if(TARGET gaitproof_report)
     add_test(NAME "cli: smoke run against its committed baseline, report renders in a browser"
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/baseline_gate.sh $<TARGET_FILE:gaitproof>
                      ${PROJECT_SOURCE_DIR})
     set_tests_properties("cli: smoke run against its committed baseline, report renders in a browser"
                          PROPERTIES LABELS "cli;report" TIMEOUT 600)
+  endif()
+  if(GAITPROOF_WITH_MPI AND TARGET MPI::MPI_CXX)
+    add_test(NAME "mpi: mpirun -np 2 gives one database whose export equals the 1-thread export"
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpirun_test.sh $<TARGET_FILE:gaitproof>
+                     ${PROJECT_SOURCE_DIR} 2)
+    set_tests_properties("mpi: mpirun -np 2 gives one database whose export equals the 1-thread export"
+                         PROPERTIES LABELS "mpi" TIMEOUT 300 RUN_SERIAL TRUE)
   endif()
 endif()
 if(TARGET gaitproof_plant_gtx3)

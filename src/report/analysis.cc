@@ -12,6 +12,19 @@ namespace gaitproof {
 
 namespace {
 
+// The fall monitor's reason holds every criterion margin and parameter; the digest keeps only
+// the reason itself ("tilt", "height", ...), so that the analysis of a large campaign stays
+// small in memory.
+std::string ShortFallReason(const std::string& full) {
+  const std::string key = "reason=";
+  const std::size_t at = full.find(key);
+  if (at == std::string::npos) return full.substr(0, 64);
+  const std::size_t start = at + key.size();
+  const std::size_t end = full.find_first_of(" ;", start);
+  return full.substr(start, end == std::string::npos ? std::string::npos : end - start);
+}
+
+
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kPi = 3.14159265358979323846;
 
@@ -126,7 +139,7 @@ CampaignAnalysis Analyze(const ResultStore& store,
     d.fell = r.fell;
     d.survived = !r.fell && r.status == "ok";
     d.t_fall_s = r.t_fall_s;
-    d.fall_reason = r.fall_reason;
+    d.fall_reason = ShortFallReason(r.fall_reason);
     d.sim_time_s = r.sim_time_s;
     const auto pushes = r.params.is_object() ? r.params.find("pushes") : r.params.end();
     if (r.params.is_object() && pushes != r.params.end() && pushes->is_array()) {
