@@ -79,7 +79,7 @@ class Progress {
  public:
   Progress(std::int64_t total, std::int64_t already_done, bool enabled, std::FILE* out, bool tty,
            std::string label = {});
-  /// `done` counts every stored episode (including those of earlier sessions).
+  /// `done` counts every stored episode (including those stored by earlier, interrupted runs).
   void Update(std::int64_t done, std::int64_t falls);
 
  private:

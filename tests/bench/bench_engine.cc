@@ -4,10 +4,9 @@
 //
 //   ./bench_engine --benchmark_min_time=1
 //
-// Memory (flat in the number of episodes; resident set from /usr/bin/time -v):
-//   a short-duration variant of campaigns/smoke_lipm.yaml (duration_s 0.5, one push at 0.2 s),
-//   gaitproof run short.yaml --out DIR --episodes N --threads 2 --quiet
-// Figures: see the engineering report of this change (and rerun them with that command).
+// Memory (flat in the number of episodes; resident set from /usr/bin/time -v), with the
+// short-episode campaign campaigns/scale_lipm.yaml (0.5 s episodes, one push at 0.2 s):
+//   /usr/bin/time -v gaitproof run campaigns/scale_lipm.yaml --out DIR --episodes N --threads 2 --quiet
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
