@@ -5,7 +5,7 @@ plant: gtx3
 robot: ../spec/robots/gtx3.yaml
 controller: {kind: capture_step, period_s: 0.008}
 gait:
-  - {until_s: 20.0, vx_mps: 0.0, vy_mps: 0.03, vyaw_radps: 0.0}
+  - {until_s: 20.0, vx_mps: 0.0, vy_mps: 0.028, vyaw_radps: 0.0}
 duration_s: 20.0
 episodes: 20
 seed: 2025

@@ -335,6 +335,9 @@ void Multibody::SetState(double t_s, const Iso3& X_WT, const V3& omega_W, const 
   m.load->dm_ = 0.0;
   m.load->com_shift_B_ = SimTK::Vec3(0);
   m.contact->friction_scale_ = 1.0;
+  // Realization counts survive initialize(): without the reset an episode's counters would
+  // depend on the episodes the same plant ran before it.
+  m.integ->resetAllStatistics();
   m.integ->initialize(m.state);
   counters_ = PlantCounters{};
 }

@@ -25,7 +25,7 @@ namespace {
 }
 }  // namespace
 
-TEST_CASE("A gtx3 episode runs through the command line and replays its row") {
+TEST_CASE("gtx3 episodes run through the command line and replay their rows on a fresh plant") {
 #ifndef GAITPROOF_TEST_GTX3
   WARN("the GTX-III plant is not built (GAITPROOF_WITH_GTX3=OFF)");
   return;
@@ -38,13 +38,15 @@ TEST_CASE("A gtx3 episode runs through the command line and replays its row") {
   std::ofstream(campaign) << "name: gtx3-short\nplant: gtx3\nrobot: " << root
                           << "/spec/robots/gtx3.yaml\nrequirements: " << root
                           << "/spec/requirements/walking.yaml\n"
-                             "gait:\n  - {until_s: 2.0, vx_mps: 0.0625}\nduration_s: 2.0\nepisodes: 1\n";
+                             "gait:\n  - {until_s: 1.6, vx_mps: 0.0625}\nduration_s: 1.6\nepisodes: 2\n";
   std::string out;
   REQUIRE(RunQuiet("validate " + root + "/campaigns/paper_gtx3.yaml", &out) == 0);
   const std::string db = (dir / "out" / "results.db").string();
   INFO(out);
-  REQUIRE(RunQuiet("run " + campaign.string() + " --out " + (dir / "out").string() + " --quiet", &out) == 0);
-  CHECK(RunQuiet("replay " + db + " --episode 0", &out) == 0);
+  // One worker runs both episodes, so episode 1 runs on a plant that already ran episode 0;
+  // replaying it alone on a fresh plant must give the same row (counters included).
+  REQUIRE(RunQuiet("run " + campaign.string() + " --out " + (dir / "out").string() + " --threads 1 --quiet", &out) == 0);
+  CHECK(RunQuiet("replay " + db + " --episode 1", &out) == 0);
   CHECK(out.find("reproduces its database row") != std::string::npos);
   std::string exported;
   REQUIRE(RunQuiet("export " + db, &exported) == 0);

@@ -96,3 +96,21 @@ TEST_CASE("Distributions sample inside their support and are reproducible") {
   CHECK_THROWS_WITH(bad.Load(ParseYamlText("{normal: {mean: 0, std: 0.1, min: 5, max: 6}}", "d")),
                     Catch::Contains("3 std"));
 }
+
+TEST_CASE("Every shipped campaign file loads and validates") {
+  namespace fs = std::filesystem;
+  int checked = 0;
+  for (const auto& entry : fs::directory_iterator(std::string(GAITPROOF_SOURCE_DIR) + "/campaigns")) {
+    if (entry.path().extension() != ".yaml") continue;
+    INFO(entry.path().string());
+    try {
+      const Campaign c = LoadCampaign(entry.path().string());
+      CHECK(ConfigHash(LoadResolvedCampaign(ResolvedJson(c), "resolved")) == ConfigHash(c));
+      ++checked;
+    } catch (const InputError& e) {
+      // Only a plant left out of this build may excuse a campaign.
+      CHECK(std::string(e.what()).find("is not available in this build") != std::string::npos);
+    }
+  }
+  CHECK(checked >= 5);
+}
