@@ -356,10 +356,17 @@ nlohmann::json ProtocolOf(const nlohmann::json& config) {
   nlohmann::json p = nlohmann::json::object();
   for (const char* key : {"plant", "plant_options", "gait", "duration_s", "faults", "seed"})
     p[key] = get(key);
+  // The options of the plant that ran belong to the protocol; another plant's do not (the
+  // multibody section of the robot spec does not change an LIPM run, nor LIPM options a
+  // multibody one).
+  const nlohmann::json plant = get("plant");
+  const bool lipm = plant.is_string() && plant.get<std::string>() == "lipm";
+  if (lipm) p["lipm"] = get("lipm");
   nlohmann::json robot = get("robot");
   if (robot.is_object()) {
     robot.erase("limits");
     robot.erase("name");
+    if (plant.is_string() && plant.get<std::string>() != "gtx3") robot.erase("multibody");
   }
   p["robot"] = robot;
   nlohmann::json reqs = nlohmann::json::array();
