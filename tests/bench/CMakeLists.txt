@@ -14,9 +14,22 @@ foreach(src ${GP_BENCH_SOURCES})
     continue()
   endif()
   add_executable(${name} ${src})
+  # Only through the engine, which orders the LIPM plant's static SUNDIALS ahead of Simbody's
+  # libraries (plants/lipm/CMakeLists.txt explains why the order matters).
   target_link_libraries(${name} PRIVATE benchmark::benchmark gaitproof_engine gaitproof_warnings)
   target_compile_definitions(${name} PRIVATE GAITPROOF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  if(TARGET gaitproof_plant_gtx3)
-    target_link_libraries(${name} PRIVATE gaitproof_plant_gtx3)
-  endif()
 endforeach()
+
+# The benchmarks start and run: one short iteration each of the CVODE paper episode and of the
+# LIPM plant, so a broken benchmark build or link is caught by the test suite (timings are not
+# judged here).
+if(TARGET bench_campaign)
+  add_test(NAME "bench: bench_campaign runs a CVODE paper episode"
+           COMMAND bench_campaign --benchmark_filter=BM_PaperEpisode/0 --benchmark_min_time=0.01)
+  set_tests_properties("bench: bench_campaign runs a CVODE paper episode" PROPERTIES LABELS "bench")
+endif()
+if(TARGET bench_lipm)
+  add_test(NAME "bench: bench_lipm runs"
+           COMMAND bench_lipm --benchmark_filter=BM_LipmWalkingLoop --benchmark_min_time=0.01)
+  set_tests_properties("bench: bench_lipm runs" PROPERTIES LABELS "bench")
+endif()
