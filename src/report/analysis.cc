@@ -157,6 +157,12 @@ CampaignAnalysis Analyze(const ResultStore& store,
         seen_ids.push_back(v.requirement_id);
     }
     e.verdicts = r.verdicts;
+    // Only the numbers and the id are read below; the reason texts (a few hundred bytes each)
+    // would make the analysis of a 100,000-episode campaign several hundred MB.
+    for (auto& v : e.verdicts) {
+      std::string().swap(v.reason);
+      std::string().swap(v.monitor);
+    }
     raw.push_back(std::move(e));
   });
 
