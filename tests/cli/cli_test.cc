@@ -1,6 +1,8 @@
 // Runs the real `gaitproof` binary: exit codes, messages, and that bad input writes nothing.
 #include <catch2/catch.hpp>
 
+#include "cli/cli_util.h"
+
 #include <sys/wait.h>
 
 #include <array>
@@ -13,28 +15,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Outcome {
-  int exit_code;
-  std::string output;  // stdout and stderr
-};
+using gaitproof::cli_testing::Outcome;
+using gaitproof::cli_testing::Run;
 
-Outcome Run(const std::string& args) {
-  const std::string cmd = std::string(GAITPROOF_EXE) + " " + args + " 2>&1";
-  std::FILE* p = popen(cmd.c_str(), "r");
-  REQUIRE(p != nullptr);
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), static_cast<int>(buf.size()), p)) out += buf.data();
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
-
-fs::path Scratch(const std::string& name) {
-  const auto dir = fs::temp_directory_path() / "gaitproof_cli_tests" / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path Scratch(const std::string& name) { return gaitproof::cli_testing::Scratch("gaitproof_cli_tests", name); }
 
 std::string Root() { return GAITPROOF_SOURCE_DIR; }
 

@@ -3,6 +3,8 @@
 // (Simbody's bundled CPODES and SUNDIALS share symbol names).
 #include <catch2/catch.hpp>
 
+#include "cli/cli_util.h"
+
 #include <sys/wait.h>
 
 #include <array>
@@ -15,13 +17,9 @@ namespace fs = std::filesystem;
 
 namespace {
 [[maybe_unused]] int RunQuiet(const std::string& args, std::string* out) {
-  const std::string cmd = std::string(GAITPROOF_EXE) + " " + args + " 2>&1";
-  std::FILE* p = popen(cmd.c_str(), "r");
-  REQUIRE(p != nullptr);
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), static_cast<int>(buf.size()), p)) *out += buf.data();
-  const int status = pclose(p);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  const auto o = gaitproof::cli_testing::Run(args);
+  *out += o.output;
+  return o.exit_code;
 }
 }  // namespace
 

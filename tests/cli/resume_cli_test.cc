@@ -2,6 +2,8 @@
 // equals that of an uninterrupted run. Shards merged on the command line, refusals, warnings.
 #include <catch2/catch.hpp>
 
+#include "cli/cli_util.h"
+
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -20,21 +22,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Outcome {
-  int exit_code;
-  std::string output;
-};
-
-Outcome Sh(const std::string& args) {
-  const std::string cmd = std::string(GAITPROOF_EXE) + " " + args + " 2>&1";
-  std::FILE* p = popen(cmd.c_str(), "r");
-  REQUIRE(p != nullptr);
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), static_cast<int>(buf.size()), p)) out += buf.data();
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+using gaitproof::cli_testing::Outcome;
+Outcome Sh(const std::string& args) { return gaitproof::cli_testing::Run(args); }
 
 std::string Stdout(const std::string& args) {
   const std::string cmd = std::string(GAITPROOF_EXE) + " " + args + " 2>/dev/null";
@@ -48,12 +37,7 @@ std::string Stdout(const std::string& args) {
   return out;
 }
 
-fs::path Scratch(const std::string& name) {
-  const auto dir = fs::temp_directory_path() / "gaitproof_cli_resume" / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path Scratch(const std::string& name) { return gaitproof::cli_testing::Scratch("gaitproof_cli_resume", name); }
 
 std::string Root() { return GAITPROOF_SOURCE_DIR; }
 std::string Smoke() { return Root() + "/campaigns/smoke_lipm.yaml"; }
