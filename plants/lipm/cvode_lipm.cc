@@ -105,11 +105,7 @@ void CvodeLipm::Restart(const Vec2& c_W, const Vec2& v_W, const SegmentInputs& i
   if (reuse_step_size_ && continues) CVodeGetActualInitStep(cvode_, &h_last);
 
   inputs_ = inputs;
-  realtype* y = N_VGetArrayPointer(y_);
-  y[0] = c_W.x() - inputs.pivot_W.x();
-  y[1] = c_W.y() - inputs.pivot_W.y();
-  y[2] = v_W.x();
-  y[3] = v_W.y();
+  PackSegmentState(c_W, v_W, inputs, y_);
   t_local_s_ = 0.0;
   CVodeReInit(cvode_, 0.0, y_);
   // 0 asks CVODE for its own estimate.

@@ -42,11 +42,7 @@ class ErkLipm final : public SegmentIntegrator {
     Fold();
     folded_.reinitialisations += 1;
     inputs_ = inputs;
-    realtype* y = N_VGetArrayPointer(y_);
-    y[0] = c_W.x() - inputs.pivot_W.x();
-    y[1] = c_W.y() - inputs.pivot_W.y();
-    y[2] = v_W.x();
-    y[3] = v_W.y();
+    PackSegmentState(c_W, v_W, inputs, y_);
     t_local_s_ = 0.0;
     ERKStepReInit(erk_, SegmentRhs, 0.0, y_);
     base_ = Raw();

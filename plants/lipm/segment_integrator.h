@@ -17,6 +17,17 @@
 
 namespace gaitproof::lipm {
 
+/// Writes the integrated state of a SUNDIALS segment: position relative to the segment's pivot
+/// (so the tolerance scales with the lean, not with the distance walked), then velocity, in {W}.
+inline void PackSegmentState(const Vec2& c_W, const Vec2& v_W, const SegmentInputs& inputs,
+                             N_Vector y_vec) {
+  realtype* y = N_VGetArrayPointer(y_vec);
+  y[0] = c_W.x() - inputs.pivot_W.x();
+  y[1] = c_W.y() - inputs.pivot_W.y();
+  y[2] = v_W.x();
+  y[3] = v_W.y();
+}
+
 class SegmentIntegrator {
  public:
   virtual ~SegmentIntegrator() = default;

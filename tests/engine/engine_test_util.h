@@ -4,6 +4,9 @@
 #include <fstream>
 #include <string>
 
+#include "store/result.h"
+#include "store/store.h"
+
 namespace gaitproof::testing {
 
 inline std::filesystem::path ScratchDir(const std::string& name) {
@@ -23,6 +26,13 @@ inline std::string WriteCampaign(const std::filesystem::path& dir, const std::st
       << "requirements: " << root << "/spec/requirements/walking.yaml\n"
       << body;
   return path.string();
+}
+
+/// The `export` text of a results database: one JSON line per episode, by index.
+inline std::string ExportText(const std::string& db) {
+  std::string out;
+  ResultStore::Open(db, true)->ForEach([&](const EpisodeResult& r) { out += ResultToJson(r).dump() + "\n"; });
+  return out;
 }
 
 }  // namespace gaitproof::testing

@@ -15,11 +15,7 @@ using gaitproof::testing::ScratchDir;
 
 namespace {
 
-std::string Export(const std::string& db) {
-  std::string out;
-  ResultStore::Open(db, true)->ForEach([&](const EpisodeResult& r) { out += ResultToJson(r).dump() + "\n"; });
-  return out;
-}
+std::string Export(const std::string& db) { return gaitproof::testing::ExportText(db); }
 
 Campaign Smoke() { return LoadCampaign(std::string(GAITPROOF_SOURCE_DIR) + "/campaigns/smoke_lipm.yaml"); }
 

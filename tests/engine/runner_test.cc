@@ -10,11 +10,7 @@ using namespace gaitproof;
 using gaitproof::testing::ScratchDir;
 
 namespace {
-std::string Export(const std::string& db) {
-  std::string out;
-  ResultStore::Open(db, true)->ForEach([&](const EpisodeResult& r) { out += ResultToJson(r).dump() + "\n"; });
-  return out;
-}
+std::string Export(const std::string& db) { return gaitproof::testing::ExportText(db); }
 }  // namespace
 
 TEST_CASE("The same campaign gives the same export with 1 and 2 threads, and replay reproduces rows") {
