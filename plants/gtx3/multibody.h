@@ -9,9 +9,25 @@
 /// and changed only through the setters, each of which restarts the integrator
 /// (Integrator::reinitialize), the way a sampled controller must (gtx3-software.md 4.3).
 /// Numerical failure is reported by StepTo's return value, never thrown.
+///
+/// Integration (MultibodySpec::integrator.method):
+///   * semi_implicit (the spec's choice): fixed steps of semi-implicit Euler over Simbody's
+///     dynamics (applied forces, inverse dynamics for the velocity terms), with the joint-space
+///     armature J_a on the mass matrix diagonal and the step linearly implicit in each servo's
+///     own stiffness and damping and in each contact sphere's force law (normal stiffness,
+///     Hunt-Crossley damping, regularised friction) through the contact-point Jacobian:
+///       (M + J_a + h·D + h²·K + Σ Jcᵀ(h·Bc + h²·Kc·e_zᵀ)Jc) u̇ = f − c − h·K·u − h·Σ Jcᵀ Kc (Jc u)_z.
+///     The stiff poles (servo damping on light links, friction below the transition velocity)
+///     then no longer set the step: 1 ms steps, about 29x real time on one core; the mass
+///     matrix and the contact Jacobians are the plant's own and are tested equal to Simbody's.
+///     A restart costs nothing (no multistep history), which suits the 8 ms sampled loop.
+///   * cpodes, rkm, rk3, see2: Simbody's error-controlled integrators; cpodes with the
+///     geared_rotor armature is the reference the semi-implicit stepper is tested against
+///     (tests/plants/gtx3/test_integrator.cc), at about 0.4x real time.
 #include <array>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/multibody_spec.h"
@@ -73,6 +89,10 @@ class Multibody {
   ImuIdeal Imu() const;   ///< at the model frame MultibodyNames::imu_link
   void Contacts(std::vector<SphereContact>* out) const;
   const PlantCounters& counters() const { return counters_; }
+  /// integrator.method semi_implicit only (a test oracle): the largest entry of the difference
+  /// between the stepper's own mass matrix and Simbody's (calcM), and between its contact-point
+  /// Jacobians and Simbody's (calcStationJacobian, at every contact sphere's centre), now.
+  std::pair<double, double> JointSpaceModelMismatch() const;
   /// Message of the last integrator failure (empty if none).
   const std::string& last_error() const { return last_error_; }
 

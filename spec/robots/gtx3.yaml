@@ -41,9 +41,10 @@ multibody:                  # the Simbody plant (plants/gtx3); every key has a d
     armature_kgm2: 0.045
     gear_ratio: 200
     rotor_mass_kg: 0.005
-    # none: no reflected inertia (plants/gtx3/README.md: link_inertia distorts the body
-    # dynamics and the robot falls; geared_rotor walks too but costs ~7x more with CPodes)
-    armature_model: none
+    # joint_space: J_a on the joint's diagonal of the mass matrix (the geared rotor's N -> inf
+    # limit; needs the semi_implicit stepper). geared_rotor is the reference model (CPodes,
+    # ~0.2x real time); link_inertia distorts the body dynamics; none is stiff.
+    armature_model: joint_space
   imu:
     rate_hz: 500
     gyro_noise_density_radps_per_sqrtHz: 8.7e-5
@@ -60,8 +61,11 @@ multibody:                  # the Simbody plant (plants/gtx3); every key has a d
     viscous_friction_s_per_m: 0.0
     transition_velocity_mps: 0.01
   integrator:
-    method: cpodes          # BDF: the servo damping on light links is stiff (RKM ~8x slower)
-    accuracy: 1.0e-3
+    # semi_implicit: fixed 1 ms steps, linearly implicit in the servo and contact laws
+    # (plants/gtx3/multibody.h); cpodes with geared_rotor is the reference it is tested against.
+    method: semi_implicit
+    step_s: 0.001
+    accuracy: 1.0e-3        # the error-controlled integrators (cpodes, rkm, rk3, see2) only
   pattern:
     com_height_m: 0.245
     lift_height_m: 0.025

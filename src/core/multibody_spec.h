@@ -50,6 +50,8 @@ struct ServoSpec {
   double gear_ratio{200.0};            ///< N: the rotor turns N times the joint
   double rotor_mass_kg{0.005};         ///< geared_rotor: rotor mass, taken out of its carrier link
   /// "geared_rotor": a rotor body per joint on the parent, coupled q_r = N·q (reference);
+  /// "joint_space": J_a added to the joint's diagonal entry of the mass matrix, the N → ∞
+  ///   limit of the geared rotor (as MuJoCo's and Drake's armature; integrator semi_implicit);
   /// "link_inertia": J_a added to the child body (cheap, distorts the body dynamics);
   /// "none": no reflected inertia (stiff).
   std::string armature_model{"none"};
@@ -68,7 +70,7 @@ struct ServoSpec {
     a.Field("armature_kgm2", armature_kgm2, Range::NonNegative());
     a.Field("gear_ratio", gear_ratio, Range::AtLeast(1.0));
     a.Field("rotor_mass_kg", rotor_mass_kg, Range::Positive());
-    a.Choice("armature_model", armature_model, {"geared_rotor", "link_inertia", "none"});
+    a.Choice("armature_model", armature_model, {"geared_rotor", "joint_space", "link_inertia", "none"});
   }
 };
 
@@ -131,15 +133,21 @@ struct ContactSpec {
 /// Simbody integrator for the sampled 8 ms loop (gtx3-software.md 4.3; choice measured, see
 /// plants/gtx3/README.md).
 struct IntegratorSpec {
-  std::string method{"cpodes"};  ///< "rkm" Runge-Kutta-Merson, "rk3", "cpodes" (BDF), "see2"
-  double accuracy{1.0e-3};
+  /// "semi_implicit": fixed-step semi-implicit Euler over Simbody's dynamics, linearly
+  /// implicit in each servo's own stiffness and damping, with the joint_space armature
+  /// (plants/gtx3/multibody.h); Simbody's error-controlled integrators: "rkm"
+  /// Runge-Kutta-Merson, "rk3", "cpodes" (BDF), "see2".
+  std::string method{"cpodes"};
+  double accuracy{1.0e-3};     ///< error-controlled integrators only
+  double step_s{0.001};        ///< semi_implicit only: the fixed step
   double max_step_s{0.0};      ///< 0: no limit
   double constraint_tolerance{0.0};  ///< rotor coupler tolerance; 0: Simbody's default
 
   template <class A>
   void Visit(A& a) {
-    a.Choice("method", method, {"rkm", "rk3", "cpodes", "see2"});
+    a.Choice("method", method, {"semi_implicit", "rkm", "rk3", "cpodes", "see2"});
     a.Field("accuracy", accuracy, Range::Open(0.0, 1.0));
+    a.Field("step_s", step_s, Range::OpenClosed(0.0, 0.008));
     a.Field("max_step_s", max_step_s, Range::NonNegative());
     a.Field("constraint_tolerance", constraint_tolerance, Range::Closed(0.0, 1.0));
   }

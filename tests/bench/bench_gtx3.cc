@@ -1,5 +1,7 @@
-// Real-time factor of the GTX-III plant: a walking episode with the paper's pushes, with the
+// Real-time factor of the GTX-III plant: a 20 s walking episode with pushes, with the
 // unchanged controller, on one core. Counter "rtf" = simulated seconds per wall second.
+// Variants: the robot spec as shipped (semi-implicit stepper, joint-space armature) and the
+// Simbody CPodes configurations it replaced (no armature; geared-rotor armature, the reference).
 // Needs gaitproof_plant_gtx3 and gaitproof_control linked (see tests/bench/CMakeLists.txt).
 #include <benchmark/benchmark.h>
 
@@ -13,14 +15,16 @@
 
 namespace {
 
-constexpr double kEpisode_s = 6.4;        // four gait cycles
+constexpr double kEpisode_s = 20.0;
 constexpr double kFirstPush_s = 1.6;      // one push per gait cycle from here
 constexpr double kPushDuration_s = 0.05;
 constexpr double kPushAmplitude_N = 10.0;
 
-void BM_Gtx3WalkWithPushes(benchmark::State& state) {
+void BM_Gtx3WalkWithPushes(benchmark::State& state, const char* method, const char* armature) {
   using namespace gaitproof;
-  const RobotSpec spec = LoadRobotSpec(std::string(GAITPROOF_SOURCE_DIR) + "/spec/robots/gtx3.yaml");
+  RobotSpec spec = LoadRobotSpec(std::string(GAITPROOF_SOURCE_DIR) + "/spec/robots/gtx3.yaml");
+  if (method != nullptr) spec.multibody.integrator.method = method;
+  if (armature != nullptr) spec.multibody.servo.armature_model = armature;
   auto plant = MakeGtx3Plant(spec, GAITPROOF_SOURCE_DIR);
   ControllerOptions opt;
   auto ctrl = MakeController(opt, spec);
@@ -56,7 +60,11 @@ void BM_Gtx3WalkWithPushes(benchmark::State& state) {
   state.counters["rtf"] = simulated / wall;
   state.counters["steps_per_s"] = static_cast<double>(plant->Counters().integrator_steps) / kEpisode_s;
 }
-BENCHMARK(BM_Gtx3WalkWithPushes)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK_CAPTURE(BM_Gtx3WalkWithPushes, spec, nullptr, nullptr)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK_CAPTURE(BM_Gtx3WalkWithPushes, cpodes_none, "cpodes", "none")->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK_CAPTURE(BM_Gtx3WalkWithPushes, cpodes_geared_rotor, "cpodes", "geared_rotor")
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 
 }  // namespace
 

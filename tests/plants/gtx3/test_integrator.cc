@@ -1,0 +1,150 @@
+// The semi-implicit stepper against Simbody's error-controlled CPodes: the same open-loop
+// motion (servo targets stepped, a push, contact with the floor) integrated both ways.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "core/random.h"
+#include "core/robot_spec.h"
+#include "plants/gtx3/kinematics.h"
+#include "plants/gtx3/multibody.h"
+#include "plants/gtx3/pattern_generator.h"
+
+using namespace gaitproof;
+using namespace gaitproof::gtx3;
+
+namespace {
+
+RobotSpec Spec() { return LoadRobotSpec(std::string(GAITPROOF_SOURCE_DIR) + "/spec/robots/gtx3.yaml"); }
+
+struct Sample {
+  V3 com{V3::Zero()};
+  V3 torso_p{V3::Zero()};
+  JointVector q{JointVector::Zero()};
+  V3 gyro{V3::Zero()};
+  V3 accel{V3::Zero()};
+};
+
+/// Stands in double support, steps every servo target by a fixed offset at 0.1 s, pushes the
+/// torso for 0.1 s from 0.2 s, and samples the state every 0.05 s up to `t_end_s`.
+std::vector<Sample> Run(const RobotSpec& spec, const MultibodySpec& ms, double t_end_s) {
+  const Kinematics kin(LoadRobotModel(std::string(GAITPROOF_SOURCE_DIR) + "/" + ms.urdf), ms.names,
+                       ms.pattern.knee_min_rad);
+  PatternGenerator pg(kin, spec);
+  pg.Reset(Side::kRight, Vec2(0.0, 0.05), Vec2(0, 0), Vec2(0.0, 0.1));
+  const JointVector q0 = pg.PostureNow();
+  Multibody mb(kin, ms, spec.gravity_mps2);
+  mb.SetState(0.0, pg.torso_A(), V3::Zero(), V3::Zero(), q0, JointVector::Zero());
+  std::vector<Sample> out;
+  for (int k = 1; 0.05 * k <= t_end_s + 1e-9; ++k) {
+    const double t = 0.05 * k;
+    if (std::abs(t - 0.15) < 1e-9) {
+      JointVector target = q0;
+      for (int i = 0; i < kNumServos; ++i) target[i] += 0.05 * ((i % 3) - 1.0);
+      mb.SetServoTargets(target);
+    }
+    if (std::abs(t - 0.25) < 1e-9) mb.SetPushForce(V3(8.0, -6.0, 0.0));
+    if (std::abs(t - 0.35) < 1e-9) mb.SetPushForce(V3::Zero());
+    const SolverStatus st = mb.StepTo(t);
+    INFO(mb.last_error());
+    REQUIRE(st == SolverStatus::kOk);
+    const ImuIdeal imu = mb.Imu();
+    out.push_back({mb.Com(), V3(mb.TorsoPose().translation()), mb.q(), imu.gyro_radps, imu.specific_force_mps2});
+  }
+  return out;
+}
+
+struct Diff {
+  double com_m{0.0};
+  double joint_rad{0.0};
+  double accel_mps2{0.0};  ///< IMU specific force, after the first sample (the settle onto the floor)
+};
+
+/// Largest differences over the run.
+Diff MaxDiff(const std::vector<Sample>& a, const std::vector<Sample>& b) {
+  Diff d;
+  for (std::size_t i = 0; i < a.size() && i < b.size(); ++i) {
+    d.com_m = std::max(d.com_m, (a[i].com - b[i].com).norm());
+    d.joint_rad = std::max(d.joint_rad, (a[i].q - b[i].q).cwiseAbs().maxCoeff());
+    if (i > 0) d.accel_mps2 = std::max(d.accel_mps2, (a[i].accel - b[i].accel).norm());
+  }
+  return d;
+}
+
+}  // namespace
+
+// Reference: CPodes at accuracy 1e-7 with the same model (no armature), or with the geared
+// rotor, of which joint_space is the N → ∞ limit. Measured (0.6 s, COM / joints / IMU):
+//   none, h 0.4 → 0.1 ms: 79 → 20 µm, 0.24 → 0.06 mrad (first order);
+//   joint_space vs geared rotor, h 1 ms (the spec's step): 0.19 mm, 0.68 mrad, 0.86 m/s².
+TEST_CASE("gtx3 semi-implicit stepper converges to CPodes with the same model", "[gtx3][integrator]") {
+  const RobotSpec spec = Spec();
+  const double T = 0.6;
+  MultibodySpec ref = spec.multibody;
+  ref.integrator.method = "cpodes";
+  ref.integrator.accuracy = 1e-7;
+  ref.servo.armature_model = "none";
+  const std::vector<Sample> ref_none = Run(spec, ref, T);
+  ref.servo.armature_model = "geared_rotor";
+  const std::vector<Sample> ref_rotor = Run(spec, ref, T);
+  // The armature matters: the two references differ by far more than the tolerances below.
+  const Diff models = MaxDiff(ref_none, ref_rotor);
+  INFO("none vs geared rotor: COM " << models.com_m << " m, joints " << models.joint_rad << " rad");
+  CHECK(models.joint_rad > 0.005);
+
+  auto run_si = [&](const char* armature, double h) {
+    MultibodySpec si = spec.multibody;
+    si.servo.armature_model = armature;
+    si.integrator.method = "semi_implicit";
+    si.integrator.step_s = h;
+    return Run(spec, si, T);
+  };
+  SECTION("no armature: first-order convergence to CPodes") {
+    double last = 0.0;
+    for (double h : {4e-4, 2e-4, 1e-4}) {
+      const Diff d = MaxDiff(run_si("none", h), ref_none);
+      INFO("h " << h << ": COM " << d.com_m << " m, joints " << d.joint_rad << " rad, IMU " << d.accel_mps2);
+      if (last > 0.0) CHECK(d.com_m < 0.6 * last);
+      last = d.com_m;
+      CHECK(d.com_m < 2.5e-4);
+    }
+    const Diff fine = MaxDiff(run_si("none", 1e-4), ref_none);
+    CHECK(fine.com_m < 4e-5);
+    CHECK(fine.joint_rad < 1.2e-4);
+    CHECK(fine.accel_mps2 < 0.05);
+  }
+  SECTION("joint-space armature against the geared rotor, at the spec's step") {
+    const Diff d = MaxDiff(run_si("joint_space", spec.multibody.integrator.step_s), ref_rotor);
+    INFO("h " << spec.multibody.integrator.step_s << ": COM " << d.com_m << " m, joints " << d.joint_rad
+              << " rad, IMU " << d.accel_mps2 << " m/s^2");
+    CHECK(d.com_m < 4e-4);
+    CHECK(d.joint_rad < 1.5e-3);
+    CHECK(d.accel_mps2 < 1.5);
+    const Diff fine = MaxDiff(run_si("joint_space", 1e-4), ref_rotor);
+    CHECK(fine.com_m < 8e-5);
+    CHECK(fine.joint_rad < 3e-4);
+  }
+}
+
+TEST_CASE("gtx3 semi-implicit stepper's own mass matrix and contact Jacobians equal Simbody's", "[gtx3][integrator]") {
+  const RobotSpec spec = Spec();
+  const Kinematics kin(LoadRobotModel(std::string(GAITPROOF_SOURCE_DIR) + "/" + spec.multibody.urdf),
+                       spec.multibody.names, spec.multibody.pattern.knee_min_rad);
+  REQUIRE(spec.multibody.integrator.method == "semi_implicit");
+  Multibody mb(kin, spec.multibody, spec.gravity_mps2);
+  RandomStream rng(11, 0, "test/mass-matrix");
+  for (int trial = 0; trial < 20; ++trial) {
+    JointVector q;
+    for (int i = 0; i < kNumServos; ++i) q[i] = rng.Uniform(-0.8, 0.8);
+    Iso3 X = Iso3::Identity();
+    X.linear() = RotZ(rng.Uniform(-3, 3)) * RotY(rng.Uniform(-1, 1)) * RotX(rng.Uniform(-1, 1));
+    X.translation() = V3(rng.Uniform(-1, 1), rng.Uniform(-1, 1), rng.Uniform(0, 1));
+    mb.SetState(0.0, X, V3::Zero(), V3::Zero(), q, JointVector::Zero());
+    const auto [dm, dj] = mb.JointSpaceModelMismatch();
+    INFO("trial " << trial << ": mass matrix " << dm << ", Jacobian " << dj);
+    CHECK(dm < 1e-12);
+    CHECK(dj < 1e-12);
+  }
+}
