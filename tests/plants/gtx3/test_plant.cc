@@ -45,7 +45,7 @@ TEST_CASE("gtx3 standing still 10 s drifts the COM less than 5 mm", "[gtx3][plan
   CHECK(c0.z() > 0.2);
 }
 
-// Known miss, kept visible: the design budget is 4 mm and the estimator reaches 4.7 mm (foot
+// Known miss, kept visible: the design budget is 4 mm and the estimator reaches 5.5 mm (foot
 // roll, encoder quantisation, attitude lag). `[!mayfail]` reports the failure on every run
 // without gating CI; the threshold stays where the design puts it.
 TEST_CASE("gtx3 estimator fed noise-free sensors matches truth", "[gtx3][plant][!mayfail]") {
