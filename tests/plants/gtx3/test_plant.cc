@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "control/controller.h"
+#include "core/random.h"
 #include "plants/gtx3/multibody.h"
 #include "plants/gtx3/pattern_generator.h"
 #include "walk_util.h"
@@ -45,10 +47,11 @@ TEST_CASE("gtx3 standing still 10 s drifts the COM less than 5 mm", "[gtx3][plan
   CHECK(c0.z() > 0.2);
 }
 
-// Known miss, kept visible: the design budget is 4 mm and the estimator reaches 5.5 mm (foot
-// roll, encoder quantisation, attitude lag). `[!mayfail]` reports the failure on every run
-// without gating CI; the threshold stays where the design puts it.
-TEST_CASE("gtx3 estimator fed noise-free sensors matches truth", "[gtx3][plant][!mayfail]") {
+// The estimator against Truth while the unchanged controller walks forward, the IMU without
+// noise and bias, after the first two steps (gtx3-software.md 3.2 budgets about 4 mm for the
+// COM in the support frame). Known miss, kept visible: max 6.5 mm, RMS 4.1 mm; largest around
+// the exchanges, where the stance foot is not flat (the design's foot-flat assumption).
+TEST_CASE("gtx3 estimator fed noise-free sensors matches truth while walking", "[gtx3][plant][!mayfail]") {
   RobotSpec spec = gtx3_test::Spec();
   ImuSpec& imu = spec.multibody.imu;
   imu.gyro_noise_density_radps_per_sqrtHz = imu.accel_noise_density_mps2_per_sqrtHz = 0.0;
@@ -56,21 +59,31 @@ TEST_CASE("gtx3 estimator fed noise-free sensors matches truth", "[gtx3][plant][
   imu.gyro_bias_walk_radps_per_sqrts = imu.accel_bias_walk_mps2_per_sqrts = 0.0;
   spec.multibody.estimator.preview_s = 0.0;
   auto plant = MakeGtx3Plant(spec, GAITPROOF_SOURCE_DIR);
-  InitialState init;
-  init.com_A = Vec2(0.0, 0.0);
-  plant->Reset(init, RandomStream(3, 0, "plant"));
-  double max_err = 0.0;
-  for (int k = 0; k < 250; ++k) {
-    plant->Advance(OneLegCommand(Vec2(0, 0)), 0.008);
-    const Feedback fb = plant->GetFeedback();
+  ControllerOptions opt;
+  auto ctrl = MakeController(opt, spec);
+  VelocityCommand v;
+  v.vx_mps = 0.0625;
+  plant->Reset(ctrl->NominalStart(v), RandomStream(3, 0, "plant"));
+  Feedback fb = plant->GetFeedback();
+  ctrl->Reset(fb, v);
+  double max_err = 0.0, sum_sq = 0.0;
+  int n = 0;
+  for (int k = 0; k < 800; ++k) {  // 6.4 s
+    plant->Advance(ctrl->Update(fb, v), opt.period_s);
+    fb = plant->GetFeedback();
     const Truth& tr = plant->GetTruth();
     REQUIRE(tr.solver == SolverStatus::kOk);
+    REQUIRE(tr.tilt_rad < 0.5);
     Gtx3Internals in;
     REQUIRE(ReadGtx3Internals(*plant, &in));
     const Vec2 c_true_A = tr.feet[static_cast<std::size_t>(FootIndex(fb.support))].pose.ToLocal(tr.com_W.head<2>());
-    max_err = std::max(max_err, (in.est_com_A - c_true_A).norm());
+    if (tr.t_s < 1.6) continue;  // the start-up steps
+    const double e = (in.est_com_A - c_true_A).norm();
+    max_err = std::max(max_err, e);
+    sum_sq += e * e;
+    ++n;
   }
-  INFO("max |estimated − true COM| in {A}: " << max_err << " m");
+  INFO("|estimated − true COM| in {A}: max " << max_err << " m, RMS " << std::sqrt(sum_sq / n) << " m");
   CHECK(max_err < 0.004);  // the 4 mm of the design budget (gtx3-software.md 3.2)
 }
 
