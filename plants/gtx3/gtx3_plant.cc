@@ -15,6 +15,13 @@ namespace gaitproof {
 namespace gtx3 {
 namespace {
 
+/// multibody.urdf: an absolute path as given, a relative one from the repository root.
+std::string UrdfPath(const std::string& repo_root, const std::string& urdf) {
+  if (!urdf.empty() && urdf.front() == '/') return urdf;
+  return repo_root + "/" + urdf;
+}
+
+
 constexpr double kTimeEps = 1e-9;
 constexpr double kTwoPi = 6.283185307179586;
 /// Step used to differentiate the start-up posture with respect to the COM position [s].
@@ -45,7 +52,7 @@ class Gtx3Plant final : public Plant {
  public:
   Gtx3Plant(const RobotSpec& spec, const std::string& repo_root)
       : spec_(spec),
-        kin_(LoadRobotModel(repo_root + "/" + spec.multibody.urdf), spec.multibody.names,
+        kin_(LoadRobotModel(UrdfPath(repo_root, spec.multibody.urdf)), spec.multibody.names,
              spec.multibody.pattern.knee_min_rad),
         mb_(kin_, spec.multibody, spec.gravity_mps2),
         pg_(kin_, spec),

@@ -246,7 +246,7 @@ struct EstimatorSpec {
 };
 
 struct MultibodySpec {
-  std::string urdf{"plants/gtx3/gtx3.urdf"};  ///< relative to the repository root
+  std::string urdf{"plants/gtx3/gtx3.urdf"};  ///< absolute, or relative to the repository root
   double control_period_s{0.008};             ///< the robot's servo/bus cycle (gtx3.md 1.2)
   MultibodyNames names;
   ServoSpec servo;

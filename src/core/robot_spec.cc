@@ -29,6 +29,14 @@ void RobotSpec::Validate(const std::string& origin) const {
     fail("limits.zmp_x_m", "must lie inside the foot sole");
   if (-limits.zmp_y_m.lo > 0.5 * foot.width_m || limits.zmp_y_m.hi > 0.5 * foot.width_m)
     fail("limits.zmp_y_m", "must lie inside the foot sole");
+  const bool semi_implicit = multibody.integrator.method == "semi_implicit";
+  if (multibody.servo.armature_model == "joint_space" && !semi_implicit)
+    fail("multibody.servo.armature_model",
+         "joint_space needs multibody.integrator.method semi_implicit (Simbody's integrators have no "
+         "mass-matrix armature)");
+  if (multibody.servo.armature_model == "geared_rotor" && semi_implicit)
+    fail("multibody.integrator.method",
+         "semi_implicit handles no constraints: use multibody.servo.armature_model joint_space, not geared_rotor");
 }
 
 GaitParameters DeriveGait(const RobotSpec& spec) {
