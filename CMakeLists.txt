@@ -31,13 +31,14 @@ if(NOT EXISTS /usr/include/Random123/philox.h)
   message(FATAL_ERROR "Random123 headers not found (install librandom123-dev)")
 endif()
 
-# Provenance baked into the binary.
-execute_process(COMMAND git describe --always --dirty --tags
-  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE GAITPROOF_GIT_DESCRIBE
-  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT GAITPROOF_GIT_DESCRIBE)
-  set(GAITPROOF_GIT_DESCRIBE "unknown")
-endif()
+# Provenance baked into the binary: the commit, described again at every build (not only at
+# configure time), in ${CMAKE_BINARY_DIR}/generated/gaitproof_version.h.
+set(GAITPROOF_VERSION_HEADER ${CMAKE_BINARY_DIR}/generated/gaitproof_version.h)
+add_custom_target(gaitproof_version
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${GAITPROOF_VERSION_HEADER}
+          -P ${CMAKE_SOURCE_DIR}/cmake/git_describe.cmake
+  BYPRODUCTS ${GAITPROOF_VERSION_HEADER}
+  COMMENT "git describe")
 
 # Warning flags for our own targets only.
 add_library(gaitproof_warnings INTERFACE)

@@ -8,10 +8,11 @@ endif()
 add_library(gaitproof_engine STATIC ${GP_ENGINE_SOURCES})
 target_link_libraries(gaitproof_engine PUBLIC gaitproof_core gaitproof_control gaitproof_store
   gaitproof_plant_lipm gaitproof_monitors Threads::Threads PRIVATE gaitproof_warnings)
+add_dependencies(gaitproof_engine gaitproof_version)
+target_include_directories(gaitproof_engine PRIVATE ${CMAKE_BINARY_DIR}/generated)
 string(TOUPPER "${CMAKE_BUILD_TYPE}" GP_BUILD_TYPE_UPPER)
 target_compile_definitions(gaitproof_engine PRIVATE
   GAITPROOF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  GAITPROOF_GIT_DESCRIBE="${GAITPROOF_GIT_DESCRIBE}"
   GAITPROOF_CXX_FLAGS="${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${GP_BUILD_TYPE_UPPER}}"
   GAITPROOF_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
   GAITPROOF_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"

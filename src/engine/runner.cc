@@ -1,5 +1,7 @@
 #include "engine/runner.h"
 
+#include "gaitproof_version.h"  // GAITPROOF_GIT_DESCRIBE, generated at build time
+
 #include <unistd.h>
 
 #include <atomic>
