@@ -121,9 +121,16 @@ void Exec(sqlite3* db, const char* sql, const std::string& path) {
 
 }  // namespace
 
-ResultStore::ResultStore(sqlite3* db, std::string path) : db_(db), path_(std::move(path)) {}
+ResultStore::ResultStore(sqlite3* db, std::string path, bool writable)
+    : db_(db), writable_(writable), path_(std::move(path)) {}
 
-ResultStore::~ResultStore() { sqlite3_close(db_); }
+ResultStore::~ResultStore() {
+  // Back to a single file once the writer is done (a no-op while another connection, such as a
+  // `status` reader, still has it open): read-only openers of a WAL database leave -wal and
+  // -shm files behind that they may not delete.
+  if (writable_) sqlite3_exec(db_, "PRAGMA journal_mode=DELETE;", nullptr, nullptr, nullptr);
+  sqlite3_close(db_);
+}
 
 namespace {
 
@@ -189,7 +196,7 @@ std::unique_ptr<ResultStore> ResultStore::Create(const std::string& path, const 
   if (std::filesystem::exists(path)) throw InputError(path + ": results database already exists");
   CreateAtomically(path, path + ".part", m, info);
   sqlite3* db = OpenOrThrow(path, SQLITE_OPEN_READWRITE);
-  std::unique_ptr<ResultStore> store(new ResultStore(db, path));
+  std::unique_ptr<ResultStore> store(new ResultStore(db, path, true));
   Exec(db, "PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL;", path);
   return store;
 }
@@ -203,9 +210,9 @@ std::unique_ptr<ResultStore> ResultStore::Open(const std::string& path, bool rea
     sqlite3_close(db);
     throw InputError(path + ": cannot open database: " + msg);
   }
-  std::unique_ptr<ResultStore> store(new ResultStore(db, path));
+  std::unique_ptr<ResultStore> store(new ResultStore(db, path, !read_only));
   sqlite3_busy_timeout(db, 10000);
-  if (!read_only) Exec(db, "PRAGMA synchronous=NORMAL;", path);
+  if (!read_only) Exec(db, "PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL;", path);
   try {
     Stmt s(db, "SELECT format FROM manifest WHERE id = 1", path);
     if (!s.Step(path) || s.Text(0) != kFormat)
@@ -457,7 +464,7 @@ void ResultStore::Merge(const std::string& out_path, const std::vector<std::stri
   const std::string tmp = part + ".db";
   try {
     sqlite3* db = OpenOrThrow(tmp, SQLITE_OPEN_READWRITE);
-    std::unique_ptr<ResultStore> out(new ResultStore(db, tmp));
+    std::unique_ptr<ResultStore> out(new ResultStore(db, tmp, true));
     Exec(db, "PRAGMA synchronous=OFF", tmp);
     for (const auto& s : shards) {
       Stmt a(db, "ATTACH DATABASE ? AS shard", tmp);

@@ -107,8 +107,9 @@ class ResultStore {
   const std::string& path() const { return path_; }
 
  private:
-  ResultStore(sqlite3* db, std::string path);
+  ResultStore(sqlite3* db, std::string path, bool writable);
   sqlite3* db_;
+  bool writable_;
   std::string path_;
 };
 

@@ -61,6 +61,9 @@ TEST_CASE("run, export, replay and validate work end to end on the smoke campaig
   CHECK(again.output.find("already exists") != std::string::npos);
   CHECK(Run("validate " + Root() + "/campaigns/paper_lipm.yaml").exit_code == 0);
   CHECK(Run("replay " + out + "/results.db --episode 99").exit_code == 2);
+  // After the writer and the readers are done the database is one file (no -wal, no -shm).
+  CHECK_FALSE(fs::exists(out + "/results.db-wal"));
+  CHECK_FALSE(fs::exists(out + "/results.db-shm"));
 }
 
 TEST_CASE("Bad input exits 2, names file and key, and writes nothing") {
