@@ -376,10 +376,11 @@ struct Multibody::Impl {
   ///   (M + J_a + h·D + h²·K) u̇ = f(q, u) − c(q, u) − h·K·u,
   /// M the mass matrix, f − c the applied minus velocity-dependent forces (Simbody's inverse
   /// dynamics at u̇ = 0), J_a the armature and D, K each servo's own damping and stiffness
-  /// (diagonal, joint space). The velocity and position then advance as u⁺ = u + h·u̇,
-  /// q⁺ = q + h·N(q)·u⁺: semi-implicit Euler, linearly implicit in the servo terms the way
-  /// MuJoCo's Euler integrator treats joint damping, so that the stiff servo poles on light
-  /// links do not set the step.
+  /// (diagonal, joint space), plus each contact sphere's own law through its point Jacobian
+  /// (below). The velocity and position then advance as u⁺ = u + h·u̇, q⁺ = q + h·N(q)·u⁺:
+  /// semi-implicit Euler, linearly implicit in the servo and contact terms (as MuJoCo's Euler
+  /// integrator treats joint damping), so that neither the stiff servo poles on light links nor
+  /// the friction below its transition velocity set the step.
   void Accelerations(double h) {
     if (udot_valid && udot_h == h) return;
     const SimTK::State& s = state;

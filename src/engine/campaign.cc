@@ -201,12 +201,13 @@ void ValidateCampaign(const Campaign& c, const std::string& origin) {
   if (c.episode_timeout_s < 0) Fail(origin, "episode_timeout_s", "expected >= 0 (0: no budget)");
   // The plant itself: a model file or an option combination it refuses fails here, before any
   // result is written, with the campaign named.
+  std::unique_ptr<Plant> probe;
   try {
-    (void)MakePlant(c);
+    probe = MakePlant(c);
   } catch (const InputError& e) {
     throw InputError(origin + ": plant '" + c.plant + "': " + e.what());
   }
-  ValidateFaults(c, origin);
+  ValidateFaults(c, origin, *probe);
 }
 
 }  // namespace

@@ -83,10 +83,9 @@ void CheckVector(const std::optional<VectorDistribution>& v, const std::string& 
 
 }  // namespace
 
-void ValidateFaults(const Campaign& c, const std::string& origin) {
+void ValidateFaults(const Campaign& c, const std::string& origin, Plant& probe) {
   if (c.faults.empty()) return;
-  std::unique_ptr<Plant> probe = MakePlant(c);
-  const std::vector<std::string> plant_channels = probe->FaultChannels();
+  const std::vector<std::string> plant_channels = probe.FaultChannels();
   for (std::size_t i = 0; i < c.faults.size(); ++i) {
     const FaultSpec& f = c.faults[i];
     const std::string key = "faults[" + std::to_string(i) + "]";
@@ -158,7 +157,7 @@ void ValidateFaults(const Campaign& c, const std::string& origin) {
     ChannelFault cf = DrawChannelFault(c, i, 0, 1);
     cf.t_start_s = cf.t_end_s = std::numeric_limits<double>::infinity();
     try {
-      probe->AddChannelFault(cf);
+      probe.AddChannelFault(cf);
     } catch (const InputError& e) {
       Fail(origin, key + ".type", e.what());
     }

@@ -34,9 +34,10 @@ const EngineChannel* FindEngineChannel(const std::string& name);
 
 /// Validates every fault of `c` (channel declared by the plant or the engine, type the channel
 /// takes, the type's parameters and nothing else, trigger form). Throws InputError naming
-/// `origin` and the key. Plant channels are probed with Plant::AddChannelFault on a plant made
-/// for the purpose, so a type the plant does not take is refused before the run.
-void ValidateFaults(const Campaign& c, const std::string& origin);
+/// `origin` and the key. Plant channels are probed with Plant::AddChannelFault on `probe`, a
+/// plant made for the purpose (it keeps the faults), so a type the plant does not take is
+/// refused before the run.
+void ValidateFaults(const Campaign& c, const std::string& origin, Plant& probe);
 
 /// Fault `i`'s parameters for episode `index`, as the ChannelFault its channel applies:
 /// window [at_s | from_s, until_s), values drawn from (seed, index, "fault/<i>/params").
