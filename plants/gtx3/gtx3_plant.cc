@@ -246,6 +246,10 @@ class Gtx3Plant final : public Plant {
     out->est_tilt_rad = est_.tilt_rad();
     out->est_swing_height_m = est_.swing_height_m();
     out->fall_hold = fall_hold_;
+    auto roll_pitch = [](const Mat3& R) { return Vec2(std::atan2(R(2, 1), R(2, 2)), std::asin(-R(2, 0))); };
+    out->torso_roll_pitch = roll_pitch(mb_.TorsoPose().linear());
+    for (Side s : {Side::kRight, Side::kLeft})
+      out->foot_roll_pitch[FootIndex(s)] = roll_pitch(mb_.LinkPose(kin_.foot_link(s)).linear());
   }
 
  private:

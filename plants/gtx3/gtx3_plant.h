@@ -4,6 +4,7 @@
 /// generator → whole-body-COM leg IK → servo commands (bus latency) → Simbody with compliant
 /// contact → IMU and encoders → estimator (IMU + encoders only) → Feedback. Truth is measured
 /// from the Simbody state and the contact forces (plants/gtx3/README.md).
+#include <array>
 #include <memory>
 #include <string>
 
@@ -32,6 +33,8 @@ struct Gtx3Internals {
   double est_tilt_rad{0.0};
   double est_swing_height_m{0.0};
   bool fall_hold{false};
+  Vec2 torso_roll_pitch{0.0, 0.0};  ///< true torso roll and pitch (rad, ZYX Euler), diagnostics only
+  std::array<Vec2, 2> foot_roll_pitch{};  ///< true roll and pitch of each sole ([0] right)
 };
 
 /// Copies the internals of `plant` if it is a gtx3 plant; false otherwise.
