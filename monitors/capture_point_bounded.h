@@ -28,6 +28,7 @@ class CapturePointBoundedMonitor final : public Monitor {
   CapturePointBoundedMonitor(const Requirement& requirement, const RobotSpec& spec);
   void Observe(const Truth& truth, const StepCommand& command, double dt_s) override;
   Verdict GetVerdict() const override;
+  double LastMargin() const override { return tracker_.last(); }
 
   /// The requirement margin (box model, minus safety_margin_m) of one sample; NaN if undefined.
   double Margin(const Truth& truth) const;

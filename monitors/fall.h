@@ -44,6 +44,7 @@ class FallMonitor final : public Monitor {
   FallMonitor(const Requirement& requirement, const RobotSpec& spec);
   void Observe(const Truth& truth, const StepCommand& command, double dt_s) override;
   Verdict GetVerdict() const override;
+  double LastMargin() const override { return tracker_.last(); }
   bool Terminal() const override { return fallen(); }
 
   bool fallen() const { return reason_ != Reason::kNone; }

@@ -17,6 +17,7 @@ class SolverHealthMonitor final : public Monitor {
   SolverHealthMonitor(const Requirement& requirement, const RobotSpec& spec);
   void Observe(const Truth& truth, const StepCommand& command, double dt_s) override;
   Verdict GetVerdict() const override;
+  double LastMargin() const override { return tracker_.last(); }
 
   bool failed() const { return first_failure_ != SolverStatus::kOk; }
   SolverStatus first_failure() const { return first_failure_; }

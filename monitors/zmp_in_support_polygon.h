@@ -21,6 +21,7 @@ class ZmpInSupportPolygonMonitor final : public Monitor {
   ZmpInSupportPolygonMonitor(const Requirement& requirement, const RobotSpec& spec);
   void Observe(const Truth& truth, const StepCommand& command, double dt_s) override;
   Verdict GetVerdict() const override;
+  double LastMargin() const override { return tracker_.last(); }
 
   /// The requirement margin of one Truth sample (NaN when undefined). Stateless.
   double Margin(const Truth& truth) const;

@@ -5,6 +5,7 @@
 namespace gaitproof {
 
 void MarginTracker::Observe(double t_s, double margin, double dt_s) {
+  last_ = margin;
   if (std::isnan(margin)) {
     undefined_s_ += dt_s;
     return;

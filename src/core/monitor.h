@@ -33,14 +33,20 @@ class MarginTracker {
   /// Records one sample at time t covering a period dt. A NaN margin is an undefined sample.
   void Observe(double t_s, double margin, double dt_s);
   /// Records a sample with no defined margin (e.g. no support).
-  void ObserveUndefined(double dt_s) { undefined_s_ += dt_s; }
+  void ObserveUndefined(double dt_s) {
+    undefined_s_ += dt_s;
+    last_ = std::numeric_limits<double>::quiet_NaN();
+  }
   /// Fills the margin fields of `v` (and passed = worst >= 0 unless already failed).
   void FillVerdict(Verdict* v) const;
   double worst() const { return worst_; }
   long samples() const { return n_; }
+  /// The margin of the last sample (NaN when it was undefined or before the first).
+  double last() const { return last_; }
 
  private:
   double worst_{std::numeric_limits<double>::infinity()};
+  double last_{std::numeric_limits<double>::quiet_NaN()};
   double t_worst_{0.0};
   std::optional<double> first_violation_;
   double violation_s_{0.0};
@@ -58,6 +64,9 @@ class Monitor {
   virtual Verdict GetVerdict() const = 0;
   /// True once the monitor has latched a condition that ends the episode (a fall).
   virtual bool Terminal() const { return false; }
+  /// The requirement margin of the last observed sample, in the verdict's unit (NaN when the
+  /// sample had none). Its minimum over an episode is the verdict's worst_margin.
+  virtual double LastMargin() const = 0;
 };
 
 }  // namespace gaitproof

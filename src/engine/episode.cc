@@ -24,6 +24,8 @@ const std::vector<std::string>& TraceColumns() {
   return kColumns;
 }
 
+std::string MarginColumn(const std::string& requirement_id) { return "margin_" + requirement_id; }
+
 EpisodeRunner::EpisodeRunner(const Campaign& campaign)
     : campaign_(campaign), plant_(MakePlant(campaign)) {}
 
@@ -158,6 +160,7 @@ EpisodeResult EpisodeRunner::Run(std::int64_t index, Trace* trace) {
 
   if (trace) {
     trace->columns = TraceColumns();
+    for (const Requirement& r : c.requirements.set.requirements) trace->columns.push_back(MarginColumn(r.id));
     trace->rows.clear();
   }
 
@@ -289,6 +292,7 @@ EpisodeResult EpisodeRunner::Run(std::int64_t index, Trace* trace) {
       for (auto& m : monitors) {
         m->Observe(truth, cmd, dt);
         terminal = terminal || m->Terminal();
+        if (trace) trace->rows.back().push_back(m->LastMargin());
       }
       if (truth.solver != SolverStatus::kOk) {
         result.status = "solver_failure";

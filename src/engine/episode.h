@@ -39,7 +39,10 @@ class EpisodeRunner {
   std::unique_ptr<Plant> plant_;
 };
 
-/// The trace column names, in order.
+/// The trace column names, in order. A trace then has one column per requirement of the
+/// campaign, MarginColumn(id), in the order of the requirement set: the monitor's margin at the
+/// end of the tick (NaN where undefined), whose minimum is the verdict's worst_margin.
 const std::vector<std::string>& TraceColumns();
+std::string MarginColumn(const std::string& requirement_id);
 
 }  // namespace gaitproof

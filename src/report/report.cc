@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
@@ -336,6 +337,64 @@ std::string TraceFigures(const CampaignAnalysis& a, const EpisodeDigest& e, cons
     if (e.fell && e.t_fall_s) p.VLine(*e.t_fall_s, kFallColor, "fall (t_fall)", "");
     out += Figure(p.Render(), "The " + axis.second + " world coordinate of COM, capture point and ZMP; "
                               "shaded: pushes; red line: the latched fall time.");
+  }
+
+  // The requirement margins in metres, tick by tick (the trace's margin_<id> columns).
+  static const char* kMarginColors[] = {"#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#17becf"};
+  std::vector<std::pair<std::string, std::vector<double>>> margins;
+  for (const RequirementSummary& r : a.requirements) {
+    const std::string col = "margin_" + r.target.id;
+    if (r.unit != "m" || std::find(tr.columns.begin(), tr.columns.end(), col) == tr.columns.end()) continue;
+    std::vector<double> v = Strided(tr.Values(col), stride);
+    // Strided keeps every stride-th sample; a margin's dips are what matter, so take the minimum
+    // over each stride instead.
+    const std::vector<double> full = tr.Values(col);
+    for (std::size_t i = 0, j = 0; i < full.size(); i += stride, ++j) {
+      double lo = std::numeric_limits<double>::quiet_NaN();
+      for (std::size_t k = i; k < std::min(full.size(), i + stride); ++k)
+        if (!std::isnan(full[k]) && (std::isnan(lo) || full[k] < lo)) lo = full[k];
+      v[j] = lo;
+    }
+    margins.emplace_back(r.target.id, std::move(v));
+  }
+  if (!margins.empty()) {
+    std::vector<double> vals{0.0};
+    for (const auto& m : margins)
+      for (double x : m.second)
+        if (std::isfinite(x)) vals.push_back(x);
+    double v0 = 0.0, v1 = 0.0;
+    ExpandToFit(vals, &v0, &v1);
+    SvgPlot p("Episode " + std::to_string(e.index) + ", requirement margins against time",
+              {ts.front(), t_end, "time t (s)"}, {v0, v1, "margin (m), negative = violated"}, 900, 300);
+    for (const auto& [p0, p1] : pushes) p.Rect(p0, v0, p1, v1, kPushColor, "none", "push", 0.18);
+    if (!pushes.empty()) p.Legend("push active", kPushColor, "band");
+    p.HLine(0.0, "#b00020");
+    for (std::size_t i = 0; i < margins.size(); ++i) {
+      // NaN (undefined) samples break the line: draw the defined runs.
+      const auto& m = margins[i].second;
+      const std::string color = kMarginColors[i % (sizeof(kMarginColors) / sizeof(*kMarginColors))];
+      std::vector<double> rx, ry;
+      bool legend = true;
+      auto flush = [&]() {
+        if (!rx.empty()) p.Line(rx, ry, color, legend ? margins[i].first : "", 1.2);
+        if (!rx.empty()) legend = false;
+        rx.clear();
+        ry.clear();
+      };
+      for (std::size_t k = 0; k < m.size(); ++k) {
+        if (std::isfinite(m[k])) {
+          rx.push_back(ts[k]);
+          ry.push_back(m[k]);
+        } else {
+          flush();
+        }
+      }
+      flush();
+    }
+    if (e.fell && e.t_fall_s) p.VLine(*e.t_fall_s, kFallColor, "fall (t_fall)", "");
+    out += Figure(p.Render(), "Each metre-valued requirement's margin at every control tick (the minimum "
+                              "over each plotted interval); below the red line the requirement is "
+                              "violated. Gaps: no defined margin (no support).");
   }
   return out;
 }

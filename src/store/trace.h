@@ -6,7 +6,8 @@
 ///   t, lambda, t_step, T_nominal_remaining, est_cx, est_vx, est_cy, est_vy,
 ///   y_offset, dT, L_y, x_offset, L_x, true_cx, true_vx, true_cy, true_vy, zmp_x, zmp_y, cp_x, cp_y,
 ///   step_count, foot_x_W, foot_y_W, foot_yaw_W, com_x_W, com_y_W, zmp_x_W, zmp_y_W, cp_x_W, cp_y_W,
-///   push_x_N, push_y_N, push_z_N
+///   push_x_N, push_y_N, push_z_N, then margin_<requirement id> for each requirement of the
+///   campaign (the monitor's margin after the tick; NaN where it has none)
 /// est_/true_ states are in the current support frame {A} at the start of the tick; the five
 /// outputs (y_offset, dT, L_y, x_offset, L_x) are what the controller computed that tick;
 /// zmp/cp are in {A}; *_W columns are in the world frame; foot_* is the support ankle.

@@ -1,6 +1,9 @@
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <optional>
 
 #include "engine/campaign.h"
 #include "engine/engine_test_util.h"
@@ -113,6 +116,42 @@ TEST_CASE("An episode is a pure function of its index") {
   CHECK(ResultToJson(r5) == ResultToJson(again));
   CHECK(ResultToJson(r5) == ResultToJson(other));
   CHECK(ResultToJson(r5) != ResultToJson(a.Run(6)));
-  CHECK(trace.columns == TraceColumns());
+  REQUIRE(trace.columns.size() >= TraceColumns().size());
+  CHECK(std::equal(TraceColumns().begin(), TraceColumns().end(), trace.columns.begin()));
+  CHECK(trace.columns.back() == MarginColumn(c.requirements.set.requirements.back().id));
   CHECK(static_cast<double>(trace.rows.size()) == Approx(r5.sim_time_s / c.controller.period_s));
+}
+
+TEST_CASE("The trace carries each monitor's margin per tick; its minimum is the verdict's worst") {
+  const Campaign c = LoadCampaign(std::string(GAITPROOF_SOURCE_DIR) + "/campaigns/smoke_lipm.yaml");
+  EpisodeRunner runner(c);
+  const double dt = c.controller.period_s;
+  int violated = 0;
+  for (std::int64_t i = 0; i < 8; ++i) {
+    Trace trace;
+    const EpisodeResult r = runner.Run(i, &trace);
+    REQUIRE(trace.columns.size() == TraceColumns().size() + c.requirements.set.requirements.size());
+    REQUIRE(r.verdicts.size() == c.requirements.set.requirements.size());
+    const std::vector<double> t = trace.Values("t");
+    for (const Verdict& v : r.verdicts) {
+      const std::vector<double> m = trace.Values(MarginColumn(v.requirement_id));
+      double worst = std::numeric_limits<double>::infinity();
+      long defined = 0;
+      std::optional<double> first_negative;
+      for (std::size_t k = 0; k < m.size(); ++k) {
+        if (std::isnan(m[k])) continue;
+        ++defined;
+        worst = std::min(worst, m[k]);
+        if (m[k] < 0.0 && !first_negative) first_negative = t[k] + dt;  // observed at the tick's end
+      }
+      CHECK(defined == v.n_samples);
+      if (defined > 0) CHECK(worst == v.worst_margin);
+      CHECK(first_negative.has_value() == v.first_violation_s.has_value());
+      if (first_negative && v.first_violation_s) {
+        CHECK(*first_negative == Approx(*v.first_violation_s).margin(1e-9));
+        ++violated;
+      }
+    }
+  }
+  CHECK(violated > 0);  // the smoke campaign's pushes make some monitor fail in these episodes
 }

@@ -85,9 +85,9 @@ TEST_CASE("report writes a self-contained HTML report with labelled figures and 
   CHECK(html.find("@import") == std::string::npos);
   CHECK(std::regex_search(html, std::regex("src\\s*=")) == false);
   // One SVG per figure: survival, one failure map (all pushes in right support), two margin
-  // histograms, three trace figures (ground plane, lateral, sagittal).
+  // histograms, four trace figures (ground plane, lateral, sagittal, metre-valued margins).
   const auto svgs = PlotSvgs(html);
-  CHECK(svgs.size() == 7);
+  CHECK(svgs.size() == 8);
   CHECK(CountOf(html, "<figure>") == svgs.size());
   for (const auto& svg : svgs) {
     INFO(svg.substr(0, 200));
@@ -106,6 +106,18 @@ TEST_CASE("report writes a self-contained HTML report with labelled figures and 
   CHECK(html.find("worst margin of FALL-01 over the episode (rad)") != std::string::npos);
   CHECK(html.find("x in the world frame {W} (m)") != std::string::npos);
   CHECK(html.find("time t (s)") != std::string::npos);
+  {
+    // The margins figure draws ZMP-01 (metres), in two runs around its undefined gap, not FALL-01.
+    const std::size_t at = html.find("requirement margins against time");
+    REQUIRE(at != std::string::npos);
+    const std::size_t begin = html.rfind("<figure>", at), end = html.find("</figure>", at);
+    REQUIRE(begin != std::string::npos);
+    REQUIRE(end != std::string::npos);
+    const std::string svg = html.substr(begin, end - begin);
+    CHECK(svg.find("ZMP-01") != std::string::npos);
+    CHECK(svg.find("FALL-01") == std::string::npos);
+    CHECK(svg.find("margin (m), negative = violated") != std::string::npos);
+  }
   // Provenance and the requirement table.
   CHECK(html.find("hash-11") != std::string::npos);
   CHECK(html.find("report test fixture") != std::string::npos);

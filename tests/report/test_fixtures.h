@@ -2,6 +2,7 @@
 // Purpose-built results databases for the report tests: synthetic episodes written with
 // ResultStore::Create + Write, so that every count a test checks is known by construction.
 #include <cmath>
+#include <limits>
 #include <filesystem>
 #include <functional>
 #include <nlohmann/json.hpp>
@@ -163,7 +164,7 @@ inline Trace SyntheticTrace(double t_fall_s = 0.0) {
                 "est_vy", "y_offset", "dT", "L_y", "x_offset", "L_x", "true_cx", "true_vx",
                 "true_cy", "true_vy", "zmp_x", "zmp_y", "cp_x", "cp_y", "step_count", "foot_x_W",
                 "foot_y_W", "foot_yaw_W", "com_x_W", "com_y_W", "zmp_x_W", "zmp_y_W", "cp_x_W",
-                "cp_y_W", "push_x_N", "push_y_N", "push_z_N"};
+                "cp_y_W", "push_x_N", "push_y_N", "push_z_N", "margin_ZMP-01", "margin_FALL-01"};
   const double dt = 0.008, T = 0.8, pi = 3.14159265358979323846;
   const double end = t_fall_s > 0.0 ? t_fall_s : 20.0;
   for (int k = 0; k * dt < end; ++k) {
@@ -182,7 +183,11 @@ inline Trace SyntheticTrace(double t_fall_s = 0.0) {
                        cy - foot_y, vy, 0.0, T - (t - step * T), 0.1 * lambda, 0.0, 0.05,
                        cx - foot_x, 0.0625, cy - foot_y, vy, zx - foot_x, zy - foot_y,
                        cpx - foot_x, cpy - foot_y, static_cast<double>(step), foot_x, foot_y,
-                       0.0, cx, cy, zx, zy, cpx, cpy, push ? 8.0 : 0.0, push ? 12.0 : 0.0, 0.0});
+                       0.0, cx, cy, zx, zy, cpx, cpy, push ? 8.0 : 0.0, push ? 12.0 : 0.0, 0.0,
+                       // ZMP-01 (m): dips below 0 during the push, undefined for 40 ms after it.
+                       t >= 5.1 && t < 5.14 ? std::numeric_limits<double>::quiet_NaN()
+                                            : (push ? -0.004 : 0.02 + 0.01 * std::sin(7.0 * t)),
+                       0.6 - 0.01 * t});  // FALL-01 (rad): not drawn with the metre margins
   }
   return tr;
 }
