@@ -233,6 +233,7 @@ CampaignAnalysis Analyze(const ResultStore& store,
         o.t_worst_s = v->t_worst_s;
         o.char_scale = v->char_scale;
         o.first_violation_s = v->first_violation_s;
+        o.violation_duration_s = v->violation_duration_s;
         if (v->worst_margin < s.worst_margin) {
           s.worst_margin = v->worst_margin;
           s.worst_episode = d.index;

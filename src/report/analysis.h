@@ -74,6 +74,7 @@ struct RequirementOutcome {
   double t_worst_s{0.0};
   double char_scale{1.0};
   std::optional<double> first_violation_s;
+  double violation_duration_s{0.0};  ///< time with a negative margin
 };
 
 struct EpisodeDigest {

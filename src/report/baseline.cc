@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/error.h"
 #include "report/io.h"
@@ -9,6 +10,15 @@
 namespace gaitproof {
 
 namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+/// A JSON list of the values, null for the non-finite ones.
+nlohmann::json NumbersOrNull(const std::vector<double>& v) {
+  nlohmann::json out = nlohmann::json::array();
+  for (double x : v) out.push_back(std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr));
+  return out;
+}
 
 nlohmann::json Member(const nlohmann::json& config, const char* key) {
   if (!config.is_object()) return nullptr;
@@ -104,7 +114,9 @@ nlohmann::json BaselineJson(const CampaignAnalysis& a) {
                     {"missing", r.missing},
                     {"worst_margin", r.worst_margin ? nlohmann::json(*r.worst_margin) : nlohmann::json(nullptr)},
                     {"worst_episode", r.worst_episode ? nlohmann::json(*r.worst_episode) : nlohmann::json(nullptr)},
-                    {"failing_episodes", r.failing_episodes}});
+                    {"failing_episodes", r.failing_episodes},
+                    {"episode_worst_margin", NumbersOrNull(r.episode_worst_margin)},
+                    {"episode_violation_s", NumbersOrNull(r.episode_violation_s)}});
   }
   j["requirements"] = std::move(reqs);
   nlohmann::json bins = nlohmann::json::array();
@@ -141,6 +153,13 @@ RunSide SideFromAnalysis(const CampaignAnalysis& a) {
     if (std::isfinite(r.worst_margin)) q.worst_margin = r.worst_margin;
     q.worst_episode = r.worst_episode;
     q.failing_episodes = r.failing_episodes;
+    const std::size_t j = s.requirements.size();
+    for (const auto& e : a.episodes) {
+      const RequirementOutcome& o = e.outcomes[j];
+      const bool ok = o.present && std::isfinite(o.worst_margin);
+      q.episode_worst_margin.push_back(ok ? o.worst_margin : kNaN);
+      q.episode_violation_s.push_back(o.present ? o.violation_duration_s : kNaN);
+    }
     s.requirements.push_back(std::move(q));
   }
   s.edges_Ns = ChooseImpulseEdges(a);
@@ -217,6 +236,19 @@ RunSide LoadBaselineJson(const std::string& file) {
     q.failing_episodes = rd.Indices(r, path, "failing_episodes");
     if (static_cast<std::int64_t>(q.failing_episodes.size()) != q.k)
       rd.Fail(path + "failing_episodes", std::to_string(q.k) + " indices (k)");
+    // Per-episode values (optional: older baselines have none).
+    for (const auto& [key, out] : {std::make_pair("episode_worst_margin", &q.episode_worst_margin),
+                                   std::make_pair("episode_violation_s", &q.episode_violation_s)}) {
+      if (!r.contains(key)) continue;
+      const auto& a = r[key];
+      if (!a.is_array() || static_cast<std::int64_t>(a.size()) != n)
+        rd.Fail(path + key, "a list of " + std::to_string(n) + " numbers or nulls (one per episode)");
+      for (const auto& x : a) {
+        if (x.is_number()) out->push_back(x.get<double>());
+        else if (x.is_null()) out->push_back(kNaN);
+        else rd.Fail(path + key, "a list of numbers or nulls");
+      }
+    }
     s.requirements.push_back(std::move(q));
   }
 

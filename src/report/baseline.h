@@ -45,6 +45,11 @@ struct RunSide {
     std::optional<double> worst_margin;
     std::optional<std::int64_t> worst_episode;
     std::vector<std::int64_t> failing_episodes;  ///< ascending
+    /// Per episode, parallel to RunSide::indices: the verdict's worst margin and its time in
+    /// violation (s), NaN where the episode has no verdict or no finite margin. Empty when a
+    /// baseline file predates them.
+    std::vector<double> episode_worst_margin;
+    std::vector<double> episode_violation_s;
   };
   std::vector<Requirement> requirements;
   std::vector<double> edges_Ns;

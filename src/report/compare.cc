@@ -52,6 +52,37 @@ std::string DeltaText(const CompareRow& r) {
   return (d > 0 ? "+" : "") + FormatG(d, 3) + " " + r.unit;
 }
 
+/// Paired shift of a per-episode quantity over the shared indices; `higher_is_worse` orients
+/// the test. nullopt when either side has no per-episode values.
+std::optional<PairedShift> Paired(const RunSide& base, const std::vector<double>& vb, const RunSide& now,
+                                  const std::vector<double>& vn, const std::vector<std::int64_t>& shared,
+                                  bool higher_is_worse) {
+  if (vb.size() != base.indices.size() || vn.size() != now.indices.size() || vb.empty() || vn.empty())
+    return std::nullopt;
+  std::vector<double> worse, change;
+  std::size_t ib = 0, in = 0;
+  for (std::int64_t i : shared) {
+    while (base.indices[ib] < i) ++ib;
+    while (now.indices[in] < i) ++in;
+    const double b = vb[ib], t = vn[in];
+    if (!std::isfinite(b) || !std::isfinite(t)) continue;
+    change.push_back(t - b);
+    worse.push_back(higher_is_worse ? t - b : b - t);
+  }
+  PairedShift p;
+  p.pairs = static_cast<std::int64_t>(change.size());
+  p.test = stats::WilcoxonSignedRank(worse);
+  p.median_change = higher_is_worse ? p.test.median : -p.test.median;
+  return p;
+}
+
+std::string ShiftText(const std::optional<PairedShift>& s, const std::string& unit) {
+  if (!s) return "—";
+  if (s->pairs == 0) return "no pairs";
+  return (s->median_change > 0 ? "+" : "") + FormatG(s->median_change, 3) + " " + unit + ", " +
+         FormatProbability(s->test.p_greater);
+}
+
 }  // namespace
 
 void CheckSameProtocol(const RunSide& baseline, const RunSide& tonight) {
@@ -122,6 +153,8 @@ Comparison Compare(const RunSide& baseline, const CampaignAnalysis& tonight_anal
       }
       row.mcnemar = stats::McNemarExact(static_cast<std::int64_t>(row.newly_failing.size()),
                                         static_cast<std::int64_t>(row.newly_passing.size()));
+      row.margin_shift = Paired(c.baseline, b.episode_worst_margin, c.tonight, t.episode_worst_margin, shared, false);
+      row.violation_shift = Paired(c.baseline, b.episode_violation_s, c.tonight, t.episode_violation_s, shared, true);
     }
     c.rows.push_back(std::move(row));
   }
@@ -175,10 +208,14 @@ std::string CompareMarkdown(const Comparison& c, std::size_t list_limit) {
         "all "
      << c.rows.size() << " rows (requirements and impulse bins with episodes on both sides), "
      << "family-wise error α = " << FormatG(c.alpha, 4) << ". McNemar's exact test on the paired "
-        "episodes is reported for requirements.\n\n";
+        "episodes is reported for requirements, and so is Wilcoxon's signed-rank test on the paired "
+        "per-episode worst margins and times in violation (median change tonight − baseline, "
+        "one-sided p that tonight is worse): these show a shift even when every episode fails a "
+        "requirement on both sides, and are not part of the gate.\n\n";
   md << "| row | baseline k/n | tonight k/n | rate (base → tonight) | p_> | p two-sided | p_> Holm | "
-        "verdict | worst margin (base → tonight) | Δ worst | McNemar b/c, p_> |\n";
-  md << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+        "verdict | worst margin (base → tonight) | Δ worst | McNemar b/c, p_> | paired worst margin: "
+        "median Δ, p worse | paired time in violation: median Δ, p worse |\n";
+  md << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : c.rows) {
     md << "| " << (r.kind == "requirement" ? r.label : "impulse " + r.label) << " | " << r.k_base
        << " / " << r.n_base << " | " << r.k_new << " / " << r.n_new << " | "
@@ -195,7 +232,7 @@ std::string CompareMarkdown(const Comparison& c, std::size_t list_limit) {
       md << r.mcnemar->b << "/" << r.mcnemar->c << ", " << FormatProbability(r.mcnemar->p_greater);
     else
       md << "—";
-    md << " |\n";
+    md << " | " << ShiftText(r.margin_shift, r.unit) << " | " << ShiftText(r.violation_shift, "s") << " |\n";
   }
   md << "\n" << (c.regression ? "**REGRESSION** at α = " : "No significant regression at α = ")
      << FormatG(c.alpha, 4) << ".\n";
@@ -242,7 +279,8 @@ std::string CompareHtml(const Comparison& c) {
     << c.shared_episodes << " paired episodes (same seed and index).</p>\n";
 
   h << "<table><tr><th>row</th><th>baseline k/n</th><th>tonight k/n</th><th>p_&gt;</th><th>p two-sided</th>"
-       "<th>p_&gt; Holm</th><th>verdict</th><th>worst margin base → tonight</th><th>McNemar b/c, p_&gt;</th></tr>\n";
+       "<th>p_&gt; Holm</th><th>verdict</th><th>worst margin base → tonight</th><th>McNemar b/c, p_&gt;</th>"
+       "<th>paired worst margin: median Δ, p worse</th><th>paired time in violation: median Δ, p worse</th></tr>\n";
   for (const auto& r : c.rows) {
     h << "<tr><td>" << XmlEscape(r.kind == "requirement" ? r.label : "impulse " + r.label) << "</td><td>"
       << r.k_base << " / " << r.n_base << "</td><td>" << r.k_new << " / " << r.n_new << "</td><td>"
@@ -256,7 +294,8 @@ std::string CompareHtml(const Comparison& c) {
       << (r.mcnemar ? std::to_string(r.mcnemar->b) + "/" + std::to_string(r.mcnemar->c) + ", " +
                           FormatProbability(r.mcnemar->p_greater)
                     : "—")
-      << "</td></tr>\n";
+      << "</td><td>" << XmlEscape(ShiftText(r.margin_shift, r.unit)) << "</td><td>"
+      << XmlEscape(ShiftText(r.violation_shift, "s")) << "</td></tr>\n";
   }
   h << "</table>\n";
 

@@ -23,6 +23,14 @@
 
 namespace gaitproof {
 
+/// A paired comparison of one per-episode quantity over the shared episodes: Wilcoxon's
+/// signed-rank test on the differences oriented so that positive means "tonight is worse".
+struct PairedShift {
+  std::int64_t pairs{0};        ///< shared episodes with a finite value on both sides
+  double median_change{0.0};    ///< median of (tonight − baseline), in the quantity's unit
+  stats::WilcoxonResult test;   ///< p_greater: tonight worse
+};
+
 struct CompareRow {
   std::string kind;   ///< "requirement" or "impulse bin"
   std::string label;  ///< requirement id or "[lo, hi) N·s"
@@ -33,6 +41,9 @@ struct CompareRow {
   bool regression{false};
   std::optional<double> worst_base, worst_new;  ///< worst margins (requirements only)
   std::optional<stats::McNemarResult> mcnemar;  ///< on shared indices (requirements only)
+  /// Requirements, when both sides carry per-episode values: the worst margin (lower is worse)
+  /// and the time in violation (longer is worse). Reported; not part of the gate.
+  std::optional<PairedShift> margin_shift, violation_shift;
   std::vector<std::int64_t> newly_failing;      ///< fail now, passed before (shared indices)
   std::vector<std::int64_t> newly_passing;
 };

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <boost/math/distributions/binomial.hpp>
 #include <boost/math/distributions/hypergeometric.hpp>
+#include <boost/math/distributions/normal.hpp>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -163,6 +164,74 @@ McNemarResult McNemarExact(std::int64_t fail_now_passed_before,
   const double db = static_cast<double>(out.b);
   out.p_greater = out.b == 0 ? 1.0 : Clamp01(boost::math::cdf(boost::math::complement(bin, db - 1.0)));
   const double p_less = Clamp01(boost::math::cdf(bin, db));
+  out.p_two_sided = std::min(1.0, 2.0 * std::min(out.p_greater, p_less));
+  return out;
+}
+
+WilcoxonResult WilcoxonSignedRank(const std::vector<double>& differences, bool allow_exact) {
+  WilcoxonResult out;
+  std::vector<double> all;
+  std::vector<double> nz;
+  for (double d : differences) {
+    if (!std::isfinite(d)) throw InputError("Wilcoxon's signed-rank test: expected finite differences");
+    all.push_back(d);
+    if (d != 0.0) nz.push_back(d);
+  }
+  if (!all.empty()) {
+    std::sort(all.begin(), all.end());
+    const std::size_t m = all.size();
+    out.median = m % 2 ? all[m / 2] : 0.5 * (all[m / 2 - 1] + all[m / 2]);
+  }
+  const std::size_t n = nz.size();
+  out.n = static_cast<std::int64_t>(n);
+  if (n == 0) return out;
+  // Average ranks of |d|.
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return std::abs(nz[a]) < std::abs(nz[b]); });
+  std::vector<double> rank(n, 0.0);
+  double tie_term = 0.0;
+  bool ties = false;
+  for (std::size_t i = 0; i < n;) {
+    std::size_t j = i;
+    while (j + 1 < n && std::abs(nz[order[j + 1]]) == std::abs(nz[order[i]])) ++j;
+    const double r = 0.5 * static_cast<double>(i + j) + 1.0;  // ranks i+1 .. j+1, averaged
+    for (std::size_t k = i; k <= j; ++k) rank[order[k]] = r;
+    const double t = static_cast<double>(j - i + 1);
+    if (j > i) ties = true;
+    tie_term += t * t * t - t;
+    i = j + 1;
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    if (nz[i] > 0.0) out.w_plus += rank[i];
+  double p_less = 1.0;
+  if (allow_exact && !ties && out.n <= kWilcoxonExactMax) {
+    // Number of subsets of {1..n} with each rank sum: the null distribution of W+ times 2^n.
+    const std::size_t max_sum = n * (n + 1) / 2;
+    std::vector<double> count(max_sum + 1, 0.0);
+    count[0] = 1.0;
+    for (std::size_t r = 1; r <= n; ++r)
+      for (std::size_t s = max_sum; s >= r; --s) count[s] += count[s - r];
+    const double total = std::ldexp(1.0, static_cast<int>(n));
+    const std::size_t w = static_cast<std::size_t>(std::llround(out.w_plus));
+    double ge = 0.0, le = 0.0;
+    for (std::size_t s = 0; s <= max_sum; ++s) {
+      if (s >= w) ge += count[s];
+      if (s <= w) le += count[s];
+    }
+    out.exact = true;
+    out.p_greater = Clamp01(ge / total);
+    p_less = Clamp01(le / total);
+  } else {
+    const double nn = static_cast<double>(n);
+    const double mean = nn * (nn + 1.0) / 4.0;
+    const double var = nn * (nn + 1.0) * (2.0 * nn + 1.0) / 24.0 - tie_term / 48.0;
+    if (var <= 0.0) return out;  // every |d| tied and n = 1: no information
+    const double sd = std::sqrt(var);
+    const boost::math::normal_distribution<double> z01(0.0, 1.0);
+    out.p_greater = Clamp01(boost::math::cdf(boost::math::complement(z01, (out.w_plus - mean - 0.5) / sd)));
+    p_less = Clamp01(boost::math::cdf(z01, (out.w_plus - mean + 0.5) / sd));
+  }
   out.p_two_sided = std::min(1.0, 2.0 * std::min(out.p_greater, p_less));
   return out;
 }

@@ -11,6 +11,8 @@
 ///   its mirror p_<, and the two-sided p-value by R's `fisher.test` rule.
 /// * McNemar's exact test on paired discordant episodes (§5.2 [rec]).
 /// * Holm's step-down adjustment for a family of p-values.
+/// * Wilcoxon's signed-rank test on paired differences (per-episode margins and times in
+///   violation): exact for small samples without ties, normal approximation otherwise.
 ///
 /// All counts are episodes; all probabilities are in [0, 1]. Bad arguments (k > n, a
 /// confidence outside (0, 1)) throw InputError.
@@ -72,6 +74,24 @@ struct McNemarResult {
 };
 McNemarResult McNemarExact(std::int64_t fail_now_passed_before,
                            std::int64_t pass_now_failed_before);
+
+/// Wilcoxon's signed-rank test of "the paired differences d_i tend to be positive". Zero
+/// differences are dropped (Wilcoxon's rule), |d| is ranked with average ranks for ties and W+
+/// is the rank sum of the positive d. With at most `kWilcoxonExactMax` non-zero differences
+/// and no ties the null distribution of W+ is enumerated exactly (each sign ±1 with
+/// probability ½, as R's `wilcox.test(exact = TRUE)`); otherwise W+ is approximately normal
+/// with mean n(n+1)/4, variance n(n+1)(2n+1)/24 − Σ(t³ − t)/48 over tie groups of size t, and
+/// a continuity correction of ½. Non-finite differences throw InputError.
+struct WilcoxonResult {
+  std::int64_t n{0};         ///< non-zero differences
+  double w_plus{0.0};        ///< rank sum of the positive differences
+  double median{0.0};        ///< median of all differences, zeros included (0 for none)
+  bool exact{false};
+  double p_greater{1.0};     ///< P(W+ ≥ w_plus): small when the differences are positive
+  double p_two_sided{1.0};   ///< min(1, 2·min(P(W+ ≥ w), P(W+ ≤ w)))
+};
+constexpr std::int64_t kWilcoxonExactMax = 50;
+WilcoxonResult WilcoxonSignedRank(const std::vector<double>& differences, bool allow_exact = true);
 
 /// Holm's step-down adjusted p-values (same order as the input), each in [0, 1]. Rejecting
 /// every hypothesis with adjusted p ≤ α controls the family-wise error rate at α.

@@ -59,6 +59,12 @@ TEST_CASE("compare: a run against itself is no regression") {
   for (const auto& r : c.rows) {
     CHECK(r.k_new == r.k_base);
     CHECK(r.newly_failing.empty());
+    if (r.kind == "requirement") {
+      REQUIRE(r.margin_shift);
+      CHECK(r.margin_shift->pairs == kEpisodes);
+      CHECK(r.margin_shift->test.n == 0);  // identical margins: every paired difference is 0
+      CHECK(r.margin_shift->test.p_greater == 1.0);
+    }
     CHECK(r.fisher.p_two_sided == Approx(1.0));
     CHECK(r.p_holm > 0.05);
   }
@@ -223,6 +229,68 @@ TEST_CASE("compare refuses malformed baselines with an InputError naming the fil
   CHECK(MessageOf([&] { RunCompare({good, (fs::path(dir) / "absent.db").string(), 0.05, ""}, out); })
             .find("absent.db") != std::string::npos);
   CHECK(MessageOf([&] { RunCompare({db, db, 1.5, ""}, out); }).find("alpha") != std::string::npos);
+  auto m = nlohmann::json::parse(ReadWholeFile(good));
+  m["requirements"][0]["episode_worst_margin"] = {0.1, 0.2};
+  const std::string short_list = write("short.json", m.dump());
+  CHECK(MessageOf([&] { RunCompare({short_list, db, 0.05, ""}, out); })
+            .find("requirements[0].episode_worst_margin") != std::string::npos);
+}
+
+TEST_CASE("compare: paired margins show a shift when every episode fails on both sides") {
+  // ZMP-01 fails in every episode of both runs, so its failure rate cannot move; tonight's
+  // worst margins are 1 mm lower and its violations 10 ms longer in 3 of every 4 episodes.
+  const auto always = [](std::int64_t) { return true; };
+  const std::string dir_b = FreshDir("compare_shift_base");
+  const std::string dir_t = FreshDir("compare_shift_tonight");
+  const std::string base = BuildDb(dir_b, kEpisodes, 9, BaseFalls, always);
+  const std::string worse = BuildDb(dir_t, kEpisodes, 9, BaseFalls, always, nullptr, [](EpisodeResult* r) {
+    if (r->index % 4 == 3) return;
+    r->verdicts[0].worst_margin -= 0.001;
+    r->verdicts[0].violation_duration_s += 0.010;
+  });
+  const Comparison c = Compare(LoadBaseline(base), AnalyzeDatabase(worse), 0.05);
+  REQUIRE(c.rows[0].label == "ZMP-01");
+  const CompareRow& z = c.rows[0];
+  CHECK(z.k_base == kEpisodes);
+  CHECK(z.k_new == kEpisodes);
+  CHECK_FALSE(z.regression);  // the gate judges failure rates only
+  REQUIRE(z.margin_shift);
+  REQUIRE(z.violation_shift);
+  CHECK(z.margin_shift->pairs == kEpisodes);
+  CHECK(z.margin_shift->test.n == 300);
+  CHECK(z.margin_shift->median_change == Approx(-0.001).margin(1e-12));
+  CHECK(z.margin_shift->test.p_greater < 1e-40);
+  CHECK(z.violation_shift->median_change == Approx(0.010).margin(1e-12));
+  CHECK(z.violation_shift->test.p_greater < 1e-40);
+  // FALL-01 did not move: no non-zero paired difference.
+  REQUIRE(c.rows[1].margin_shift);
+  CHECK(c.rows[1].margin_shift->test.n == 0);
+  CHECK(c.rows[1].margin_shift->test.p_greater == 1.0);
+  // The other way round nothing got worse.
+  const Comparison back = Compare(LoadBaseline(worse), AnalyzeDatabase(base), 0.05);
+  CHECK(back.rows[0].margin_shift->test.p_greater == Approx(1.0));
+  CHECK(back.rows[0].margin_shift->median_change == Approx(0.001).margin(1e-12));
+  // The baseline JSON carries the per-episode values: the same answer as the database.
+  const std::string json = (fs::path(dir_b) / "baseline.json").string();
+  std::ostringstream log;
+  RunReport({base, "", json}, nullptr, log);
+  const Comparison from_json = Compare(LoadBaseline(json), AnalyzeDatabase(worse), 0.05);
+  CHECK(from_json.rows[0].margin_shift->test.p_greater == z.margin_shift->test.p_greater);
+  CHECK(from_json.rows[0].violation_shift->median_change == z.violation_shift->median_change);
+  const std::string md = CompareMarkdown(c, 20);
+  CHECK(md.find("-0.001 m, ") != std::string::npos);
+  CHECK(md.find("+0.01 s, ") != std::string::npos);
+  // A baseline written before the per-episode values existed still compares, without them.
+  auto j = nlohmann::json::parse(ReadWholeFile(json));
+  for (auto& r : j["requirements"]) {
+    r.erase("episode_worst_margin");
+    r.erase("episode_violation_s");
+  }
+  const std::string old_json = (fs::path(dir_b) / "old.json").string();
+  std::ofstream(old_json) << j.dump();
+  const Comparison from_old = Compare(LoadBaseline(old_json), AnalyzeDatabase(worse), 0.05);
+  CHECK_FALSE(from_old.rows[0].margin_shift);
+  CHECK(CompareMarkdown(from_old, 20).find("| — | — |") != std::string::npos);
 }
 
 TEST_CASE("The report commands are wired into a CLI11 app and set the exit code") {

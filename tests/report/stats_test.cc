@@ -184,3 +184,104 @@ TEST_CASE("Holm adjustment is step-down, monotone and capped at 1") {
   CHECK(HolmAdjust({0.02})[0] == Approx(0.02));
   CHECK_THROWS_AS(HolmAdjust({1.5}), InputError);
 }
+
+namespace {
+/// P(W+ ≥ w) and P(W+ ≤ w) by enumerating all 2^n sign assignments of the given ranks.
+std::pair<double, double> EnumeratedSignedRank(const std::vector<double>& ranks, double w) {
+  const std::size_t n = ranks.size();
+  double ge = 0.0, le = 0.0;
+  for (std::uint64_t mask = 0; mask < (std::uint64_t{1} << n); ++mask) {
+    double s = 0.0;
+    for (std::size_t i = 0; i < n; ++i)
+      if (mask & (std::uint64_t{1} << i)) s += ranks[i];
+    if (s >= w - 1e-9) ge += 1.0;
+    if (s <= w + 1e-9) le += 1.0;
+  }
+  const double total = static_cast<double>(std::uint64_t{1} << n);
+  return {ge / total, le / total};
+}
+}  // namespace
+
+TEST_CASE("Wilcoxon signed-rank: worked values") {
+  // All three positive: W+ = 6, the largest of 8 equally likely sums (R: wilcox.test(c(1,2,3),
+  // alternative = "greater") gives p = 0.125).
+  auto r = stats::WilcoxonSignedRank({1.0, 2.0, 3.0});
+  CHECK(r.n == 3);
+  CHECK(r.exact);
+  CHECK(r.w_plus == 6.0);
+  CHECK(r.p_greater == Approx(0.125).epsilon(1e-12));
+  CHECK(r.p_two_sided == Approx(0.25).epsilon(1e-12));
+  CHECK(r.median == 2.0);
+  // {1, −2, 3, 4}: W+ = 1 + 3 + 4 = 8; sums ≥ 8 among the 16 subsets of {1, 2, 3, 4}: {1,3,4},
+  // {2,3,4}, {1,2,3,4} → 3/16; sums ≤ 8: 14/16.
+  r = stats::WilcoxonSignedRank({1.0, -2.0, 3.0, 4.0});
+  CHECK(r.w_plus == 8.0);
+  CHECK(r.p_greater == Approx(3.0 / 16.0).epsilon(1e-12));
+  CHECK(r.p_two_sided == Approx(2.0 * 3.0 / 16.0).epsilon(1e-12));
+  CHECK(r.median == 2.0);
+  // Zeros are dropped from the ranks but stay in the median.
+  r = stats::WilcoxonSignedRank({0.0, 0.0, 0.0, 5.0});
+  CHECK(r.n == 1);
+  CHECK(r.p_greater == Approx(0.5));
+  CHECK(r.median == 0.0);
+  // Nothing to test.
+  r = stats::WilcoxonSignedRank({0.0, 0.0});
+  CHECK(r.n == 0);
+  CHECK(r.p_greater == 1.0);
+  CHECK(r.p_two_sided == 1.0);
+  // Ties: {1, 1, 1, −1}, average rank 2.5 each, W+ = 7.5; normal approximation with mean 5,
+  // variance 4·5·9/24 − (4³ − 4)/48 = 6.25, continuity ½: z = (7.5 − 5 − 0.5)/2.5 = 0.8,
+  // 1 − Φ(0.8) = 0.2118553986.
+  r = stats::WilcoxonSignedRank({1.0, 1.0, 1.0, -1.0});
+  CHECK_FALSE(r.exact);
+  CHECK(r.w_plus == 7.5);
+  CHECK(r.p_greater == Approx(0.2118553986).epsilon(1e-9));
+  CHECK_THROWS_AS(stats::WilcoxonSignedRank({1.0, std::nan("")}), InputError);
+}
+
+TEST_CASE("Wilcoxon signed-rank: the exact distribution equals enumeration of the signs") {
+  std::vector<double> d;
+  for (int i = 1; i <= 12; ++i) d.push_back((i % 3 == 0 ? -1.0 : 1.0) * (0.37 * i + 0.01 * i * i));
+  const auto r = stats::WilcoxonSignedRank(d);
+  REQUIRE(r.exact);
+  std::vector<double> ranks;
+  for (int i = 1; i <= 12; ++i) ranks.push_back(i);  // |d| increases with i
+  const auto [ge, le] = EnumeratedSignedRank(ranks, r.w_plus);
+  CHECK(r.p_greater == Approx(ge).epsilon(1e-12));
+  CHECK(r.p_two_sided == Approx(std::min(1.0, 2.0 * std::min(ge, le))).epsilon(1e-12));
+  // With ties the approximation is used; the enumerated distribution of the tied ranks is
+  // close to it at this size.
+  std::vector<double> tied;
+  for (int i = 0; i < 16; ++i) tied.push_back((i % 4 == 0 ? -1.0 : 1.0) * static_cast<double>(1 + i / 2));
+  const auto t = stats::WilcoxonSignedRank(tied);
+  REQUIRE_FALSE(t.exact);
+  std::vector<double> tied_ranks;
+  {
+    std::vector<double> a;
+    for (double x : tied) a.push_back(std::abs(x));
+    for (double x : a) {
+      double below = 0.0, equal = 0.0;
+      for (double y : a) {
+        below += y < x;
+        equal += y == x;
+      }
+      tied_ranks.push_back(below + 0.5 * (equal + 1.0));
+    }
+  }
+  const auto [tge, tle] = EnumeratedSignedRank(tied_ranks, t.w_plus);
+  CHECK(t.p_greater == Approx(tge).margin(0.01));
+  (void)tle;
+}
+
+TEST_CASE("Wilcoxon signed-rank: the normal approximation meets the exact value at n = 50") {
+  std::vector<double> d;
+  for (int i = 1; i <= 50; ++i) d.push_back((i % 5 == 0 || i % 7 == 0 ? -1.0 : 1.0) * (1.0 + 0.001 * i));
+  const auto exact = stats::WilcoxonSignedRank(d, true);
+  const auto approx = stats::WilcoxonSignedRank(d, false);
+  REQUIRE(exact.exact);
+  REQUIRE_FALSE(approx.exact);
+  CHECK(exact.w_plus == approx.w_plus);
+  CHECK(exact.p_greater < 0.05);  // mostly positive differences
+  CHECK(approx.p_greater == Approx(exact.p_greater).margin(2e-3));
+  CHECK(approx.p_two_sided == Approx(exact.p_two_sided).margin(4e-3));
+}

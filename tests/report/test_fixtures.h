@@ -121,7 +121,8 @@ inline EpisodeResult SyntheticEpisode(std::int64_t i, std::uint64_t seed, bool f
 inline std::string BuildDb(const std::string& dir, std::int64_t episodes, std::uint64_t seed,
                            const std::function<bool(std::int64_t)>& fell,
                            const std::function<bool(std::int64_t)>& zmp_fails,
-                           nlohmann::json config = nullptr) {
+                           nlohmann::json config = nullptr,
+                           const std::function<void(EpisodeResult*)>& edit = nullptr) {
   Manifest m;
   m.campaign_name = "synthetic";
   m.config = config.is_null() ? SyntheticConfig(episodes, seed) : config;
@@ -137,6 +138,7 @@ inline std::string BuildDb(const std::string& dir, std::int64_t episodes, std::u
   std::vector<EpisodeResult> batch;
   for (std::int64_t i = 0; i < episodes; ++i) {
     batch.push_back(SyntheticEpisode(i, seed, fell(i), zmp_fails(i)));
+    if (edit) edit(&batch.back());
     if (batch.size() == 500) {
       store->Write(batch);
       batch.clear();
