@@ -72,7 +72,7 @@ std::optional<PairedShift> Paired(const RunSide& base, const std::vector<double>
   PairedShift p;
   p.pairs = static_cast<std::int64_t>(change.size());
   p.test = stats::WilcoxonSignedRank(worse);
-  p.median_change = higher_is_worse ? p.test.median : -p.test.median;
+  p.median_change = higher_is_worse ? p.test.median : 0.0 - p.test.median;  // never -0
   return p;
 }
 
