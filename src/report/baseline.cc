@@ -116,7 +116,7 @@ nlohmann::json BaselineJson(const CampaignAnalysis& a) {
                     {"worst_episode", r.worst_episode ? nlohmann::json(*r.worst_episode) : nlohmann::json(nullptr)},
                     {"failing_episodes", r.failing_episodes},
                     {"episode_worst_margin", NumbersOrNull(r.episode_worst_margin)},
-                    {"episode_violation_s", NumbersOrNull(r.episode_violation_s)}});
+                    {"episode_violation_fraction", NumbersOrNull(r.episode_violation_fraction)}});
   }
   j["requirements"] = std::move(reqs);
   nlohmann::json bins = nlohmann::json::array();
@@ -158,7 +158,8 @@ RunSide SideFromAnalysis(const CampaignAnalysis& a) {
       const RequirementOutcome& o = e.outcomes[j];
       const bool ok = o.present && std::isfinite(o.worst_margin);
       q.episode_worst_margin.push_back(ok ? o.worst_margin : kNaN);
-      q.episode_violation_s.push_back(o.present ? o.violation_duration_s : kNaN);
+      q.episode_violation_fraction.push_back(o.present && e.sim_time_s > 0.0 ? o.violation_duration_s / e.sim_time_s
+                                                                             : kNaN);
     }
     s.requirements.push_back(std::move(q));
   }
@@ -238,7 +239,7 @@ RunSide LoadBaselineJson(const std::string& file) {
       rd.Fail(path + "failing_episodes", std::to_string(q.k) + " indices (k)");
     // Per-episode values (optional: older baselines have none).
     for (const auto& [key, out] : {std::make_pair("episode_worst_margin", &q.episode_worst_margin),
-                                   std::make_pair("episode_violation_s", &q.episode_violation_s)}) {
+                                   std::make_pair("episode_violation_fraction", &q.episode_violation_fraction)}) {
       if (!r.contains(key)) continue;
       const auto& a = r[key];
       if (!a.is_array() || static_cast<std::int64_t>(a.size()) != n)

@@ -45,11 +45,12 @@ struct RunSide {
     std::optional<double> worst_margin;
     std::optional<std::int64_t> worst_episode;
     std::vector<std::int64_t> failing_episodes;  ///< ascending
-    /// Per episode, parallel to RunSide::indices: the verdict's worst margin and its time in
-    /// violation (s), NaN where the episode has no verdict or no finite margin. Empty when a
-    /// baseline file predates them.
+    /// Per episode, parallel to RunSide::indices: the verdict's worst margin and the fraction
+    /// of the episode's simulated time spent in violation (time in violation / sim_time_s, so
+    /// that an episode cut short by a fall is not counted as better), NaN where the episode has
+    /// no verdict or no finite value. Empty when a baseline file predates them.
     std::vector<double> episode_worst_margin;
-    std::vector<double> episode_violation_s;
+    std::vector<double> episode_violation_fraction;
   };
   std::vector<Requirement> requirements;
   std::vector<double> edges_Ns;

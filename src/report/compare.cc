@@ -76,11 +76,13 @@ std::optional<PairedShift> Paired(const RunSide& base, const std::vector<double>
   return p;
 }
 
+/// "median change unit, p"; a fraction (unit "%") is shown in percentage points.
 std::string ShiftText(const std::optional<PairedShift>& s, const std::string& unit) {
   if (!s) return "—";
   if (s->pairs == 0) return "no pairs";
-  return (s->median_change > 0 ? "+" : "") + FormatG(s->median_change, 3) + " " + unit + ", " +
-         FormatProbability(s->test.p_greater);
+  const bool pct = unit == "%";
+  const double v = pct ? 100.0 * s->median_change : s->median_change;
+  return (v > 0 ? "+" : "") + FormatG(v, 3) + " " + (pct ? "pp" : unit) + ", " + FormatProbability(s->test.p_greater);
 }
 
 }  // namespace
@@ -154,7 +156,7 @@ Comparison Compare(const RunSide& baseline, const CampaignAnalysis& tonight_anal
       row.mcnemar = stats::McNemarExact(static_cast<std::int64_t>(row.newly_failing.size()),
                                         static_cast<std::int64_t>(row.newly_passing.size()));
       row.margin_shift = Paired(c.baseline, b.episode_worst_margin, c.tonight, t.episode_worst_margin, shared, false);
-      row.violation_shift = Paired(c.baseline, b.episode_violation_s, c.tonight, t.episode_violation_s, shared, true);
+      row.violation_shift = Paired(c.baseline, b.episode_violation_fraction, c.tonight, t.episode_violation_fraction, shared, true);
     }
     c.rows.push_back(std::move(row));
   }
@@ -209,12 +211,12 @@ std::string CompareMarkdown(const Comparison& c, std::size_t list_limit) {
      << c.rows.size() << " rows (requirements and impulse bins with episodes on both sides), "
      << "family-wise error α = " << FormatG(c.alpha, 4) << ". McNemar's exact test on the paired "
         "episodes is reported for requirements, and so is Wilcoxon's signed-rank test on the paired "
-        "per-episode worst margins and times in violation (median change tonight − baseline, "
-        "one-sided p that tonight is worse): these show a shift even when every episode fails a "
+        "per-episode worst margins and fractions of the episode in violation (median change tonight − "
+        "baseline, in the margin's unit and in percentage points; one-sided p that tonight is worse): these show a shift even when every episode fails a "
         "requirement on both sides, and are not part of the gate.\n\n";
   md << "| row | baseline k/n | tonight k/n | rate (base → tonight) | p_> | p two-sided | p_> Holm | "
         "verdict | worst margin (base → tonight) | Δ worst | McNemar b/c, p_> | paired worst margin: "
-        "median Δ, p worse | paired time in violation: median Δ, p worse |\n";
+        "median Δ, p worse | paired share of the episode in violation: median Δ, p worse |\n";
   md << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : c.rows) {
     md << "| " << (r.kind == "requirement" ? r.label : "impulse " + r.label) << " | " << r.k_base
@@ -232,7 +234,7 @@ std::string CompareMarkdown(const Comparison& c, std::size_t list_limit) {
       md << r.mcnemar->b << "/" << r.mcnemar->c << ", " << FormatProbability(r.mcnemar->p_greater);
     else
       md << "—";
-    md << " | " << ShiftText(r.margin_shift, r.unit) << " | " << ShiftText(r.violation_shift, "s") << " |\n";
+    md << " | " << ShiftText(r.margin_shift, r.unit) << " | " << ShiftText(r.violation_shift, "%") << " |\n";
   }
   md << "\n" << (c.regression ? "**REGRESSION** at α = " : "No significant regression at α = ")
      << FormatG(c.alpha, 4) << ".\n";
@@ -280,7 +282,7 @@ std::string CompareHtml(const Comparison& c) {
 
   h << "<table><tr><th>row</th><th>baseline k/n</th><th>tonight k/n</th><th>p_&gt;</th><th>p two-sided</th>"
        "<th>p_&gt; Holm</th><th>verdict</th><th>worst margin base → tonight</th><th>McNemar b/c, p_&gt;</th>"
-       "<th>paired worst margin: median Δ, p worse</th><th>paired time in violation: median Δ, p worse</th></tr>\n";
+       "<th>paired worst margin: median Δ, p worse</th><th>paired share of the episode in violation: median Δ, p worse</th></tr>\n";
   for (const auto& r : c.rows) {
     h << "<tr><td>" << XmlEscape(r.kind == "requirement" ? r.label : "impulse " + r.label) << "</td><td>"
       << r.k_base << " / " << r.n_base << "</td><td>" << r.k_new << " / " << r.n_new << "</td><td>"
@@ -295,7 +297,7 @@ std::string CompareHtml(const Comparison& c) {
                           FormatProbability(r.mcnemar->p_greater)
                     : "—")
       << "</td><td>" << XmlEscape(ShiftText(r.margin_shift, r.unit)) << "</td><td>"
-      << XmlEscape(ShiftText(r.violation_shift, "s")) << "</td></tr>\n";
+      << XmlEscape(ShiftText(r.violation_shift, "%")) << "</td></tr>\n";
   }
   h << "</table>\n";
 

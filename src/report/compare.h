@@ -42,7 +42,7 @@ struct CompareRow {
   std::optional<double> worst_base, worst_new;  ///< worst margins (requirements only)
   std::optional<stats::McNemarResult> mcnemar;  ///< on shared indices (requirements only)
   /// Requirements, when both sides carry per-episode values: the worst margin (lower is worse)
-  /// and the time in violation (longer is worse). Reported; not part of the gate.
+  /// and the fraction of the episode in violation (higher is worse). Reported; not gated.
   std::optional<PairedShift> margin_shift, violation_shift;
   std::vector<std::int64_t> newly_failing;      ///< fail now, passed before (shared indices)
   std::vector<std::int64_t> newly_passing;

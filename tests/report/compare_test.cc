@@ -238,7 +238,8 @@ TEST_CASE("compare refuses malformed baselines with an InputError naming the fil
 
 TEST_CASE("compare: paired margins show a shift when every episode fails on both sides") {
   // ZMP-01 fails in every episode of both runs, so its failure rate cannot move; tonight's
-  // worst margins are 1 mm lower and its violations 10 ms longer in 3 of every 4 episodes.
+  // worst margins are 1 mm lower and its violations 10 ms longer in 3 of every 4 episodes
+  // (0.05 % of a 20 s episode, 0.18 % of one that falls at 5.5 s).
   const auto always = [](std::int64_t) { return true; };
   const std::string dir_b = FreshDir("compare_shift_base");
   const std::string dir_t = FreshDir("compare_shift_tonight");
@@ -260,7 +261,7 @@ TEST_CASE("compare: paired margins show a shift when every episode fails on both
   CHECK(z.margin_shift->test.n == 300);
   CHECK(z.margin_shift->median_change == Approx(-0.001).margin(1e-12));
   CHECK(z.margin_shift->test.p_greater < 1e-40);
-  CHECK(z.violation_shift->median_change == Approx(0.010).margin(1e-12));
+  CHECK(z.violation_shift->median_change == Approx(0.010 / 20.0).margin(1e-12));  // most survive
   CHECK(z.violation_shift->test.p_greater < 1e-40);
   // FALL-01 did not move: no non-zero paired difference.
   REQUIRE(c.rows[1].margin_shift);
@@ -279,12 +280,12 @@ TEST_CASE("compare: paired margins show a shift when every episode fails on both
   CHECK(from_json.rows[0].violation_shift->median_change == z.violation_shift->median_change);
   const std::string md = CompareMarkdown(c, 20);
   CHECK(md.find("-0.001 m, ") != std::string::npos);
-  CHECK(md.find("+0.01 s, ") != std::string::npos);
+  CHECK(md.find("+0.05 pp, ") != std::string::npos);
   // A baseline written before the per-episode values existed still compares, without them.
   auto j = nlohmann::json::parse(ReadWholeFile(json));
   for (auto& r : j["requirements"]) {
     r.erase("episode_worst_margin");
-    r.erase("episode_violation_s");
+    r.erase("episode_violation_fraction");
   }
   const std::string old_json = (fs::path(dir_b) / "old.json").string();
   std::ofstream(old_json) << j.dump();
