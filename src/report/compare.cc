@@ -59,18 +59,17 @@ std::optional<PairedShift> Paired(const RunSide& base, const std::vector<double>
                                   bool higher_is_worse) {
   if (vb.size() != base.indices.size() || vn.size() != now.indices.size() || vb.empty() || vn.empty())
     return std::nullopt;
-  std::vector<double> worse, change;
+  std::vector<double> worse;
   std::size_t ib = 0, in = 0;
   for (std::int64_t i : shared) {
     while (base.indices[ib] < i) ++ib;
     while (now.indices[in] < i) ++in;
     const double b = vb[ib], t = vn[in];
     if (!std::isfinite(b) || !std::isfinite(t)) continue;
-    change.push_back(t - b);
     worse.push_back(higher_is_worse ? t - b : b - t);
   }
   PairedShift p;
-  p.pairs = static_cast<std::int64_t>(change.size());
+  p.pairs = static_cast<std::int64_t>(worse.size());
   p.test = stats::WilcoxonSignedRank(worse);
   p.median_change = higher_is_worse ? p.test.median : 0.0 - p.test.median;  // never -0
   return p;

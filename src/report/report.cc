@@ -234,6 +234,20 @@ std::vector<double> Strided(const std::vector<double>& v, std::size_t stride) {
   return out;
 }
 
+/// Like Strided, but each kept point is the minimum of the defined (non-NaN) samples it stands
+/// for, so that a margin's dips survive the thinning; NaN where all of them are undefined.
+std::vector<double> StridedMin(const std::vector<double>& v, std::size_t stride) {
+  std::vector<double> out;
+  for (std::size_t i = 0; i < v.size(); i += stride) {
+    double lo = std::numeric_limits<double>::quiet_NaN();
+    for (std::size_t k = i; k < std::min(v.size(), i + stride); ++k)
+      if (!std::isnan(v[k]) && (std::isnan(lo) || v[k] < lo)) lo = v[k];
+    out.push_back(lo);
+  }
+  if (!v.empty() && (v.size() - 1) % stride != 0) out.push_back(v.back());
+  return out;
+}
+
 /// Push intervals [t0, t1) where the traced push force is non-zero.
 std::vector<std::pair<double, double>> PushIntervals(const Trace& tr) {
   std::vector<std::pair<double, double>> out;
@@ -345,17 +359,7 @@ std::string TraceFigures(const CampaignAnalysis& a, const EpisodeDigest& e, cons
   for (const RequirementSummary& r : a.requirements) {
     const std::string col = "margin_" + r.target.id;
     if (r.unit != "m" || std::find(tr.columns.begin(), tr.columns.end(), col) == tr.columns.end()) continue;
-    std::vector<double> v = Strided(tr.Values(col), stride);
-    // Strided keeps every stride-th sample; a margin's dips are what matter, so take the minimum
-    // over each stride instead.
-    const std::vector<double> full = tr.Values(col);
-    for (std::size_t i = 0, j = 0; i < full.size(); i += stride, ++j) {
-      double lo = std::numeric_limits<double>::quiet_NaN();
-      for (std::size_t k = i; k < std::min(full.size(), i + stride); ++k)
-        if (!std::isnan(full[k]) && (std::isnan(lo) || full[k] < lo)) lo = full[k];
-      v[j] = lo;
-    }
-    margins.emplace_back(r.target.id, std::move(v));
+    margins.emplace_back(r.target.id, StridedMin(tr.Values(col), stride));
   }
   if (!margins.empty()) {
     std::vector<double> vals{0.0};
@@ -376,8 +380,9 @@ std::string TraceFigures(const CampaignAnalysis& a, const EpisodeDigest& e, cons
       std::vector<double> rx, ry;
       bool legend = true;
       auto flush = [&]() {
-        if (!rx.empty()) p.Line(rx, ry, color, legend ? margins[i].first : "", 1.2);
-        if (!rx.empty()) legend = false;
+        if (rx.empty()) return;
+        p.Line(rx, ry, color, legend ? margins[i].first : "", 1.2);
+        legend = false;
         rx.clear();
         ry.clear();
       };
