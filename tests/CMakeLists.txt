@@ -17,7 +17,9 @@ function(gaitproof_add_tests name dir)
   add_executable(${name} ${srcs})
   target_link_libraries(${name} PRIVATE gaitproof_test_main ${ARGN} gaitproof_warnings)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  catch_discover_tests(${name} TEST_PREFIX "${dir}: " PROPERTIES LABELS "${dir}")
+  # `-w NoTests`: a ctest entry whose filter matches no test case fails instead of passing
+  # empty (a test name CMake cannot carry intact, e.g. one with a ';', would otherwise never run).
+  catch_discover_tests(${name} TEST_PREFIX "${dir}: " EXTRA_ARGS -w NoTests PROPERTIES LABELS "${dir}")
 endfunction()
 
 gaitproof_add_tests(tests_core core gaitproof_core)

@@ -169,7 +169,7 @@ TEST_CASE("Resuming a changed campaign is refused, naming both hashes") {
   CHECK(given != stored);
 }
 
-TEST_CASE("Shards on the command line merge to the whole run; merge refuses gaps and doubles") {
+TEST_CASE("Shards on the command line merge to the whole run, merge refuses gaps and doubles") {
   const auto dir = Scratch("merge");
   const std::string d = dir.string();
   REQUIRE(Sh("run " + Smoke() + " --out " + d + "/whole --threads 1 --quiet").exit_code == 0);
@@ -196,7 +196,7 @@ TEST_CASE("Shards on the command line merge to the whole run; merge refuses gaps
   CHECK_FALSE(fs::exists(d + "/m2.db"));
 }
 
-TEST_CASE("A fault that never takes effect prints a WARNING naming it; the exit code stays 0") {
+TEST_CASE("A fault that never takes effect prints a WARNING naming it, the exit code stays 0") {
   const auto dir = Scratch("warning");
   const std::string file = (dir / "c.yaml").string();
   std::ofstream(file) << "robot: " << Root() << "/spec/robots/gtx3.yaml\nrequirements: " << Root()

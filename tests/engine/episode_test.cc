@@ -50,7 +50,7 @@ TEST_CASE("Undisturbed walking passes every requirement and keeps the nominal st
   }
 }
 
-TEST_CASE("A recoverable push is recovered; an unrecoverable one is a fall, not a crash") {
+TEST_CASE("A recoverable push is recovered, an unrecoverable one is a fall, not a crash") {
   // Outward lateral push (+y during right support, at the start of a step) of 5 N for 50 ms.
   {
     const Campaign c = OnePush("recoverable", 0.0, 5.0, 1.6);
@@ -122,11 +122,11 @@ TEST_CASE("An episode is a pure function of its index") {
   CHECK(static_cast<double>(trace.rows.size()) == Approx(r5.sim_time_s / c.controller.period_s));
 }
 
-TEST_CASE("The trace carries each monitor's margin per tick; its minimum is the verdict's worst") {
+TEST_CASE("The trace carries each monitor's margin per tick, its minimum is the verdict's worst") {
   const Campaign c = LoadCampaign(std::string(GAITPROOF_SOURCE_DIR) + "/campaigns/smoke_lipm.yaml");
   EpisodeRunner runner(c);
   const double dt = c.controller.period_s;
-  int violated = 0;
+  int violated = 0, recovered = 0;
   for (std::int64_t i = 0; i < 8; ++i) {
     Trace trace;
     const EpisodeResult r = runner.Run(i, &trace);
@@ -143,6 +143,7 @@ TEST_CASE("The trace carries each monitor's margin per tick; its minimum is the 
         ++defined;
         worst = std::min(worst, m[k]);
         if (m[k] < 0.0 && !first_negative) first_negative = t[k] + dt;  // observed at the tick's end
+        if (k > 0 && m[k] > m[k - 1]) ++recovered;
       }
       CHECK(defined == v.n_samples);
       if (defined > 0) CHECK(worst == v.worst_margin);
@@ -154,4 +155,5 @@ TEST_CASE("The trace carries each monitor's margin per tick; its minimum is the 
     }
   }
   CHECK(violated > 0);  // the smoke campaign's pushes make some monitor fail in these episodes
+  CHECK(recovered > 0);  // the column is the sample's margin, not the running worst
 }

@@ -132,7 +132,7 @@ TEST_CASE("Fault types do what their names say") {
   }
 }
 
-TEST_CASE("A closed gate keeps the fault inactive; a fault with no effect records none") {
+TEST_CASE("A closed gate keeps the fault inactive, a fault with no effect records none") {
   FaultSignal gated = Make(Fault("bias", {1.0, 1.0}, 0.0, 10.0));
   std::vector<double> x = {1.0, 2.0};
   gated.Apply(0.0, x.data(), false);

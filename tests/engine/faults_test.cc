@@ -240,7 +240,7 @@ TEST_CASE("Plant channels: faults go through Plant::AddChannelFault and come bac
   CHECK(ResultToJson(runner.Run(0)) == ResultToJson(r0));  // nothing leaked from episode 1
 }
 
-TEST_CASE("A deliberately diverging episode is a solver_failure; the others complete") {
+TEST_CASE("A deliberately diverging episode is a solver_failure, the others complete") {
   const Campaign c = LoadCampaign(Root() + "/campaigns/faults_diverging_lipm.yaml");
   const auto dir = ScratchDir("diverging");
   RunOptions o;
@@ -292,7 +292,7 @@ TEST_CASE("A fault that never takes effect is listed as ineffective in the cover
   CHECK(*store->GetInfo("fault_coverage") == s.fault_coverage);
 }
 
-TEST_CASE("An episode over its wall-clock budget is a timeout; the campaign goes on") {
+TEST_CASE("An episode over its wall-clock budget is a timeout, the campaign goes on") {
   const auto dir = ScratchDir("timeout");
   const Campaign c = LoadCampaign(WriteCampaign(dir, "c.yaml", std::string(kBase) + "episode_timeout_s: 1.0e-9\n"));
   RunOptions o;

@@ -29,7 +29,7 @@ RunOptions Options(const std::string& db, int threads) {
 
 }  // namespace
 
-TEST_CASE("Shards merged give the export of one run; each shard holds its strided indices") {
+TEST_CASE("Shards merged give the export of one run, each shard holds its strided indices") {
   const auto dir = ScratchDir("shards");
   const Campaign c = Smoke();
   const std::string whole = (dir / "whole.db").string();

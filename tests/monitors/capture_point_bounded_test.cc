@@ -81,7 +81,7 @@ TEST_CASE("0-step margin against the full sole turns negative at t = 0.653 s (mo
   CHECK(monitor.ZeroStepMargin(NominalTruth(0.654)) < 0.0);
 }
 
-TEST_CASE("capture_point_bounded passes one nominal step; its worst margin is at the exchange") {
+TEST_CASE("capture_point_bounded passes one nominal step, its worst margin is at the exchange") {
   const RobotSpec spec;
   CapturePointBoundedMonitor monitor(CaptureRequirement(), spec);
   const double dt = 0.008;
@@ -100,7 +100,7 @@ TEST_CASE("capture_point_bounded passes one nominal step; its worst margin is at
   CHECK(v.reason.find("N=8") != std::string::npos);
 }
 
-TEST_CASE("The plain fixed-delay radius would reject nominal walking; the monitor does not") {
+TEST_CASE("The plain fixed-delay radius would reject nominal walking, the monitor does not") {
   const Truth late = NominalTruth(0.79);
   const double w0 = test::Omega0();
   CHECK(IsotropicCaptureRadius(kInfiniteSteps, 0.015, 0.12, 0.4, 0.4, w0) - late.CapturePointW().norm() < 0.0);
@@ -108,7 +108,7 @@ TEST_CASE("The plain fixed-delay radius would reject nominal walking; the monito
   CHECK(monitor.Margin(late) > 0.0);
 }
 
-TEST_CASE("capture_point_bounded: pushed ICP fails; left stance mirrors; frames follow the stance foot") {
+TEST_CASE("capture_point_bounded: pushed ICP fails, left stance mirrors, frames follow the stance foot") {
   const CapturePointBoundedMonitor monitor(CaptureRequirement(), RobotSpec{});
   // Outer-edge push at the exchange: ξ_y below −0.015 cannot be saved by stepping.
   Truth tr = NominalTruth(0.0);

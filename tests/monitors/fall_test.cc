@@ -54,7 +54,7 @@ TEST_CASE("Nominal step: no fall, no prediction, margin 1 - lean/theta_fall") {
   CHECK(v.reason.find("fall_predicted_s=none") != std::string::npos);
 }
 
-TEST_CASE("Tilt above 45 deg latches a fall at that sample; later samples are ignored") {
+TEST_CASE("Tilt above 45 deg latches a fall at that sample, later samples are ignored") {
   FallMonitor m(FallRequirement(), RobotSpec{});
   Run(m, 20, 0.01, [](int k, Truth& tr) {
     tr.tilt_rad = 0.1 * k;  // crosses 0.785398 between k = 7 and k = 8

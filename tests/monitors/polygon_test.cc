@@ -93,7 +93,7 @@ TEST_CASE("Convex hull drops duplicate and collinear points and is CCW") {
   CHECK(area2 == Approx(8.0));  // positive: counter-clockwise
 }
 
-TEST_CASE("Degenerate polygons: points and segments are never inside; none is undefined") {
+TEST_CASE("Degenerate polygons: points and segments are never inside, none is undefined") {
   const Vec2 same[3] = {Vec2(1, 1), Vec2(1, 1), Vec2(1, 1)};
   const ConvexPolygon point = ConvexHull(same, 3);
   REQUIRE(point.n == 1);

@@ -22,7 +22,7 @@ Requirement ZmpRequirement(double safety_m) {
 }
 }  // namespace
 
-TEST_CASE("ZMP at the ankle has margin r_in - safety margin; verdict fields are filled") {
+TEST_CASE("ZMP at the ankle has margin r_in - safety margin, verdict fields are filled") {
   ZmpInSupportPolygonMonitor m(ZmpRequirement(0.005), RobotSpec{});
   const double dt = 0.008;
   for (int k = 0; k < 10; ++k) m.Observe(NominalTruth(k * dt), StepCommand{}, dt);

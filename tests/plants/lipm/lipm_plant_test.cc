@@ -213,7 +213,7 @@ TEST_CASE("An impulse J = F d gives the exact pendulum response and dv -> J/m as
   }
 }
 
-TEST_CASE("A vertical push changes g_eff and the horizontal divergence rate; g_eff <= 0 is flight") {
+TEST_CASE("A vertical push changes g_eff and the horizontal divergence rate, g_eff <= 0 is flight") {
   const RobotSpec spec = Spec();
   const double m = spec.mass_kg, z0 = spec.com_height_m, g = spec.gravity_mps2;
   const std::string integrator = GENERATE(as<std::string>{}, "cvode", "arkode_erk", "closed_form");
