@@ -46,6 +46,7 @@ class FallMonitor final : public Monitor {
   Verdict GetVerdict() const override;
   double LastMargin() const override { return tracker_.last(); }
   bool Terminal() const override { return fallen(); }
+  bool DetectsFall() const override { return true; }
 
   bool fallen() const { return reason_ != Reason::kNone; }
   Reason reason() const { return reason_; }

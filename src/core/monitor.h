@@ -64,6 +64,9 @@ class Monitor {
   virtual Verdict GetVerdict() const = 0;
   /// True once the monitor has latched a condition that ends the episode (a fall).
   virtual bool Terminal() const { return false; }
+  /// True for a monitor whose failed verdict means the robot fell: the episode records its
+  /// first violation as the fall time and its reason as the fall reason.
+  virtual bool DetectsFall() const { return false; }
   /// The requirement margin of the last observed sample, in the verdict's unit (NaN when the
   /// sample had none). Its minimum over an episode is the verdict's worst_margin.
   virtual double LastMargin() const = 0;

@@ -336,7 +336,7 @@ EpisodeResult EpisodeRunner::Run(std::int64_t index, Trace* trace) {
   result.steps = truth.step_count;
   for (const auto& m : monitors) {
     Verdict v = m->GetVerdict();
-    if (v.monitor == "fall" && !v.passed) {
+    if (m->DetectsFall() && !v.passed && !result.fell) {
       result.fell = true;
       result.t_fall_s = v.first_violation_s;
       result.fall_reason = v.reason;

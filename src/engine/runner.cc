@@ -1,7 +1,5 @@
 #include "engine/runner.h"
 
-#include "gaitproof_version.h"  // GAITPROOF_GIT_DESCRIBE, generated at build time
-
 #include <unistd.h>
 
 #include <atomic>
@@ -13,9 +11,6 @@
 #include <mutex>
 #include <thread>
 
-#include <Eigen/Core>
-#include <sundials/sundials_config.h>
-#include <yaml-cpp/yaml.h>
 
 #include <filesystem>
 
@@ -24,45 +19,9 @@
 #include "engine/plants.h"
 #include "store/store.h"
 
-#include <boost/version.hpp>
-#include <sqlite3.h>
 
-#ifndef GAITPROOF_GIT_DESCRIBE
-#define GAITPROOF_GIT_DESCRIBE "unknown"
-#endif
-#ifndef GAITPROOF_CXX_FLAGS
-#define GAITPROOF_CXX_FLAGS ""
-#endif
 
 namespace gaitproof {
-
-nlohmann::json BuildProvenance() {
-  nlohmann::json p;
-  p["code_version"] = GAITPROOF_GIT_DESCRIBE;
-  p["compiler"] = std::string(GAITPROOF_COMPILER) + " (" + __VERSION__ + ")";
-  p["build_type"] = GAITPROOF_BUILD_TYPE;
-  p["cxx_flags"] = GAITPROOF_CXX_FLAGS;
-  p["cxx_standard"] = static_cast<std::int64_t>(__cplusplus);
-  p["eigen"] = std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) +
-               "." + std::to_string(EIGEN_MINOR_VERSION);
-  p["sundials"] = SUNDIALS_VERSION;
-  p["yaml_cpp"] = GAITPROOF_YAML_CPP_VERSION;
-  p["sqlite"] = {{"runtime", sqlite3_libversion()}, {"headers", SQLITE_VERSION}, {"source_id", sqlite3_sourceid()}};
-  p["boost"] = BOOST_LIB_VERSION;
-  p["nlohmann_json"] = std::to_string(NLOHMANN_JSON_VERSION_MAJOR) + "." +
-                       std::to_string(NLOHMANN_JSON_VERSION_MINOR) + "." +
-                       std::to_string(NLOHMANN_JSON_VERSION_PATCH);
-#ifdef GAITPROOF_GTX3_BUILT
-  p["simbody"] = GAITPROOF_SIMBODY_VERSION;
-  p["urdfdom"] = GAITPROOF_URDFDOM_VERSION;
-#else
-  p["simbody"] = "not built (GTX-III plant off)";
-  p["urdfdom"] = "not built (GTX-III plant off)";
-#endif
-  p["plants"] = PlantNames();
-  p["random_generator"] = "Random123 Philox4x64-10, key (seed, episode), counter (n, purpose hash)";
-  return p;
-}
 
 ShardSpec ShardSpec::Parse(const std::string& text, const std::string& what) {
   const auto slash = text.find('/');
@@ -135,7 +94,7 @@ std::unique_ptr<ResultStore> OpenRunStore(const Campaign& campaign, const RunOpt
   m.campaign_name = campaign.name;
   m.config = ResolvedJson(campaign);
   m.config_hash = Sha256Hex(CanonicalJson(m.config));
-  m.code_version = GAITPROOF_GIT_DESCRIBE;
+  m.code_version = CodeVersion();
   m.provenance = BuildProvenance();
   m.provenance.update(options.extra_provenance);
   m.episodes = campaign.episodes;

@@ -20,6 +20,7 @@
 #include <string>
 
 #include "engine/campaign.h"
+#include "engine/provenance.h"
 
 namespace gaitproof {
 
@@ -64,8 +65,6 @@ struct RunSummary {
   double wall_time_s{0.0};
 };
 
-/// The provenance record of this build (code version, compiler, libraries, generator).
-nlohmann::json BuildProvenance();
 
 /// Runs the episodes of `campaign` (of options.shard) into options.db_path. Without resume the
 /// database must not exist (InputError). With resume, an existing database must hold the same

@@ -1,0 +1,15 @@
+#pragma once
+/// What built this binary: every results manifest carries it (STYLE: every artifact says where
+/// it came from).
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace gaitproof {
+
+/// `git describe` of the tree that built the binary (generated at every build).
+std::string CodeVersion();
+
+/// The provenance record of this build (code version, compiler, libraries, generator, plants).
+nlohmann::json BuildProvenance();
+
+}  // namespace gaitproof
