@@ -9,6 +9,7 @@
 
 #include "core/fault_signal.h"
 #include "engine/faults.h"
+#include "engine/scenario.h"
 #include "engine/plants.h"
 #include "monitors/registry.h"
 
@@ -25,6 +26,8 @@ const std::vector<std::string>& TraceColumns() {
 }
 
 std::string MarginColumn(const std::string& requirement_id) { return "margin_" + requirement_id; }
+
+nlohmann::json SampledOrigin(std::int64_t index) { return {{"kind", "sampled"}, {"index", index}}; }
 
 EpisodeRunner::EpisodeRunner(const Campaign& campaign)
     : campaign_(campaign), plant_(MakePlant(campaign)) {}
@@ -79,6 +82,21 @@ nlohmann::json OptionalTime(const std::optional<double>& t) {
 
 bool IsFinite(const Vec3& v) { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); }
 
+/// An occurrence to fire when its start time comes.
+struct PendingPush {
+  std::size_t fault;
+  double t_start_s;
+  PushValues values;
+};
+
+/// An occurrence to start at a phase of step `step` (its start is known once the step begins).
+struct StepBoundPush {
+  std::size_t fault;
+  std::int64_t step;
+  double phase;
+  PushValues values;
+};
+
 /// A push in effect, for the trace's push columns.
 struct ActivePush {
   double t0, t1;
@@ -88,27 +106,50 @@ struct ActivePush {
 }  // namespace
 
 EpisodeResult EpisodeRunner::Run(std::int64_t index, Trace* trace) {
+  EpisodeRequest request;
+  request.index = index;
+  return Run(request, trace);
+}
+
+EpisodeResult EpisodeRunner::Run(const EpisodeRequest& request, Trace* trace) {
   const auto wall_start = std::chrono::steady_clock::now();
   const Campaign& c = campaign_;
   const RobotSpec& spec = c.robot.spec;
   const double dt = c.controller.period_s;
   const double nominal_step_s = spec.gait.step_time_s;
   const auto n_ticks = static_cast<std::int64_t>(std::llround(c.duration_s / dt));
+  const std::int64_t index = request.index;
+
+  // Every value the episode would draw comes from the source: the campaign's streams for a
+  // sampled episode, the caller's values for an explicit one.
+  std::optional<SampledFaults> sampled;
+  std::optional<ExplicitFaults> chosen;
+  if (request.scenario) {
+    chosen.emplace(c, *request.scenario);
+  } else {
+    sampled.emplace(c, index);
+  }
+  FaultSource& source = chosen ? static_cast<FaultSource&>(*chosen) : static_cast<FaultSource&>(*sampled);
+  const NoiseKey noise = source.Noise();
 
   EpisodeResult result;
   result.index = index;
   result.seed = c.seed;
+  result.origin = request.origin.is_null() ? SampledOrigin(index) : request.origin;
   nlohmann::json pushes = nlohmann::json::array();
+  Scenario realised;  // what the source served, in the order it was asked
+  realised.noise = noise;
 
   std::unique_ptr<Controller> controller = MakeController(c.controller, spec);
   std::vector<std::unique_ptr<Monitor>> monitors = MakeMonitors(c.requirements.set, spec);
 
   const VelocityCommand v0 = c.CommandAt(0.0);
   const InitialState init = controller->NominalStart(v0);
-  plant_->Reset(init, RandomStream(c.seed, static_cast<std::uint64_t>(index), "plant"));
+  plant_->Reset(init, RandomStream(noise.seed, noise.index, "plant"));
 
   // Per-episode fault state: built here, dropped at the end, never shared between episodes.
   const std::size_t n_faults = c.faults.size();
+  realised.faults.resize(n_faults);
   std::vector<TriggerState> triggers(n_faults);
   std::vector<bool> present(n_faults, false);
   std::vector<PushEvidence> push_evidence(n_faults);
@@ -116,22 +157,40 @@ EpisodeResult EpisodeRunner::Run(std::int64_t index, Trace* trace) {
   std::vector<Seam> seams(n_faults, Seam::kFeedbackCom);
   std::vector<std::optional<ChannelFault>> plant_faults(n_faults);
   std::vector<std::size_t> plant_slot(n_faults, 0);
+  std::vector<PendingPush> pending;      // occurrences whose start lies ahead
+  std::vector<StepBoundPush> step_bound;  // occurrences waiting for their step to begin
   std::size_t plant_fault_count = 0;
   bool any_seam[3] = {false, false, false};
   for (std::size_t i = 0; i < n_faults; ++i) {
     const FaultSpec& f = c.faults[i];
     const TriggerSpec& t = f.trigger;
     triggers[i].next_time_s = t.at_s ? *t.at_s : t.from_s;
-    present[i] = FaultPresent(c, i, index);
-    if (!present[i] || f.IsPush()) continue;
+    present[i] = source.Present(i);
+    realised.faults[i].present = present[i];
+    if (!present[i]) continue;
+    if (f.IsPush()) {
+      for (PushOccurrence& o : source.IndependentPushes(i)) {
+        realised.faults[i].pushes.push_back(o);
+        if (o.start.kind == PushStart::Kind::kAtTime) {
+          pending.push_back({i, o.start.t_s, o.values});
+        } else {
+          step_bound.push_back({i, o.start.step, o.start.phase, o.values});
+        }
+      }
+      continue;
+    }
     if (const EngineChannel* ch = FindEngineChannel(f.channel)) {
-      signals[i].emplace(DrawChannelFault(c, i, index, ch->dimension), ch->dimension, i,
-                         RandomStream(c.seed, static_cast<std::uint64_t>(index),
-                                      "fault/" + std::to_string(i) + "/noise"));
+      std::vector<double> value = source.ChannelValues(i, ch->dimension);
+      realised.faults[i].value = value;
+      signals[i].emplace(ChannelFaultFor(c, i, std::move(value)), ch->dimension, i,
+                         RandomStream(noise.seed, noise.index, "fault/" + std::to_string(i) + "/noise"));
       seams[i] = SeamOf(f.channel);
       any_seam[static_cast<int>(seams[i])] = true;
     } else {
-      plant_faults[i] = DrawChannelFault(c, i, index, 1);  // a plant channel: one value per given component
+      // A plant channel: one value per given component.
+      std::vector<double> value = source.ChannelValues(i, 1);
+      realised.faults[i].value = value;
+      plant_faults[i] = ChannelFaultFor(c, i, std::move(value));
       plant_->AddChannelFault(*plant_faults[i]);
       plant_slot[i] = plant_fault_count++;
     }
@@ -164,29 +223,42 @@ EpisodeResult EpisodeRunner::Run(std::int64_t index, Trace* trace) {
     trace->rows.clear();
   }
 
-  // Adds occurrence k of fault i, starting at t_start; the draws depend only on (i, k).
-  auto fire = [&](std::size_t i, double t_start, const Truth& truth_now, double t_now) {
-    TriggerState& st = triggers[i];
-    const DrawnPush p = DrawPush(c, i, index, st.occurrences, t_start);
-    for (const Push& piece : p.pieces) {
+  // Schedules one push of fault i starting at t_start (inside the current tick).
+  auto fire = [&](std::size_t i, double t_start, const PushValues& values, const Truth& truth_now, double t_now) {
+    for (const Push& piece : PushPieces(values, t_start)) {
       plant_->AddPush(piece);
       active.push_back({piece.t_start_s, piece.t_start_s + piece.duration_s, piece.force_W});
     }
     PushEvidence& ev = push_evidence[i];
     if (!ev.t_first_s) ev.t_first_s = t_start;
-    ev.max_force_N = std::max(ev.max_force_N, p.force_W.norm());
+    ev.max_force_N = std::max(ev.max_force_N, values.force_W.norm());
     const double t_in_step = truth_now.t_since_exchange_s + (t_start - t_now);
     nlohmann::json entry = {{"fault", i},
                             {"t_s", t_start},
-                            {"duration_s", p.duration_s},
-                            {"force_N", {p.force_W.x(), p.force_W.y(), p.force_W.z()}},
-                            {"impulse_Ns", p.impulse_Ns},
+                            {"duration_s", values.duration_s},
+                            {"force_N", {values.force_W.x(), values.force_W.y(), values.force_W.z()}},
+                            {"impulse_Ns", PushImpulse(values)},
                             {"support", SideName(truth_now.support)},
                             {"phase", t_in_step / nominal_step_s},
                             {"step", truth_now.step_count}};
-    if (c.faults[i].profile != "rect") entry["profile"] = c.faults[i].profile;
+    if (values.profile != "rect") entry["profile"] = values.profile;
     pushes.push_back(std::move(entry));
-    ++st.occurrences;
+  };
+  // The trigger of fault i fires at t_fire: its next occurrence pushes now, later in the step
+  // (a phase start), or not at all (an explicit scenario with no occurrence left).
+  auto trigger_fires = [&](std::size_t i, double t_fire, const Truth& truth_now, double t_now) {
+    const std::int64_t k = triggers[i].occurrences++;
+    std::optional<PushOccurrence> o = source.TriggeredPush(i, k);
+    if (!o) return;
+    realised.faults[i].pushes.push_back(*o);
+    double t_start = t_fire;
+    if (o->start.kind == PushStart::Kind::kPhase)
+      t_start = std::max(t_fire, truth_now.t_s - truth_now.t_since_exchange_s + o->start.phase * nominal_step_s);
+    if (t_start < t_now + dt) {
+      fire(i, t_start, o->values, truth_now, t_now);
+    } else {
+      pending.push_back({i, t_start, o->values});
+    }
   };
 
   bool stopped = false;
@@ -217,7 +289,7 @@ EpisodeResult EpisodeRunner::Run(std::int64_t index, Trace* trace) {
         if (ts.HasGaitCondition()) {
           const bool open = t + 0.5 * dt >= ts.from_s && t < ts.until_s &&
                             GaitConditionHolds(ts, truth0, nominal_step_s);
-          if (open && !st.gate_was_open) fire(i, t, truth0, t);
+          if (open && !st.gate_was_open) trigger_fires(i, t, truth0, t);
           st.gate_was_open = open;
           continue;
         }
@@ -228,13 +300,37 @@ EpisodeResult EpisodeRunner::Run(std::int64_t index, Trace* trace) {
           // Half a period of slack: an exchange computed at 4.7999999 belongs to from_s = 4.8.
           if (t_ex + 0.5 * dt < ts.from_s) continue;
           if (ts.every == "gait_cycle" && truth0.support != Side::kRight) continue;
-          fire(i, t, truth0, t);
+          trigger_fires(i, t, truth0, t);
         } else {
           // at_s and period: fire at the exact time if it falls inside this tick.
           if (st.next_time_s >= ts.until_s || st.next_time_s >= c.duration_s) { st.done = true; continue; }
           if (st.next_time_s < t + dt) {
-            fire(i, std::max(st.next_time_s, t), truth0, t);
+            trigger_fires(i, std::max(st.next_time_s, t), truth0, t);
             if (ts.at_s) st.done = true; else st.next_time_s += ts.period_s;
+          }
+        }
+      }
+
+      // Occurrences with a start of their own (explicit scenarios only).
+      if (!step_bound.empty()) {
+        for (std::size_t j = 0; j < step_bound.size();) {
+          if (truth0.step_count >= step_bound[j].step) {
+            const double t_ex = truth0.t_s - truth0.t_since_exchange_s;
+            pending.push_back({step_bound[j].fault, std::max(t, t_ex + step_bound[j].phase * nominal_step_s),
+                               step_bound[j].values});
+            step_bound.erase(step_bound.begin() + static_cast<std::ptrdiff_t>(j));
+          } else {
+            ++j;
+          }
+        }
+      }
+      if (!pending.empty()) {
+        for (std::size_t j = 0; j < pending.size();) {
+          if (pending[j].t_start_s < t + dt) {
+            fire(pending[j].fault, std::max(pending[j].t_start_s, t), pending[j].values, truth0, t);
+            pending.erase(pending.begin() + static_cast<std::ptrdiff_t>(j));
+          } else {
+            ++j;
           }
         }
       }
@@ -310,8 +406,12 @@ EpisodeResult EpisodeRunner::Run(std::int64_t index, Trace* trace) {
         break;
       }
     }
-  } catch (const InputError&) {
-    throw;  // misuse of the plant interface is a bug in the campaign, not the episode
+  } catch (const InputError& e) {
+    // A plant that refuses what the episode gave it (a value it cannot take) ends this episode
+    // only; the campaign goes on, and the row says why.
+    result.status = "solver_failure";
+    error = std::string("plant refused input: ") + e.what();
+    stopped = true;
   } catch (const std::exception& e) {
     result.status = "solver_failure";
     error = e.what();
@@ -325,6 +425,8 @@ EpisodeResult EpisodeRunner::Run(std::int64_t index, Trace* trace) {
     out.index = index;
     out.seed = c.seed;
     out.status = "timeout";
+    out.origin = result.origin;
+    out.scenario = ScenarioToJson(realised);
     out.figures = {{"error", "wall-clock budget episode_timeout_s = " + std::to_string(timeout_s) + " s exceeded"}};
     out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     return out;
@@ -344,6 +446,7 @@ EpisodeResult EpisodeRunner::Run(std::int64_t index, Trace* trace) {
     result.verdicts.push_back(std::move(v));
   }
   result.params = {{"pushes", std::move(pushes)}};
+  result.scenario = ScenarioToJson(realised);
   if (n_faults > 0) {
     // Evidence, one entry per fault of the campaign: when it became active and how far it
     // moved its signal (pushes: the force they applied [N]; channels: max |faulted − clean|).

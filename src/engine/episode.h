@@ -4,23 +4,42 @@
 ///   plant.Reset(nominal start, episode stream)
 ///   every control period:
 ///     feedback = plant.GetFeedback()
-///     triggers → pushes on the plant (drawn from the episode's stream per fault occurrence)
+///     triggers → pushes on the plant (values asked of the episode's fault source)
 ///     command  = controller.Update(feedback, velocity command)
 ///     plant.Advance(command, period)
 ///     monitors observe plant.GetTruth()
 ///   → EpisodeResult
 ///
 /// An episode is a pure function of (resolved campaign, index): every random number comes from
-/// RandomStream(seed, index, purpose). A runner owns one plant and is used by one thread.
+/// RandomStream(seed, index, purpose), asked of a FaultSource (engine/scenario.h), so the same
+/// loop runs chosen scenarios as well. A runner owns one plant and is used by one thread.
 #include <cstdint>
 #include <memory>
 
+#include <optional>
+
 #include "core/plant.h"
 #include "engine/campaign.h"
+#include "engine/scenario.h"
 #include "store/result.h"
 #include "store/trace.h"
 
 namespace gaitproof {
+
+/// One episode to run: a sampled index of the campaign, or an explicit scenario.
+struct EpisodeRequest {
+  /// Sampled: the campaign's episode index (its draws come from (seed, index)). Explicit: the
+  /// row's index in the database it is written to (the scenario holds every value).
+  std::int64_t index{0};
+  /// Absent: sampled. Present: must have passed ValidateScenario for the runner's campaign.
+  std::optional<Scenario> scenario;
+  /// Where the episode came from, stored with its row: {"kind": "sampled", "index": i} when
+  /// null, else the chooser's record, e.g. {"kind": "envelope", "direction_deg": 90, ...}.
+  nlohmann::json origin;
+};
+
+/// {"kind": "sampled", "index": index}.
+nlohmann::json SampledOrigin(std::int64_t index);
 
 class EpisodeRunner {
  public:
@@ -31,6 +50,11 @@ class EpisodeRunner {
   /// columns of store/trace.h). Never throws for numerical trouble in the plant: that is the
   /// episode's status.
   EpisodeResult Run(std::int64_t index, Trace* trace = nullptr);
+  /// Runs one request. The result carries the request's origin and the realised scenario
+  /// (what the fault source served), from which the same row replays as an explicit scenario.
+  /// A plant that throws (InputError included) or produces a NaN ends only this episode, with
+  /// status solver_failure and the reason in figures.error.
+  EpisodeResult Run(const EpisodeRequest& request, Trace* trace = nullptr);
 
   const Campaign& campaign() const { return campaign_; }
 

@@ -5,6 +5,7 @@
 
 #include "core/fault_signal.h"
 #include "engine/plants.h"
+#include "engine/scenario.h"
 #include "store/store.h"
 
 namespace gaitproof {
@@ -164,73 +165,19 @@ void ValidateFaults(const Campaign& c, const std::string& origin, Plant& probe) 
   }
 }
 
-bool FaultPresent(const Campaign& c, std::size_t i, std::int64_t index) {
-  const double p = c.faults[i].probability;
-  if (p >= 1.0) return true;
-  RandomStream rng(c.seed, static_cast<std::uint64_t>(index), "fault/" + std::to_string(i) + "/present");
-  return rng.Uniform01() < p;
-}
-
-ChannelFault DrawChannelFault(const Campaign& c, std::size_t i, std::int64_t index, std::size_t dimension) {
+ChannelFault ChannelFaultFor(const Campaign& c, std::size_t i, std::vector<double> value) {
   const FaultSpec& f = c.faults[i];
-  RandomStream rng(c.seed, static_cast<std::uint64_t>(index), "fault/" + std::to_string(i) + "/params");
   ChannelFault cf;
   cf.channel = f.channel;
   cf.type = f.type == "dropout" ? "off" : f.type;
   cf.t_start_s = f.trigger.at_s ? *f.trigger.at_s : f.trigger.from_s;
   cf.t_end_s = f.trigger.until_s;
-  if (f.type == "bias") cf.value = f.offset->Sample(rng, dimension);
-  if (f.type == "scale") cf.value = f.factor->Sample(rng, dimension);
-  if (f.type == "noise") cf.value = f.noise_std->Sample(rng, dimension);
-  if (f.type == "delay") cf.value = {f.delay_s->Sample(rng)};
-  if (f.type == "intermittent") {
-    const double period = f.period_s->Sample(rng);
-    cf.value = {period, f.duty->Sample(rng)};
-  }
+  cf.value = std::move(value);
   return cf;
 }
 
-DrawnPush DrawPush(const Campaign& c, std::size_t i, std::int64_t index, std::int64_t k, double t_start_s) {
-  const FaultSpec& f = c.faults[i];
-  RandomStream rng(c.seed, static_cast<std::uint64_t>(index), "fault/" + std::to_string(i) + "/" + std::to_string(k));
-  DrawnPush p;
-  if (f.magnitude_N || f.impulse_Ns) {
-    const double m = f.magnitude_N ? f.magnitude_N->Sample(rng) : f.impulse_Ns->Sample(rng);
-    const double az = f.direction_deg->Sample(rng) * M_PI / 180.0;
-    const double el = f.elevation_deg ? f.elevation_deg->Sample(rng) * M_PI / 180.0 : 0.0;
-    p.duration_s = f.duration_s.Sample(rng);
-    // impulse_Ns fixes the impulse: the peak force follows from the profile and the duration.
-    const double shape = f.profile == "half_sine" ? 2.0 / M_PI : 1.0;
-    const double peak = f.impulse_Ns ? m / (shape * p.duration_s) : m;
-    p.force_W = peak * Vec3(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
-  } else {
-    p.force_W = Vec3(f.force_N.x.Sample(rng), f.force_N.y.Sample(rng), f.force_N.z.Sample(rng));
-    p.duration_s = f.duration_s.Sample(rng);
-  }
-  if (f.profile == "half_sine") {
-    // Eight constant pieces at the sine's midpoints, scaled to the exact half-sine impulse.
-    constexpr int kPieces = 8;
-    double sum = 0.0;
-    for (int j = 0; j < kPieces; ++j) sum += std::sin(M_PI * (j + 0.5) / kPieces);
-    const double scale = (2.0 / M_PI) * kPieces / sum;
-    const double dt = p.duration_s / kPieces;
-    for (int j = 0; j < kPieces; ++j) {
-      Push piece;
-      piece.t_start_s = t_start_s + j * dt;
-      piece.duration_s = dt;
-      piece.force_W = p.force_W * (scale * std::sin(M_PI * (j + 0.5) / kPieces));
-      p.pieces.push_back(piece);
-    }
-    p.impulse_Ns = p.force_W.norm() * p.duration_s * 2.0 / M_PI;
-  } else {
-    Push whole;
-    whole.t_start_s = t_start_s;
-    whole.duration_s = p.duration_s;
-    whole.force_W = p.force_W;
-    p.pieces.push_back(whole);
-    p.impulse_Ns = p.force_W.norm() * p.duration_s;
-  }
-  return p;
+ChannelFault DrawChannelFault(const Campaign& c, std::size_t i, std::int64_t index, std::size_t dimension) {
+  return ChannelFaultFor(c, i, SampledFaults(c, index).ChannelValues(i, dimension));
 }
 
 nlohmann::json FaultCoverage(const Campaign& c, const ResultStore& store) {

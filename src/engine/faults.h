@@ -39,25 +39,14 @@ const EngineChannel* FindEngineChannel(const std::string& name);
 /// refused before the run.
 void ValidateFaults(const Campaign& c, const std::string& origin, Plant& probe);
 
-/// Fault `i`'s parameters for episode `index`, as the ChannelFault its channel applies:
-/// window [at_s | from_s, until_s), values drawn from (seed, index, "fault/<i>/params").
-/// `dimension` is the engine channel's; for a plant channel pass 1: a single value is passed
-/// as one value and a list as its values, and the plant interprets them.
+/// Fault `i`'s ChannelFault with the parameters `value`: window [at_s | from_s, until_s).
+ChannelFault ChannelFaultFor(const Campaign& c, std::size_t i, std::vector<double> value);
+
+/// Fault `i`'s parameters for episode `index`, drawn from (seed, index, "fault/<i>/params")
+/// (SampledFaults::ChannelValues). `dimension` is the engine channel's; for a plant channel
+/// pass 1: a single value is passed as one value and a list as its values, and the plant
+/// interprets them.
 ChannelFault DrawChannelFault(const Campaign& c, std::size_t i, std::int64_t index, std::size_t dimension);
-
-/// Whether fault `i` is present in episode `index` (its `probability`).
-bool FaultPresent(const Campaign& c, std::size_t i, std::int64_t index);
-
-/// One push occurrence: the constant-force pieces to schedule and what to record.
-struct DrawnPush {
-  std::vector<Push> pieces;
-  Vec3 force_W{0.0, 0.0, 0.0};  ///< peak force
-  double duration_s{0.0};
-  double impulse_Ns{0.0};
-};
-/// Draws occurrence `k` of push fault `i` starting at t_start_s, from (seed, index,
-/// "fault/<i>/<k>") (the draws of force_N pushes are those of the first campaign format).
-DrawnPush DrawPush(const Campaign& c, std::size_t i, std::int64_t index, std::int64_t k, double t_start_s);
 
 /// Per fault, over the episodes stored: present, effective, largest effect; and "ineffective",
 /// the keys ("faults[i]: <channel> <type>") of faults that never took effect in any episode.

@@ -15,6 +15,7 @@
 #include <filesystem>
 
 #include "engine/episode.h"
+#include "engine/pool.h"
 #include "engine/faults.h"
 #include "engine/plants.h"
 #include "store/store.h"
@@ -106,6 +107,9 @@ std::unique_ptr<ResultStore> OpenRunStore(const Campaign& campaign, const RunOpt
     return ResultStore::Create(options.db_path, m, info);
 
   auto store = ResultStore::Open(options.db_path, false);
+  if (store->Kind() != "sampled")
+    throw InputError(options.db_path + ": cannot resume: the database holds chosen episodes (kind '" + store->Kind() +
+                     "'), not the sampled indices of a campaign");
   const Manifest old = store->ReadManifest();
   if (old.config_hash != m.config_hash)
     throw InputError(options.db_path + ": cannot resume: the database holds campaign '" + old.campaign_name +
@@ -128,98 +132,57 @@ RunSummary RunCampaign(const Campaign& campaign, const RunOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   auto store = OpenRunStore(campaign, options);
 
-  // The shard's indices that are not stored yet, ascending.
-  std::vector<std::int64_t> pending;
-  {
-    const std::vector<std::int64_t> have = store->Indices();
-    std::size_t h = 0;
-    for (std::int64_t i = options.shard.k; i < campaign.episodes; i += options.shard.n) {
-      while (h < have.size() && have[h] < i) ++h;
-      if (h < have.size() && have[h] == i) continue;
-      pending.push_back(i);
-    }
-  }
+  // The shard's indices not stored yet, ascending, handed out one at a time (a campaign of any
+  // size needs no list of them).
+  const std::vector<std::int64_t> have = store->Indices();
   const std::int64_t expected = options.shard.Size(campaign.episodes);
-  const auto n_pending = static_cast<std::int64_t>(pending.size());
+  std::int64_t have_in_shard = 0;
+  for (std::int64_t i : have)
+    if (i >= 0 && i < campaign.episodes && options.shard.Contains(i)) ++have_in_shard;
+  const std::int64_t n_pending = expected - have_in_shard;
+  std::int64_t cursor = options.shard.k;
+  std::size_t h = 0;
+  const EpisodePool::Generator next = [&](EpisodeRequest* r) {
+    for (; cursor < campaign.episodes; cursor += options.shard.n) {
+      while (h < have.size() && have[h] < cursor) ++h;
+      if (h < have.size() && have[h] == cursor) continue;
+      r->index = cursor;
+      r->scenario.reset();
+      r->origin = nullptr;
+      cursor += options.shard.n;
+      return true;
+    }
+    return false;
+  };
 
   int threads = options.threads > 0 ? options.threads
                                     : static_cast<int>(std::thread::hardware_concurrency());
   if (threads < 1) threads = 1;
   if (threads > n_pending) threads = static_cast<int>(std::max<std::int64_t>(n_pending, 1));
 
-  std::atomic<std::int64_t> next{0};
-  std::mutex mu;
-  std::condition_variable cv;
-  std::deque<EpisodeResult> queue;
-  int workers_left = threads;
-  std::exception_ptr worker_error;
-  auto stop_requested = [&] { return options.stop && options.stop->load(); };
-
-  auto worker = [&]() {
-    try {
-      EpisodeRunner runner(campaign);
-      for (;;) {
-        if (stop_requested()) break;
-        const std::int64_t j = next.fetch_add(1);
-        if (j >= n_pending) break;
-        EpisodeResult r = runner.Run(pending[static_cast<std::size_t>(j)]);
-        std::lock_guard<std::mutex> lock(mu);
-        queue.push_back(std::move(r));
-        cv.notify_one();
-      }
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(mu);
-      if (!worker_error) worker_error = std::current_exception();
-      next.store(n_pending);  // stop the others
-    }
-    std::lock_guard<std::mutex> lock(mu);
-    --workers_left;
-    cv.notify_one();
-  };
-
   RunSummary summary;
   summary.expected = expected;
   StoreTotals totals = store->Totals();
-  std::vector<std::thread> pool;
-  if (n_pending > 0)
-    for (int i = 0; i < threads; ++i) pool.emplace_back(worker);
-  else
-    workers_left = 0;
-
   Progress progress(expected, totals.episodes, options.progress, stderr, isatty(STDERR_FILENO) != 0,
                     options.progress_label);
-  std::vector<EpisodeResult> batch;
-  for (;;) {
-    {
-      std::unique_lock<std::mutex> lock(mu);
-      cv.wait_for(lock, std::chrono::milliseconds(500),
-                  [&] { return queue.size() >= options.batch_size || workers_left == 0; });
-      while (!queue.empty()) {
-        batch.push_back(std::move(queue.front()));
-        queue.pop_front();
-      }
-    }
-    if (!batch.empty()) {
-      try {
-        store->Write(batch);
-      } catch (...) {
-        next.store(n_pending);
-        for (auto& th : pool) th.join();
-        throw;
-      }
-      for (const auto& r : batch) {
-        ++summary.ran;
-        ++totals.episodes;
-        if (r.fell) ++totals.falls;
-      }
-      batch.clear();
-      progress.Update(totals.episodes, totals.falls);
-    }
-    std::lock_guard<std::mutex> lock(mu);
-    if (workers_left == 0 && queue.empty()) break;
+  if (n_pending > 0) {
+    EpisodePool pool(campaign, threads);
+    EpisodePool::Options po;
+    po.batch_size = options.batch_size;
+    po.stop = options.stop;
+    pool.Run(next,
+             [&](std::vector<EpisodeResult>& batch, const std::vector<std::int64_t>&) {
+               store->Write(batch);
+               for (const auto& r : batch) {
+                 ++summary.ran;
+                 ++totals.episodes;
+                 if (r.fell) ++totals.falls;
+               }
+               progress.Update(totals.episodes, totals.falls);
+             },
+             po);
   }
-  for (auto& th : pool) th.join();
-  if (worker_error) std::rethrow_exception(worker_error);
+  auto stop_requested = [&] { return options.stop && options.stop->load(); };
 
   totals = store->Totals();
   summary.episodes = totals.episodes;

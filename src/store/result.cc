@@ -43,6 +43,12 @@ nlohmann::json ResultToJson(const EpisodeResult& r) {
     vs.push_back(std::move(o));
   }
   j["verdicts"] = std::move(vs);
+  // A chosen (not sampled) episode says what chose it and what it ran; a sampled one is a pure
+  // function of its index, and its export is what it has always been.
+  if (r.origin.is_object() && r.origin.value("kind", "sampled") != "sampled") {
+    j["origin"] = r.origin;
+    j["scenario"] = r.scenario;
+  }
   return j;
 }
 

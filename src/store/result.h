@@ -10,8 +10,8 @@
 
 namespace gaitproof {
 
-/// Episode status (issue-level semantics): "ok", "solver_failure" (the plant threw or produced
-/// a NaN), "timeout" (the wall-clock budget was exceeded).
+/// Episode status: "ok", "solver_failure" (the plant threw, refused an input, or produced a
+/// NaN), "timeout" (the wall-clock budget was exceeded).
 struct EpisodeResult {
   std::int64_t index{0};
   std::uint64_t seed{0};             ///< the campaign seed (episode i is keyed by (seed, i))
@@ -33,6 +33,12 @@ struct EpisodeResult {
   nlohmann::json figures = nlohmann::json::object();
   std::vector<Verdict> verdicts;     ///< one per requirement, in requirement-set order
   double wall_time_s{0.0};           ///< not deterministic: never exported
+  /// Where the episode came from ({"kind": "sampled", "index": i}, or a search's record) and
+  /// the scenario it ran (engine/scenario.h, as JSON): stored beside the row so that the row
+  /// replays. Null in databases written before they were kept. Exported only for episodes that
+  /// were not sampled (a sampled campaign's export stays as it always was).
+  nlohmann::json origin;
+  nlohmann::json scenario;
 };
 
 /// Deterministic JSON of a result (the `export` line): no wall time, host or path.

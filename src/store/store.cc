@@ -15,7 +15,63 @@ namespace gaitproof {
 
 namespace {
 
-constexpr const char* kSchema = R"SQL(
+/// A table's columns, named once: the CREATE statement, the INSERT and the SELECT are built
+/// from these lists, and the positional binds and reads below follow their order.
+struct Column {
+  const char* name;
+  const char* decl;
+};
+
+constexpr Column kEpisodeColumns[] = {
+    {"idx", "INTEGER PRIMARY KEY"},   {"seed", "INTEGER NOT NULL"},
+    {"params_json", "TEXT NOT NULL"}, {"fell", "INTEGER NOT NULL"},
+    {"t_fall_s", "REAL"},             {"fall_reason", "TEXT NOT NULL"},
+    {"status", "TEXT NOT NULL"},      {"steps", "INTEGER NOT NULL"},
+    {"sim_time_s", "REAL NOT NULL"},  {"terminated_early", "INTEGER NOT NULL"},
+    {"figures_json", "TEXT NOT NULL"}, {"wall_time_s", "REAL NOT NULL"},
+};
+constexpr Column kVerdictColumns[] = {
+    {"idx", "INTEGER NOT NULL"},
+    {"requirement_id", "TEXT NOT NULL"},
+    {"monitor", "TEXT NOT NULL"},
+    {"unit", "TEXT NOT NULL"},
+    {"passed", "INTEGER NOT NULL"},
+    {"worst_margin", "REAL"},
+    {"t_worst_s", "REAL NOT NULL"},
+    {"first_violation_s", "REAL"},
+    {"violation_duration_s", "REAL NOT NULL"},
+    {"undefined_duration_s", "REAL NOT NULL"},
+    {"char_scale", "REAL NOT NULL"},
+    {"n_samples", "INTEGER NOT NULL"},
+    {"reason", "TEXT NOT NULL"},
+};
+/// Where each episode came from and the scenario it ran (absent from databases written before
+/// scenarios were kept; created on first write then).
+constexpr Column kScenarioColumns[] = {
+    {"idx", "INTEGER PRIMARY KEY"}, {"origin_json", "TEXT NOT NULL"}, {"scenario_json", "TEXT NOT NULL"}};
+
+template <std::size_t N>
+std::string Names(const Column (&cols)[N], const char* prefix = "") {
+  std::string s;
+  for (std::size_t i = 0; i < N; ++i) s += (i ? ", " : "") + std::string(prefix) + cols[i].name;
+  return s;
+}
+template <std::size_t N>
+std::string CreateTable(const char* table, const Column (&cols)[N], const char* extra = "",
+                        bool if_not_exists = false) {
+  std::string s = std::string("CREATE TABLE ") + (if_not_exists ? "IF NOT EXISTS " : "") + table + " (\n";
+  for (std::size_t i = 0; i < N; ++i) s += std::string("  ") + cols[i].name + " " + cols[i].decl + (i + 1 < N || *extra ? ",\n" : "\n");
+  if (*extra) s += std::string("  ") + extra + "\n";
+  return s + ");\n";
+}
+template <std::size_t N>
+std::string InsertInto(const char* table, const Column (&cols)[N]) {
+  std::string q;
+  for (std::size_t i = 0; i < N; ++i) q += i ? ", ?" : "?";
+  return std::string("INSERT INTO ") + table + " (" + Names(cols) + ") VALUES (" + q + ")";
+}
+
+constexpr const char* kManifestSchema = R"SQL(
 CREATE TABLE manifest (
   id INTEGER PRIMARY KEY CHECK (id = 1),
   format TEXT NOT NULL,
@@ -29,41 +85,18 @@ CREATE TABLE manifest (
   created_utc TEXT NOT NULL,
   complete INTEGER NOT NULL DEFAULT 0
 );
-CREATE TABLE episodes (
-  idx INTEGER PRIMARY KEY,
-  seed INTEGER NOT NULL,
-  params_json TEXT NOT NULL,
-  fell INTEGER NOT NULL,
-  t_fall_s REAL,
-  fall_reason TEXT NOT NULL,
-  status TEXT NOT NULL,
-  steps INTEGER NOT NULL,
-  sim_time_s REAL NOT NULL,
-  terminated_early INTEGER NOT NULL,
-  figures_json TEXT NOT NULL,
-  wall_time_s REAL NOT NULL
-);
-CREATE TABLE verdicts (
-  idx INTEGER NOT NULL,
-  requirement_id TEXT NOT NULL,
-  monitor TEXT NOT NULL,
-  unit TEXT NOT NULL,
-  passed INTEGER NOT NULL,
-  worst_margin REAL,
-  t_worst_s REAL NOT NULL,
-  first_violation_s REAL,
-  violation_duration_s REAL NOT NULL,
-  undefined_duration_s REAL NOT NULL,
-  char_scale REAL NOT NULL,
-  n_samples INTEGER NOT NULL,
-  reason TEXT NOT NULL,
-  PRIMARY KEY (idx, requirement_id)
-);
 CREATE TABLE run_info (
   key TEXT PRIMARY KEY,
   value_json TEXT NOT NULL
 );
 )SQL";
+
+std::string ScenarioSchema() { return CreateTable("scenarios", kScenarioColumns, "", true); }
+
+std::string Schema() {
+  return kManifestSchema + CreateTable("episodes", kEpisodeColumns) +
+         CreateTable("verdicts", kVerdictColumns, "PRIMARY KEY (idx, requirement_id)") + ScenarioSchema();
+}
 
 constexpr const char* kFormat = "gaitproof-results-1";
 
@@ -122,7 +155,15 @@ void Exec(sqlite3* db, const char* sql, const std::string& path) {
 }  // namespace
 
 ResultStore::ResultStore(sqlite3* db, std::string path, bool writable)
-    : db_(db), writable_(writable), path_(std::move(path)) {}
+    : db_(db), writable_(writable), path_(std::move(path)) {
+  // A file that is not a database fails here; Open then refuses it by name.
+  try {
+    Stmt t(db_, "SELECT 1 FROM sqlite_master WHERE type = 'table' AND name = 'scenarios'", path_);
+    has_scenarios_ = t.Step(path_);
+  } catch (const RuntimeFailure&) {
+    has_scenarios_ = false;
+  }
+}
 
 ResultStore::~ResultStore() {
   // Back to a single file once the writer is done (a no-op while another connection, such as a
@@ -160,7 +201,7 @@ void CreateAtomically(const std::string& path, const std::string& part, const Ma
   sqlite3* db = OpenOrThrow(part, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
   try {
     Exec(db, "BEGIN", part);
-    Exec(db, kSchema, part);
+    Exec(db, Schema().c_str(), part);
     {
       Stmt s(db,
              "INSERT INTO manifest (id, format, campaign_name, config_json, config_hash, "
@@ -227,16 +268,13 @@ void ResultStore::Write(const std::vector<EpisodeResult>& results) {
   if (results.empty()) return;
   Exec(db_, "BEGIN IMMEDIATE", path_);
   try {
-    Stmt e(db_,
-           "INSERT INTO episodes (idx, seed, params_json, fell, t_fall_s, fall_reason, status, "
-           "steps, sim_time_s, terminated_early, figures_json, wall_time_s) "
-           "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
-           path_);
-    Stmt v(db_,
-           "INSERT INTO verdicts (idx, requirement_id, monitor, unit, passed, worst_margin, "
-           "t_worst_s, first_violation_s, violation_duration_s, undefined_duration_s, char_scale, "
-           "n_samples, reason) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
-           path_);
+    if (!has_scenarios_) {
+      Exec(db_, ScenarioSchema().c_str(), path_);
+      has_scenarios_ = true;
+    }
+    Stmt e(db_, InsertInto("episodes", kEpisodeColumns).c_str(), path_);
+    Stmt v(db_, InsertInto("verdicts", kVerdictColumns).c_str(), path_);
+    Stmt sc(db_, InsertInto("scenarios", kScenarioColumns).c_str(), path_);
     for (const auto& r : results) {
       e.Reset();
       e.Bind(1, r.index);
@@ -268,6 +306,13 @@ void ResultStore::Write(const std::vector<EpisodeResult>& results) {
         v.Bind(12, static_cast<std::int64_t>(vd.n_samples));
         v.Bind(13, vd.reason);
         v.Step(path_);
+      }
+      if (!r.scenario.is_null()) {
+        sc.Reset();
+        sc.Bind(1, r.index);
+        sc.Bind(2, r.origin.dump());
+        sc.Bind(3, r.scenario.dump());
+        sc.Step(path_);
       }
     }
   } catch (...) {
@@ -391,11 +436,16 @@ void ResultStore::Merge(const std::string& out_path, const std::vector<std::stri
     Manifest manifest;
     std::optional<nlohmann::json> shard;
     std::vector<std::int64_t> indices;
+    bool has_scenarios;
   };
   std::vector<Shard> shards;
   for (const auto& p : shard_paths) {
     auto s = Open(p, true);
-    shards.push_back({p, s->ReadManifest(), s->GetInfo("shard"), s->Indices()});
+    const std::string kind = s->Kind();
+    if (kind != "sampled")
+      throw InputError("merge refused: " + p + " holds chosen episodes (kind '" + kind +
+                       "'), not the sampled indices of a campaign; merge joins shards of one sampled campaign");
+    shards.push_back({p, s->ReadManifest(), s->GetInfo("shard"), s->Indices(), s->has_scenarios_});
   }
   const Manifest& first = shards.front().manifest;
   for (const auto& s : shards) {
@@ -473,6 +523,7 @@ void ResultStore::Merge(const std::string& out_path, const std::vector<std::stri
       Exec(db, "BEGIN", tmp);
       Exec(db, "INSERT INTO episodes SELECT * FROM shard.episodes", tmp);
       Exec(db, "INSERT INTO verdicts SELECT * FROM shard.verdicts ORDER BY idx, rowid", tmp);
+      if (s.has_scenarios) Exec(db, "INSERT INTO scenarios SELECT * FROM shard.scenarios", tmp);
       Exec(db, "COMMIT", tmp);
       Exec(db, "DETACH DATABASE shard", tmp);
     }
@@ -486,13 +537,8 @@ void ResultStore::Merge(const std::string& out_path, const std::vector<std::stri
 }
 
 namespace {
-constexpr const char* kSelectEpisodes =
-    "SELECT idx, seed, params_json, fell, t_fall_s, fall_reason, status, steps, sim_time_s, "
-    "terminated_early, figures_json, wall_time_s FROM episodes";
-constexpr const char* kSelectVerdicts =
-    "SELECT idx, requirement_id, monitor, unit, passed, worst_margin, t_worst_s, "
-    "first_violation_s, violation_duration_s, undefined_duration_s, char_scale, n_samples, "
-    "reason FROM verdicts";
+std::string SelectEpisodes() { return "SELECT " + Names(kEpisodeColumns) + " FROM episodes"; }
+std::string SelectVerdicts() { return "SELECT " + Names(kVerdictColumns) + " FROM verdicts"; }
 
 EpisodeResult ReadEpisodeRow(Stmt& s) {
   EpisodeResult r;
@@ -530,20 +576,50 @@ Verdict ReadVerdictRow(Stmt& s) {
 }  // namespace
 
 EpisodeResult ResultStore::Read(std::int64_t index) const {
-  Stmt s(db_, (std::string(kSelectEpisodes) + " WHERE idx = ?").c_str(), path_);
+  Stmt s(db_, (SelectEpisodes() + " WHERE idx = ?").c_str(), path_);
   s.Bind(1, index);
   if (!s.Step(path_)) throw InputError(path_ + ": no episode with index " + std::to_string(index));
   EpisodeResult r = ReadEpisodeRow(s);
-  Stmt v(db_, (std::string(kSelectVerdicts) + " WHERE idx = ? ORDER BY rowid").c_str(), path_);
+  Stmt v(db_, (SelectVerdicts() + " WHERE idx = ? ORDER BY rowid").c_str(), path_);
   v.Bind(1, index);
   while (v.Step(path_)) r.verdicts.push_back(ReadVerdictRow(v));
+  ReadScenario(&r);
   return r;
 }
 
-void ResultStore::ForEach(const std::function<void(const EpisodeResult&)>& fn) const {
+void ResultStore::ReadScenario(EpisodeResult* r) const {
+  if (!has_scenarios_) return;
+  Stmt s(db_, "SELECT origin_json, scenario_json FROM scenarios WHERE idx = ?", path_);
+  s.Bind(1, r->index);
+  if (!s.Step(path_)) return;
+  r->origin = ParseStored(s.Text(0), "scenarios.origin_json", r->index);
+  r->scenario = ParseStored(s.Text(1), "scenarios.scenario_json", r->index);
+}
+
+nlohmann::json ResultStore::ParseStored(const std::string& text, const char* column, std::int64_t index) const {
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path_ + ": episode " + std::to_string(index) + ": column " + column +
+                     " is not valid JSON (the database is damaged): " + e.what());
+  }
+}
+
+std::string ResultStore::Kind() const {
+  const auto k = GetInfo("kind");
+  return k && k->is_string() ? k->get<std::string>() : std::string("sampled");
+}
+
+std::int64_t ResultStore::NextIndex() const {
+  Stmt s(db_, "SELECT COALESCE(MAX(idx) + 1, 0) FROM episodes", path_);
+  s.Step(path_);
+  return s.Int(0);
+}
+
+void ResultStore::ForEach(const std::function<void(const EpisodeResult&)>& fn, bool with_scenarios) const {
   // Two ordered cursors merged by index: one pass, memory flat in the number of episodes.
-  Stmt e(db_, (std::string(kSelectEpisodes) + " ORDER BY idx").c_str(), path_);
-  Stmt v(db_, (std::string(kSelectVerdicts) + " ORDER BY idx, rowid").c_str(), path_);
+  Stmt e(db_, (SelectEpisodes() + " ORDER BY idx").c_str(), path_);
+  Stmt v(db_, (SelectVerdicts() + " ORDER BY idx, rowid").c_str(), path_);
   bool have_v = v.Step(path_);
   while (e.Step(path_)) {
     EpisodeResult r = ReadEpisodeRow(e);
@@ -552,6 +628,7 @@ void ResultStore::ForEach(const std::function<void(const EpisodeResult&)>& fn) c
       r.verdicts.push_back(ReadVerdictRow(v));
       have_v = v.Step(path_);
     }
+    if (with_scenarios) ReadScenario(&r);
     fn(r);
   }
 }

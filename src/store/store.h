@@ -8,9 +8,17 @@
 ///   verdicts(idx, requirement_id, monitor, unit, passed, worst_margin, t_worst_s,
 ///            first_violation_s, violation_duration_s, undefined_duration_s, char_scale,
 ///            n_samples, reason, PRIMARY KEY (idx, requirement_id))
+///   scenarios(idx PRIMARY KEY, origin_json, scenario_json)   where each episode came from
+///            ({"kind": "sampled", "index": i} or a search's record) and the scenario it ran
+///            (engine/scenario.h); absent in databases written before scenarios were kept
 ///   run_info(key PRIMARY KEY, value_json)    facts about the run that are not the campaign:
-///            "shard" {k, n} (a shard database), "fault_coverage" (engine/coverage.h),
-///            "merged_from" [{path, code_version, created_utc, shard}] (a merged database)
+///            "shard" {k, n} (a shard database), "fault_coverage" (engine/faults.h),
+///            "merged_from" [{path, code_version, created_utc, shard}] (a merged database),
+///            "kind" (absent: "sampled"; else what chose the episodes, e.g. "envelope")
+///
+/// Kinds: a sampled database holds indices 0..n-1 of its campaign; resume, shards, merge and
+/// completeness apply to it. A database of chosen episodes (kind != sampled) holds rows
+/// 0, 1, ... in the order they were run, each replayable from its scenario; merge refuses it.
 ///
 /// A database is created atomically (written as `<path>.part`, then renamed): it either does
 /// not exist or holds its manifest. An episode row is written once (idx is the primary key):
@@ -86,8 +94,15 @@ class ResultStore {
   std::vector<std::int64_t> Indices() const;
   /// Reads one episode (throws InputError if absent).
   EpisodeResult Read(std::int64_t index) const;
-  /// Calls `fn` for every episode in index order.
-  void ForEach(const std::function<void(const EpisodeResult&)>& fn) const;
+  /// Calls `fn` for every episode in index order (with its origin and scenario when
+  /// `with_scenarios`; Read always reads them).
+  void ForEach(const std::function<void(const EpisodeResult&)>& fn, bool with_scenarios = false) const;
+  /// "sampled" (a campaign's indices 0..n-1: resume, shards, merge and completeness apply) or
+  /// the name of what chose its episodes (run_info "kind", e.g. "explicit", "envelope").
+  std::string Kind() const;
+  /// One past the largest index stored (0 when empty): the next row of a database of chosen
+  /// episodes.
+  std::int64_t NextIndex() const;
   std::int64_t Count() const;
   StoreTotals Totals() const;
   std::vector<FaultTally> FaultTallies() const;
@@ -108,7 +123,10 @@ class ResultStore {
 
  private:
   ResultStore(sqlite3* db, std::string path, bool writable);
+  void ReadScenario(EpisodeResult* r) const;
+  nlohmann::json ParseStored(const std::string& text, const char* column, std::int64_t index) const;
   sqlite3* db_;
+  bool has_scenarios_{false};
   bool writable_;
   std::string path_;
 };
