@@ -1,5 +1,5 @@
 #pragma once
-/// Monitor `capture_point_bounded` (monitors.md §2.3 "[rec] Monitor capture_point_bounded"):
+/// Monitor `capture_point_bounded` (docs/monitors.md §2.3, "The monitor"):
 /// the capture point must stay inside the time-aware N-step capture region of the robot's
 /// step limits, in the stance-ankle frame {A} of Truth.support.
 ///

@@ -9,7 +9,7 @@
 namespace gaitproof {
 namespace {
 
-/// One axis of Step(I') of monitors.md §2.3: the set of ICP offsets from which a step taken
+/// One axis of Step(I') of docs/monitors.md §2.3: the set of ICP offsets from which a step taken
 /// after a delay with growth factor E lands the ICP inside I' of the next stance.
 Interval StepInterval(const Interval& cop, const Interval& step, const Interval& next, double growth) {
   return {cop.lo + (next.lo + step.lo - cop.lo) / growth, cop.hi + (next.hi + step.hi - cop.hi) / growth};

@@ -40,7 +40,7 @@ FallMonitor::FallMonitor(const Requirement& requirement, const RobotSpec& spec)
       foot_(spec.foot) {}
 
 void FallMonitor::Observe(const Truth& truth, const StepCommand&, double dt_s) {
-  if (fallen()) return;  // latched: the verdict freezes at t_fall (monitors.md §3.3)
+  if (fallen()) return;  // latched: the verdict freezes at t_fall (docs/monitors.md §3.3)
   const double t = truth.t_s;
 
   if (!TruthIsFinite(truth)) {

@@ -1,5 +1,6 @@
 #pragma once
-/// Monitor `fall` (monitors.md §3): a latched OK → FALLEN state machine with t_fall and reason.
+/// Monitor `fall` (docs/monitors.md §3): a latched OK → FALLEN state machine with t_fall and
+/// reason.
 ///
 /// Criteria, each as a normalised margin μ (1 = nominal, 0 = at the threshold, < 0 = fallen):
 ///   tilt     μ_θ = 1 − θ/θ_fall                       θ = Truth.tilt_rad, θ_fall = fall_tilt_max_rad

@@ -1,5 +1,5 @@
 #pragma once
-/// Monitor `solver_health` (monitors.md §3.2 "Also"): the plant's numerics must stay healthy.
+/// Monitor `solver_health` (docs/monitors.md §3.4): the plant's numerics must stay healthy.
 ///
 /// A sample fails when Truth.solver != kOk, or when the Truth state is not finite even though
 /// the plant reported kOk (then the status is taken as kNonFinite). The verdict latches on the

@@ -6,7 +6,7 @@
 
 namespace gaitproof {
 
-/// The support polygon of the feet Truth reports in contact (monitors.md §1.1): one sole, the
+/// The support polygon of the feet Truth reports in contact (docs/monitors.md §1.1): one sole, the
 /// hull of both, or n = 0 when no foot is in contact. Uses the true foot poses, in {W}.
 ConvexPolygon TruthSupportPolygon(const FootSpec& foot, const Truth& truth);
 

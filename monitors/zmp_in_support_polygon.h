@@ -1,5 +1,5 @@
 #pragma once
-/// Monitor `zmp_in_support_polygon` (monitors.md §1): the ZMP must stay inside the support
+/// Monitor `zmp_in_support_polygon` (docs/monitors.md §1): the ZMP must stay inside the support
 /// polygon of the feet in contact.
 ///
 ///   margin(t) = sd(p_W, P_W) − safety_margin_m        [m, positive = inside]

@@ -1,6 +1,6 @@
 #pragma once
-/// Robot-side sensors and state estimation of the GTX-III (gtx3-software.md 3): IMU model and
-/// the estimator that turns IMU + joint encoders (no foot sensors) into the Feedback.
+/// Robot-side sensors and state estimation of the GTX-III (docs/plants.md §2.5, §2.7): IMU model
+/// and the estimator that turns IMU + joint encoders (no foot sensors) into the Feedback.
 ///   * IMU: gyro and accelerometer, white noise σ = density·sqrt(rate), a bias drawn per episode,
 ///     bias random walk, sampled at ImuSpec::rate_hz, in the IMU frame of the URDF.
 ///   * Attitude: Mahony complementary filter at the IMU rate with accelerometer trust gating.

@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- GTX-III-like biped (gaitproof). Numbers: shared/design/gtx3.md 1.5 (proposal sized to
+<!-- GTX-III-like biped (gaitproof). Numbers: docs/plants.md §2.2 (proposal sized to
      4.8 kg, upright COM 0.256 m above the sole). Frames: x forward, y left, z up; zero pose =
      straight legs. Torso origin = pelvis, 0.275 m above the sole. Every <collision><sphere> is a
      contact sphere of the plant (feet: sole corners; knees, torso box corners, elbows, head).

@@ -1,5 +1,5 @@
 #pragma once
-/// Robot-side kinematics of the GTX-III (gtx3-software.md 2): forward kinematics and the
+/// Robot-side kinematics of the GTX-III (docs/plants.md §2.6): forward kinematics and the
 /// whole-body COM of the URDF model, and the analytic 6-DOF leg IK (hip yaw–roll–pitch axes
 /// intersecting, knee, ankle pitch–roll intersecting). This is the robot's own model (its
 /// belief), never Simbody's state.

@@ -37,7 +37,7 @@ SimTK::Inertia OriginInertia(double m, const V3& com, const Mat3& I_com) {
   return SimTK::Inertia(I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2));
 }
 
-/// Position servos (gtx3-software.md 4.1). Targets are inputs held between restarts.
+/// Position servos (docs/plants.md §2.3). Targets are inputs held between restarts.
 class ServoForce : public SimTK::Force::Custom::Implementation {
  public:
   ServoForce(std::vector<SimTK::MobilizedBody> joints, const ServoSpec& spec)

@@ -7,7 +7,7 @@
 ///   * gravity −z.
 /// Inputs (servo targets, push, model error, friction scale) are held constant between calls
 /// and changed only through the setters, each of which restarts the integrator
-/// (Integrator::reinitialize), the way a sampled controller must (gtx3-software.md 4.3).
+/// (Integrator::reinitialize), the way a sampled controller must (docs/plants.md §2.8).
 /// Numerical failure is reported by StepTo's return value, never thrown.
 ///
 /// Integration (MultibodySpec::integrator.method):

@@ -1,6 +1,6 @@
 #pragma once
-/// Pattern generator and whole-body-COM IK of the GTX-III robot software (gtx3-software.md
-/// 1.2, 2.2). Every control tick it turns the StepCommand into joint position commands:
+/// Pattern generator and whole-body-COM IK of the GTX-III robot software (docs/plants.md
+/// §2.6). Every control tick it turns the StepCommand into joint position commands:
 ///   * COM reference r: the LIPM r̈ = ω²(r − Z) about the commanded pivot Z (clamped to the
 ///     sole), integrated in closed form over the tick, pulled towards the estimate by k_c;
 ///   * swing foot: a quintic in x, y, yaw re-planned each tick from its current (p, v, a) to the
@@ -38,7 +38,7 @@ class PatternGenerator {
   /// One control tick of `dt_s`: advances the references under `cmd` and returns the joint
   /// commands (servo order) for the reference `preview` seconds ahead.
   JointVector Tick(const StepCommand& cmd, double dt_s);
-  /// The adaptation blend of the model state towards the estimate (gtx3-software.md 3.4):
+  /// The adaptation blend of the model state towards the estimate (docs/plants.md §2.7):
   /// r ← r + k_c·(ĉ − r), ṙ ← ṙ + k_v·(ĉ̇ − ṙ), with k_c, k_v from the spec (per tick).
   void Correct(const Vec2& com_est_A, const Vec2& com_vel_est_A);
 

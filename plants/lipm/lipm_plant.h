@@ -1,8 +1,8 @@
 #pragma once
-/// The exact linear inverted pendulum plant ("lipm", architecture.md): the ideal robot.
+/// The exact linear inverted pendulum plant ("lipm", docs/plants.md §1): the ideal robot.
 ///
-/// Model (controller.md §0, §3; monitors.md §1.3, §3.1). A point mass m at constant height z0
-/// above flat ground, in {W}:
+/// Model (docs/plants.md §1.1; docs/controller.md §3; docs/monitors.md §1.3, §3.1). A point
+/// mass m at constant height z0 above flat ground, in {W}:
 ///
 ///   c̈_W = ω²(c_W − p_W) + F_xy/m,   ω² = max(g_eff, 0)/z0,   g_eff = g − F_z/m,
 ///
@@ -22,9 +22,9 @@
 /// is at step_A = (L_x, L_y) in the old {A} with yaw step_yaw_rad ψ relative to it; the old support
 /// foot becomes the swing foot and keeps its last stance pose (not in contact); λ flips,
 /// step_count increments, t_since_exchange restarts. The COM is continuous in {W}, so in the new
-/// {A} it reads R(−ψ)(c − L), velocity R(−ψ)ċ (controller.md §5.6, TV-10). For the rest of that
-/// control period the pivot is the new ankle (zmp offset 0): the command in hand was computed
-/// for the old foot, and the controller's next command takes over at the next tick.
+/// {A} it reads R(−ψ)(c − L), velocity R(−ψ)ċ (docs/controller.md §5.6, TV-10). For the rest of
+/// that control period the pivot is the new ankle (zmp offset 0): the command in hand was
+/// computed for the old foot, and the controller's next command takes over at the next tick.
 ///
 /// Integration. The interval handed to Advance is cut into segments of constant input at the
 /// exchange and at every push edge (start and end of each push, pushes may overlap). Each
@@ -39,10 +39,10 @@
 /// (dt_s ≤ 0 or non-finite, a command for the other support side, a non-finite push) throws
 /// InputError at the boundary.
 ///
-/// Divergence guard (monitors.md §3.1). Once |c_W − a_W| exceeds divergence_guard_m at the end
-/// of a segment, the state freezes (solver stays kOk): the point mass only diverges after a
-/// fall. Keep the guard above z0·tan(45°) so the fall monitor's 45° lean limit is crossed before
-/// the freeze (the default 0.5 m gives 63° for z0 = 0.256 m).
+/// Divergence guard (docs/plants.md §1.4, docs/monitors.md §3.1). Once |c_W − a_W| exceeds
+/// divergence_guard_m at the end of a segment, the state freezes (solver stays kOk): the point mass
+/// only diverges after a fall. Keep the guard above z0·tan(45°) so the fall monitor's 45° lean
+/// limit is crossed before the freeze (the default 0.5 m gives 63° for z0 = 0.256 m).
 ///
 /// Truth after Advance describes the end of the interval: zmp_W is the pivot in effect then
 /// (the new ankle if the exchange fell on the end), g_eff and zmp_valid those of the last

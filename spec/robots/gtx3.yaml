@@ -1,6 +1,6 @@
 # GTX-III (Gan et al. 2025): physical, gait and limit parameters.
 # Sources: the paper (mass, COM height, 0.8 s support switch, 0.1 m step width) and the
-# reconstruction in controller.md section 10; foot and limits are proposals (gtx3.md 1.5).
+# reconstruction in docs/controller.md §10; foot and limits are proposals (docs/plants.md §2.2).
 name: gtx3
 mass_kg: 4.8
 com_height_m: 0.256
@@ -78,6 +78,6 @@ multibody:                  # the Simbody plant (plants/gtx3); every key has a d
     touchdown_ramp_phase: 0.05
   estimator:
     preview_s: 0.02
-    feedback: model_blend   # the controller reads the blended model state (gtx3-software.md 3.4)
+    feedback: model_blend   # the controller reads the blended model state (docs/plants.md §2.7)
     min_swing_phase: 0.95
     touchdown_height_m: 0.002

@@ -1,7 +1,7 @@
 #pragma once
 /// The paper's closed-loop disturbance controller (Section 3, Steps 1–5): the capture-step
-/// controller of Missura & Behnke 2014 as reconstructed in controller.md §5. Every control cycle
-/// it computes the five compensation parameters in the paper's order
+/// controller of Missura & Behnke 2014 as reconstructed in docs/controller.md §5. Every control
+/// cycle it computes the five compensation parameters in the paper's order
 ///   1) y_offset Z_y  2) step time dT  3) step width L_y  4) x_offset Z_x (Eq. S9)  5) L_x
 /// from the CoM state in the support-ankle frame {A}.
 #include <string>
@@ -11,7 +11,7 @@
 
 namespace gaitproof::control {
 
-/// One cycle of the capture-step law (controller.md §5.1–§5.5, §7), a pure function of its
+/// One cycle of the capture-step law (docs/controller.md §5.1–§5.5, §7), a pure function of its
 /// arguments. `prev` are the outputs of the previous cycle of the same support phase (or
 /// NominalOutputs at the start of a phase); they are held where §5 says to hold them.
 ///

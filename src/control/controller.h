@@ -1,6 +1,6 @@
 #pragma once
 /// The Controller interface and its options. Controllers read only Feedback (never Truth) and
-/// know no plant (architecture.md: src/control knows no plant).
+/// know no plant (docs/architecture.md §6: src/control knows no plant).
 #include <memory>
 #include <string>
 
@@ -13,9 +13,9 @@ namespace gaitproof {
 
 struct ControllerOptions {
   std::string kind{"capture_step"};  ///< "capture_step" (paper, closed loop) or "open_loop"
-  double period_s{0.008};            ///< control period (GTX-III servo cycle, gtx3.md 1.3)
+  double period_s{0.008};            ///< control period (GTX-III servo cycle, docs/plants.md §2.1)
   /// Open-loop baseline only: capture-point tracking gain k of the ankle strategy
-  /// p = p_ref + (1 + k)(ξ − ξ_ref); tracking off keeps p = p_ref (controller.md §3).
+  /// p = p_ref + (1 + k)(ξ − ξ_ref); tracking off keeps p = p_ref (docs/controller.md §3).
   double open_loop_cp_gain{1.0};
   bool open_loop_cp_tracking{true};
 
@@ -33,7 +33,7 @@ class Controller {
   virtual ~Controller() = default;
   virtual std::string Name() const = 0;
   /// The nominal start-of-step COM state for walking at `v` with the right foot supporting
-  /// (controller.md §4, "Nominal start-of-step state"): where plants start an episode.
+  /// (docs/controller.md §4, "Nominal start-of-step state"): where plants start an episode.
   virtual InitialState NominalStart(const VelocityCommand& v) const = 0;
   /// Starts walking; `fb` is the feedback at t = 0.
   virtual void Reset(const Feedback& fb, const VelocityCommand& v) = 0;

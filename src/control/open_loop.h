@@ -1,6 +1,6 @@
 #pragma once
 /// The open-loop baseline ("open_loop"): the paper's Section 2 planner without the Section 3
-/// compensation (controller.md §3, "The open-loop baseline"). Footholds and step times stay
+/// compensation (docs/controller.md §3, "The open-loop baseline"). Footholds and step times stay
 /// at the nominal gait; only the ZMP moves inside the support foot to track the planned
 /// capture point (an ankle strategy), so a campaign can measure what the compensation buys.
 #include <string>
@@ -20,9 +20,9 @@ struct AnkleStrategy {
 ///  * dT = max(T̆, 0), the planned remaining time (T̆ = 2τ at the exchange, counting down);
 ///  * L = the nominal footstep of Eq. (2) (L_x = 2 s_x, L_y = 2 s_y), clamped as in §9; ψ as in §7;
 ///  * ZMP per axis: p = p_ref + (1 + k)(ξ − ξ_ref) with p_ref = 0 (the ankle) and the planned
-///    capture point ξ_ref = ξ_eos e^{−C T̆}, ξ_eos = s + ṡ/C (controller.md §3 steps 2–3, the
-///    CP of the nominal orbit at the current time in the step); clamped to the ZMP limits (λZ_y
-///    to limits.zmp_y_m). With cp_tracking false, p = p_ref.
+///    capture point ξ_ref = ξ_eos e^{−C T̆}, ξ_eos = s + ṡ/C (docs/controller.md §3, "The
+///    open-loop baseline": the CP of the nominal orbit at the current time in the step); clamped
+///    to the ZMP limits (λZ_y to limits.zmp_y_m). With cp_tracking false, p = p_ref.
 /// lateral_fall_risk is always false: the baseline has no crossing logic.
 StepOutputs ComputeOpenLoop(const ControlParams& p, const AnkleStrategy& ankle,
                             const ControlInput& in);

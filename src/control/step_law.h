@@ -29,7 +29,7 @@ struct ControlInput {
   VelocityCommand v;              ///< commanded velocity (limited by LimitVelocity inside)
 };
 
-/// Which branch of the step-time logic of controller.md §5.2 produced dT.
+/// Which branch of the step-time logic of docs/controller.md §5.2 produced dT.
 enum class TimingCase : int {
   kNormal = 0,         ///< dT = t_loc > 0
   kCrossing = 1,       ///< CoM falls over the stance leg: dT = T_max − t_elapsed, outputs held
@@ -48,7 +48,7 @@ struct StepOutputs {
   double time_to_step_s{0.0};  ///< dT [s]
   Vec2 step_A{0.0, 0.0};       ///< (L_x, L_y): support ankle → next ankle, clamped [m]
   double step_yaw_rad{0.0};    ///< ψ of the next foot relative to the support foot [rad]
-  Vec2 foot_from_com_A{0.0, 0.0};  ///< F = L − c' (controller.md §12 #5) [m]
+  Vec2 foot_from_com_A{0.0, 0.0};  ///< F = L − c' (docs/controller.md §12 #5) [m]
   AxisPair end_state;          ///< predicted end-of-step CoM state c' [m, m/s]
   TimingCase timing{TimingCase::kNormal};
   bool lateral_fall_risk{false};  ///< the §5.2 crossing case
@@ -64,7 +64,7 @@ StepOutputs NominalOutputs(const ControlParams& p, const VelocityCommand& v, Sid
 /// nominal_remaining_s, lateral_fall_risk).
 StepCommand ToStepCommand(const ControlInput& in, const StepOutputs& out);
 
-/// The support-phase clock (controller.md §5.6, §8 Step 1): detects the support exchange from
+/// The support-phase clock (docs/controller.md §5.6, §8 Step 1): detects the support exchange from
 /// Feedback (support side or step count changed), keeps its time, and gives T̆ = T_reset −
 /// (t − t_exchange) where T_reset = 2τ at that exchange. The exchange time is the one the last
 /// command predicted (t_cmd + dT) when the feedback confirms it inside the elapsed period;

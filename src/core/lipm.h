@@ -1,5 +1,5 @@
 #pragma once
-/// Closed-form linear inverted pendulum (controller.md §3, Eq. S2), one horizontal axis:
+/// Closed-form linear inverted pendulum (docs/controller.md §3, Eq. S2), one horizontal axis:
 ///   ẍ = C² (x − p)  with constant pivot p.
 /// Shared by the controller (prediction) and the LIPM plant (its closed-form oracle and its
 /// closed-form integrator), so the formula exists once.
@@ -37,8 +37,8 @@ inline double OrbitalEnergy(const AxisState& s, double p, double C) {
   return 0.5 * s.v * s.v - 0.5 * C * C * d * d;
 }
 
-/// Time t_loc at which the pendulum with pivot p reaches position X (controller.md §3 "time
-/// to reach a position"): with c1 = (x0 − p) + v0/C and c2 = (x0 − p) − v0/C,
+/// Time t_loc at which the pendulum with pivot p reaches position X (docs/controller.md §3,
+/// "time to reach a position"): with c1 = (x0 − p) + v0/C and c2 = (x0 − p) − v0/C,
 ///   t = (1/C) ln( X'/c1 + sqrt(X'²/c1² − c2/c1) ),   X' = X − p,
 /// the "+" root (the later crossing). A negative result is a crossing in the past.
 /// Returns nullopt when no real solution exists (c1 = 0, negative radicand, or a log
@@ -56,7 +56,7 @@ inline std::optional<double> TimeToLocation(const AxisState& s0, double p, doubl
 }
 
 /// Time to the apex (v = 0) of the pendulum with pivot p: t_apex = ln(c2/c1)/(2C)
-/// (controller.md §3, "time to reach a velocity" with V = 0). Negative: the apex is past.
+/// (docs/controller.md §3, "time to reach a velocity" with V = 0). Negative: the apex is past.
 /// Returns nullopt unless c2/c1 > 0 (no apex: the pendulum passes over the pivot).
 inline std::optional<double> TimeToApex(const AxisState& s0, double p, double C) {
   const double d0 = s0.x - p;
@@ -68,7 +68,7 @@ inline std::optional<double> TimeToApex(const AxisState& s0, double p, double C)
 }
 
 /// The constant pivot Z that brings the pendulum from s0 to position X at time T
-/// (controller.md §3, S2 solved for p; the consistent sign of §5.1):
+/// (docs/controller.md §3, S2 solved for p; the consistent sign of §5.1):
 ///   Z = [x0 cosh(CT) + (v0/C) sinh(CT) − X] / [cosh(CT) − 1].
 /// Precondition: T > 0 (the expression is singular as T → 0).
 inline double ZmpToReach(const AxisState& s0, double C, double X, double T) {
@@ -87,7 +87,7 @@ inline double CapturePointZmp(double xi, double xi_desired, double C, double T) 
 
 /// Distance from the CoM to a new pivot such that a CoM moving at velocity v (relative to
 /// that pivot, starting now) comes to rest at distance `apex_distance` from it
-/// (controller.md §3 "pivot placement", NimbRo `origin(x, 0)`): sqrt(v²/C² + a²).
+/// (docs/controller.md §3 "pivot placement", NimbRo `origin(x, 0)`): sqrt(v²/C² + a²).
 inline double PivotDistanceToApex(double v, double apex_distance, double C) {
   return std::sqrt(v * v / (C * C) + apex_distance * apex_distance);
 }
@@ -98,7 +98,7 @@ struct PlanarState {
   Vec2 vel{0.0, 0.0};
 };
 
-/// Support exchange (controller.md §5.6): the new support foot lands at `foot_old` with yaw
+/// Support exchange (docs/controller.md §5.6): the new support foot lands at `foot_old` with yaw
 /// `yaw_rad`, both in the old support frame {A}. The CoM state in the new {A} is
 ///   pos ← R(−ψ)(pos − L),   vel ← R(−ψ) vel.
 inline PlanarState ChangeSupportFrame(const PlanarState& s_old, const Vec2& foot_old,

@@ -1,6 +1,6 @@
 #pragma once
-/// The one Monitor interface (architecture.md, monitors.md §4). A monitor observes Truth once
-/// per control period, never changes what it watches, and latches a verdict: its worst
+/// The one Monitor interface (docs/architecture.md §1, docs/monitors.md §4). A monitor observes
+/// Truth once per control period, never changes what it watches, and latches a verdict: its worst
 /// quantitative margin (signed, in its own unit; positive = satisfied, 0 passes), the time the
 /// worst margin was first attained, and the time of the first violation.
 #include <limits>
@@ -27,7 +27,7 @@ struct Verdict {
 };
 
 /// Keeps the running minimum of a margin signal with its timing (STL robustness of
-/// "always margin >= 0", monitors.md §4). Shared by all monitors.
+/// "always margin >= 0", docs/monitors.md §4). Shared by all monitors.
 class MarginTracker {
  public:
   /// Records one sample at time t covering a period dt. A NaN margin is an undefined sample.

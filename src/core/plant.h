@@ -1,7 +1,7 @@
 #pragma once
-/// The one Plant interface (architecture.md). A plant owns its mutable state; one instance
-/// runs one episode at a time on one thread. Numerical failure never throws out of `Advance`:
-/// it is reported through `truth().solver`.
+/// The one Plant interface (docs/architecture.md §1, docs/plants.md). A plant owns its mutable
+/// state; one instance runs one episode at a time on one thread. Numerical failure never throws out
+/// of `Advance`: it is reported through `truth().solver`.
 #include <cstdint>
 #include <limits>
 #include <optional>
@@ -54,7 +54,7 @@ class Plant {
   /// Registry name ("lipm", "gtx3").
   virtual std::string Name() const = 0;
 
-  /// Fault channels this plant declares ("push.com", "feedback.state_noise", ...). A campaign
+  /// Fault channels this plant declares ("push.com", "imu.gyro", ...). A campaign
   /// naming any other channel is refused before it runs.
   virtual std::vector<std::string> FaultChannels() const = 0;
 

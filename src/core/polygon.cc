@@ -9,7 +9,7 @@
 namespace gaitproof {
 namespace {
 
-/// Edges shorter than this are skipped when normalising (monitors.md §1.2, robustness).
+/// Edges shorter than this are skipped when normalising (docs/monitors.md §1.2).
 constexpr double kMinEdgeLength_m = 1e-12;
 
 /// z of (a − o) × (b − o): > 0 for a left (counter-clockwise) turn o → a → b.

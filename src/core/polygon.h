@@ -1,5 +1,5 @@
 #pragma once
-/// Support polygons and signed distances in the ground plane (monitors.md §1.1, §1.2).
+/// Support polygons and signed distances in the ground plane (docs/monitors.md §1.1, §1.2).
 /// Allocation-free: at most 8 vertices (two feet × four sole corners).
 #include <array>
 

@@ -1,7 +1,7 @@
 #pragma once
 /// The robot spec (spec/robots/*.yaml): physical, gait and limit parameters shared by the
 /// controller, the plants and the monitors. Defaults are the GTX-III values of
-/// controller.md §10 and gtx3.md; nothing numeric is buried in code paths.
+/// docs/controller.md §10 and docs/plants.md §2.2; nothing numeric is buried in code paths.
 #include <string>
 #include <vector>
 
@@ -41,7 +41,7 @@ struct FootSpec {
   }
 };
 
-/// Gait design parameters (controller.md §4, §10). The paper's α and φ and the maximum lateral
+/// Gait design parameters (docs/controller.md §4, §10). The paper's α and φ and the maximum lateral
 /// speed are derived from these by DeriveGait().
 struct GaitDesign {
   double step_time_s{0.8};      ///< nominal support-switch interval T_nom = 2τ at v_y = 0
@@ -62,7 +62,7 @@ struct GaitDesign {
   }
 };
 
-/// Clamps and feasibility limits (controller.md §9, §10 step 7). Lateral quantities are
+/// Clamps and feasibility limits (docs/controller.md §9, §10 item 7). Lateral quantities are
 /// mirrored: they bound λ·Z_y and λ·L_y.
 struct LimitsSpec {
   Interval zmp_x_m{-0.03, 0.03};
@@ -113,7 +113,7 @@ struct RobotSpec {
   void Validate(const std::string& origin) const;
 };
 
-/// The paper's gait constants, derived from a RobotSpec (controller.md §10).
+/// The paper's gait constants, derived from a RobotSpec (docs/controller.md §10).
 struct GaitParameters {
   double C{0.0};          ///< pendulum constant ω0 [1/s]
   double tau0{0.0};       ///< τ at v_y = 0 (half the nominal step time) [s]

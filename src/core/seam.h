@@ -1,5 +1,5 @@
 #pragma once
-/// The seam between controller and plant (architecture.md, "The seam everything turns on").
+/// The seam between controller and plant (docs/architecture.md §1).
 ///
 ///   Controller --StepCommand--> Plant
 ///   Controller <--Feedback----- Plant
@@ -38,7 +38,7 @@ struct StepCommand {
   // The controller's own view, for traces and diagnostics only (plants ignore these):
   double t_step_s{0.0};          ///< time since the last support exchange
   double nominal_remaining_s{0.0};  ///< T̆: nominal remaining step time
-  bool lateral_fall_risk{false};   ///< the "crossing" case of controller.md §5.2
+  bool lateral_fall_risk{false};   ///< the "crossing" case of docs/controller.md §5.2
 };
 
 /// Numerical health of a plant.

@@ -1,9 +1,9 @@
 #pragma once
-/// `gaitproof certify DB [--spec FILE] [--json]` (monitors.md §5.1): per requirement, k failures
-/// in n episodes, the exact one-sided Clopper-Pearson upper bound p_U at the spec's confidence,
-/// the bound the spec allows, and the further failure-free episodes that would be needed to
-/// meet it (a lower bound: it assumes none of them fails). Passes when p_U ≤ bound for every
-/// requirement.
+/// `gaitproof certify DB [--spec FILE] [--json]` (docs/monitors.md §5.1): per requirement, k
+/// failures in n episodes, the exact one-sided Clopper-Pearson upper bound p_U at the spec's
+/// confidence, the bound the spec allows, and the further failure-free episodes that would be
+/// needed to meet it (a lower bound: it assumes none of them fails). Passes when p_U ≤ bound for
+/// every requirement.
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <string>

@@ -1,7 +1,7 @@
 #pragma once
-/// `gaitproof compare BASELINE RESULTS.db [--alpha A] [--out DIR]` (monitors.md §5.2): tonight's
-/// run against a baseline (another results database or a baseline JSON), per requirement and
-/// per impulse bin.
+/// `gaitproof compare BASELINE RESULTS.db [--alpha A] [--out DIR]` (docs/monitors.md §5.2):
+/// tonight's run against a baseline (another results database or a baseline JSON), per requirement
+/// and per impulse bin.
 ///
 /// * Refuses (InputError) runs of different protocols (analysis.h ProtocolOf), naming each
 ///   differing key. The controller and robot.limits may differ: that is what is compared.

@@ -1,15 +1,15 @@
 #pragma once
-/// Certification and comparison statistics (monitors.md §5), on Boost.Math.
+/// Certification and comparison statistics (docs/monitors.md §5), on Boost.Math.
 ///
 /// * One-sided exact Clopper-Pearson upper bound on a failure probability from k failures in
 ///   n independent episodes (§5.1): p_U solves P(X ≤ k | n, p_U) = α with α = 1 − confidence;
-///   p_U = 1 for k = n. Wilson is never used (anti-conservative at k = 0, peers.md #9).
+///   p_U = 1 for k = n. Wilson is never used (anti-conservative at k = 0).
 /// * The minimum number of episodes that meets a bound with k failures (§5.1, the ceiling of
 ///   Boost's real-valued `find_minimum_number_of_trials`, checked against the exact CDF).
 /// * Two-sided Clopper-Pearson intervals for confidence bands (α/2 in each tail).
 /// * Fisher's exact test on two failure counts (§5.2): one-sided "tonight worse" p_> (the gate),
 ///   its mirror p_<, and the two-sided p-value by R's `fisher.test` rule.
-/// * McNemar's exact test on paired discordant episodes (§5.2 [rec]).
+/// * McNemar's exact test on paired discordant episodes (§5.2).
 /// * Holm's step-down adjustment for a family of p-values.
 /// * Wilcoxon's signed-rank test on paired differences (per-episode margins and times in
 ///   violation): exact for small samples without ties, normal approximation otherwise.
@@ -36,8 +36,8 @@ double ClopperPearsonUpper(std::int64_t k, std::int64_t n, double confidence);
 /// Two-sided exact Clopper-Pearson interval at `confidence` (α/2 per tail). n = 0 gives [0, 1].
 ProbabilityInterval ClopperPearsonInterval(std::int64_t k, std::int64_t n, double confidence);
 
-/// Boost's real-valued n solving P(X ≤ k | n, p) = α, α = 1 − confidence (monitors.md §5.1,
-/// "Boost real" column). Requires 0 < p < 1.
+/// Boost's real-valued n solving P(X ≤ k | n, p) = α, α = 1 − confidence (docs/monitors.md
+/// §5.1, "Boost real" column). Requires 0 < p < 1.
 double MinimumTrialsReal(std::int64_t k, double p, double confidence);
 
 /// The smallest integer n with P(X ≤ k | n, p) ≤ α, i.e. the fewest episodes in which k failures

@@ -1,4 +1,4 @@
-// Google Benchmark: the cost of one controller update (controller.md §5, five compensation
+// Google Benchmark: the cost of one controller update (docs/controller.md §5, five compensation
 // parameters per control cycle) at the GTX-III defaults, for both controller kinds, plus the
 // pure capture-step law on its own. Speed is measured here, never asserted in tests.
 #include <benchmark/benchmark.h>

@@ -1,5 +1,5 @@
-// src/control/capture_step: the five compensation parameters, TV-3 to TV-7 of controller.md §11,
-// and the §5.2 timing cases.
+// src/control/capture_step: the five compensation parameters, TV-3 to TV-7 of
+// docs/controller.md §11, and the §5.2 timing cases.
 #include <catch2/catch.hpp>
 
 #include <cmath>

@@ -1,5 +1,5 @@
 // Closed-loop behaviour of both controllers against the exact LIPM (ideal_lipm_loop.h),
-// controller.md §11 "Closed-loop behaviour to expect". The numbers asserted here were measured
+// docs/controller.md §11 "Closed-loop behaviour". The numbers asserted here were measured
 // with this loop (8 ms period unless stated); each assertion can fail if the behaviour breaks.
 #include <catch2/catch.hpp>
 

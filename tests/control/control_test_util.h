@@ -1,5 +1,6 @@
 #pragma once
-// Shared fixtures for the controller tests: the §10 GTX-III parameters and §11 test vectors.
+// Shared fixtures for the controller tests: the GTX-III parameters and test vectors
+// of docs/controller.md §10, §11.
 #include "control/step_law.h"
 #include "core/robot_spec.h"
 

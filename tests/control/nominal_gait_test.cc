@@ -1,4 +1,4 @@
-// src/control/nominal_gait: Eq. (2a)–(2f), TV-1 and TV-2 of controller.md §11.
+// src/control/nominal_gait: Eq. (2a)–(2f), TV-1 and TV-2 of docs/controller.md §11.
 #include <catch2/catch.hpp>
 
 #include "control/control_test_util.h"

@@ -1,4 +1,4 @@
-// capture_point_bounded: the monitors.md §2.3 nominal-gait margin trace (all columns) and the
+// capture_point_bounded: the docs/monitors.md §2.3 nominal-gait margin trace (all columns) and the
 // monitor's verdict on one nominal step.
 #include <catch2/catch.hpp>
 

@@ -1,4 +1,4 @@
-// Capture regions: monitors.md §2.1 (both d_N tables), §2.2 (time-aware table), §2.3 (box
+// Capture regions: docs/monitors.md §2.1 (both d_N tables), §2.2 (time-aware table), §2.3 (box
 // interval table) and the §2.3 nominal-gait margin trace.
 #include <catch2/catch.hpp>
 

@@ -1,4 +1,4 @@
-// fall (monitors.md §3): each reason on synthetic Truth sequences, latching, t_fall,
+// fall (docs/monitors.md §3): each reason on synthetic Truth sequences, latching, t_fall,
 // debounce, the margin convention and fall_predicted.
 #include <catch2/catch.hpp>
 

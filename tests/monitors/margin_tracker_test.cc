@@ -1,4 +1,4 @@
-// MarginTracker semantics (monitors.md §4): 0 passes, first violation time, violation
+// MarginTracker semantics (docs/monitors.md §4): 0 passes, first violation time, violation
 // duration (left Riemann sum), worst margin and its first time, undefined samples.
 #include <catch2/catch.hpp>
 

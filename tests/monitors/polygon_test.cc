@@ -1,4 +1,4 @@
-// Support polygons and signed distances: monitors.md §1.1 and every row of the §1.2 table.
+// Support polygons and signed distances: docs/monitors.md §1.1 and every row of the §1.2 table.
 #include <catch2/catch.hpp>
 
 #include <cmath>

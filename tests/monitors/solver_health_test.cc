@@ -1,4 +1,4 @@
-// solver_health (monitors.md §3.2): latched failure with reason = SolverStatusName.
+// solver_health (docs/monitors.md §3.4): latched failure with reason = SolverStatusName.
 #include <catch2/catch.hpp>
 
 #include <cmath>

@@ -1,6 +1,6 @@
 #pragma once
-// Synthetic Truth for monitor tests: the §10 nominal gait of controller.md on the exact LIPM
-// (monitors.md §2.3 trace), right stance, stance ankle at the origin, pivot at the ankle.
+// Synthetic Truth for monitor tests: the nominal gait of docs/controller.md §10 on the exact LIPM
+// (docs/monitors.md §2.3 trace), right stance, stance ankle at the origin, pivot at the ankle.
 #include <cmath>
 
 #include "core/lipm.h"
@@ -11,7 +11,7 @@ namespace gaitproof::test {
 constexpr double kZ0 = 0.256;
 inline double Omega0() { return std::sqrt(9.81 / kZ0); }
 
-/// Capture point at the support exchange, from monitors.md §2.3.
+/// Capture point at the support exchange, from docs/monitors.md §2.3.
 inline Vec2 NominalXi0() { return Vec2(3.5588e-4, 7.0177e-4); }
 
 /// Truth at time t after the exchange. The COM starts at the exchange location

@@ -1,4 +1,4 @@
-// zmp_in_support_polygon (monitors.md §1.2, §1.3): margin = sd(ZMP, polygon) − δ_safe, with
+// zmp_in_support_polygon (docs/monitors.md §1.2, §1.3): margin = sd(ZMP, polygon) − δ_safe, with
 // undefined samples counted and never passed.
 #include <catch2/catch.hpp>
 

@@ -1,5 +1,5 @@
 // `certify` on purpose-built databases: 0 failures in 3,000 episodes meets a 1e-3 bound at 95 %
-// (p_U = 9.98e-4, monitors.md §5.1); one failure does not, and needs 4,742 − 3,000 more.
+// (p_U = 9.98e-4, docs/monitors.md §5.1); one failure does not, and needs 4,742 − 3,000 more.
 #include <catch2/catch.hpp>
 
 #include <filesystem>

@@ -1,4 +1,4 @@
-// Certification statistics against every worked number of monitors.md §5.1 and §5.2.
+// Certification statistics against every worked number of docs/monitors.md §5.1 and §5.2.
 #include <catch2/catch.hpp>
 
 #include <cmath>

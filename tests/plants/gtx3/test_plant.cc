@@ -48,7 +48,7 @@ TEST_CASE("gtx3 standing still 10 s drifts the COM less than 5 mm", "[gtx3][plan
 }
 
 // The estimator against Truth while the unchanged controller walks forward, the IMU without
-// noise and bias, after the first two steps (gtx3-software.md 3.2 budgets about 4 mm for the
+// noise and bias, after the first two steps (docs/plants.md §2.7 budgets about 4 mm for the
 // COM in the support frame). Known miss, kept visible: max 6.5 mm, RMS 4.1 mm; largest around
 // the exchanges, where the stance foot is not flat (the design's foot-flat assumption).
 TEST_CASE("gtx3 estimator fed noise-free sensors matches truth while walking", "[gtx3][plant][!mayfail]") {
@@ -84,7 +84,7 @@ TEST_CASE("gtx3 estimator fed noise-free sensors matches truth while walking", "
     ++n;
   }
   INFO("|estimated − true COM| in {A}: max " << max_err << " m, RMS " << std::sqrt(sum_sq / n) << " m");
-  CHECK(max_err < 0.004);  // the 4 mm of the design budget (gtx3-software.md 3.2)
+  CHECK(max_err < 0.004);  // the 4 mm budget (docs/plants.md §2.7)
 }
 
 TEST_CASE("gtx3 hard push ends in a detected fall on the floor, not through it", "[gtx3][plant]") {

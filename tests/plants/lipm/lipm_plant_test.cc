@@ -2,7 +2,7 @@
 //
 // Tolerances: CVODE against the closed form restarted at every segment: 1e-9 m in position and
 // 1e-8 m/s in velocity. Closed-form plant against the test's own piecewise solution: 1e-12.
-// The controller.md §11 test vectors are given to 6 decimals: 1e-6.
+// The docs/controller.md §11 test vectors are given to 6 decimals: 1e-6.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -25,7 +25,7 @@ constexpr double kDt = 0.008;          // control period of the campaigns [s]
 constexpr double kSegmentTolM = 1e-9;  // CVODE vs closed form per segment [m]
 constexpr double kSegmentTolMps = 1e-8;
 constexpr double kExactTol = 1e-12;    // closed-form plant vs the test's closed form
-constexpr double kVectorTol = 1e-6;    // controller.md §11 vectors (6 decimals)
+constexpr double kVectorTol = 1e-6;    // docs/controller.md §11 vectors (6 decimals)
 
 RobotSpec Spec() { return LoadRobotSpec(std::string(GAITPROOF_SOURCE_DIR) + "/spec/robots/gtx3.yaml"); }
 double Omega(const RobotSpec& s) { return std::sqrt(s.gravity_mps2 / s.com_height_m); }
