@@ -36,6 +36,16 @@ endif()
 if(TARGET gaitproof_engine)
   gaitproof_add_tests(tests_engine engine gaitproof_engine)
 endif()
+if(TARGET gaitproof_api)
+  gaitproof_add_tests(tests_api api gaitproof_api)
+endif()
+if(TARGET push_probe AND TARGET gaitproof)
+  add_test(NAME "examples: push_probe runs on the smoke campaign and its episodes replay"
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/examples/push_probe_test.sh $<TARGET_FILE:push_probe>
+                   $<TARGET_FILE:gaitproof> ${PROJECT_SOURCE_DIR})
+  set_tests_properties("examples: push_probe runs on the smoke campaign and its episodes replay"
+                       PROPERTIES LABELS "examples" TIMEOUT 300)
+endif()
 if(TARGET gaitproof)
   # Command-line tests run the real binary (exit codes, files written or not).
   gaitproof_add_tests(tests_cli cli gaitproof_core)

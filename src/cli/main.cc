@@ -40,7 +40,8 @@ constexpr int kExitVerdict = 1;
 constexpr int kExitInput = 2;
 constexpr int kExitRuntime = 3;
 
-/// Re-runs episode `index` of the campaign stored in `db_path`, with a trace.
+/// Re-runs episode `index` of the campaign stored in `db_path`, with a trace: a sampled episode
+/// from its index, a chosen one from the scenario stored with its row.
 gp::EpisodeResult ReplayEpisode(const std::string& db_path, std::int64_t index, gp::Trace* trace,
                                 gp::EpisodeResult* stored) {
   auto store = gp::ResultStore::Open(db_path, true);
@@ -48,12 +49,26 @@ gp::EpisodeResult ReplayEpisode(const std::string& db_path, std::int64_t index, 
   const gp::Campaign c = gp::LoadResolvedCampaign(m.config, db_path + " (manifest)");
   if (gp::ConfigHash(c) != m.config_hash)
     throw gp::RuntimeFailure(db_path + ": the stored campaign does not hash to its config_hash");
-  if (index < 0 || index >= c.episodes)
-    throw gp::InputError(db_path + ": --episode " + std::to_string(index) + " is outside [0, " +
-                         std::to_string(c.episodes) + ")");
-  if (stored) *stored = store->Read(index);
+  const std::string kind = store->Kind();
+  gp::EpisodeRequest request;
+  request.index = index;
+  if (kind == "sampled") {
+    if (index < 0 || index >= c.episodes)
+      throw gp::InputError(db_path + ": --episode " + std::to_string(index) + " is outside [0, " +
+                           std::to_string(c.episodes) + ")");
+    if (stored) *stored = store->Read(index);
+  } else {
+    const gp::EpisodeResult row = store->Read(index);  // InputError naming the index if absent
+    if (row.scenario.is_null())
+      throw gp::InputError(db_path + ": episode " + std::to_string(index) + " has no stored scenario to replay");
+    const std::string origin = db_path + ": episode " + std::to_string(index);
+    request.scenario = gp::ScenarioFromJson(row.scenario, origin);
+    gp::ValidateScenario(c, *request.scenario, origin);
+    request.origin = row.origin;
+    if (stored) *stored = row;
+  }
   gp::EpisodeRunner runner(c);
-  return runner.Run(index, trace);
+  return runner.Run(request, trace);
 }
 
 constexpr int kExitInterrupted = 130;
@@ -368,9 +383,12 @@ int CmdStatus(const std::string& db_path) {
 
 int CmdExport(const std::string& db_path) {
   auto store = gp::ResultStore::Open(db_path, true);
-  if (!store->IsComplete())
+  if (store->Kind() == "sampled" && !store->IsComplete())
     std::fprintf(stderr, "warning: %s is an incomplete run\n", db_path.c_str());
-  store->ForEach([](const gp::EpisodeResult& r) { std::cout << gp::ResultToJson(r).dump() << '\n'; });
+  // Chosen episodes carry their origin and scenario in the export; sampled ones are a pure
+  // function of their index, and their lines are what they have always been.
+  store->ForEach([](const gp::EpisodeResult& r) { std::cout << gp::ResultToJson(r).dump() << '\n'; },
+                 store->Kind() != "sampled");
   std::cout.flush();
   return kExitOk;
 }
@@ -381,7 +399,9 @@ int CmdReplay(const std::string& db_path, std::int64_t index, const std::string&
   const gp::EpisodeResult again = ReplayEpisode(db_path, index, trace_file.empty() ? nullptr : &trace, &stored);
   if (!trace_file.empty()) trace.WriteCsv(trace_file);
   const auto a = gp::ResultToJson(again), b = gp::ResultToJson(stored);
-  if (a != b) {
+  // A row that kept its scenario must also have been served the same values again.
+  const bool same_scenario = stored.scenario.is_null() || stored.scenario == again.scenario;
+  if (a != b || !same_scenario) {
     std::fprintf(stderr, "episode %lld does NOT reproduce its database row\nstored:   %s\nreplayed: %s\n",
                  static_cast<long long>(index), b.dump().c_str(), a.dump().c_str());
     return kExitVerdict;
@@ -447,7 +467,7 @@ int main(int argc, char** argv) {
 
   auto* replay = app.add_subcommand("replay", "re-run one episode alone, check it reproduces its row, write its trace");
   replay->add_option("db", db_path, "results database")->required();
-  replay->add_option("--episode", episode, "episode index")->required();
+  replay->add_option("--episode", episode, "episode index (a sampled index, or the row of a chosen episode)")->required();
   replay->add_option("--trace", trace_file, "trace CSV to write (one row per control tick)");
   replay->callback([&] { exit_code = CmdReplay(db_path, episode, trace_file); });
 

@@ -50,11 +50,13 @@ void CheckIn(const ParameterRange& r, double v, const std::string& origin, const
   if (!r.choices.empty()) {
     for (double c : r.choices) support += (support.empty() ? "" : ", ") + Num(c);
     support = "one of {" + support + "}";
+  } else if (r.Fixed()) {
+    support = "the campaign's fixed value " + Num(r.lo);
   } else {
     support = "[" + Num(r.lo) + ", " + Num(r.hi) + "]";
   }
-  Refuse(origin, key, Num(v) + " " + r.unit + " is outside " + support +
-                          " (the support of the campaign's distribution for '" + r.key + "')");
+  Refuse(origin, key, Num(v) + " " + r.unit + " is outside " + support + " (the support of the campaign's " +
+                          (r.Fixed() ? "value" : "distribution") + " for '" + r.key + "')");
 }
 
 /// The unit of a channel fault's values.

@@ -1,0 +1,93 @@
+#pragma once
+/// gaitproof's programmatic entry point: load a campaign, run chosen scenarios through the one
+/// episode loop, read their verdicts, and (optionally) keep every episode in a results
+/// database from which each replays (`gaitproof replay DB --episode I`).
+///
+///   gaitproof::Session s = gaitproof::Session::Load("campaigns/paper_lipm.yaml");
+///   gaitproof::Scenario sc = s.EmptyScenario();          // every fault present, no push yet
+///   sc.faults[0].pushes.push_back({{{0.0, 8.0, 0.0}, 0.05, "rect"}, {gaitproof::PushStart::Kind::kPhase, 0.0, 0.5}});
+///   std::vector<gaitproof::EpisodeResult> r = s.Run({sc});
+///   bool fell = r[0].fell;  const gaitproof::Verdict* v = gaitproof::FindVerdict(r[0], "FALL-01");
+///
+/// Scenarios (docs/scenarios.md) hold every value an episode would draw; `Box()` gives the
+/// support of the campaign's distributions, the ranges a scenario's values must lie in. A
+/// scenario outside them is refused (InputError naming the field) before any episode runs.
+///
+/// Threading: a Session owns a pool of worker threads (one plant each); call it from one
+/// thread at a time. Results are a pure function of the scenarios: the same for any thread
+/// count.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/campaign.h"
+#include "engine/episode.h"
+#include "engine/scenario.h"
+#include "store/result.h"
+
+namespace gaitproof {
+
+class EpisodePool;
+class ResultStore;
+
+/// What a session does with the episodes it runs.
+struct SessionOptions {
+  int threads{0};            ///< worker threads; 0: all cores
+  /// When non-empty, every episode run is written to this results database (created; it must
+  /// not exist), a database of chosen episodes of kind `kind`. Rows are numbered 0, 1, ... in
+  /// the order the scenarios were given.
+  std::string db_path;
+  std::string kind{"explicit"};
+};
+
+class Session {
+ public:
+  /// Loads and validates a campaign file (InputError naming the file and the key).
+  static Session Load(const std::string& campaign_file, const SessionOptions& options = {});
+  /// A session on a campaign already loaded (e.g. modified by the caller, then re-validated by
+  /// the caller's own means).
+  explicit Session(Campaign campaign, const SessionOptions& options = {});
+  ~Session();
+  Session(Session&&) noexcept;
+  Session& operator=(Session&&) noexcept;
+
+  const Campaign& campaign() const { return *campaign_; }
+
+  /// The search box: per fault, the support of each of its distributions.
+  std::vector<FaultBox> Box() const { return SearchBox(*campaign_); }
+
+  /// A scenario with every fault of probability > 0 present, channel faults at the midpoint of
+  /// their box (for a choice, its first value), and no push occurrence: a template to fill.
+  /// Its noise key is (campaign seed, 0).
+  Scenario EmptyScenario() const;
+
+  /// Refuses (InputError naming the field) a scenario the campaign cannot run.
+  void Validate(const Scenario& scenario) const;
+
+  /// Validates every scenario first (none runs if one is invalid), then runs them on the pool;
+  /// results in the order given, each carrying `origins[i]` (default {"kind": kind}).
+  std::vector<EpisodeResult> Run(const std::vector<Scenario>& scenarios,
+                                 const std::vector<nlohmann::json>& origins = {});
+  /// Runs sampled episodes of the campaign by index (as `gaitproof run` would), not stored.
+  std::vector<EpisodeResult> RunSampled(const std::vector<std::int64_t>& indices);
+
+  /// The database episodes are written to, or null.
+  const ResultStore* store() const { return store_.get(); }
+
+ private:
+  std::unique_ptr<Campaign> campaign_;
+  SessionOptions options_;
+  std::unique_ptr<EpisodePool> pool_;
+  std::unique_ptr<ResultStore> store_;
+};
+
+/// The verdict for requirement `id` in `r`, or null.
+const Verdict* FindVerdict(const EpisodeResult& r, const std::string& id);
+
+/// The results database of chosen episodes: creates `path` (which must not exist) with the
+/// campaign's manifest and run_info kind. Used by Session and by the analysis commands.
+std::unique_ptr<ResultStore> CreateChosenStore(const Campaign& c, const std::string& path, const std::string& kind,
+                                               const nlohmann::json& info = nlohmann::json::object());
+
+}  // namespace gaitproof

@@ -1,0 +1,71 @@
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+
+#include "gaitproof/gaitproof.h"
+#include "store/store.h"
+
+using namespace gaitproof;
+
+namespace {
+std::string Smoke() { return std::string(GAITPROOF_SOURCE_DIR) + "/campaigns/smoke_lipm.yaml"; }
+std::filesystem::path Scratch(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / "gaitproof_tests" / name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+Scenario OnePush(const Session& s, double fy, double phase) {
+  Scenario sc = s.EmptyScenario();
+  PushOccurrence o;
+  o.values = {Vec3(0.0, fy, 0.0), 0.05, "rect"};
+  o.start.kind = PushStart::Kind::kPhase;
+  o.start.phase = phase;
+  sc.faults[0].pushes = {o};
+  return sc;
+}
+}  // namespace
+
+TEST_CASE("Session runs chosen scenarios, returns verdicts in order and stores every episode") {
+  const auto dir = Scratch("api_session");
+  SessionOptions o;
+  o.threads = 2;
+  o.db_path = (dir / "chosen.db").string();
+  o.kind = "test";
+  Session s = Session::Load(Smoke(), o);
+  const std::vector<Scenario> sc = {OnePush(s, 0.0, 0.0), OnePush(s, 10.0, 0.5), OnePush(s, -10.0, 0.9)};
+  const std::vector<EpisodeResult> r = s.Run(sc);
+  REQUIRE(r.size() == 3);
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    CHECK(r[i].index == static_cast<std::int64_t>(i));
+    CHECK(FindVerdict(r[i], "FALL-01") != nullptr);
+    CHECK(r[i].origin["kind"] == "test");
+  }
+  CHECK(FindVerdict(r[0], "NO-SUCH") == nullptr);
+  CHECK(r[1].params["pushes"][0]["force_N"][1] == 10.0);
+  // A second call appends after the first.
+  const std::vector<EpisodeResult> more = s.Run({OnePush(s, 5.0, 0.25)}, {{{"kind", "test"}, {"step", 2}}});
+  CHECK(more[0].index == 3);
+  CHECK(more[0].origin["step"] == 2);
+  REQUIRE(s.store() != nullptr);
+  CHECK(s.store()->Count() == 4);
+  CHECK(s.store()->Kind() == "test");
+  // The stored row is the result.
+  CHECK(ResultToJson(s.store()->Read(1)).dump() == ResultToJson(r[1]).dump());
+
+  // One invalid scenario refuses the whole call before anything runs.
+  CHECK_THROWS_WITH(s.Run({OnePush(s, 1.0, 0.1), OnePush(s, 1.0, 1.5)}),
+                    Catch::Contains("scenario 1") && Catch::Contains("start.phase"));
+  CHECK(s.store()->Count() == 4);
+}
+
+TEST_CASE("Session runs sampled episodes exactly as the campaign runner does") {
+  Session s = Session::Load(Smoke());
+  const std::vector<EpisodeResult> r = s.RunSampled({2, 0});
+  EpisodeRunner runner(s.campaign());
+  CHECK(ResultToJson(r[0]).dump() == ResultToJson(runner.Run(2)).dump());
+  CHECK(ResultToJson(r[1]).dump() == ResultToJson(runner.Run(0)).dump());
+  CHECK_THROWS_AS(s.RunSampled({-1}), InputError);
+  CHECK(s.store() == nullptr);
+  CHECK_THROWS_AS(Session::Load(Smoke() + ".missing"), InputError);
+}
