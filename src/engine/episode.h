@@ -1,5 +1,5 @@
 #pragma once
-/// One episode (architecture.md, "One episode"):
+/// One episode (docs/architecture.md §2):
 ///
 ///   plant.Reset(nominal start, episode stream)
 ///   every control period:

@@ -4,6 +4,7 @@
 //
 // BM_PaperEpisode/<integrator>: one 20 s paper-protocol episode (2,500 ticks of 8 ms) with the
 //   capture-step controller and the four monitors, per core.
+// BM_PaperEpisodeExplicit/1: the same episodes (closed form) run from their recorded scenarios.
 // BM_PaperCampaign/<integrator>/<threads>: a campaign of 200 episodes written to SQLite, wall
 //   time; "episodes_per_s" extrapolates to the 10,000-episode target (60 s on 2 cores).
 #include <benchmark/benchmark.h>
@@ -14,6 +15,7 @@
 #include "engine/campaign.h"
 #include "engine/episode.h"
 #include "engine/runner.h"
+#include "engine/scenario.h"
 
 namespace gp = gaitproof;
 
@@ -44,6 +46,30 @@ void BM_PaperEpisode(benchmark::State& state) {
   state.counters["fall_rate"] = static_cast<double>(falls) / static_cast<double>(index);
 }
 BENCHMARK(BM_PaperEpisode)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// The same episodes as BM_PaperEpisode, each run from the explicit scenario its sampled run
+// recorded (the realised scenario read back as a row would be): the cost of serving chosen
+// values through the scenario seam instead of drawing them.
+void BM_PaperEpisodeExplicit(benchmark::State& state) {
+  const gp::Campaign c = Paper(IntegratorName(state.range(0)));
+  gp::EpisodeRunner runner(c);
+  std::vector<gp::EpisodeRequest> requests;
+  for (std::int64_t i = 0; i < 64; ++i) {
+    const gp::EpisodeResult r = runner.Run(i);
+    gp::EpisodeRequest q;
+    q.index = i;
+    q.scenario = gp::ScenarioFromJson(r.scenario, "bench");
+    q.origin = r.origin;
+    requests.push_back(std::move(q));
+  }
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const gp::EpisodeResult r = runner.Run(requests[k++ % requests.size()]);
+    benchmark::DoNotOptimize(r.steps);
+  }
+  state.SetLabel(IntegratorName(state.range(0)));
+}
+BENCHMARK(BM_PaperEpisodeExplicit)->Arg(1)->Unit(benchmark::kMillisecond);
 
 void BM_PaperCampaign(benchmark::State& state) {
   gp::Campaign c = Paper(IntegratorName(state.range(0)));
