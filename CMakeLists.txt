@@ -50,6 +50,7 @@ add_subdirectory(plants)
 add_subdirectory(monitors)
 add_subdirectory(src/engine)
 add_subdirectory(src/api)
+add_subdirectory(src/analysis)
 add_subdirectory(src/cli)
 add_subdirectory(examples)
 

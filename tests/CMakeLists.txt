@@ -39,6 +39,9 @@ endif()
 if(TARGET gaitproof_api)
   gaitproof_add_tests(tests_api api gaitproof_api)
 endif()
+if(TARGET gaitproof_analysis)
+  gaitproof_add_tests(tests_analysis analysis gaitproof_analysis)
+endif()
 if(TARGET push_probe AND TARGET gaitproof)
   add_test(NAME "examples: push_probe runs on the smoke campaign and its episodes replay"
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/examples/push_probe_test.sh $<TARGET_FILE:push_probe>

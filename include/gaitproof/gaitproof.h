@@ -74,6 +74,7 @@ class Session {
 
   /// The database episodes are written to, or null.
   const ResultStore* store() const { return store_.get(); }
+  ResultStore* mutable_store() { return store_.get(); }
 
  private:
   std::unique_ptr<Campaign> campaign_;

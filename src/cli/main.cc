@@ -26,6 +26,9 @@
 #ifdef GAITPROOF_HAVE_REPORT
 #include "report/commands.h"
 #endif
+#ifdef GAITPROOF_HAVE_ANALYSIS
+#include "cli/analysis_commands.h"
+#endif
 #ifdef GAITPROOF_HAVE_MPI
 #include <mpi.h>
 #endif
@@ -487,6 +490,9 @@ int main(int argc, char** argv) {
     return t;
   };
   gp::RegisterReportCommands(app, hooks, exit_code);
+#endif
+#ifdef GAITPROOF_HAVE_ANALYSIS
+  gp::RegisterAnalysisCommands(app, exit_code);
 #endif
 
   try {

@@ -12,6 +12,7 @@
 #include "report/baseline.h"
 #include "report/io.h"
 #include "report/summary.h"
+#include "report/envelope_report.h"
 #include "report/svg.h"
 
 namespace gaitproof {
@@ -619,6 +620,9 @@ void RunReport(const ReportOptions& options, const TraceProvider& trace_provider
     out << "wrote baseline " << options.baseline_file << "\n";
   }
   if (!worst.trace) out << "note: worst episode trace unavailable: " << worst.unavailable_reason << "\n";
+  // A push-recovery envelope's database also gets its polar figures.
+  const std::string envelope = WriteEnvelopeReport(*ResultStore::Open(options.db_path, true), dir);
+  if (!envelope.empty()) out << "wrote " << envelope << "\n";
 }
 
 }  // namespace gaitproof

@@ -1,0 +1,389 @@
+#include "analysis/envelope.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include <unistd.h>
+
+#include "engine/episode.h"
+#include "engine/runner.h"
+#include "gaitproof/gaitproof.h"
+#include "monitors/capture_region.h"
+#include "store/store.h"
+#include "store/trace.h"
+
+namespace gaitproof {
+
+// ---------------------------------------------------------------------------------------------
+// One cell's search.
+
+CellSearch::CellSearch(double guess_Ns, double max_Ns, double resolution_Ns, bool warm)
+    : max_(max_Ns), res_(resolution_Ns), step_(warm ? 4.0 * resolution_Ns : 0.25 * max_Ns) {
+  next_ = std::clamp(guess_Ns, resolution_Ns, max_Ns);
+}
+
+void CellSearch::AfterBracket() {
+  if (f_ - s_ <= res_) {
+    // Converged: probe once above the smallest fall for a survived harder push.
+    const double p = std::min(max_, 1.5 * f_);
+    if (!std::isfinite(f_) || p <= f_ + res_) {
+      done_ = true;
+      return;
+    }
+    stage_ = Stage::kProbe;
+    next_ = p;
+    return;
+  }
+  stage_ = Stage::kBisect;
+  next_ = 0.5 * (s_ + f_);
+}
+
+void CellSearch::Record(double J, bool survived, std::int64_t row) {
+  evals_.push_back({J, survived, row});
+  switch (stage_) {
+    case Stage::kBracket:
+      if (survived) {
+        if (J < f_) s_ = std::max(s_, J);
+        if (std::isfinite(f_)) {
+          AfterBracket();
+        } else if (J >= max_) {
+          done_ = true;  // survived the largest impulse searched
+        } else {
+          next_ = std::min(max_, J + step_);
+          step_ *= 2.0;
+        }
+      } else {
+        f_ = std::min(f_, J);
+        const bool have_survivor = std::any_of(evals_.begin(), evals_.end(), [&](const auto& e) { return e.survived && e.impulse_Ns < f_; });
+        const double down = J - step_;
+        if (f_ - s_ <= res_ || have_survivor || down <= s_ + res_) {
+          AfterBracket();
+        } else {
+          next_ = down;
+          step_ *= 2.0;
+        }
+      }
+      return;
+    case Stage::kBisect:
+      if (survived) s_ = std::max(s_, J); else f_ = std::min(f_, J);
+      AfterBracket();
+      return;
+    case Stage::kProbe:
+      if (!survived) {
+        done_ = true;
+        return;
+      }
+      monotone_ = false;
+      stage_ = Stage::kAbove;
+      if (J >= max_) { done_ = true; return; }
+      next_ = std::min(max_, 1.5 * J);
+      return;
+    case Stage::kAbove:
+      if (!survived || --above_left_ == 0 || J >= max_) {
+        done_ = true;
+        return;
+      }
+      next_ = std::min(max_, 1.5 * J);
+      return;
+  }
+}
+
+void CellSearch::Fill(EnvelopeCell* cell) const {
+  cell->impulse_max_Ns = s_;
+  cell->impulse_fail_Ns = f_;
+  cell->monotone = monotone_;
+  cell->evaluations = evals_;
+}
+
+// ---------------------------------------------------------------------------------------------
+
+namespace {
+
+[[noreturn]] void Bad(const std::string& option, const std::string& what) {
+  throw InputError("envelope: " + option + ": " + what);
+}
+
+std::size_t FirstPush(const Campaign& c) {
+  for (std::size_t i = 0; i < c.faults.size(); ++i)
+    if (c.faults[i].IsPush()) return i;
+  throw InputError("envelope: campaign '" + c.name + "' has no push fault (faults: a push.* channel): nothing to search");
+}
+
+std::string Num(double v) {
+  if (std::isinf(v)) return "inf";
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+/// The capture-region prediction of one cell on the LIPM (see envelope.h): the push's effect
+/// on the capture point with the pivot held during the pulse, added to the unpushed walk's
+/// capture point at the push's end, tested against the monitor's box capture region.
+double PredictCell(const Campaign& d, const Trace& tr, double t_exchange, double phase, double theta_rad,
+                   double pulse_s, double max_Ns, int n_steps) {
+  const RobotSpec& spec = d.robot.spec;
+  const double w = std::sqrt(spec.gravity_mps2 / spec.com_height_m);
+  const double m = spec.mass_kg;
+  const double T = spec.gait.step_time_s;
+  const double dt = d.controller.period_s;
+  const double t_end = t_exchange + phase * T + pulse_s;
+  const auto k = static_cast<std::size_t>(std::floor(t_end / dt + 1e-9));
+  if (k >= tr.rows.size()) return std::numeric_limits<double>::quiet_NaN();
+  const auto& row = tr.rows[k];
+  auto col = [&](const char* name) { return row[tr.Column(name)]; };
+  const Vec2 xi_k(col("cp_x"), col("cp_y"));
+  const Vec2 p(col("x_offset"), col("y_offset"));  // the pivot commanded for this tick, {A}
+  const Vec2 xi_end0 = p + (xi_k - p) * std::exp(w * (t_end - col("t")));
+  const double gain = (std::exp(w * pulse_s) - 1.0) / (pulse_s * m * w * w);  // Δξ per N·s
+  const Vec2 u_A = Rotate(-col("foot_yaw_W"), Vec2(std::cos(theta_rad), std::sin(theta_rad)));
+  const Side support = col("lambda") > 0 ? Side::kRight : Side::kLeft;
+  // The exchange that began the step the push ends in.
+  double t_ex = t_exchange;
+  const std::size_t c_step = tr.Column("step_count");
+  for (std::size_t r = 1; r <= k; ++r)
+    if (tr.rows[r][c_step] != tr.rows[r - 1][c_step] && tr.rows[r][0] > t_exchange + 0.5 * dt) t_ex = tr.rows[r][0];
+  const BoxCaptureLimits limits = BoxCaptureLimits::FromSpec(spec);
+  auto margin = [&](double J) {
+    return BoxCaptureMargin(limits, support, n_steps, t_end - t_ex, xi_end0 + gain * J * u_A, w);
+  };
+  if (margin(0.0) < 0.0) return 0.0;
+  if (margin(max_Ns) >= 0.0) return max_Ns;
+  double lo = 0.0, hi = max_Ns;
+  for (int it = 0; it < 60; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (margin(mid) >= 0.0 ? lo : hi) = mid;
+  }
+  return lo;
+}
+
+}  // namespace
+
+Campaign EnvelopeCampaign(const Campaign& c, const EnvelopeOptions& o, std::size_t* push_fault) {
+  if (o.directions < 1) Bad("--directions", "expected at least 1, got " + std::to_string(o.directions));
+  if (o.phases < 1) Bad("--phases", "expected at least 1, got " + std::to_string(o.phases));
+  if (!(o.resolution_Ns > 0.0) || !std::isfinite(o.resolution_Ns)) Bad("--resolution", "expected an impulse > 0 N·s");
+  if (!(o.max_impulse_Ns >= 0.0) || !std::isfinite(o.max_impulse_Ns))
+    Bad("--max-impulse", "expected an impulse > 0 N·s (or 0 for the default)");
+  const std::size_t f0 = FirstPush(c);
+  const FaultSpec& push = c.faults[f0];
+  double pulse = 0.0;
+  if (o.duration_s) {
+    if (!(*o.duration_s > 0.0) || !std::isfinite(*o.duration_s)) Bad("--duration", "expected a pulse length > 0 s");
+    pulse = *o.duration_s;
+  } else if (push.duration_s.Min() == push.duration_s.Max()) {
+    pulse = push.duration_s.Min();
+  } else {
+    Bad("--duration", "the campaign's push duration (faults[" + std::to_string(f0) +
+                          "].duration_s) is not fixed: give the pulse length with --duration");
+  }
+  const double max_J = o.max_impulse_Ns > 0.0 ? o.max_impulse_Ns : c.robot.spec.mass_kg * 1.0;
+  if (o.max_impulse_Ns > 0.0 && o.max_impulse_Ns <= o.resolution_Ns)
+    Bad("--max-impulse", "expected more than the resolution (" + Num(o.resolution_Ns) + " N·s)");
+  Campaign d = c;
+  FaultSpec& f = d.faults[f0];
+  f.force_N = Vec3Distribution{};
+  f.magnitude_N.reset();
+  f.elevation_deg.reset();
+  Distribution imp;
+  imp.kind = "uniform";
+  imp.a = 0.0;
+  imp.b = max_J;
+  f.impulse_Ns = imp;
+  Distribution dir;
+  dir.kind = "uniform";
+  dir.a = 0.0;
+  dir.b = 360.0;
+  f.direction_deg = dir;
+  f.duration_s = Distribution::Fixed(pulse);
+  f.probability = 1.0;
+  if (push_fault) *push_fault = f0;
+  // Through the loader once more: the derived campaign is checked as any campaign is.
+  return LoadResolvedCampaign(ResolvedJson(d), "envelope campaign derived from '" + c.name + "'");
+}
+
+nlohmann::json EnvelopeResult::ToJson() const {
+  nlohmann::json cells_j = nlohmann::json::array();
+  auto fin = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  for (const EnvelopeCell& c : cells) {
+    nlohmann::json ev = nlohmann::json::array();
+    for (const auto& e : c.evaluations) ev.push_back({e.impulse_Ns, e.survived, e.row});
+    cells_j.push_back({{"direction_deg", c.direction_deg},
+                       {"phase", c.phase},
+                       {"impulse_max_Ns", c.impulse_max_Ns},
+                       {"impulse_fail_Ns", fin(c.impulse_fail_Ns)},
+                       {"monotone", c.monotone},
+                       {"episodes", c.evaluations.size()},
+                       {"predicted_Ns", fin(c.predicted_Ns)},
+                       {"evaluations", ev}});
+  }
+  return {{"directions", options.directions},
+          {"phases", options.phases},
+          {"resolution_Ns", options.resolution_Ns},
+          {"max_impulse_Ns", max_impulse_Ns},
+          {"duration_s", duration_s},
+          {"episodes", episodes},
+          {"wall_time_s", wall_time_s},
+          {"evaluation_columns", {"impulse_Ns", "survived", "row"}},
+          {"cells", cells_j}};
+}
+
+EnvelopeResult RunEnvelope(const Campaign& c, const EnvelopeOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  std::size_t f0 = 0;
+  const Campaign d = EnvelopeCampaign(c, options, &f0);
+  if (options.out_dir.empty()) Bad("--out", "expected an output folder");
+  EnvelopeResult res;
+  res.options = options;
+  res.duration_s = d.faults[f0].duration_s.Min();
+  res.max_impulse_Ns = d.faults[f0].impulse_Ns->Max();
+  std::filesystem::create_directories(options.out_dir);
+  res.db_path = (std::filesystem::path(options.out_dir) / "results.db").string();
+  res.csv_path = (std::filesystem::path(options.out_dir) / "envelope.csv").string();
+  res.json_path = (std::filesystem::path(options.out_dir) / "envelope.json").string();
+
+  SessionOptions so;
+  so.threads = options.threads;
+  so.db_path = res.db_path;
+  so.kind = "envelope";
+  Session session(d, so);
+  const std::string profile = d.faults[f0].profile;
+  const double T = d.robot.spec.gait.step_time_s;
+
+  auto scenario_for = [&](double theta_deg, double phase, double J) {
+    Scenario s = session.EmptyScenario();
+    PushOccurrence o;
+    const double peak = PeakForForImpulse(J, res.duration_s, profile);
+    o.values.force_W = PolarForce(peak, theta_deg * M_PI / 180.0, 0.0);
+    o.values.duration_s = res.duration_s;
+    o.values.profile = profile;
+    o.start.kind = PushStart::Kind::kPhase;
+    o.start.phase = phase;
+    s.faults[f0].pushes = {o};
+    return s;
+  };
+
+  // The unpushed walk (a zero impulse at phase 0): it must stand, and it locates the exchange
+  // the trigger fires at.
+  Trace ref_trace;
+  EpisodeRequest ref;
+  ref.scenario = scenario_for(0.0, 0.0, 0.0);
+  ref.origin = {{"kind", "envelope"}, {"reference", true}};
+  EpisodeRunner runner(d);
+  const EpisodeResult ref_result = runner.Run(ref, &ref_trace);
+  session.Run({*ref.scenario}, {ref.origin});
+  if (ref_result.fell || ref_result.status != "ok")
+    throw RuntimeFailure("envelope: the unpushed walk of campaign '" + c.name + "' does not stand (" +
+                         (ref_result.fell ? "falls at " + Num(*ref_result.t_fall_s) + " s" : ref_result.status) +
+                         "): there is no envelope to search");
+  const auto& pushes = ref_result.params["pushes"];
+  if (pushes.empty())
+    throw InputError("envelope: faults[" + std::to_string(f0) + "]'s trigger never fires within the episode of campaign '" +
+                     c.name + "'");
+  const double t_exchange = pushes[0]["t_s"].get<double>() - pushes[0]["phase"].get<double>() * T;
+
+  int n_steps = 8;
+  for (const Requirement& r : d.requirements.set.requirements)
+    if (r.monitor == "capture_point_bounded") n_steps = r.capture_steps;
+  const bool predict = d.plant == "lipm";
+
+  const int nd = options.directions, np = options.phases;
+  res.cells.resize(static_cast<std::size_t>(nd * np));
+  for (int j = 0; j < np; ++j)
+    for (int i = 0; i < nd; ++i) {
+      EnvelopeCell& cell = res.cells[static_cast<std::size_t>(j * nd + i)];
+      cell.direction_deg = 360.0 * i / nd;
+      cell.phase = static_cast<double>(j) / np;
+      if (predict)
+        cell.predicted_Ns = PredictCell(d, ref_trace, t_exchange, cell.phase, cell.direction_deg * M_PI / 180.0,
+                                        res.duration_s, res.max_impulse_Ns, n_steps);
+    }
+
+  // One chain per phase over the directions; every chain contributes one episode per batch.
+  struct Chain {
+    int phase;
+    int dir{0};
+    std::optional<CellSearch> search;
+  };
+  std::vector<Chain> chains;
+  for (int j = 0; j < np; ++j) {
+    Chain ch{j, 0, std::nullopt};
+    const EnvelopeCell& first = res.cells[static_cast<std::size_t>(j * nd)];
+    const bool warm = std::isfinite(first.predicted_Ns);
+    ch.search.emplace(warm ? first.predicted_Ns : 0.5 * res.max_impulse_Ns, res.max_impulse_Ns, options.resolution_Ns, warm);
+    chains.push_back(std::move(ch));
+  }
+  const std::int64_t total_cells = nd * np;
+  std::int64_t cells_done = 0;
+  Progress progress(total_cells, 0, options.progress, stderr, isatty(STDERR_FILENO) != 0, "envelope: cells ");
+  for (;;) {
+    std::vector<Scenario> batch;
+    std::vector<nlohmann::json> origins;
+    std::vector<std::size_t> who;
+    for (std::size_t k = 0; k < chains.size(); ++k) {
+      Chain& ch = chains[k];
+      if (!ch.search) continue;
+      const EnvelopeCell& cell = res.cells[static_cast<std::size_t>(ch.phase * nd + ch.dir)];
+      const double J = ch.search->next();
+      batch.push_back(scenario_for(cell.direction_deg, cell.phase, J));
+      origins.push_back({{"kind", "envelope"},
+                         {"direction_deg", cell.direction_deg},
+                         {"phase", cell.phase},
+                         {"impulse_Ns", J},
+                         {"cell", ch.phase * nd + ch.dir}});
+      who.push_back(k);
+    }
+    if (batch.empty()) break;
+    const std::vector<EpisodeResult> results = session.Run(batch, origins);
+    for (std::size_t b = 0; b < results.size(); ++b) {
+      Chain& ch = chains[who[b]];
+      const bool survived = !results[b].fell && results[b].status == "ok";
+      ch.search->Record(origins[b]["impulse_Ns"].get<double>(), survived, results[b].index);
+      if (!ch.search->done()) continue;
+      EnvelopeCell& cell = res.cells[static_cast<std::size_t>(ch.phase * nd + ch.dir)];
+      ch.search->Fill(&cell);
+      ++cells_done;
+      if (++ch.dir >= nd) {
+        ch.search.reset();
+        continue;
+      }
+      // Warm start from the neighbouring direction's boundary.
+      const double guess = std::isfinite(cell.impulse_fail_Ns) ? cell.impulse_max_Ns : res.max_impulse_Ns;
+      ch.search.emplace(guess, res.max_impulse_Ns, options.resolution_Ns, true);
+    }
+    progress.Update(cells_done, 0);
+  }
+  res.episodes = session.store()->Count();
+  res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  {
+    const std::string part = res.csv_path + ".part";
+    std::ofstream csv(part);
+    csv << "direction_deg,phase,impulse_max_Ns,impulse_fail_Ns,episodes,monotone\n";
+    for (const EnvelopeCell& cell : res.cells)
+      csv << Num(cell.direction_deg) << ',' << Num(cell.phase) << ',' << Num(cell.impulse_max_Ns) << ','
+          << Num(cell.impulse_fail_Ns) << ',' << cell.evaluations.size() << ',' << (cell.monotone ? "true" : "false")
+          << '\n';
+    csv.close();
+    if (!csv) throw RuntimeFailure(part + ": write failed");
+    std::filesystem::rename(part, res.csv_path);
+  }
+  const nlohmann::json j = res.ToJson();
+  {
+    const std::string part = res.json_path + ".part";
+    std::ofstream out(part);
+    out << j.dump(1) << '\n';
+    out.close();
+    if (!out) throw RuntimeFailure(part + ": write failed");
+    std::filesystem::rename(part, res.json_path);
+  }
+  ResultStore* store = session.mutable_store();
+  store->SetInfo("envelope", j);
+  store->MarkComplete();
+  return res;
+}
+
+}  // namespace gaitproof
