@@ -10,7 +10,6 @@
 #include <unistd.h>
 
 #include "engine/episode.h"
-#include "engine/runner.h"
 #include "gaitproof/gaitproof.h"
 #include "monitors/capture_region.h"
 #include "store/store.h"
@@ -22,13 +21,13 @@ namespace gaitproof {
 // One cell's search.
 
 CellSearch::CellSearch(double guess_Ns, double max_Ns, double resolution_Ns, bool warm)
-    : max_(max_Ns), res_(resolution_Ns), step_(warm ? 4.0 * resolution_Ns : 0.25 * max_Ns) {
+    : max_(max_Ns), res_(resolution_Ns), step_(warm ? 3.0 * resolution_Ns : 0.25 * max_Ns) {
   next_ = std::clamp(guess_Ns, resolution_Ns, max_Ns);
 }
 
 void CellSearch::AfterBracket() {
   if (f_ - s_ <= res_) {
-    // Converged: probe once above the smallest fall for a survived harder push.
+    // Converged: probe once, at 1.5 times the smallest fall, for a survived harder push.
     const double p = std::min(max_, 1.5 * f_);
     if (!std::isfinite(f_) || p <= f_ + res_) {
       done_ = true;
@@ -307,10 +306,11 @@ EnvelopeResult RunEnvelope(const Campaign& c, const EnvelopeOptions& options) {
     int phase;
     int dir{0};
     std::optional<CellSearch> search;
+    std::vector<double> found;  // boundaries of the cells done, in direction order
   };
   std::vector<Chain> chains;
   for (int j = 0; j < np; ++j) {
-    Chain ch{j, 0, std::nullopt};
+    Chain ch{j, 0, std::nullopt, {}};
     const EnvelopeCell& first = res.cells[static_cast<std::size_t>(j * nd)];
     const bool warm = std::isfinite(first.predicted_Ns);
     ch.search.emplace(warm ? first.predicted_Ns : 0.5 * res.max_impulse_Ns, res.max_impulse_Ns, options.resolution_Ns, warm);
@@ -318,7 +318,18 @@ EnvelopeResult RunEnvelope(const Campaign& c, const EnvelopeOptions& options) {
   }
   const std::int64_t total_cells = nd * np;
   std::int64_t cells_done = 0;
-  Progress progress(total_cells, 0, options.progress, stderr, isatty(STDERR_FILENO) != 0, "envelope: cells ");
+  const bool tty = isatty(STDERR_FILENO) != 0;
+  std::int64_t last_decile = 0;
+  auto progress = [&] {
+    if (!options.progress) return;
+    const std::int64_t decile = total_cells > 0 ? cells_done * 10 / total_cells : 10;
+    if (!tty && decile <= last_decile) return;
+    last_decile = decile;
+    std::fprintf(stderr, tty ? "\renvelope: %lld/%lld cells, %lld episodes   " : "envelope: %lld/%lld cells, %lld episodes\n",
+                 static_cast<long long>(cells_done), static_cast<long long>(total_cells),
+                 static_cast<long long>(session.store()->Count()));
+    std::fflush(stderr);
+  };
   for (;;) {
     std::vector<Scenario> batch;
     std::vector<nlohmann::json> origins;
@@ -346,16 +357,20 @@ EnvelopeResult RunEnvelope(const Campaign& c, const EnvelopeOptions& options) {
       EnvelopeCell& cell = res.cells[static_cast<std::size_t>(ch.phase * nd + ch.dir)];
       ch.search->Fill(&cell);
       ++cells_done;
+      ch.found.push_back(std::isfinite(cell.impulse_fail_Ns) ? 0.5 * (cell.impulse_max_Ns + cell.impulse_fail_Ns)
+                                                             : res.max_impulse_Ns);
       if (++ch.dir >= nd) {
         ch.search.reset();
         continue;
       }
-      // Warm start from the neighbouring direction's boundary.
-      const double guess = std::isfinite(cell.impulse_fail_Ns) ? cell.impulse_max_Ns : res.max_impulse_Ns;
+      // Warm start: the boundary extrapolated linearly from the two previous directions.
+      const std::size_t n = ch.found.size();
+      const double guess = n >= 2 ? 2.0 * ch.found[n - 1] - ch.found[n - 2] : ch.found[n - 1];
       ch.search.emplace(guess, res.max_impulse_Ns, options.resolution_Ns, true);
     }
-    progress.Update(cells_done, 0);
+    progress();
   }
+  if (options.progress && tty) std::fputc('\n', stderr);
   res.episodes = session.store()->Count();
   res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 

@@ -9,12 +9,13 @@
 /// world-frame azimuth (0° = +x, the walking direction; 90° = +y, left). Survival: no fall for
 /// the rest of the episode (a solver failure or timeout counts as not survived).
 ///
-/// Search, per cell: start at a guess (the neighbouring direction's result, or the LIPM
-/// capture-region prediction, or half the maximum), bracket with steps growing from
-/// 4·resolution, bisect to the resolution, then probe once at 1.5× the smallest fall. A
-/// survived probe (a harder push survived where a softer one fell) flags the cell non-monotone
-/// and searches above it for the next fall; the reported impulse_max is always the largest
-/// impulse survived below the smallest one that fell. Cells of one phase form a chain over the
+/// Search, per cell: start at a guess (the boundary extrapolated linearly from the two
+/// previous directions, or the LIPM capture-region prediction for the first direction, or half
+/// the maximum), bracket with steps doubling from 3·resolution, bisect to the resolution, then
+/// probe once at 1.5× the smallest fall. A survived probe (a harder push survived where a softer one
+/// fell) flags the cell non-monotone and searches above it for the next fall (up to three more
+/// episodes); the reported impulse_max is always the largest impulse survived below the
+/// smallest one that fell. Cells of one phase form a chain over the
 /// directions (each warm-started from the previous); the chains of all phases run as one batch
 /// per step on the episode pool.
 ///
