@@ -202,7 +202,7 @@ std::string MarginHistogram(const CampaignAnalysis& a, std::size_t j) {
   if (r.worst_episode)
     cap << "; the worst margin " << FormatG(r.worst_margin, 4) << " " << Esc(unit) << " is episode "
         << *r.worst_episode << " at t = " << FormatG(r.t_worst_s, 4) << " s";
-  cap << ". Margins stay in the requirement's own unit (monitors.md §4: no mixing of scales).";
+  cap << ". Margins stay in the requirement's own unit (docs/monitors.md §4: no mixing of scales).";
   return Figure(p.Render(), cap.str());
 }
 

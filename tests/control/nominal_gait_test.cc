@@ -9,7 +9,7 @@ using namespace gaitproof;
 using namespace gaitproof::control;
 using namespace gaitproof::control::testing;
 
-TEST_CASE("Derived GTX-III gait constants match controller.md section 10", "[nominal]") {
+TEST_CASE("Derived GTX-III gait constants match docs/controller.md §10", "[nominal]") {
   const GaitParameters g = DeriveGait(DefaultSpec());
   CHECK(g.C == Approx(6.190340257).margin(1e-9));
   CHECK(g.tau0 == Approx(0.4).margin(1e-12));

@@ -9,7 +9,7 @@ namespace {
 std::string SpecPath() { return std::string(GAITPROOF_SOURCE_DIR) + "/spec/robots/gtx3.yaml"; }
 }  // namespace
 
-TEST_CASE("GTX-III spec loads and derives the controller.md section 10 constants") {
+TEST_CASE("GTX-III spec loads and derives the docs/controller.md §10 constants") {
   const RobotSpec spec = LoadRobotSpec(SpecPath());
   const GaitParameters g = DeriveGait(spec);
   CHECK(g.C == Approx(6.190340257).epsilon(1e-9));

@@ -35,7 +35,7 @@ TEST_CASE("Nominal ICP grows as xi(0) e^{w0 t} (trace |xi| column)") {
   CHECK(NominalTruth(0.8).CapturePointW().x() == Approx(0.0504).margin(1e-4));
 }
 
-TEST_CASE("Nominal-gait margin trace (monitors.md 2.3 table, every column)") {
+TEST_CASE("Nominal-gait margin trace (docs/monitors.md §2.3 table, every column)") {
   const RobotSpec spec;
   const CapturePointBoundedMonitor monitor(CaptureRequirement(), spec);
   const BoxCaptureLimits& lim = monitor.limits();
@@ -74,7 +74,7 @@ TEST_CASE("Nominal-gait margin trace (monitors.md 2.3 table, every column)") {
   }
 }
 
-TEST_CASE("0-step margin against the full sole turns negative at t = 0.653 s (monitors.md 2.4)") {
+TEST_CASE("0-step margin against the full sole turns negative at t = 0.653 s (docs/monitors.md §2.4)") {
   const CapturePointBoundedMonitor monitor(CaptureRequirement(), RobotSpec{});
   CHECK(monitor.ZeroStepMargin(NominalTruth(0.0)) > 0.0);
   CHECK(monitor.ZeroStepMargin(NominalTruth(0.652)) > 0.0);

@@ -19,7 +19,7 @@ double D(int n, double r, double dt_first, double dt_s = kDts) {
 }
 }  // namespace
 
-TEST_CASE("Isotropic d_N, fixed delay, GTX-III (monitors.md 2.1 first table)") {
+TEST_CASE("Isotropic d_N, fixed delay, GTX-III (docs/monitors.md §2.1 first table)") {
   struct Row {
     double r, d0, d1, d2, d3, dinf;
   };
@@ -41,7 +41,7 @@ TEST_CASE("Isotropic d_N, fixed delay, GTX-III (monitors.md 2.1 first table)") {
   CHECK(b / (1 - b) == Approx(0.0917834).margin(1e-7));
 }
 
-TEST_CASE("Isotropic d_N sensitivity to the step time (monitors.md 2.1 second table)") {
+TEST_CASE("Isotropic d_N sensitivity to the step time (docs/monitors.md §2.1 second table)") {
   const double rows[][4] = {{0.1, 0.079616, 0.114409, 0.155002},
                             {0.2, 0.049793, 0.059881, 0.064001},
                             {0.3, 0.033735, 0.036660, 0.037201},
@@ -54,7 +54,7 @@ TEST_CASE("Isotropic d_N sensitivity to the step time (monitors.md 2.1 second ta
   }
 }
 
-TEST_CASE("Time-aware isotropic d_N(dt_1) (monitors.md 2.2 table)") {
+TEST_CASE("Time-aware isotropic d_N(dt_1) (docs/monitors.md §2.2 table)") {
   const double rows[][4] = {{0.0, 0.135000, 0.145088, 0.146014},
                             {0.1, 0.079616, 0.085048, 0.085546},
                             {0.2, 0.049793, 0.052718, 0.052987},
@@ -70,7 +70,7 @@ TEST_CASE("Time-aware isotropic d_N(dt_1) (monitors.md 2.2 table)") {
   CHECK(D(30, 0.015, 0.1) == Approx(D(kInfiniteSteps, 0.015, 0.1)).margin(1e-12));
 }
 
-TEST_CASE("Box capture intervals, GTX-III, right stance (monitors.md 2.3 table)") {
+TEST_CASE("Box capture intervals, GTX-III, right stance (docs/monitors.md §2.3 table)") {
   const BoxCaptureLimits lim = BoxCaptureLimits::FromSpec(RobotSpec{});
   CHECK(lim.min_step_time_s == 0.4);
   CHECK(lim.CopInscribedRadius() == Approx(0.015));

@@ -30,7 +30,7 @@ TEST_CASE("Sole corners are the GTX-III rectangle, CCW, rotated and translated")
   CHECK((r[2] - expected).norm() < 1e-12);
 }
 
-TEST_CASE("Signed distance, single support, ankle at origin (monitors.md 1.2 table)") {
+TEST_CASE("Signed distance, single support, ankle at origin (docs/monitors.md §1.2 table)") {
   const ConvexPolygon P = SingleSupport(Pose2{});
   REQUIRE(P.n == 4);
   CHECK(SignedDistance(P, Vec2(0.0, 0.0)) == Approx(0.040000000).margin(1e-9));
@@ -41,7 +41,7 @@ TEST_CASE("Signed distance, single support, ankle at origin (monitors.md 1.2 tab
   CHECK(SignedDistance(P, Vec2(0.0, 0.039)) == Approx(0.001000000).margin(1e-9));
 }
 
-TEST_CASE("Signed distance, single support, rotated foot (monitors.md 1.2 table)") {
+TEST_CASE("Signed distance, single support, rotated foot (docs/monitors.md §1.2 table)") {
   const ConvexPolygon P = SingleSupport(Pose2{Vec2(0.10, -0.05), 0.3});
   REQUIRE(P.n == 4);
   CHECK(SignedDistance(P, Vec2(0.10, -0.05)) == Approx(0.040000000).margin(1e-9));
@@ -50,7 +50,7 @@ TEST_CASE("Signed distance, single support, rotated foot (monitors.md 1.2 table)
   CHECK(SignedDistance(P, Vec2(0.10, 0.0)) == Approx(-0.007766824).margin(1e-9));
 }
 
-TEST_CASE("Double-support hull and its signed distances (monitors.md 1.2 table)") {
+TEST_CASE("Double-support hull and its signed distances (docs/monitors.md §1.2 table)") {
   const Pose2 right{Vec2(0.0, -0.05), 0.0}, left{Vec2(0.05, 0.05), 0.0};
   const ConvexPolygon P = SupportPolygon(kFoot, {right, left}, {true, true});
   REQUIRE(P.n == 6);

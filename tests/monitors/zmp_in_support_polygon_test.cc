@@ -37,7 +37,7 @@ TEST_CASE("ZMP at the ankle has margin r_in - safety margin, verdict fields are 
   CHECK(v.reason.find("safety_margin_m=0.005") != std::string::npos);
 }
 
-TEST_CASE("ZMP margins follow the monitors.md 1.2 table on the true (rotated) foot") {
+TEST_CASE("ZMP margins follow the docs/monitors.md §1.2 table on the true (rotated) foot") {
   ZmpInSupportPolygonMonitor m(ZmpRequirement(0.0), RobotSpec{});
   Truth tr = NominalTruth(0.0);
   tr.feet[0].pose = Pose2{Vec2(0.10, -0.05), 0.3};

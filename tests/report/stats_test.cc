@@ -29,7 +29,7 @@ struct FisherRow {
 };
 }  // namespace
 
-TEST_CASE("One-sided Clopper-Pearson upper bound matches every monitors.md 5.1 row") {
+TEST_CASE("One-sided Clopper-Pearson upper bound matches every docs/monitors.md §5.1 row") {
   const CpRow rows[] = {
       {0, 100, 0.05, 0.02951304961},  {0, 3000, 0.05, 0.000998079012},
       {0, 2995, 0.05, 0.0009997444209}, {1, 100, 0.05, 0.04655981145},
@@ -54,7 +54,7 @@ TEST_CASE("One-sided Clopper-Pearson upper bound matches every monitors.md 5.1 r
   CHECK(ClopperPearsonUpper(0, 0, 0.95) == 1.0);
 }
 
-TEST_CASE("Minimum episodes match every monitors.md 5.1 row, integer and Boost real") {
+TEST_CASE("Minimum episodes match every docs/monitors.md §5.1 row, integer and Boost real") {
   const TrialsRow rows[] = {
       {0, 1e-3, 0.05, 2995, 2994.234158}, {1, 1e-3, 0.05, 4742, 4741.992259},
       {2, 1e-3, 0.05, 6294, 6293.645336}, {3, 1e-3, 0.05, 7752, 7751.279259},
@@ -107,7 +107,7 @@ TEST_CASE("Two-sided Clopper-Pearson interval puts alpha/2 in each tail") {
   CHECK(none.hi == 1.0);
 }
 
-TEST_CASE("Fisher's exact test matches every monitors.md 5.2 row") {
+TEST_CASE("Fisher's exact test matches every docs/monitors.md §5.2 row") {
   const FisherRow rows[] = {
       {5, 100, 0, 100, 1164.0 / 39203.0, 1.0, 0.05938321047},
       {3, 1000, 0, 1000, 499.0 / 3998.0, 1.0, 0.2496248124},
