@@ -1,0 +1,396 @@
+#include "analysis/falsify.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+
+#include <pagmo/algorithm.hpp>
+#include <pagmo/algorithms/cmaes.hpp>
+#include <pagmo/population.hpp>
+#include <pagmo/problem.hpp>
+
+#include "engine/episode.h"
+#include "engine/faults.h"
+#include "gaitproof/gaitproof.h"
+#include "store/store.h"
+
+namespace gaitproof {
+
+namespace {
+
+[[noreturn]] void Bad(const std::string& option, const std::string& what) {
+  throw InputError("falsify: " + option + ": " + what);
+}
+
+// ---------------------------------------------------------------------------------------------
+// pagmo's side: a problem that records the candidates it is asked for, or serves their results.
+
+struct BatchState {
+  bool record{true};
+  std::vector<pagmo::vector_double> asked;
+  std::map<pagmo::vector_double, double> served;
+};
+
+struct BatchedProblem {
+  std::shared_ptr<BatchState> state;
+  std::size_t n{1};
+  pagmo::vector_double fitness(const pagmo::vector_double& x) const {
+    if (state->record) {
+      state->asked.push_back(x);
+      return {0.0};
+    }
+    const auto it = state->served.find(x);
+    if (it == state->served.end()) throw RuntimeFailure("falsify: CMA-ES asked for a candidate its recorded pass did not draw");
+    return {it->second};
+  }
+  std::pair<pagmo::vector_double, pagmo::vector_double> get_bounds() const {
+    return {pagmo::vector_double(n, 0.0), pagmo::vector_double(n, 1.0)};
+  }
+  std::string get_name() const { return "gaitproof batched scenario objective"; }
+};
+
+/// A Latin hypercube of `m` points in [0, 1]^n from the stream.
+std::vector<std::vector<double>> LatinHypercube(std::size_t n, std::size_t m, RandomStream& rng) {
+  std::vector<std::vector<double>> pts(m, std::vector<double>(n));
+  for (std::size_t d = 0; d < n; ++d) {
+    std::vector<std::size_t> perm(m);
+    for (std::size_t i = 0; i < m; ++i) perm[i] = i;
+    for (std::size_t i = m; i > 1; --i) std::swap(perm[i - 1], perm[rng.UniformIndex(i)]);
+    for (std::size_t i = 0; i < m; ++i) pts[i][d] = (static_cast<double>(perm[i]) + rng.Uniform01()) / static_cast<double>(m);
+  }
+  return pts;
+}
+
+double Snap(const ParameterRange& r, double u) {
+  const double v = r.lo + std::clamp(u, 0.0, 1.0) * (r.hi - r.lo);
+  if (r.choices.empty()) return v;
+  double best = r.choices.front();
+  for (double c : r.choices)
+    if (std::abs(c - v) < std::abs(best - v)) best = c;
+  return best;
+}
+
+double TotalImpulse(const Scenario& s) {
+  double J = 0.0;
+  for (const auto& f : s.faults)
+    for (const auto& p : f.pushes) J += PushImpulse(p.values);
+  return J;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+
+std::vector<SearchDimension> SearchDimensions(const Campaign& c, const std::vector<std::int64_t>& occurrences,
+                                              bool search_timing) {
+  const std::vector<FaultBox> box = SearchBox(c);
+  std::vector<SearchDimension> dims;
+  for (std::size_t i = 0; i < box.size(); ++i) {
+    const FaultBox& b = box[i];
+    auto searchable = [](const ParameterRange& r) {
+      return r.lo < r.hi && std::isfinite(r.lo) && std::isfinite(r.hi);
+    };
+    if (b.push) {
+      const std::int64_t k_max = i < occurrences.size() ? occurrences[i] : 0;
+      for (std::int64_t k = 0; k < k_max; ++k) {
+        for (std::size_t j = 0; j < b.ranges.size(); ++j)
+          if (searchable(b.ranges[j])) {
+            SearchDimension d{i, k, j, b.ranges[j]};
+            d.r.key = "faults[" + std::to_string(i) + "].pushes[" + std::to_string(k) + "]" +
+                      b.ranges[j].key.substr(b.ranges[j].key.find("].pushes[k]") + 11);
+            dims.push_back(std::move(d));
+          }
+        if (search_timing) {
+          ParameterRange ph;
+          ph.key = "faults[" + std::to_string(i) + "].pushes[" + std::to_string(k) + "].start.phase";
+          ph.lo = 0.0;
+          ph.hi = 0.999;
+          ph.unit = "1";
+          dims.push_back({i, k, b.ranges.size(), ph});
+        }
+      }
+    } else {
+      for (std::size_t j = 0; j < b.ranges.size(); ++j)
+        if (searchable(b.ranges[j])) dims.push_back({i, -1, j, b.ranges[j]});
+    }
+  }
+  if (dims.empty())
+    throw InputError("falsify: campaign '" + c.name +
+                     "' has no searchable parameter: every fault value is fixed (give a fault a distribution, or --search-timing)");
+  return dims;
+}
+
+Scenario ScenarioAt(const Campaign& c, const std::vector<SearchDimension>& dims,
+                    const std::vector<std::int64_t>& occurrences, const std::vector<double>& u, const NoiseKey& noise) {
+  const std::vector<FaultBox> box = SearchBox(c);
+  // Every value at its range's low end (a fixed value is its only value), then the searched ones.
+  std::vector<std::vector<std::vector<double>>> push_vals(box.size());
+  std::vector<std::vector<double>> phase(box.size());
+  Scenario s;
+  s.noise = noise;
+  s.faults.resize(box.size());
+  for (std::size_t i = 0; i < box.size(); ++i) {
+    s.faults[i].present = c.faults[i].probability > 0.0;
+    if (box[i].push) {
+      const std::int64_t K = i < occurrences.size() ? occurrences[i] : 0;
+      push_vals[i].assign(static_cast<std::size_t>(K), {});
+      phase[i].assign(static_cast<std::size_t>(K), -1.0);
+      for (auto& v : push_vals[i])
+        for (const auto& r : box[i].ranges) v.push_back(r.choices.empty() ? r.lo : r.choices.front());
+    } else if (s.faults[i].present) {
+      for (const auto& r : box[i].ranges) s.faults[i].value.push_back(r.choices.empty() ? (std::isfinite(r.lo) ? r.lo : 0.0) : r.choices.front());
+    }
+  }
+  for (std::size_t d = 0; d < dims.size(); ++d) {
+    const SearchDimension& dim = dims[d];
+    const double v = Snap(dim.r, u[d]);
+    if (dim.occurrence < 0) {
+      s.faults[dim.fault].value[dim.range] = v;
+    } else if (dim.range == box[dim.fault].ranges.size()) {
+      phase[dim.fault][static_cast<std::size_t>(dim.occurrence)] = v;
+    } else {
+      push_vals[dim.fault][static_cast<std::size_t>(dim.occurrence)][dim.range] = v;
+    }
+  }
+  for (std::size_t i = 0; i < box.size(); ++i) {
+    if (!box[i].push || !s.faults[i].present) continue;
+    const FaultSpec& f = c.faults[i];
+    for (std::size_t k = 0; k < push_vals[i].size(); ++k) {
+      const std::vector<double>& v = push_vals[i][k];
+      PushOccurrence o;
+      o.values.profile = f.profile;
+      o.values.duration_s = v.back();
+      if (box[i].push_form == "polar") {
+        const double m = v[0];
+        const double peak = f.impulse_Ns ? PeakForForImpulse(m, o.values.duration_s, f.profile) : m;
+        o.values.force_W = PolarForce(peak, v[1] * M_PI / 180.0, v[2] * M_PI / 180.0);
+      } else {
+        o.values.force_W = Vec3(v[0], v[1], v[2]);
+      }
+      if (phase[i][k] >= 0.0) {
+        o.start.kind = PushStart::Kind::kPhase;
+        o.start.phase = phase[i][k];
+      }
+      s.faults[i].pushes.push_back(o);
+    }
+  }
+  return s;
+}
+
+std::int64_t MinimiseBatched(std::size_t n, std::int64_t budget, const std::string& optimizer, std::uint64_t seed,
+                             const std::function<std::vector<double>(const std::vector<std::vector<double>>&)>& evaluate,
+                             const std::function<bool()>& stop) {
+  std::int64_t used = 0;
+  RandomStream rng(seed, 0, "falsify/" + optimizer);
+  if (optimizer == "random") {
+    const std::int64_t batch = 16;
+    while (used < budget && !stop()) {
+      const std::int64_t m = std::min(batch, budget - used);
+      std::vector<std::vector<double>> pts(static_cast<std::size_t>(m), std::vector<double>(n));
+      for (auto& p : pts)
+        for (auto& x : p) x = rng.Uniform01();
+      evaluate(pts);
+      used += m;
+    }
+    return used;
+  }
+  // CMA-ES: population 4 + 3 ln n (at least 5, pagmo's minimum), restarted from a fresh Latin
+  // hypercube whenever pagmo's own exit conditions end a run.
+  const auto lambda = static_cast<std::size_t>(std::max(5.0, 4.0 + std::floor(3.0 * std::log(static_cast<double>(n)))));
+  unsigned restart = 0;
+  while (used < budget && !stop()) {
+    auto state = std::make_shared<BatchState>();
+    pagmo::problem prob{BatchedProblem{state, n}};
+    const auto m = static_cast<std::size_t>(std::min<std::int64_t>(static_cast<std::int64_t>(lambda), budget - used));
+    const std::vector<std::vector<double>> init = LatinHypercube(n, m, rng);
+    const std::vector<double> f0 = evaluate(init);
+    used += static_cast<std::int64_t>(m);
+    if (m < lambda || stop()) break;
+    pagmo::population pop{prob, 0u, static_cast<unsigned>(seed + restart)};
+    for (std::size_t i = 0; i < m; ++i) pop.push_back(init[i], {f0[i]});
+    pagmo::algorithm algo{pagmo::cmaes(1u, -1, -1, -1, -1, 0.3, 1e-12, 1e-12, true, true,
+                                       static_cast<unsigned>(seed * 7919u + restart))};
+    for (;;) {
+      if (used >= budget || stop()) return used;
+      // The recorded pass on a copy: the generation's candidates, drawn as the real pass will.
+      state->record = true;
+      state->asked.clear();
+      {
+        pagmo::algorithm dry = algo;
+        dry.evolve(pop);
+      }
+      state->record = false;
+      if (state->asked.empty()) break;  // pagmo's exit conditions (flat population, tiny step): restart
+      std::vector<std::vector<double>> ask(state->asked.begin(), state->asked.end());
+      const auto room = static_cast<std::size_t>(budget - used);
+      if (ask.size() > room) ask.resize(room);
+      const std::vector<double> f = evaluate(ask);
+      used += static_cast<std::int64_t>(ask.size());
+      if (ask.size() < state->asked.size() || stop()) return used;
+      state->served.clear();
+      for (std::size_t i = 0; i < ask.size(); ++i) state->served[ask[i]] = f[i];
+      pop = algo.evolve(pop);
+    }
+    ++restart;
+  }
+  return used;
+}
+
+void CheckFalsifyOptions(const Campaign& c, const FalsifyOptions& o) {
+  bool known = false;
+  std::string ids;
+  for (const Requirement& r : c.requirements.set.requirements) {
+    known = known || r.id == o.requirement;
+    ids += (ids.empty() ? "" : ", ") + r.id;
+  }
+  if (!known) Bad("--requirement", "campaign '" + c.name + "' has no requirement '" + o.requirement + "' (it has: " + ids + ")");
+  if (o.budget < 1) Bad("--budget", "expected at least 1 episode, got " + std::to_string(o.budget));
+  if (o.optimizer != "cmaes" && o.optimizer != "random")
+    Bad("--optimizer", "expected cmaes or random, got '" + o.optimizer + "'");
+  // Searchable at all? (Occurrence counts are known only after a run; one occurrence per push
+  // fault is enough to tell.)
+  std::vector<std::int64_t> one(c.faults.size(), 1);
+  SearchDimensions(c, one, o.search_timing);
+}
+
+nlohmann::json FalsifyResult::ToJson(const FalsifyOptions& o) const {
+  auto fin = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  return {{"requirement", o.requirement},
+          {"optimizer", o.optimizer},
+          {"seed", o.seed},
+          {"budget", o.budget},
+          {"minimise_impulse", o.minimise_impulse},
+          {"search_timing", o.search_timing},
+          {"dimensions", dimensions},
+          {"episodes", episodes},
+          {"episodes_to_first_falsification", first_falsified >= 0 ? nlohmann::json(first_falsified) : nlohmann::json(nullptr)},
+          {"falsified", first_falsified >= 0},
+          {"best_robustness", fin(best_robustness)},
+          {"best_row", best_row},
+          {"best_scenario", ScenarioToJson(best_scenario)},
+          {"best_impulse_Ns", best_impulse_Ns},
+          {"smallest_impulse_row", smallest_impulse_row},
+          {"replay", best_row >= 0 ? nlohmann::json("gaitproof replay " + db_path + " --episode " + std::to_string(best_row) +
+                                                    " --trace falsifier.csv")
+                                   : nlohmann::json(nullptr)},
+          {"best_so_far", best_so_far},
+          {"wall_time_s", wall_time_s}};
+}
+
+FalsifyResult RunFalsify(const Campaign& c, const FalsifyOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  CheckFalsifyOptions(c, options);
+  if (options.out_dir.empty()) Bad("--out", "expected an output folder");
+  FalsifyResult res;
+  std::filesystem::create_directories(options.out_dir);
+  res.db_path = (std::filesystem::path(options.out_dir) / "results.db").string();
+  res.json_path = (std::filesystem::path(options.out_dir) / "falsify.json").string();
+
+  // How many occurrences each push fault's trigger fires in an unpushed walk.
+  std::vector<std::int64_t> occurrences(c.faults.size(), 0);
+  {
+    Scenario probe;
+    probe.noise = {c.seed, 0};
+    probe.faults.resize(c.faults.size());
+    const std::vector<FaultBox> box = SearchBox(c);
+    for (std::size_t i = 0; i < c.faults.size(); ++i) {
+      probe.faults[i].present = c.faults[i].probability > 0.0;
+      if (!probe.faults[i].present) continue;
+      if (box[i].push) {
+        PushOccurrence zero;
+        zero.values.duration_s = std::max(c.faults[i].duration_s.Min(), 1e-3);
+        zero.values.profile = c.faults[i].profile;
+        probe.faults[i].pushes.assign(4096, zero);
+      } else {
+        for (const auto& r : box[i].ranges) probe.faults[i].value.push_back(r.choices.empty() ? (std::isfinite(r.lo) ? r.lo : 0.0) : r.choices.front());
+      }
+    }
+    EpisodeRequest q;
+    q.scenario = probe;
+    const EpisodeResult r = EpisodeRunner(c).Run(q);
+    for (const auto& p : r.params["pushes"]) ++occurrences[p["fault"].get<std::size_t>()];
+  }
+  const std::vector<SearchDimension> dims = SearchDimensions(c, occurrences, options.search_timing);
+  res.dimensions = dims.size();
+
+  SessionOptions so;
+  so.threads = options.threads;
+  so.db_path = res.db_path;
+  so.kind = "falsify";
+  Session session(c, so);
+  const NoiseKey noise{c.seed, 0};
+  const bool tty = isatty(STDERR_FILENO) != 0;
+  double max_impulse = 0.0;  // the box's largest total impulse, for the impulse objective's scale
+  {
+    std::vector<double> hi(dims.size(), 1.0);
+    max_impulse = std::max(TotalImpulse(ScenarioAt(c, dims, occurrences, hi, noise)), 1e-9);
+  }
+  std::int64_t seq = 0;
+  auto evaluate = [&](const std::vector<std::vector<double>>& pts) {
+    std::vector<Scenario> scen;
+    std::vector<nlohmann::json> origins;
+    for (const auto& u : pts) {
+      scen.push_back(ScenarioAt(c, dims, occurrences, u, noise));
+      origins.push_back({{"kind", "falsify"}, {"optimizer", options.optimizer}, {"seed", options.seed}, {"evaluation", seq + static_cast<std::int64_t>(origins.size())}});
+    }
+    const std::vector<EpisodeResult> rs = session.Run(scen, origins);
+    std::vector<double> obj(rs.size());
+    for (std::size_t k = 0; k < rs.size(); ++k) {
+      ++seq;
+      const Verdict* v = FindVerdict(rs[k], options.requirement);
+      double rob = v && std::isfinite(v->worst_margin) ? v->worst_margin / v->char_scale : 10.0;
+      const bool falsified = v && !v->passed;
+      if (falsified) rob = std::min(rob, -1e-12);
+      const double J = TotalImpulse(scen[k]);
+      if (falsified && res.first_falsified < 0) res.first_falsified = seq;
+      if (rob < res.best_robustness) res.best_robustness = rob;
+      if (falsified && (res.smallest_impulse_row < 0 || J < res.best_impulse_Ns)) {
+        res.smallest_impulse_row = rs[k].index;
+        res.best_impulse_Ns = J;
+      }
+      const bool take = options.minimise_impulse ? (falsified && rs[k].index == res.smallest_impulse_row)
+                                                 : (rob <= res.best_robustness);
+      if (take || res.best_row < 0) {
+        res.best_row = rs[k].index;
+        res.best_scenario = scen[k];
+      }
+      res.best_so_far.push_back(res.best_robustness);
+      // The objective: robustness; after the first falsifier, in impulse mode, the impulse of a
+      // falsifier (scaled into [-1, 0)) ranks below every non-falsifying robustness (>= 0).
+      obj[k] = options.minimise_impulse && falsified ? J / max_impulse - 1.0 : rob;
+    }
+    if (options.progress && (tty || seq % 50 < static_cast<std::int64_t>(rs.size()))) {
+      std::fprintf(stderr, tty ? "\rfalsify: %lld/%lld episodes, best robustness %.4g%s   " : "falsify: %lld/%lld episodes, best robustness %.4g%s\n",
+                   static_cast<long long>(seq), static_cast<long long>(options.budget), res.best_robustness,
+                   res.first_falsified >= 0 ? " (falsified)" : "");
+      std::fflush(stderr);
+    }
+    return obj;
+  };
+  auto stop = [&] { return !options.minimise_impulse && res.first_falsified >= 0; };
+  res.episodes = MinimiseBatched(dims.size(), options.budget, options.optimizer, options.seed, evaluate, stop);
+  if (options.progress && tty) std::fputc('\n', stderr);
+  res.episodes = session.store()->Count();
+  res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const nlohmann::json j = res.ToJson(options);
+  const std::string part = res.json_path + ".part";
+  {
+    std::ofstream out(part);
+    out << j.dump(1) << '\n';
+    out.close();
+    if (!out) throw RuntimeFailure(part + ": write failed");
+  }
+  std::filesystem::rename(part, res.json_path);
+  session.mutable_store()->SetInfo("falsify", j);
+  session.mutable_store()->MarkComplete();
+  return res;
+}
+
+}  // namespace gaitproof
