@@ -80,7 +80,17 @@ std::int64_t ConfigNode::AsInt(const Range& range) const {
   try {
     v = node_.as<std::int64_t>();
   } catch (const YAML::Exception&) {
-    Fail("expected " + what + ", got " + ScalarText(node_));
+    // An integer written in exponent form ("1e12") is accepted when it is exactly integral and
+    // representable; "1.5", "1e300" and ".nan" are not.
+    double d = 0.0;
+    try {
+      d = node_.as<double>();
+    } catch (const YAML::Exception&) {
+      Fail("expected " + what + ", got " + ScalarText(node_));
+    }
+    if (!(std::isfinite(d) && d == std::trunc(d) && std::abs(d) < 9.2e18))
+      Fail("expected " + what + ", got " + ScalarText(node_));
+    v = static_cast<std::int64_t>(d);
   }
   if (!range.Contains(static_cast<double>(v))) Fail("expected " + what + ", got " + ScalarText(node_));
   return v;
@@ -95,8 +105,36 @@ bool ConfigNode::AsBool() const {
   }
 }
 
+namespace {
+/// True when `s` is well-formed UTF-8 (no overlong forms, no surrogates, at most U+10FFFF).
+bool IsUtf8(const std::string& s) {
+  const auto* p = reinterpret_cast<const unsigned char*>(s.data());
+  const std::size_t n = s.size();
+  for (std::size_t i = 0; i < n;) {
+    const unsigned c = p[i];
+    std::size_t len = 0;
+    unsigned min = 0, cp = 0;
+    if (c < 0x80) { ++i; continue; }
+    if ((c & 0xE0) == 0xC0) { len = 2; cp = c & 0x1F; min = 0x80; }
+    else if ((c & 0xF0) == 0xE0) { len = 3; cp = c & 0x0F; min = 0x800; }
+    else if ((c & 0xF8) == 0xF0) { len = 4; cp = c & 0x07; min = 0x10000; }
+    else return false;
+    if (i + len > n) return false;
+    for (std::size_t k = 1; k < len; ++k) {
+      if ((p[i + k] & 0xC0) != 0x80) return false;
+      cp = (cp << 6) | (p[i + k] & 0x3F);
+    }
+    if (cp < min || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return false;
+    i += len;
+  }
+  return true;
+}
+}  // namespace
+
 std::string ConfigNode::AsString() const {
   if (!node_.IsScalar()) Fail("expected a string, got " + ScalarText(node_));
+  // Every string goes into the resolved JSON (manifest, config hash), which holds UTF-8 only.
+  if (!IsUtf8(node_.Scalar())) Fail("expected UTF-8 text, got a string with invalid UTF-8 bytes");
   return node_.Scalar();
 }
 
@@ -150,6 +188,9 @@ void YamlLoader::CheckNoUnknownKeys() const {
 }
 
 ConfigNode LoadYamlNode(const std::string& file) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec))
+    throw InputError(file + ": is a directory, expected a YAML file");
   std::ifstream in(file);
   if (!in) throw InputError(file + ": cannot open file (does it exist?)");
   std::stringstream ss;

@@ -19,6 +19,18 @@ void RobotSpec::Validate(const std::string& origin) const {
   const GaitParameters g = DeriveGait(*this);
   if (!(g.alpha < gait.beta_m)) fail("gait.beta_m", "must exceed α (step time too short)");
   if (!(gait.delta_m > gait.beta_m)) fail("gait.delta_m", "expected δ > β");
+  // The gait constants follow from C = sqrt(g / com_height_m) (or the given pendulum constant)
+  // through cosh(C·T/2) and sinh(C·T/2), which overflow past C·T/2 ≈ 710: a COM height of
+  // micrometres gives α = 0 and a nominal start that is not finite.
+  if (!(std::isfinite(g.C) && g.C > 0.0 && std::isfinite(std::cosh(g.C * g.tau0)) && g.alpha > 0.0 &&
+        std::isfinite(g.phi) && std::isfinite(g.vy_max))) {
+    std::ostringstream os;
+    os.precision(6);
+    os << "gives a degenerate LIPM gait (C = " << g.C << " 1/s, C·step_time_s/2 = " << g.C * g.tau0
+       << ", alpha = " << g.alpha << " m): expected a value for which cosh(C·step_time_s/2) is finite "
+       << "(C·step_time_s/2 below 700), C = sqrt(gravity_mps2 / com_height_m)";
+    fail(gait.pendulum_constant_radps > 0.0 ? "gait.pendulum_constant_radps" : "com_height_m", os.str());
+  }
   if (!(limits.step_width_m.lo > 0.0)) fail("limits.step_width_m", "expected a positive minimum width");
   if (!(limits.step_time_s.lo > 0.0)) fail("limits.step_time_s", "expected a positive minimum step time");
   if (!(limits.step_time_s.lo <= gait.step_time_s && gait.step_time_s <= limits.step_time_s.hi))

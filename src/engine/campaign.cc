@@ -4,8 +4,11 @@
 #include <cctype>
 #include <cmath>
 #include <set>
+#include <sstream>
 
+#include "control/controller.h"
 #include "engine/faults.h"
+#include "monitors/registry.h"
 #include "engine/plants.h"
 
 namespace gaitproof {
@@ -140,7 +143,11 @@ nlohmann::json VectorDistribution::ToJson() const {
 void RobotRef::Load(const ConfigNode& n) {
   if (n.IsScalar()) {
     const std::string path = ResolveRelative(n.file(), n.AsString());
-    spec = LoadRobotSpec(path);
+    try {
+      spec = LoadRobotSpec(path);
+    } catch (const InputError& e) {
+      n.Fail(std::string("in the file it names: ") + e.what());  // the campaign and the key, then the file's own error
+    }
     return;
   }
   RobotSpec s;
@@ -152,7 +159,11 @@ void RobotRef::Load(const ConfigNode& n) {
 void RequirementsRef::Load(const ConfigNode& n) {
   if (n.IsScalar()) {
     const std::string path = ResolveRelative(n.file(), n.AsString());
-    set = LoadRequirementSet(path);
+    try {
+      set = LoadRequirementSet(path);
+    } catch (const InputError& e) {
+      n.Fail(std::string("in the file it names: ") + e.what());  // the campaign and the key, then the file's own error
+    }
     return;
   }
   RequirementSet s;
@@ -197,6 +208,20 @@ void ValidateCampaign(const Campaign& c, const std::string& origin) {
       Fail(origin, key + ".vyaw_radps", "expected |vyaw| <= the robot's vyaw_max_radps " + std::to_string(gp.vyaw_max));
   }
   if (!(c.controller.period_s < c.duration_s)) Fail(origin, "controller.period_s", "expected less than duration_s");
+  // An episode runs llround(duration_s / period_s) control ticks. Past kMaxEpisodeTicks that
+  // count is a typo, not a campaign: the paper's 20 s episode has 2,500 ticks, 1e7 ticks is
+  // 22 simulated hours at 8 ms (minutes of wall time per LIPM episode, hours on the multibody
+  // plant), and a count near 2^63 overflows the tick loop (an episode of 0 steps recorded as a
+  // fall) while 1e-9 s periods would never end.
+  const double ticks = c.duration_s / c.controller.period_s;
+  if (!(ticks <= kMaxEpisodeTicks)) {
+    std::ostringstream os;
+    os.precision(6);
+    os << "expected duration_s / controller.period_s <= " << kMaxEpisodeTicks
+       << " control ticks per episode, got " << c.duration_s << " s / " << c.controller.period_s
+       << " s = " << ticks << " ticks (raise controller.period_s or lower duration_s)";
+    Fail(origin, "duration_s', 'controller.period_s", os.str());
+  }
 
   if (c.episode_timeout_s < 0) Fail(origin, "episode_timeout_s", "expected >= 0 (0: no budget)");
   // The plant itself: a model file or an option combination it refuses fails here, before any
@@ -208,6 +233,20 @@ void ValidateCampaign(const Campaign& c, const std::string& origin) {
     throw InputError(origin + ": plant '" + c.plant + "': " + e.what());
   }
   ValidateFaults(c, origin, *probe);
+  // The episode's start as the runner makes it (controller, monitors, nominal initial state),
+  // so that what an episode would refuse is refused here, with the campaign named.
+  try {
+    const std::unique_ptr<Controller> controller = MakeController(c.controller, c.robot.spec);
+    const std::vector<std::unique_ptr<Monitor>> monitors = MakeMonitors(c.requirements.set, c.robot.spec);
+    const InitialState init = controller->NominalStart(c.CommandAt(0.0));
+    if (!(std::isfinite(init.com_A.x()) && std::isfinite(init.com_A.y()) && std::isfinite(init.com_vel_A.x()) &&
+          std::isfinite(init.com_vel_A.y())))
+      Fail(origin, "robot", "the controller's nominal start from this robot spec and gait[0] is not finite");
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    if (what.rfind(origin, 0) == 0) throw;
+    throw InputError(origin + ": key 'robot': " + what);
+  }
 }
 
 }  // namespace

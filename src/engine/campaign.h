@@ -233,6 +233,10 @@ struct RequirementsRef {
   nlohmann::json ToJson() const { return gaitproof::ToJson(set); }
 };
 
+/// The most control ticks (duration_s / controller.period_s) an episode may have; a campaign
+/// beyond it is refused at load (see ValidateCampaign in campaign.cc for why 1e7).
+constexpr double kMaxEpisodeTicks = 1e7;
+
 struct Campaign {
   std::string name;
   std::string description;

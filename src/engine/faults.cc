@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 #include "core/fault_signal.h"
 #include "engine/plants.h"
@@ -132,6 +133,40 @@ void ValidateFaults(const Campaign& c, const std::string& origin, Plant& probe) 
         Fail(origin, key + ".direction_deg", "direction_deg needs magnitude_N or impulse_Ns");
       if (f.magnitude_N && f.magnitude_N->Min() < 0) Fail(origin, key + ".magnitude_N", "expected a magnitude >= 0");
       if (f.impulse_Ns && f.impulse_Ns->Min() < 0) Fail(origin, key + ".impulse_Ns", "expected an impulse >= 0");
+      // A push beyond kMaxPushBodyWeights body weights (20 m·g, 942 N on the 4.8 kg GTX-III) is
+      // a typo (a sign, a missing decimal point): a biped survives pushes of a fraction of its
+      // weight, and the paper's are 0.2 m·g. Refusing it keeps a campaign in which every episode
+      // falls for a trivial reason from passing as a robustness result.
+      const double limit = kMaxPushBodyWeights * c.robot.spec.mass_kg * c.robot.spec.gravity_mps2;
+      auto bound = [](const Distribution& d) {
+        // An untruncated normal: a draw beyond 6 std has probability 2e-9.
+        if (d.kind == "normal" && !(std::isfinite(d.lo) && std::isfinite(d.hi)))
+          return std::max(std::isfinite(d.lo) ? std::abs(d.lo) : std::abs(d.a) + 6.0 * d.b,
+                          std::isfinite(d.hi) ? std::abs(d.hi) : std::abs(d.a) + 6.0 * d.b);
+        return std::max(std::abs(d.Min()), std::abs(d.Max()));
+      };
+      auto refuse = [&](const std::string& k, double force, const std::string& what) {
+        std::ostringstream os;
+        os.precision(6);
+        os << "expected pushes of at most " << kMaxPushBodyWeights << " body weights (" << kMaxPushBodyWeights
+           << " x " << c.robot.spec.mass_kg << " kg x " << c.robot.spec.gravity_mps2 << " m/s^2 = " << limit
+           << " N), got " << what << " " << force << " N";
+        Fail(origin, k, os.str());
+      };
+      if (!polar) {
+        const double fx = bound(f.force_N.x), fy = bound(f.force_N.y), fz = bound(f.force_N.z);
+        for (const auto& [axis, v] : {std::make_pair("x", fx), std::make_pair("y", fy), std::make_pair("z", fz)})
+          if (!(v <= limit)) refuse(key + ".force_N." + axis, v, "a component bound of");
+        const double norm = std::sqrt(fx * fx + fy * fy + fz * fz);
+        if (!(norm <= limit)) refuse(key + ".force_N", norm, "a force of up to");
+      }
+      if (f.magnitude_N && !(bound(*f.magnitude_N) <= limit))
+        refuse(key + ".magnitude_N", bound(*f.magnitude_N), "a magnitude bound of");
+      if (f.impulse_Ns) {
+        const double peak = bound(*f.impulse_Ns) / f.duration_s.Min() *
+                            (f.profile == "half_sine" ? 1.5707963267948966 : 1.0);
+        if (!(peak <= limit)) refuse(key + ".impulse_Ns", peak, "an impulse over the shortest duration_s of");
+      }
       continue;
     }
     if (t.every != "none")

@@ -32,6 +32,10 @@ const std::vector<EngineChannel>& EngineChannels();
 /// The engine channel named `name`, or nullptr.
 const EngineChannel* FindEngineChannel(const std::string& name);
 
+/// The largest push a campaign may give, in body weights of its robot (|F| <= 20 m·g; see
+/// ValidateFaults in faults.cc).
+constexpr double kMaxPushBodyWeights = 20.0;
+
 /// Validates every fault of `c` (channel declared by the plant or the engine, type the channel
 /// takes, the type's parameters and nothing else, trigger form). Throws InputError naming
 /// `origin` and the key. Plant channels are probed with Plant::AddChannelFault on `probe`, a
