@@ -8,6 +8,10 @@
 #include <limits>
 #include <map>
 #include <sstream>
+#include <cstring>
+
+#include <sys/resource.h>
+#include <unistd.h>
 
 #include "core/error.h"
 
@@ -100,6 +104,36 @@ std::string Schema() {
 
 constexpr const char* kFormat = "gaitproof-results-1";
 
+/// A JSON column of a stored row; a damaged value is an InputError naming the database, the
+/// row and the column (never a bare JSON library message).
+nlohmann::json ParseColumn(const std::string& path, const std::string& text, const std::string& column,
+                           const std::string& row) {
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path + ": " + row + ": column " + column +
+                     " is not valid JSON (the database is damaged): " + e.what());
+  }
+}
+
+/// SQLite's message, with the operating system's error when there is one (e.g. "File too large").
+std::string SqliteError(sqlite3* db) {
+  std::string msg = sqlite3_errmsg(db);
+  const int sys = sqlite3_system_errno(db);
+  if (sys != 0) msg += std::string(" (") + std::strerror(sys) + ")";
+  const int code = sqlite3_extended_errcode(db);
+  if ((code & 0xff) == SQLITE_IOERR || (code & 0xff) == SQLITE_FULL) {
+    if (code == SQLITE_IOERR_WRITE || code == SQLITE_IOERR_FSYNC || code == SQLITE_IOERR_TRUNCATE)
+      msg += " while writing";
+    // A write refused by the file size limit (EFBIG: SIGXFSZ is ignored by the CLI) is named.
+    struct rlimit lim {};
+    if (getrlimit(RLIMIT_FSIZE, &lim) == 0 && lim.rlim_cur != RLIM_INFINITY)
+      msg += "; the process's file size limit (ulimit -f) is " + std::to_string(lim.rlim_cur) +
+             " bytes (File too large)";
+  }
+  return msg;
+}
+
 /// RAII prepared statement.
 class Stmt {
  public:
@@ -124,7 +158,7 @@ class Stmt {
     const int rc = sqlite3_step(s_);
     if (rc == SQLITE_ROW) return true;
     if (rc == SQLITE_DONE) return false;
-    throw RuntimeFailure(path + ": SQLite step failed: " + sqlite3_errmsg(db_));
+    throw RuntimeFailure(path + ": SQLite step failed: " + SqliteError(db_));
   }
   void Reset() {
     sqlite3_reset(s_);
@@ -146,8 +180,8 @@ class Stmt {
 void Exec(sqlite3* db, const char* sql, const std::string& path) {
   char* err = nullptr;
   if (sqlite3_exec(db, sql, nullptr, nullptr, &err) != SQLITE_OK) {
-    std::string msg = err ? err : "unknown error";
     sqlite3_free(err);
+    const std::string msg = SqliteError(db);
     throw RuntimeFailure(path + ": SQLite: " + msg);
   }
 }
@@ -193,11 +227,41 @@ void WriteInfo(sqlite3* db, const std::string& path, const std::string& key, con
   s.Step(path);
 }
 
-/// Writes the schema, the manifest and `info` into a fresh database at `part`, then renames it
-/// to `path`: a crash leaves either nothing at `path` or a database with its manifest.
+/// A temporary name beside `path`, unique to this process: two creators never share one, and
+/// what a killed creator left behind is never reused.
+std::string PartName(const std::string& path) { return path + ".part-" + std::to_string(getpid()); }
+
+/// Gives `from` the name `to` unless `to` exists (then InputError naming it; `from` is removed).
+/// A hard link is made and `from` unlinked: unlike rename, nothing at `to` is ever replaced.
+void PublishNoClobber(const std::string& from, const std::string& to) {
+  if (link(from.c_str(), to.c_str()) != 0) {
+    const int err = errno;
+    std::error_code ec;
+    if (err == EEXIST) {
+      std::filesystem::remove(from, ec);
+      throw InputError(to + ": results database already exists (created by another process meanwhile)");
+    }
+    if (err != EPERM && err != ENOTSUP && err != EXDEV) {
+      std::filesystem::remove(from, ec);
+      throw RuntimeFailure(to + ": cannot create: " + std::strerror(err));
+    }
+    // A filesystem without hard links: rename, after checking (the folder's lock, taken by the
+    // caller, keeps other writers out).
+    if (std::filesystem::exists(to)) {
+      std::filesystem::remove(from, ec);
+      throw InputError(to + ": results database already exists");
+    }
+    std::filesystem::rename(from, to);
+    return;
+  }
+  unlink(from.c_str());
+}
+
+/// Writes the schema, the manifest and `info` into a fresh database at `part`, then publishes it
+/// as `path`: a crash leaves either nothing at `path` or a database with its manifest.
 void CreateAtomically(const std::string& path, const std::string& part, const Manifest& m,
                       const nlohmann::json& info) {
-  std::filesystem::remove(part);  // left by a creation that was killed: it never held results
+  std::filesystem::remove(part);
   sqlite3* db = OpenOrThrow(part, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
   try {
     Exec(db, "BEGIN", part);
@@ -227,7 +291,7 @@ void CreateAtomically(const std::string& path, const std::string& part, const Ma
     throw;
   }
   sqlite3_close(db);
-  std::filesystem::rename(part, path);
+  PublishNoClobber(part, path);
 }
 
 }  // namespace
@@ -235,7 +299,7 @@ void CreateAtomically(const std::string& path, const std::string& part, const Ma
 std::unique_ptr<ResultStore> ResultStore::Create(const std::string& path, const Manifest& m,
                                                  const nlohmann::json& info) {
   if (std::filesystem::exists(path)) throw InputError(path + ": results database already exists");
-  CreateAtomically(path, path + ".part", m, info);
+  CreateAtomically(path, PartName(path), m, info);
   sqlite3* db = OpenOrThrow(path, SQLITE_OPEN_READWRITE);
   std::unique_ptr<ResultStore> store(new ResultStore(db, path, true));
   Exec(db, "PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL;", path);
@@ -244,6 +308,12 @@ std::unique_ptr<ResultStore> ResultStore::Create(const std::string& path, const 
 
 std::unique_ptr<ResultStore> ResultStore::Open(const std::string& path, bool read_only) {
   if (!std::filesystem::exists(path)) throw InputError(path + ": no such results database");
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError(path + ": is a directory, expected a results database (DIR/results.db)");
+  // A database to write is first checked read-only: a file that is not one is refused without
+  // being touched (opening it for writing would turn an empty file into a database).
+  if (!read_only) Open(path, true);
   sqlite3* db = nullptr;
   const int flags = read_only ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE;
   if (sqlite3_open_v2(path.c_str(), &db, flags, nullptr) != SQLITE_OK) {
@@ -339,10 +409,10 @@ Manifest ResultStore::ReadManifest() const {
   if (!s.Step(path_)) throw InputError(path_ + ": database has no manifest");
   Manifest m;
   m.campaign_name = s.Text(0);
-  m.config = nlohmann::json::parse(s.Text(1));
+  m.config = ParseColumn(path_, s.Text(1), "manifest.config_json", "manifest");
   m.config_hash = s.Text(2);
   m.code_version = s.Text(3);
-  m.provenance = nlohmann::json::parse(s.Text(4));
+  m.provenance = ParseColumn(path_, s.Text(4), "manifest.provenance_json", "manifest");
   m.episodes = s.Int(5);
   m.seed = static_cast<std::uint64_t>(s.Int(6));
   m.created_utc = s.Text(7);
@@ -400,7 +470,7 @@ std::optional<nlohmann::json> ResultStore::GetInfo(const std::string& key) const
   Stmt s(db_, "SELECT value_json FROM run_info WHERE key = ?", path_);
   s.Bind(1, key);
   if (!s.Step(path_)) return std::nullopt;
-  return nlohmann::json::parse(s.Text(0));
+  return ParseColumn(path_, s.Text(0), "run_info.value_json", "run_info key '" + key + "'");
 }
 
 namespace {
@@ -508,7 +578,7 @@ void ResultStore::Merge(const std::string& out_path, const std::vector<std::stri
                            {"created_utc", s.manifest.created_utc},
                            {"shard", s.shard ? *s.shard : nlohmann::json(nullptr)},
                            {"episodes", s.indices.size()}});
-  const std::string part = out_path + ".part";
+  const std::string part = PartName(out_path);
   CreateAtomically(part + ".db", part, first, {{"merged_from", merged_from}});
   // The merged database is filled under a temporary name and appears only when complete.
   const std::string tmp = part + ".db";
@@ -533,18 +603,19 @@ void ResultStore::Merge(const std::string& out_path, const std::vector<std::stri
     std::filesystem::remove(tmp);
     throw;
   }
-  std::filesystem::rename(tmp, out_path);
+  PublishNoClobber(tmp, out_path);
 }
 
 namespace {
 std::string SelectEpisodes() { return "SELECT " + Names(kEpisodeColumns) + " FROM episodes"; }
 std::string SelectVerdicts() { return "SELECT " + Names(kVerdictColumns) + " FROM verdicts"; }
 
-EpisodeResult ReadEpisodeRow(Stmt& s) {
+EpisodeResult ReadEpisodeRow(Stmt& s, const std::string& path) {
   EpisodeResult r;
   r.index = s.Int(0);
   r.seed = static_cast<std::uint64_t>(s.Int(1));
-  r.params = nlohmann::json::parse(s.Text(2));
+  const std::string row = "episode " + std::to_string(r.index);
+  r.params = ParseColumn(path, s.Text(2), "episodes.params_json", row);
   r.fell = s.Int(3) != 0;
   if (!s.IsNull(4)) r.t_fall_s = s.Real(4);
   r.fall_reason = s.Text(5);
@@ -552,7 +623,7 @@ EpisodeResult ReadEpisodeRow(Stmt& s) {
   r.steps = s.Int(7);
   r.sim_time_s = s.Real(8);
   r.terminated_early = s.Int(9) != 0;
-  r.figures = nlohmann::json::parse(s.Text(10));
+  r.figures = ParseColumn(path, s.Text(10), "episodes.figures_json", row);
   r.wall_time_s = s.Real(11);
   return r;
 }
@@ -579,7 +650,7 @@ EpisodeResult ResultStore::Read(std::int64_t index) const {
   Stmt s(db_, (SelectEpisodes() + " WHERE idx = ?").c_str(), path_);
   s.Bind(1, index);
   if (!s.Step(path_)) throw InputError(path_ + ": no episode with index " + std::to_string(index));
-  EpisodeResult r = ReadEpisodeRow(s);
+  EpisodeResult r = ReadEpisodeRow(s, path_);
   Stmt v(db_, (SelectVerdicts() + " WHERE idx = ? ORDER BY rowid").c_str(), path_);
   v.Bind(1, index);
   while (v.Step(path_)) r.verdicts.push_back(ReadVerdictRow(v));
@@ -597,12 +668,7 @@ void ResultStore::ReadScenario(EpisodeResult* r) const {
 }
 
 nlohmann::json ResultStore::ParseStored(const std::string& text, const char* column, std::int64_t index) const {
-  try {
-    return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(path_ + ": episode " + std::to_string(index) + ": column " + column +
-                     " is not valid JSON (the database is damaged): " + e.what());
-  }
+  return ParseColumn(path_, text, column, "episode " + std::to_string(index));
 }
 
 std::string ResultStore::Kind() const {
@@ -622,7 +688,7 @@ void ResultStore::ForEach(const std::function<void(const EpisodeResult&)>& fn, b
   Stmt v(db_, (SelectVerdicts() + " ORDER BY idx, rowid").c_str(), path_);
   bool have_v = v.Step(path_);
   while (e.Step(path_)) {
-    EpisodeResult r = ReadEpisodeRow(e);
+    EpisodeResult r = ReadEpisodeRow(e, path_);
     while (have_v && v.Int(0) < r.index) have_v = v.Step(path_);
     while (have_v && v.Int(0) == r.index) {
       r.verdicts.push_back(ReadVerdictRow(v));

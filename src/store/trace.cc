@@ -1,6 +1,8 @@
 #include "store/trace.h"
 
 #include <cstdio>
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -24,20 +26,32 @@ std::vector<double> Trace::Values(const std::string& name) const {
 }
 
 void Trace::WriteCsv(const std::string& path) const {
+  // Written beside `path` and renamed over it; on any failure the partial file is removed.
   const std::string tmp = path + ".partial";
-  {
-    std::FILE* f = std::fopen(tmp.c_str(), "w");
-    if (!f) throw RuntimeFailure(path + ": cannot write trace file");
-    for (std::size_t i = 0; i < columns.size(); ++i)
-      std::fprintf(f, "%s%s", i ? "," : "", columns[i].c_str());
+  auto fail = [&](int err) {
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    throw RuntimeFailure(path + ": cannot write trace file" + (err ? std::string(": ") + std::strerror(err) : ""));
+  };
+  std::FILE* f = std::fopen(tmp.c_str(), "w");
+  if (!f) fail(errno);
+  for (std::size_t i = 0; i < columns.size(); ++i)
+    std::fprintf(f, "%s%s", i ? "," : "", columns[i].c_str());
+  std::fputc('\n', f);
+  for (const auto& r : rows) {
+    for (std::size_t i = 0; i < r.size(); ++i) std::fprintf(f, "%s%.17g", i ? "," : "", r[i]);
     std::fputc('\n', f);
-    for (const auto& r : rows) {
-      for (std::size_t i = 0; i < r.size(); ++i) std::fprintf(f, "%s%.17g", i ? "," : "", r[i]);
-      std::fputc('\n', f);
-    }
-    if (std::fclose(f) != 0) throw RuntimeFailure(path + ": cannot write trace file");
   }
-  std::filesystem::rename(tmp, path);
+  const bool write_error = std::ferror(f) != 0;
+  const int write_errno = errno;
+  if (std::fclose(f) != 0 || write_error) fail(write_error ? write_errno : errno);
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    const std::string why = ec.message();
+    std::filesystem::remove(tmp, ec);
+    throw RuntimeFailure(path + ": cannot write trace file: " + why);
+  }
 }
 
 Trace Trace::ReadCsv(const std::string& path) {

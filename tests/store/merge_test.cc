@@ -1,6 +1,8 @@
 // Shard databases, merge and its refusals, run_info, totals, atomic creation.
 #include <catch2/catch.hpp>
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -143,10 +145,13 @@ TEST_CASE("Merge refuses a missing shard, a doubled shard and a foreign config h
 TEST_CASE("Creation is atomic and run_info round-trips") {
   const auto dir = Dir("create");
   const std::string path = (dir / "r.db").string();
-  // A creation killed half-way leaves only the .part file; the next creation replaces it.
-  { std::ofstream(path + ".part") << "half-written"; }
+  // A creation killed half-way leaves only its own .part-<pid> file, which no later creation
+  // shares; this one's temporary file is gone once the database exists.
+  { std::ofstream(path + ".part-1") << "half-written"; }
   auto s = ResultStore::Create(path, MakeManifest("h", 2), {{"shard", {{"k", 1}, {"n", 3}}}});
-  CHECK_FALSE(fs::exists(path + ".part"));
+  for (const auto& e : fs::directory_iterator(dir))
+    CHECK(e.path().filename().string().find(".part-" + std::to_string(getpid())) == std::string::npos);
+  CHECK(fs::exists(path + ".part-1"));
   CHECK((*s->GetInfo("shard"))["n"] == 3);
   CHECK_FALSE(s->GetInfo("absent"));
   s->SetInfo("shard", {{"k", 2}, {"n", 3}});
