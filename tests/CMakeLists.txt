@@ -48,12 +48,17 @@ if(TARGET push_probe AND TARGET gaitproof)
 endif()
 if(TARGET gaitproof)
   # Command-line tests run the real binary (exit codes, files written or not).
-  gaitproof_add_tests(tests_cli cli gaitproof_core)
+  gaitproof_add_tests(tests_cli cli gaitproof_store)
   add_dependencies(tests_cli gaitproof)
   target_compile_definitions(tests_cli PRIVATE GAITPROOF_EXE="$<TARGET_FILE:gaitproof>")
   if(TARGET gaitproof_plant_gtx3)
     target_compile_definitions(tests_cli PRIVATE GAITPROOF_TEST_GTX3=1)
   endif()
+  add_test(NAME "cli: two runs into one folder, 20 times: exactly one proceeds, the other exits 2"
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/concurrent_runs.sh $<TARGET_FILE:gaitproof>
+                   ${PROJECT_SOURCE_DIR} 20 5)
+  set_tests_properties("cli: two runs into one folder, 20 times: exactly one proceeds, the other exits 2"
+                       PROPERTIES LABELS "cli" TIMEOUT 300)
   if(TARGET gaitproof_report)
     add_test(NAME "cli: smoke run against its committed baseline, report renders in a browser"
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/baseline_gate.sh $<TARGET_FILE:gaitproof>

@@ -14,6 +14,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -22,6 +23,7 @@
 #include "engine/episode.h"
 #include "engine/faults.h"
 #include "engine/runner.h"
+#include "store/folder_lock.h"
 #include "store/store.h"
 #ifdef GAITPROOF_HAVE_REPORT
 #include "report/commands.h"
@@ -223,6 +225,12 @@ int CmdRun(const RunArgs& a) {
   const std::string shard_db =
       (fs::path(out_dir) / ("shard-" + std::to_string(shard.k) + "-of-" + std::to_string(shard.n) + ".db")).string();
   const std::string my_db = shard.n > 1 ? shard_db : db;
+  {
+    std::error_code ec;
+    const fs::file_status st = fs::status(out_dir, ec);
+    if (fs::exists(st) && !fs::is_directory(st))
+      throw gp::InputError("--out " + out_dir + ": exists and is not a folder (expected an output folder)");
+  }
   if (world == 1 && !a.resume && fs::exists(my_db))
     throw gp::InputError(my_db + ": a results database already exists; choose another --out, remove it, or continue it with --resume");
 
@@ -234,13 +242,49 @@ int CmdRun(const RunArgs& a) {
   opt.extra_provenance = CliProvenance();
 
   if (world == 1) {
-    fs::create_directories(out_dir);
+    // One writer per database: the folder's lock is taken before anything is written in it and
+    // held until the run ends. A refused run removes what it created (its lock file, and the
+    // folder when it made it).
+    bool made_folder = false;
+    {
+      std::error_code ec;
+      made_folder = fs::create_directories(out_dir, ec);
+      if (ec) throw gp::InputError("--out " + out_dir + ": cannot create the output folder: " + ec.message());
+    }
+    auto undo_folder = [&] {
+      std::error_code ec;
+      if (made_folder) fs::remove(out_dir, ec);  // only when empty
+    };
+    std::optional<gp::FolderLock> lock;
+    bool db_existed = false;
+    try {
+      lock.emplace(gp::FolderLock::Acquire(my_db));
+      if (!a.resume && fs::exists(my_db))
+        throw gp::InputError(my_db + ": a results database already exists; choose another --out, remove it, or continue it with --resume");
+      db_existed = fs::exists(my_db);
+    } catch (...) {
+      if (lock) lock->ReleaseAndRemove();
+      undo_folder();
+      throw;
+    }
     opt.db_path = my_db;
     opt.shard = shard;
     InstallStopHandlers();
     const LocalRun r = RunLocal(c, opt);
     if (!r.error.empty()) std::fprintf(stderr, "%s\n", r.error.c_str());
-    if (r.code != kExitOk && r.code != kExitInterrupted) return r.code;
+    if (r.code == kExitInput) {
+      if (!db_existed) {  // a database this run created and then refused to fill
+        std::error_code ec;
+        for (const char* suffix : {"", "-wal", "-shm", "-journal"}) fs::remove(my_db + suffix, ec);
+      }
+      lock->ReleaseAndRemove();
+      undo_folder();
+      return r.code;
+    }
+    if (r.code != kExitOk && r.code != kExitInterrupted) {
+      lock->ReleaseAndRemove();  // what was committed stays; --resume continues it
+      return r.code;
+    }
     auto store = gp::ResultStore::Open(my_db, true);
     PrintSummary(c.name + (shard.n > 1 ? " shard " + a.shard : std::string()), my_db, store->Totals(), r.summary.wall_time_s);
     store.reset();
@@ -248,10 +292,12 @@ int CmdRun(const RunArgs& a) {
       std::fprintf(stderr, "interrupted: %lld of %lld episodes stored in %s; continue with:\n  %s\n",
                    static_cast<long long>(r.summary.episodes), static_cast<long long>(r.summary.expected),
                    my_db.c_str(), ResumeCommand(a, out_dir).c_str());
+      lock->ReleaseAndRemove();
       return kExitInterrupted;
     }
     WarnIneffective(r.summary.fault_coverage);
     if (shard.n == 1) FinishOutputs(db, out_dir);
+    lock->ReleaseAndRemove();
     return kExitOk;
   }
 
@@ -425,6 +471,13 @@ int CmdValidate(const std::string& campaign_file) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // A file size limit (ulimit -f) makes a write fail with EFBIG, reported with the file's name
+  // and exit 3, instead of killing the process silently; what was committed stays.
+  signal(SIGXFSZ, SIG_IGN);
+  // An empty value is a mistake, never "the default" or "0".
+  const CLI::Validator non_empty(
+      [](std::string& v) { return v.empty() ? std::string("expected a value, got an empty string") : std::string(); },
+      "NON-EMPTY", "non-empty");
   CLI::App app{"gaitproof: closed-loop verification of biped walking controllers"};
   app.require_subcommand(1);
   int exit_code = kExitOk;
@@ -445,12 +498,12 @@ int main(int argc, char** argv) {
       "split the campaign the same way and rank 0 merges into OUT/results.db.\n"
       "A fault that never took effect in any episode prints a WARNING line (exit code unchanged)\n"
       "and is listed in the database's run_info 'fault_coverage' entry, key 'ineffective'.");
-  run->add_option("campaign", ra.campaign_file, "campaign file (YAML)")->required();
-  run->add_option("--out", ra.out_dir, "output folder (default reports/out/<campaign name>/)");
+  run->add_option("campaign", ra.campaign_file, "campaign file (YAML)")->required()->check(non_empty);
+  run->add_option("--out", ra.out_dir, "output folder (default reports/out/<campaign name>/)")->check(non_empty);
   run->add_option("--threads", ra.threads, "worker threads (default: all cores, shared among MPI ranks)")->check(CLI::Range(1, 1024));
   run->add_option("--episodes", ra.episodes, "override the campaign's episode count")->check(CLI::Range(std::int64_t{1}, std::int64_t{1000000000000}));
   run->add_option("--seed", ra.seed, "override the campaign's seed")->check(CLI::Range(std::int64_t{0}, std::int64_t{9007199254740992}));
-  run->add_option("--shard", ra.shard, "run only shard K of N (K/N, 0 <= K < N, strided: i mod N == K)");
+  run->add_option("--shard", ra.shard, "run only shard K of N (K/N, 0 <= K < N, strided: i mod N == K)")->check(non_empty);
   run->add_flag("--resume", ra.resume, "continue the run stored in --out (start it if absent)");
   run->add_flag("--quiet", ra.quiet, "no progress output");
   run->callback([&] { exit_code = CmdRun(ra); });
@@ -467,8 +520,8 @@ int main(int argc, char** argv) {
 
   auto* replay = app.add_subcommand("replay", "re-run one episode alone, check it reproduces its row, write its trace");
   replay->add_option("db", db_path, "results database")->required();
-  replay->add_option("--episode", episode, "episode index (a sampled index, or the row of a chosen episode)")->required();
-  replay->add_option("--trace", trace_file, "trace CSV to write (one row per control tick)");
+  replay->add_option("--episode", episode, "episode index (a sampled index, or the row of a chosen episode)")->required()->check(non_empty);
+  replay->add_option("--trace", trace_file, "trace CSV to write (one row per control tick)")->check(non_empty);
   replay->callback([&] { exit_code = CmdReplay(db_path, episode, trace_file); });
 
   auto* exp = app.add_subcommand("export", "one JSON object per episode on stdout, ordered by index");
