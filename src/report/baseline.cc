@@ -201,17 +201,32 @@ RunSide LoadBaselineJson(const std::string& file) {
   const std::int64_t n = rd.Count(ep, "episodes.", "n");
   const auto& runs = rd.Get(ep, "episodes.", "indices");
   if (!runs.is_array()) rd.Fail("episodes.indices", "a list of [first, last] runs");
+  // The runs are checked against the episode count before any is expanded: a hand-edited
+  // [[0, 9e15]] is refused, not allocated. A baseline with per-episode values bounds n by them.
+  const nlohmann::json all_reqs = Member(j, "requirements");
+  if (all_reqs.is_array())
+    for (std::size_t i = 0; i < all_reqs.size(); ++i)
+      for (const char* key : {"episode_worst_margin", "episode_violation_fraction"})
+        if (all_reqs[i].is_object() && all_reqs[i].contains(key) &&
+            (!all_reqs[i][key].is_array() || static_cast<std::int64_t>(all_reqs[i][key].size()) != n))
+          rd.Fail("requirements[" + std::to_string(i) + "]." + key,
+                  "a list of " + std::to_string(n) + " numbers or nulls (one per episode, episodes.n)");
+  std::int64_t total = 0, last = -1;
   for (const auto& run : runs) {
     if (!run.is_array() || run.size() != 2 || !run[0].is_number_integer() ||
         !run[1].is_number_integer() || run[0].get<std::int64_t>() < 0 ||
-        run[1].get<std::int64_t>() < run[0].get<std::int64_t>() ||
-        (!s.indices.empty() && run[0].get<std::int64_t>() <= s.indices.back()))
+        run[1].get<std::int64_t>() < run[0].get<std::int64_t>() || run[0].get<std::int64_t>() <= last)
       rd.Fail("episodes.indices", "ascending, disjoint [first, last] runs of indices");
-    for (std::int64_t i = run[0].get<std::int64_t>(); i <= run[1].get<std::int64_t>(); ++i)
-      s.indices.push_back(i);
+    last = run[1].get<std::int64_t>();
+    const std::int64_t len = last - run[0].get<std::int64_t>() + 1;  // no overflow: 0 <= first <= last
+    if (len <= 0 || len > n - total)
+      rd.Fail("episodes.indices", "runs holding " + std::to_string(n) + " indices in all (episodes.n), got more");
+    total += len;
   }
-  if (static_cast<std::int64_t>(s.indices.size()) != n)
-    rd.Fail("episodes.indices", std::to_string(n) + " indices (episodes.n)");
+  if (total != n) rd.Fail("episodes.indices", std::to_string(n) + " indices (episodes.n), got " + std::to_string(total));
+  s.indices.reserve(static_cast<std::size_t>(n));
+  for (const auto& run : runs)
+    for (std::int64_t i = run[0].get<std::int64_t>(); i <= run[1].get<std::int64_t>(); ++i) s.indices.push_back(i);
   s.falls = rd.Count(ep, "episodes.", "falls");
   s.survived = rd.Count(ep, "episodes.", "survived");
 

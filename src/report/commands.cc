@@ -17,6 +17,8 @@ void RegisterReportCommands(CLI::App& app, const ReportHooks& hooks, int& exit_c
   rep->add_option("--out", report->out_dir, "output folder (default: the database's folder)");
   rep->add_option("--baseline", report->baseline_file,
                   "also write a baseline JSON for `compare` (commit it under reports/baselines/)");
+  rep->add_flag("--allow-incomplete", report->allow_incomplete,
+               "report on a database that a run is still writing, or (with --baseline) an incomplete one");
   rep->callback([report, hooks, &exit_code] {
     TraceProvider provider;
     if (hooks.replay_trace) {
@@ -47,6 +49,8 @@ void RegisterReportCommands(CLI::App& app, const ReportHooks& hooks, int& exit_c
       ->check(CLI::Range(1e-12, 0.999999))
       ->capture_default_str();
   cmp->add_option("--out", compare->out_dir, "folder for compare.md and compare.html (default: the results' folder)");
+  cmp->add_flag("--allow-incomplete", compare->allow_incomplete,
+               "compare incomplete databases (killed, interrupted, still being written), saying so");
   cmp->callback([compare, &exit_code] { exit_code = RunCompare(*compare, std::cout); });
 }
 

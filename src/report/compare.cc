@@ -1,5 +1,7 @@
 #include "report/compare.h"
 
+#include "report/completeness.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -21,6 +23,9 @@ constexpr const char* kProtocolKeys =
     "limits) and the requirement ids, monitors and monitor parameters";
 
 bool IsSqliteFile(const std::string& file) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec))
+    throw InputError(file + ": is a directory, expected a baseline (a results database or a baseline JSON)");
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(file + ": cannot open the baseline (expected a results database or a baseline JSON)");
   char head[16] = {};
@@ -353,6 +358,9 @@ std::string CompareHtml(const Comparison& c) {
 
 int RunCompare(const CompareOptions& options, std::ostream& out) {
   namespace fs = std::filesystem;
+  const CompletenessPolicy policy{true, options.allow_incomplete, "compare"};
+  if (IsSqliteFile(options.baseline)) CheckCompleteness(options.baseline, policy, out);
+  CheckCompleteness(options.results_db, policy, out);
   const RunSide baseline = LoadBaseline(options.baseline);
   const CampaignAnalysis tonight = AnalyzeDatabase(options.results_db);
   const Comparison c = Compare(baseline, tonight, options.alpha);

@@ -78,6 +78,8 @@ struct CompareOptions {
   std::string results_db;
   double alpha{0.05};
   std::string out_dir;  ///< empty: the folder of results_db
+  /// Compare incomplete databases (killed, interrupted or still being written) all the same.
+  bool allow_incomplete{false};
 };
 
 /// Runs the command: writes compare.md and compare.html, prints the Markdown (lists shortened)

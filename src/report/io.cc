@@ -40,6 +40,8 @@ void WriteFileAtomically(const std::string& path, const std::string& content) {
 }
 
 std::string ReadWholeFile(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path + ": is a directory, expected a file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open the file");
   std::ostringstream ss;

@@ -1,5 +1,7 @@
 #include "report/report.h"
 
+#include "report/completeness.h"
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -573,6 +575,12 @@ std::string ReportHtml(const CampaignAnalysis& a, const WorstTrace& worst) {
 
 void RunReport(const ReportOptions& options, const TraceProvider& trace_provider, std::ostream& out) {
   namespace fs = std::filesystem;
+  // A run still writing the database is refused (its report would be of part of it and be
+  // overwritten by the run's own summary); with a baseline, so is an incomplete run.
+  CheckCompleteness(options.db_path,
+                    {!options.baseline_file.empty(), options.allow_incomplete,
+                     options.baseline_file.empty() ? "report" : "report --baseline"},
+                    out);
   const CampaignAnalysis a = AnalyzeDatabase(options.db_path);
   std::string dir = options.out_dir;
   if (dir.empty()) {

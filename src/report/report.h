@@ -39,6 +39,8 @@ struct ReportOptions {
   std::string db_path;
   std::string out_dir;        ///< empty: the database's folder
   std::string baseline_file;  ///< empty: no baseline (report/baseline.h, BaselineJson)
+  /// Report on a database that a run is still writing, or (with a baseline) an incomplete one.
+  bool allow_incomplete{false};
 };
 
 /// Runs the command: writes the files (each atomically), lists them on `out`.
