@@ -32,7 +32,7 @@ TEST_CASE("gaitproof envelope refuses bad options with exit 2 naming the option,
   CHECK_FALSE(std::filesystem::exists(dir / "o2"));
 }
 
-TEST_CASE("gaitproof envelope writes the cells, the database and the figures; an episode replays") {
+TEST_CASE("gaitproof envelope writes the cells, the database and the figures, and an episode replays") {
   const auto dir = Scratch("gaitproof_cli_envelope", "small");
   const auto out = dir / "env";
   const auto r = Run("envelope " + Smoke() + " --out " + out.string() +
