@@ -5,13 +5,6 @@
 
 namespace gaitproof::gtx3 {
 
-void LipmAdvance(double omega, double h, double z, double* x, double* v) {
-  const double ch = std::cosh(omega * h), sh = std::sinh(omega * h);
-  const double dx = *x - z;
-  *x = z + dx * ch + (*v / omega) * sh;
-  *v = dx * omega * sh + *v * ch;
-}
-
 void Quintic::Plan(double p, double v, double a, double target, double tau) {
   const double D = target - p;
   c[0] = p;

@@ -9,6 +9,7 @@
 ///     the whole-body COM of the robot's model is at (r, z_walk);
 ///   * two analytic leg IKs.
 /// All poses are in the support frame {A} (support ankle projection at the origin, yaw 0).
+#include "core/lipm.h"
 #include "core/robot_spec.h"
 #include "core/seam.h"
 #include "plants/gtx3/kinematics.h"
@@ -92,6 +93,11 @@ class PatternGenerator {
 };
 
 /// LIPM closed form over h seconds about pivot z (per axis): (x, v) ← Φ(h)(x − z, v) + (z, 0).
-void LipmAdvance(double omega, double h, double z, double* x, double* v);
+/// Eq. S2 itself is lipm::Propagate (src/core/lipm.h), shared with the controller and the LIPM plant.
+inline void LipmAdvance(double omega, double h, double z, double* x, double* v) {
+  const lipm::AxisState s = lipm::Propagate({*x, *v}, z, omega, h);
+  *x = s.x;
+  *v = s.v;
+}
 
 }  // namespace gaitproof::gtx3

@@ -34,7 +34,7 @@ double LeadingExchangeDistance(const GaitParameters& g, double vy_mps) {
   return g.beta + (std::abs(vy_mps) / g.vy_max) * (g.delta - g.beta);
 }
 
-double HalfStepTime(const GaitParameters& g, double r_m) { return std::acosh(r_m / g.alpha) / g.C; }
+double HalfStepTime(const GaitParameters& g, double r_m) { return lipm::TimeFromApex(r_m, g.alpha, g.C); }
 
 bool IsLeadingStep(const VelocityCommand& v, Side support) {
   return v.vy_mps != 0.0 && Lambda(support) == Sign(v.vy_mps);

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "core/lipm.h"
+
 namespace gaitproof {
 
 void Interval::Load(const ConfigNode& n) {
@@ -49,7 +51,7 @@ GaitParameters DeriveGait(const RobotSpec& spec) {
   g.alpha = g.beta / std::cosh(g.C * g.tau0);
   g.vx_max = spec.gait.vx_max_mps;
   g.phi = g.C * g.tau0 * g.vx_max / std::sinh(g.C * g.tau0);
-  const double tau_delta = std::acosh(g.delta / g.alpha) / g.C;
+  const double tau_delta = lipm::TimeFromApex(g.delta, g.alpha, g.C);
   g.vy_max = (g.delta - g.beta) / (tau_delta + g.tau0);
   g.vyaw_max = spec.gait.vyaw_max_radps;
   g.gamma = spec.limits.step_yaw_max_rad;
