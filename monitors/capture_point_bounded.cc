@@ -1,4 +1,5 @@
 #include "monitors/capture_point_bounded.h"
+#include "monitors/registry.h"
 
 #include <cmath>
 #include <limits>
@@ -69,5 +70,7 @@ Verdict CapturePointBoundedMonitor::GetVerdict() const {
   tracker_.FillVerdict(&v);
   return v;
 }
+
+GAITPROOF_REGISTER_MONITOR(CapturePointBoundedMonitor, "capture_point_bounded");
 
 }  // namespace gaitproof

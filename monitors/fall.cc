@@ -1,4 +1,5 @@
 #include "monitors/fall.h"
+#include "monitors/registry.h"
 
 #include <algorithm>
 #include <cmath>
@@ -141,5 +142,7 @@ Verdict FallMonitor::GetVerdict() const {
   if (fallen()) v.passed = false;
   return v;
 }
+
+GAITPROOF_REGISTER_MONITOR(FallMonitor, "fall");
 
 }  // namespace gaitproof

@@ -1,44 +1,32 @@
 #include "monitors/registry.h"
 
-#include <array>
-
 #include "core/error.h"
-#include "monitors/capture_point_bounded.h"
-#include "monitors/fall.h"
-#include "monitors/solver_health.h"
-#include "monitors/zmp_in_support_polygon.h"
 
 namespace gaitproof {
 namespace {
 
-using Factory = std::unique_ptr<Monitor> (*)(const Requirement&, const RobotSpec&);
-
-template <class M>
-std::unique_ptr<Monitor> Make(const Requirement& r, const RobotSpec& s) {
-  return std::make_unique<M>(r, s);
+const MonitorRegistry& Registry() {
+  static const MonitorRegistry registry = [] {
+    MonitorRegistry r;
+    RegisterMonitorKinds(r);
+    return r;
+  }();
+  return registry;
 }
 
-struct Registration {
-  const char* kind;
-  Factory make;
-};
-
-constexpr std::array<Registration, 4> kRegistry{{
-    {"zmp_in_support_polygon", &Make<ZmpInSupportPolygonMonitor>},
-    {"capture_point_bounded", &Make<CapturePointBoundedMonitor>},
-    {"fall", &Make<FallMonitor>},
-    {"solver_health", &Make<SolverHealthMonitor>},
-}};
+std::string KindList() {
+  std::string known;
+  for (const auto& e : Registry().entries()) known += (known.empty() ? "" : ", ") + e.kind;
+  return known;
+}
 
 }  // namespace
 
 std::unique_ptr<Monitor> MakeMonitor(const Requirement& requirement, const RobotSpec& spec) {
-  for (const Registration& r : kRegistry)
-    if (requirement.monitor == r.kind) return r.make(requirement, spec);
-  std::string known;
-  for (const Registration& r : kRegistry) known += std::string(known.empty() ? "" : ", ") + r.kind;
+  for (const auto& e : Registry().entries())
+    if (requirement.monitor == e.kind) return e.make(requirement, spec);
   throw InputError("requirement '" + requirement.id + "': key 'monitor': unknown monitor kind '" +
-                   requirement.monitor + "', expected one of: " + known);
+                   requirement.monitor + "', expected one of: " + KindList());
 }
 
 std::vector<std::unique_ptr<Monitor>> MakeMonitors(const RequirementSet& set, const RobotSpec& spec) {
@@ -50,8 +38,21 @@ std::vector<std::unique_ptr<Monitor>> MakeMonitors(const RequirementSet& set, co
 
 std::vector<std::string> MonitorKinds() {
   std::vector<std::string> kinds;
-  for (const Registration& r : kRegistry) kinds.emplace_back(r.kind);
+  for (const auto& e : Registry().entries()) kinds.push_back(e.kind);
   return kinds;
+}
+
+void CheckMonitorKinds(const ConfigNode& set_node) {
+  const ConfigNode list = set_node.Child("requirements");
+  if (!list.IsSequence()) return;
+  for (std::size_t i = 0; i < list.node().size(); ++i) {
+    const ConfigNode kind = list.Element(i).Child("monitor");
+    if (!kind.IsScalar()) continue;
+    const std::string v = kind.AsString();
+    bool known = false;
+    for (const auto& e : Registry().entries()) known = known || e.kind == v;
+    if (!known) kind.Fail("expected one of: " + KindList() + "; got '" + v + "'");
+  }
 }
 
 }  // namespace gaitproof

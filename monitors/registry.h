@@ -1,16 +1,50 @@
 #pragma once
-/// The monitor registry: one registration line per monitor kind (registry.cc). The kind is
+/// The monitor registry, the one place that knows the monitor kinds. Each monitor file
+/// registers its kind with one line at namespace gaitproof scope:
+///   GAITPROOF_REGISTER_MONITOR(FallMonitor, "fall");
+/// (monitors/CMakeLists.txt generates the list that runs those registrations). The kind is
 /// Requirement::monitor; the requirement supplies the id and the monitor's parameters, the robot
 /// spec the foot, z0 and the step limits.
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "core/config.h"
 #include "core/monitor.h"
 #include "core/requirements.h"
 #include "core/robot_spec.h"
 
 namespace gaitproof {
+
+using MonitorFactory = std::unique_ptr<Monitor> (*)(const Requirement&, const RobotSpec&);
+
+template <class M>
+std::unique_ptr<Monitor> MakeMonitorOf(const Requirement& r, const RobotSpec& s) {
+  return std::make_unique<M>(r, s);
+}
+
+class MonitorRegistry {
+ public:
+  void Add(const char* kind, MonitorFactory make) { entries_.push_back({kind, make}); }
+  struct Entry {
+    std::string kind;
+    MonitorFactory make;
+  };
+  const std::vector<Entry>& entries() const { return entries_; }
+
+ private:
+  std::vector<Entry> entries_;
+};
+
+/// Generated (monitors/CMakeLists.txt): runs every GAITPROOF_REGISTER_MONITOR line.
+void RegisterMonitorKinds(MonitorRegistry& registry);
+
+/// Defines the registration function of monitor class `Class` under `kind` (see above).
+#define GAITPROOF_REGISTER_MONITOR(Class, kind)                                      \
+  void GaitproofRegisterMonitor_##Class(::gaitproof::MonitorRegistry& registry) {    \
+    registry.Add(kind, &::gaitproof::MakeMonitorOf<Class>);                          \
+  }                                                                                  \
+  static_assert(true, "")
 
 /// A new monitor for `requirement`. Throws InputError naming the requirement id for an unknown
 /// monitor kind.
@@ -21,5 +55,10 @@ std::vector<std::unique_ptr<Monitor>> MakeMonitors(const RequirementSet& set, co
 
 /// The registered monitor kinds, in registration order.
 std::vector<std::string> MonitorKinds();
+
+/// Checks every `requirements[i].monitor` of the requirement set read from `set_node` names a
+/// registered kind; throws InputError "<file>:<line>: key 'requirements[i].monitor': expected
+/// one of: ...; got '...'" otherwise. (Requirement loading in core takes any kind string.)
+void CheckMonitorKinds(const ConfigNode& set_node);
 
 }  // namespace gaitproof

@@ -1,4 +1,5 @@
 #include "monitors/solver_health.h"
+#include "monitors/registry.h"
 
 #include <sstream>
 
@@ -32,5 +33,7 @@ Verdict SolverHealthMonitor::GetVerdict() const {
   if (failed()) v.passed = false;
   return v;
 }
+
+GAITPROOF_REGISTER_MONITOR(SolverHealthMonitor, "solver_health");
 
 }  // namespace gaitproof

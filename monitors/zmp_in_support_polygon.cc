@@ -1,4 +1,5 @@
 #include "monitors/zmp_in_support_polygon.h"
+#include "monitors/registry.h"
 
 #include <algorithm>
 #include <limits>
@@ -41,5 +42,7 @@ Verdict ZmpInSupportPolygonMonitor::GetVerdict() const {
   tracker_.FillVerdict(&v);
   return v;
 }
+
+GAITPROOF_REGISTER_MONITOR(ZmpInSupportPolygonMonitor, "zmp_in_support_polygon");
 
 }  // namespace gaitproof

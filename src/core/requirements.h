@@ -11,7 +11,7 @@ namespace gaitproof {
 
 struct Requirement {
   std::string id;                       ///< e.g. "ZMP-01"
-  std::string monitor;                  ///< monitor kind, e.g. "zmp_in_support_polygon"
+  std::string monitor;                  ///< monitor kind (the monitor registry's, monitors/registry.h)
   double safety_margin_m{0.0};          ///< δ_safe subtracted from a distance margin
   double max_failure_probability{0.01}; ///< bound `certify` checks the Clopper-Pearson bound against
   std::string description;
@@ -28,8 +28,7 @@ struct Requirement {
   template <class A>
   void Visit(A& a) {
     a.Required("id", id);
-    a.Choice("monitor", monitor,
-             {"zmp_in_support_polygon", "capture_point_bounded", "fall", "solver_health"}, true);
+    a.Required("monitor", monitor);  // a registered kind: monitors/registry.h CheckMonitorKinds
     a.Field("safety_margin_m", safety_margin_m, Range::NonNegative());
     a.Field("max_failure_probability", max_failure_probability, Range::Closed(0.0, 1.0));
     a.Field("description", description);

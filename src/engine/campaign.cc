@@ -7,6 +7,7 @@
 
 #include "engine/faults.h"
 #include "engine/plants.h"
+#include "monitors/registry.h"
 
 namespace gaitproof {
 
@@ -152,11 +153,17 @@ void RobotRef::Load(const ConfigNode& n) {
 void RequirementsRef::Load(const ConfigNode& n) {
   if (n.IsScalar()) {
     const std::string path = ResolveRelative(n.file(), n.AsString());
-    set = LoadRequirementSet(path);
+    const ConfigNode file = LoadYamlNode(path);
+    RequirementSet s;
+    LoadValue(file, s, Range::Any());
+    CheckMonitorKinds(file);  // the kinds the monitor registry knows
+    s.Validate(path);
+    set = s;
     return;
   }
   RequirementSet s;
   LoadValue(n, s, Range::Any());
+  CheckMonitorKinds(n);
   s.Validate(n.file() + " (key '" + n.path() + "')");
   set = s;
 }
