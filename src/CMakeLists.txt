@@ -1,7 +1,9 @@
 # src/: the core, the controller, the results store, reports, the episode and campaign engine,
 # the command line. Arrows point one way: control and store depend on core; report reads the
-# store; engine drives plants and monitors through their interfaces and writes the store; the
-# command line ties them together.
+# store (and asks the plant registry which config sections are whose); engine drives plants and
+# monitors through their interfaces and registries and writes the store; the command line ties
+# them together. Plants (plants/) and monitors (monitors/) depend on core only and register
+# themselves from their own folders.
 add_subdirectory(core)
 add_subdirectory(control)
 add_subdirectory(store)

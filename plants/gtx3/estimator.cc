@@ -26,7 +26,7 @@ void ImuModel::Measure(const ImuIdeal& ideal, const ImuCorruption& fault, ImuSam
   faulted->accel_mps2 = ideal.specific_force_mps2 + accel_bias_ + fault.accel_bias + fault.accel_noise_scale * sa * na;
 }
 
-Estimator::Estimator(const Kinematics& kin, const RobotSpec& spec)
+Estimator::Estimator(const Kinematics& kin, const Gtx3RobotSpec& spec)
     : kin_(kin), e_(spec.multibody.estimator), omega_(DeriveGait(spec).C),
       imu_dt_(1.0 / spec.multibody.imu.rate_hz), g_(spec.gravity_mps2) {}
 

@@ -12,6 +12,7 @@
 ///     separation lock (the support exchange is detected here, never read from truth).
 #include "core/random.h"
 #include "core/robot_spec.h"
+#include "plants/gtx3/multibody_spec.h"
 #include "core/seam.h"
 #include "plants/gtx3/kinematics.h"
 #include "plants/gtx3/multibody.h"
@@ -49,7 +50,7 @@ class ImuModel {
 
 class Estimator {
  public:
-  Estimator(const Kinematics& kin, const RobotSpec& spec);
+  Estimator(const Kinematics& kin, const Gtx3RobotSpec& spec);
 
   /// Starts with the attitude `R_WT` (its roll/pitch only are used), the support side and the
   /// measured joints; the COM state is initialised from the kinematics at velocity com_vel_A.

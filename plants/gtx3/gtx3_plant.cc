@@ -50,7 +50,7 @@ struct Issued {
 
 class Gtx3Plant final : public Plant {
  public:
-  Gtx3Plant(const RobotSpec& spec, const std::string& repo_root)
+  Gtx3Plant(const Gtx3RobotSpec& spec, const std::string& repo_root)
       : spec_(spec),
         kin_(LoadRobotModel(UrdfPath(repo_root, spec.multibody.urdf)), spec.multibody.names,
              spec.multibody.pattern.knee_min_rad),
@@ -448,7 +448,7 @@ class Gtx3Plant final : public Plant {
     truth_.non_foot_contact = non_foot;
   }
 
-  RobotSpec spec_;
+  Gtx3RobotSpec spec_;
   Kinematics kin_;
   Multibody mb_;
   PatternGenerator pg_;
@@ -487,7 +487,7 @@ class Gtx3Plant final : public Plant {
 }  // namespace
 }  // namespace gtx3
 
-std::unique_ptr<Plant> MakeGtx3Plant(const RobotSpec& spec, const std::string& repo_root) {
+std::unique_ptr<Plant> MakeGtx3Plant(const Gtx3RobotSpec& spec, const std::string& repo_root) {
   return std::make_unique<gtx3::Gtx3Plant>(spec, repo_root);
 }
 

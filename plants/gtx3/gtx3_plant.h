@@ -10,12 +10,13 @@
 
 #include "core/plant.h"
 #include "core/robot_spec.h"
+#include "plants/gtx3/multibody_spec.h"
 
 namespace gaitproof {
 
 /// Creates the plant for `spec` (spec.multibody holds its parameters; spec.multibody.urdf is
 /// relative to `repo_root`). Throws InputError for an unreadable or unsuitable URDF.
-std::unique_ptr<Plant> MakeGtx3Plant(const RobotSpec& spec, const std::string& repo_root);
+std::unique_ptr<Plant> MakeGtx3Plant(const Gtx3RobotSpec& spec, const std::string& repo_root);
 
 /// The robot-side software's internal state after the last tick, for diagnostics and the
 /// exploratory trace tool (plants/gtx3/tools). All planar quantities are in the plant's

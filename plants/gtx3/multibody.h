@@ -30,7 +30,7 @@
 #include <utility>
 #include <vector>
 
-#include "core/multibody_spec.h"
+#include "plants/gtx3/multibody_spec.h"
 #include "core/plant.h"
 #include "core/seam.h"
 #include "plants/gtx3/kinematics.h"

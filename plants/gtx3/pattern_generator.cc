@@ -35,7 +35,7 @@ double Quintic::Acc(double t) const {
   return 2 * c[2] + t * (6 * c[3] + t * (12 * c[4] + t * 20 * c[5]));
 }
 
-PatternGenerator::PatternGenerator(const Kinematics& kin, const RobotSpec& spec)
+PatternGenerator::PatternGenerator(const Kinematics& kin, const Gtx3RobotSpec& spec)
     : kin_(kin), p_(spec.multibody.pattern), servo_(spec.multibody.servo), foot_(spec.foot),
       omega_(DeriveGait(spec).C), mass_kg_(kin.model().TotalMass()), g_(spec.gravity_mps2) {}
 

@@ -11,6 +11,7 @@
 /// All poses are in the support frame {A} (support ankle projection at the origin, yaw 0).
 #include "core/lipm.h"
 #include "core/robot_spec.h"
+#include "plants/gtx3/multibody_spec.h"
 #include "core/seam.h"
 #include "plants/gtx3/kinematics.h"
 
@@ -30,7 +31,7 @@ struct Quintic {
 
 class PatternGenerator {
  public:
-  PatternGenerator(const Kinematics& kin, const RobotSpec& spec);
+  PatternGenerator(const Kinematics& kin, const Gtx3RobotSpec& spec);
 
   /// Starts in double support: support foot at the origin, the other foot flat at
   /// `swing_start_A` (yaw 0), COM reference (com_A, com_vel_A).

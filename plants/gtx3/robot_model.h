@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "core/multibody_spec.h"
+#include "plants/gtx3/multibody_spec.h"
 
 namespace gaitproof::gtx3 {
 

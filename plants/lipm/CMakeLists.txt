@@ -19,3 +19,4 @@ target_link_libraries(gaitproof_plant_lipm PUBLIC gaitproof_core
   SUNDIALS::sunnonlinsolnewton_static SUNDIALS::generic_static
   gaitproof_warnings)
 target_link_options(gaitproof_plant_lipm INTERFACE "LINKER:--exclude-libs,ALL")
+gaitproof_register_plant(RegisterLipmPlant gaitproof_plant_lipm)

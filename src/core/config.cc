@@ -168,6 +168,28 @@ ConfigNode ParseYamlText(const std::string& text, const std::string& origin) {
   }
 }
 
+nlohmann::json YamlToJson(const YAML::Node& n) {
+  if (!n.IsDefined() || n.IsNull()) return nullptr;
+  if (n.IsMap()) {
+    nlohmann::json j = nlohmann::json::object();
+    for (const auto& kv : n) j[kv.first.as<std::string>()] = YamlToJson(kv.second);
+    return j;
+  }
+  if (n.IsSequence()) {
+    nlohmann::json j = nlohmann::json::array();
+    for (const auto& e : n) j.push_back(YamlToJson(e));
+    return j;
+  }
+  const std::string& text = n.Scalar();
+  if (n.Tag() == "!") return text;  // quoted
+  if (text == "true" || text == "false") return text == "true";
+  std::int64_t i = 0;
+  if (YAML::convert<std::int64_t>::decode(n, i) && std::to_string(i) == text) return i;
+  double d = 0.0;
+  if (YAML::convert<double>::decode(n, d) && std::isfinite(d)) return d;
+  return text;
+}
+
 std::string CanonicalJson(const nlohmann::json& j) {
   // nlohmann::json objects are std::map-ordered (sorted keys); doubles print round-trip.
   return j.dump();

@@ -131,6 +131,9 @@ class YamlLoader {
 
   /// Fails on any key of the map not visited. Called by LoadValue after Visit.
   void CheckNoUnknownKeys() const;
+  /// Whether `key` was visited; MarkSeen accepts a key read by other means.
+  bool Seen(const std::string& key) const { return seen_.count(key) > 0; }
+  void MarkSeen(const std::string& key) { seen_.insert(key); }
   const ConfigNode& node() const { return node_; }
 
  private:
@@ -238,6 +241,10 @@ T LoadYamlFile(const std::string& file) {
   LoadValue(LoadYamlNode(file), value, Range::Any());
   return value;
 }
+
+/// JSON of a YAML node, scalars typed as YAML reads them: null, true/false, integers, finite
+/// numbers, otherwise strings (quoted scalars stay strings). For sections kept untyped.
+nlohmann::json YamlToJson(const YAML::Node& n);
 
 /// Canonical text of a JSON value (sorted keys, round-trip doubles) and its SHA-256 in hex.
 std::string CanonicalJson(const nlohmann::json& j);

@@ -14,6 +14,34 @@ void Interval::Load(const ConfigNode& n) {
   if (!(lo <= hi)) n.Fail("expected lo <= hi in [lo, hi]");
 }
 
+ConfigNode PlantSections::Get(const std::string& key) const {
+  const auto it = sections.find(key);
+  if (it != sections.end()) return it->second;
+  return ConfigNode(YAML::Node(YAML::NodeType::Undefined), "", key);
+}
+
+void RobotSpec::Load(const ConfigNode& n) {
+  if (!n.IsMap()) n.Fail("expected a map of keys");
+  YamlLoader loader(n);
+  Visit(loader);
+  plant_sections.sections.clear();
+  for (const auto& kv : n.node()) {
+    const std::string key = kv.first.as<std::string>();
+    if (loader.Seen(key) || !kv.second.IsMap()) continue;
+    plant_sections.sections.emplace(key, n.Child(key));
+    loader.MarkSeen(key);
+  }
+  loader.CheckNoUnknownKeys();
+}
+
+nlohmann::json RobotSpec::ToJson() const {
+  JsonWriter w;
+  const_cast<RobotSpec*>(this)->Visit(w);
+  nlohmann::json j = w.Take();
+  for (const auto& [key, node] : plant_sections.sections) j[key] = YamlToJson(node.node());
+  return j;
+}
+
 void RobotSpec::Validate(const std::string& origin) const {
   auto fail = [&](const std::string& key, const std::string& what) {
     throw InputError(origin + ": key '" + key + "': " + what);
@@ -31,14 +59,6 @@ void RobotSpec::Validate(const std::string& origin) const {
     fail("limits.zmp_x_m", "must lie inside the foot sole");
   if (-limits.zmp_y_m.lo > 0.5 * foot.width_m || limits.zmp_y_m.hi > 0.5 * foot.width_m)
     fail("limits.zmp_y_m", "must lie inside the foot sole");
-  const bool semi_implicit = multibody.integrator.method == "semi_implicit";
-  if (multibody.servo.armature_model == "joint_space" && !semi_implicit)
-    fail("multibody.servo.armature_model",
-         "joint_space needs multibody.integrator.method semi_implicit (Simbody's integrators have no "
-         "mass-matrix armature)");
-  if (multibody.servo.armature_model == "geared_rotor" && semi_implicit)
-    fail("multibody.integrator.method",
-         "semi_implicit handles no constraints: use multibody.servo.armature_model joint_space, not geared_rotor");
 }
 
 GaitParameters DeriveGait(const RobotSpec& spec) {

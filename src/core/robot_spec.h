@@ -2,11 +2,11 @@
 /// The robot spec (spec/robots/*.yaml): physical, gait and limit parameters shared by the
 /// controller, the plants and the monitors. Defaults are the GTX-III values of
 /// controller.md §10 and gtx3.md; nothing numeric is buried in code paths.
+#include <map>
 #include <string>
 #include <vector>
 
 #include "core/config.h"
-#include "core/multibody_spec.h"
 #include "core/types.h"
 
 namespace gaitproof {
@@ -87,6 +87,18 @@ struct LimitsSpec {
   }
 };
 
+/// Plant-specific sections of the robot spec (e.g. `multibody:`, read by plants/gtx3): every
+/// top-level key that is a map and not one of RobotSpec's own. Kept as the YAML they were read
+/// from, with file and key path, so that the plant owning a section loads and validates it
+/// with errors naming both (core knows neither the sections' names nor their types; the
+/// engine refuses a section no plant claims).
+struct PlantSections {
+  std::map<std::string, ConfigNode> sections;
+  /// The section `key`; an undefined node (all defaults) with that key path when absent.
+  ConfigNode Get(const std::string& key) const;
+  bool Has(const std::string& key) const { return sections.count(key) > 0; }
+};
+
 struct RobotSpec {
   std::string name{"gtx3"};
   double mass_kg{4.8};
@@ -95,7 +107,7 @@ struct RobotSpec {
   FootSpec foot;
   GaitDesign gait;
   LimitsSpec limits;
-  MultibodySpec multibody;      ///< used by the multibody plant only
+  PlantSections plant_sections; ///< loaded and validated by the plants that own them
 
   template <class A>
   void Visit(A& a) {
@@ -106,8 +118,13 @@ struct RobotSpec {
     a.Field("foot", foot);
     a.Field("gait", gait);
     a.Field("limits", limits);
-    a.Field("multibody", multibody);
   }
+
+  /// Strict load of the fields above; any other key that holds a map is a plant section.
+  void Load(const ConfigNode& n);
+  /// The fields above and the plant sections as written (plants resolve theirs; see
+  /// engine/campaign.h RobotRef).
+  nlohmann::json ToJson() const;
 
   /// Cross-field checks after loading (e.g. α < β). Throws InputError naming `origin`.
   void Validate(const std::string& origin) const;

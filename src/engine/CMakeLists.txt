@@ -1,13 +1,14 @@
 # gaitproof_engine: campaigns, the plant registry, the episode loop, the runner.
-# Knows plants and monitors only through their interfaces and registries.
+# Knows plants and monitors only through their interfaces and registries (gaitproof_plants
+# links every plant of the build).
 file(GLOB GP_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
-if(NOT TARGET gaitproof_control OR NOT TARGET gaitproof_plant_lipm OR NOT TARGET gaitproof_monitors)
+if(NOT TARGET gaitproof_control OR NOT TARGET gaitproof_plants OR NOT TARGET gaitproof_monitors)
   message(STATUS "engine not built yet: controller, LIPM plant or monitors missing")
   return()
 endif()
 add_library(gaitproof_engine STATIC ${GP_ENGINE_SOURCES})
 target_link_libraries(gaitproof_engine PUBLIC gaitproof_core gaitproof_control gaitproof_store
-  gaitproof_plant_lipm gaitproof_monitors Threads::Threads PRIVATE gaitproof_warnings)
+  gaitproof_plants gaitproof_monitors Threads::Threads PRIVATE gaitproof_warnings)
 add_dependencies(gaitproof_engine gaitproof_version)
 target_include_directories(gaitproof_engine PRIVATE ${CMAKE_BINARY_DIR}/generated)
 string(TOUPPER "${CMAKE_BUILD_TYPE}" GP_BUILD_TYPE_UPPER)
@@ -17,10 +18,4 @@ target_compile_definitions(gaitproof_engine PRIVATE
   GAITPROOF_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
   GAITPROOF_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
   GAITPROOF_YAML_CPP_VERSION="${yaml-cpp_VERSION}"
-  GAITPROOF_SIMBODY_VERSION="$<IF:$<BOOL:${Simbody_FOUND}>,${Simbody_VERSION},not found>"
-  GAITPROOF_URDFDOM_VERSION="$<IF:$<BOOL:${urdfdom_FOUND}>,${urdfdom_VERSION},not found>"
   GAITPROOF_BOOST_VERSION="${Boost_VERSION}")
-if(TARGET gaitproof_plant_gtx3 AND EXISTS ${PROJECT_SOURCE_DIR}/plants/gtx3/gtx3_plant.h)
-  target_link_libraries(gaitproof_engine PUBLIC gaitproof_plant_gtx3)
-  target_compile_definitions(gaitproof_engine PRIVATE GAITPROOF_HAVE_GTX3=1 GAITPROOF_GTX3_BUILT=1)
-endif()

@@ -142,13 +142,18 @@ void RobotRef::Load(const ConfigNode& n) {
   if (n.IsScalar()) {
     const std::string path = ResolveRelative(n.file(), n.AsString());
     spec = LoadRobotSpec(path);
+    ResolveRobotSpec(spec, path);  // the plant sections, by their plants
     return;
   }
   RobotSpec s;
   LoadValue(n, s, Range::Any());
-  s.Validate(n.file() + " (key '" + n.path() + "')");
+  const std::string origin = n.file() + " (key '" + n.path() + "')";
+  s.Validate(origin);
+  ResolveRobotSpec(s, origin);
   spec = s;
 }
+
+nlohmann::json RobotRef::ToJson() const { return ResolveRobotSpec(spec, "robot spec"); }
 
 void RequirementsRef::Load(const ConfigNode& n) {
   if (n.IsScalar()) {
@@ -189,7 +194,7 @@ void ValidateCampaign(const Campaign& c, const std::string& origin) {
   for (char ch : c.name)
     if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '-' || ch == '_' || ch == '.'))
       Fail(origin, "name", "expected letters, digits, '-', '_' or '.' (it names the output folder)");
-  c.lipm.Validate(origin);
+  c.plant_options.Validate(origin);
   if (c.gait.empty()) Fail(origin, "gait", "expected at least one velocity segment");
   const GaitParameters gp = DeriveGait(c.robot.spec);
   for (std::size_t i = 0; i < c.gait.size(); ++i) {

@@ -16,7 +16,6 @@
 #include "core/requirements.h"
 #include "core/robot_spec.h"
 #include "engine/plants.h"
-#include "plants/lipm/lipm_plant.h"
 
 namespace gaitproof {
 
@@ -220,10 +219,11 @@ struct GaitSegment {
 };
 
 /// `robot:` a path to a robot spec file (relative to the campaign file) or the spec inline.
+/// Its plant sections are loaded and validated by the plants that own them (ResolveRobotSpec).
 struct RobotRef {
   RobotSpec spec;
   void Load(const ConfigNode& n);
-  nlohmann::json ToJson() const { return gaitproof::ToJson(spec); }
+  nlohmann::json ToJson() const;
 };
 
 /// `requirements:` a path to a requirement set file or the set inline.
@@ -233,11 +233,12 @@ struct RequirementsRef {
   nlohmann::json ToJson() const { return gaitproof::ToJson(set); }
 };
 
-struct Campaign {
+/// The plant option sections (plant_options, one per registered plant that has one, e.g.
+/// `lipm:`) come from CampaignPlantOptions (engine/plants.h); each is a top-level key.
+struct Campaign : CampaignPlantOptions {
   std::string name;
   std::string description;
   std::string plant{"lipm"};
-  LipmOptions lipm;                 ///< options of the LIPM plant (used when plant = lipm)
   RobotRef robot;
   ControllerOptions controller;
   std::vector<GaitSegment> gait;
@@ -259,7 +260,7 @@ struct Campaign {
     } else {
       a.Choice("plant", plant, {}, true);
     }
-    a.Field("lipm", lipm);
+    for (auto& [key, options] : plant_options.sections()) a.Field(key.c_str(), options);
     a.Required("robot", robot);
     a.Field("controller", controller);
     a.Required("gait", gait);

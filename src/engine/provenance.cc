@@ -9,6 +9,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "engine/plants.h"
+#include "plants/registry.h"
 
 #ifndef GAITPROOF_GIT_DESCRIBE
 #define GAITPROOF_GIT_DESCRIBE "unknown"
@@ -37,13 +38,8 @@ nlohmann::json BuildProvenance() {
   p["nlohmann_json"] = std::to_string(NLOHMANN_JSON_VERSION_MAJOR) + "." +
                        std::to_string(NLOHMANN_JSON_VERSION_MINOR) + "." +
                        std::to_string(NLOHMANN_JSON_VERSION_PATCH);
-#ifdef GAITPROOF_GTX3_BUILT
-  p["simbody"] = GAITPROOF_SIMBODY_VERSION;
-  p["urdfdom"] = GAITPROOF_URDFDOM_VERSION;
-#else
-  p["simbody"] = "not built (GTX-III plant off)";
-  p["urdfdom"] = "not built (GTX-III plant off)";
-#endif
+  for (const auto& plant : BuiltinPlants().entries())  // each plant's libraries
+    if (plant.provenance) plant.provenance(p);
   p["plants"] = PlantNames();
   p["random_generator"] = "Random123 Philox4x64-10, key (seed, episode), counter (n, purpose hash)";
   return p;

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "engine/campaign.h"
+#include "plants/lipm/lipm_plant.h"
 #include "engine/episode.h"
 #include "engine/runner.h"
 
@@ -21,7 +22,7 @@ namespace {
 
 gp::Campaign Paper(const std::string& integrator) {
   gp::Campaign c = gp::LoadCampaign(std::string(GAITPROOF_SOURCE_DIR) + "/campaigns/paper_lipm.yaml");
-  c.lipm.integrator = integrator;
+  c.plant_options.Get<gaitproof::LipmOptions>("lipm").integrator = integrator;
   return c;
 }
 

@@ -22,7 +22,7 @@ constexpr double kPushAmplitude_N = 10.0;
 
 void BM_Gtx3WalkWithPushes(benchmark::State& state, const char* method, const char* armature) {
   using namespace gaitproof;
-  RobotSpec spec = LoadRobotSpec(std::string(GAITPROOF_SOURCE_DIR) + "/spec/robots/gtx3.yaml");
+  Gtx3RobotSpec spec = LoadGtx3RobotSpec(std::string(GAITPROOF_SOURCE_DIR) + "/spec/robots/gtx3.yaml");
   if (method != nullptr) spec.multibody.integrator.method = method;
   if (armature != nullptr) spec.multibody.servo.armature_model = armature;
   auto plant = MakeGtx3Plant(spec, GAITPROOF_SOURCE_DIR);

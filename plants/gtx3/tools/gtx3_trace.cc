@@ -26,7 +26,7 @@ int main(int argc, char** argv) {
     std::cerr << "usage: gtx3_trace SPEC.yaml OUT.csv DURATION_S VX VY VYAW [PUSH_T PUSH_DUR FX FY] [KIND]\n";
     return 2;
   }
-  const RobotSpec spec = LoadRobotSpec(argv[1]);
+  const Gtx3RobotSpec spec = LoadGtx3RobotSpec(argv[1]);
   std::ofstream out(argv[2]);
   const double duration = std::atof(argv[3]);
   VelocityCommand v;

@@ -17,7 +17,7 @@ using namespace gaitproof::gtx3;
 
 namespace {
 
-RobotSpec Spec() { return LoadRobotSpec(std::string(GAITPROOF_SOURCE_DIR) + "/spec/robots/gtx3.yaml"); }
+Gtx3RobotSpec Spec() { return LoadGtx3RobotSpec(std::string(GAITPROOF_SOURCE_DIR) + "/spec/robots/gtx3.yaml"); }
 
 struct Sample {
   V3 com{V3::Zero()};
@@ -29,7 +29,7 @@ struct Sample {
 
 /// Stands in double support, steps every servo target by a fixed offset at 0.1 s, pushes the
 /// torso for 0.1 s from 0.2 s, and samples the state every 0.05 s up to `t_end_s`.
-std::vector<Sample> Run(const RobotSpec& spec, const MultibodySpec& ms, double t_end_s) {
+std::vector<Sample> Run(const Gtx3RobotSpec& spec, const MultibodySpec& ms, double t_end_s) {
   const Kinematics kin(LoadRobotModel(std::string(GAITPROOF_SOURCE_DIR) + "/" + ms.urdf), ms.names,
                        ms.pattern.knee_min_rad);
   PatternGenerator pg(kin, spec);
@@ -80,7 +80,7 @@ Diff MaxDiff(const std::vector<Sample>& a, const std::vector<Sample>& b) {
 //   none, h 0.4 → 0.1 ms: 79 → 20 µm, 0.24 → 0.06 mrad (first order);
 //   joint_space vs geared rotor, h 1 ms (the spec's step): 0.19 mm, 0.68 mrad, 0.86 m/s².
 TEST_CASE("gtx3 semi-implicit stepper converges to CPodes with the same model", "[gtx3][integrator]") {
-  const RobotSpec spec = Spec();
+  const Gtx3RobotSpec spec = Spec();
   const double T = 0.6;
   MultibodySpec ref = spec.multibody;
   ref.integrator.method = "cpodes";
@@ -129,7 +129,7 @@ TEST_CASE("gtx3 semi-implicit stepper converges to CPodes with the same model", 
 }
 
 TEST_CASE("gtx3 semi-implicit stepper's own mass matrix and contact Jacobians equal Simbody's", "[gtx3][integrator]") {
-  const RobotSpec spec = Spec();
+  const Gtx3RobotSpec spec = Spec();
   const Kinematics kin(LoadRobotModel(std::string(GAITPROOF_SOURCE_DIR) + "/" + spec.multibody.urdf),
                        spec.multibody.names, spec.multibody.pattern.knee_min_rad);
   REQUIRE(spec.multibody.integrator.method == "semi_implicit");

@@ -14,8 +14,8 @@ using namespace gaitproof;
 using namespace gaitproof::gtx3;
 
 namespace {
-RobotSpec Spec() { return LoadRobotSpec(std::string(GAITPROOF_SOURCE_DIR) + "/spec/robots/gtx3.yaml"); }
-Kinematics Kin(const RobotSpec& spec) {
+Gtx3RobotSpec Spec() { return LoadGtx3RobotSpec(std::string(GAITPROOF_SOURCE_DIR) + "/spec/robots/gtx3.yaml"); }
+Kinematics Kin(const Gtx3RobotSpec& spec) {
   return Kinematics(LoadRobotModel(std::string(GAITPROOF_SOURCE_DIR) + "/" + spec.multibody.urdf),
                     spec.multibody.names, spec.multibody.pattern.knee_min_rad);
 }
@@ -27,7 +27,7 @@ Iso3 Translation(double x, double y, double z) {
 }  // namespace
 
 TEST_CASE("gtx3 URDF in Simbody: total mass 4.8 kg and upright COM 0.256 m above the sole", "[gtx3][model]") {
-  const RobotSpec spec = Spec();
+  const Gtx3RobotSpec spec = Spec();
   const Kinematics kin = Kin(spec);
   Multibody mb(kin, spec.multibody, spec.gravity_mps2);
   // Straight legs, soles on z = 0: the pelvis sits at ankle height + thigh + shank + hip-yaw offset.
@@ -46,7 +46,7 @@ TEST_CASE("gtx3 URDF in Simbody: total mass 4.8 kg and upright COM 0.256 m above
 }
 
 TEST_CASE("gtx3 leg IK and FK round trip, and FK matches Simbody", "[gtx3][model]") {
-  const RobotSpec spec = Spec();
+  const Gtx3RobotSpec spec = Spec();
   const Kinematics kin = Kin(spec);
   Multibody mb(kin, spec.multibody, spec.gravity_mps2);
   RandomStream rng(7, 0, "test/ik");
@@ -90,7 +90,7 @@ TEST_CASE("gtx3 leg IK and FK round trip, and FK matches Simbody", "[gtx3][model
 }
 
 TEST_CASE("gtx3 free-floating impulse changes linear momentum by J", "[gtx3][model]") {
-  const RobotSpec spec = Spec();
+  const Gtx3RobotSpec spec = Spec();
   const Kinematics kin = Kin(spec);
   // The oracle checks the model's force application, so integrate it tightly (the default
   // accuracy is tuned for walking, not for a 1e-4 momentum balance).

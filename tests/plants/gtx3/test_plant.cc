@@ -27,7 +27,7 @@ StepCommand OneLegCommand(const Vec2& pivot_A) {
 }  // namespace
 
 TEST_CASE("gtx3 standing still 10 s drifts the COM less than 5 mm", "[gtx3][plant]") {
-  const RobotSpec spec = gtx3_test::Spec();
+  const Gtx3RobotSpec spec = gtx3_test::Spec();
   const Kinematics kin(LoadRobotModel(std::string(GAITPROOF_SOURCE_DIR) + "/" + spec.multibody.urdf),
                        spec.multibody.names, spec.multibody.pattern.knee_min_rad);
   PatternGenerator pg(kin, spec);
@@ -52,7 +52,7 @@ TEST_CASE("gtx3 standing still 10 s drifts the COM less than 5 mm", "[gtx3][plan
 // COM in the support frame). Known miss, kept visible: max 6.5 mm, RMS 4.1 mm; largest around
 // the exchanges, where the stance foot is not flat (the design's foot-flat assumption).
 TEST_CASE("gtx3 estimator fed noise-free sensors matches truth while walking", "[gtx3][plant][!mayfail]") {
-  RobotSpec spec = gtx3_test::Spec();
+  Gtx3RobotSpec spec = gtx3_test::Spec();
   ImuSpec& imu = spec.multibody.imu;
   imu.gyro_noise_density_radps_per_sqrtHz = imu.accel_noise_density_mps2_per_sqrtHz = 0.0;
   imu.gyro_bias_sigma_radps = imu.accel_bias_sigma_mps2 = 0.0;
@@ -88,7 +88,7 @@ TEST_CASE("gtx3 estimator fed noise-free sensors matches truth while walking", "
 }
 
 TEST_CASE("gtx3 hard push ends in a detected fall on the floor, not through it", "[gtx3][plant]") {
-  const RobotSpec spec = gtx3_test::Spec();
+  const Gtx3RobotSpec spec = gtx3_test::Spec();
   auto plant = MakeGtx3Plant(spec, GAITPROOF_SOURCE_DIR);
   InitialState init;
   plant->Reset(init, RandomStream(4, 0, "plant"));
@@ -114,7 +114,7 @@ TEST_CASE("gtx3 hard push ends in a detected fall on the floor, not through it",
 }
 
 TEST_CASE("gtx3 faults: declared channels accepted with evidence, others refused", "[gtx3][plant]") {
-  const RobotSpec spec = gtx3_test::Spec();
+  const Gtx3RobotSpec spec = gtx3_test::Spec();
   auto plant = MakeGtx3Plant(spec, GAITPROOF_SOURCE_DIR);
   plant->Reset(InitialState{}, RandomStream(5, 0, "plant"));
   const auto ch = plant->FaultChannels();
@@ -145,7 +145,7 @@ TEST_CASE("gtx3 faults: declared channels accepted with evidence, others refused
 
 namespace {
 void CheckWalk(const VelocityCommand& v, double duration_s, double settle_s) {
-  const RobotSpec spec = gtx3_test::Spec();
+  const Gtx3RobotSpec spec = gtx3_test::Spec();
   const gtx3_test::WalkResult r = gtx3_test::Walk(v, duration_s, settle_s);
   INFO("fell " << r.fell << " at " << r.t_fall_s << " s; steps " << r.step_times_s.size() << " mean step "
                << r.mean_step_time_s << " s; min COP margin " << r.min_cop_margin_m << " m over " << r.cop_samples

@@ -13,8 +13,8 @@
 
 namespace gtx3_test {
 
-inline gaitproof::RobotSpec Spec() {
-  return gaitproof::LoadRobotSpec(std::string(GAITPROOF_SOURCE_DIR) + "/spec/robots/gtx3.yaml");
+inline gaitproof::Gtx3RobotSpec Spec() {
+  return gaitproof::LoadGtx3RobotSpec(std::string(GAITPROOF_SOURCE_DIR) + "/spec/robots/gtx3.yaml");
 }
 
 struct WalkResult {
@@ -68,7 +68,7 @@ inline double SignedDistanceToHull(std::vector<gaitproof::Vec2> pts, const gaitp
 inline WalkResult Walk(const gaitproof::VelocityCommand& v, double duration_s, double settle_s,
                        gaitproof::Plant* plant_in = nullptr, std::uint64_t seed = 1) {
   using namespace gaitproof;
-  const RobotSpec spec = Spec();
+  const Gtx3RobotSpec spec = Spec();
   std::unique_ptr<Plant> owned;
   Plant* plant = plant_in;
   if (!plant) {

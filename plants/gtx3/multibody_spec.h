@@ -1,12 +1,14 @@
 #pragma once
-/// Parameters of the multibody (Simbody) plant, a section of the robot spec. Only the
-/// multibody plant reads them; they live in core so that the spec loads and validates once.
-/// Sources of the defaults: gtx3.md 1.3-1.5 (servo, IMU, geometry) and gtx3-software.md
+/// Parameters of the multibody (Simbody) plant: the `multibody:` section of the robot spec,
+/// which core keeps untyped (RobotSpec::plant_sections) and this plant loads and validates.
+/// Depends on core only (built even when Simbody is not, so that every build resolves the
+/// section identically). Sources of the defaults: gtx3.md 1.3-1.5 (servo, IMU, geometry) and gtx3-software.md
 /// (pattern generator, IK, estimator, contact). SI units; angles in radians.
 #include <string>
 #include <vector>
 
 #include "core/config.h"
+#include "core/robot_spec.h"
 
 namespace gaitproof {
 
@@ -269,5 +271,27 @@ struct MultibodySpec {
     a.Field("estimator", estimator);
   }
 };
+
+/// Cross-field checks of the section (its integrator against its armature model). Throws
+/// InputError "<origin>: key 'multibody.<key>': ...".
+void ValidateMultibody(const MultibodySpec& spec, const std::string& origin);
+
+/// The section's key in the robot spec.
+inline constexpr const char* kMultibodySection = "multibody";
+
+/// Loads and validates the section `node` (an absent node gives the defaults). Field errors
+/// name the node's file and key; cross-field errors name `origin`.
+MultibodySpec LoadMultibodySpec(const ConfigNode& node, const std::string& origin);
+
+/// The robot spec as the GTX-III plant reads it: the shared spec plus its own section.
+struct Gtx3RobotSpec : RobotSpec {
+  MultibodySpec multibody;
+};
+
+/// The shared spec with its `multibody:` section loaded and validated.
+Gtx3RobotSpec ToGtx3RobotSpec(const RobotSpec& spec);
+
+/// Loads and validates a robot spec file, its `multibody:` section included.
+Gtx3RobotSpec LoadGtx3RobotSpec(const std::string& file);
 
 }  // namespace gaitproof
