@@ -7,6 +7,8 @@
 
 #include "core/config.h"
 #include "core/error.h"
+#include "core/plant_registry.h"
+#include "plants/registry.h"
 
 namespace gaitproof {
 
@@ -363,17 +365,21 @@ nlohmann::json ProtocolOf(const nlohmann::json& config) {
   nlohmann::json p = nlohmann::json::object();
   for (const char* key : {"plant", "plant_options", "gait", "duration_s", "faults", "seed"})
     p[key] = get(key);
-  // The options of the plant that ran belong to the protocol; another plant's do not (the
-  // multibody section of the robot spec does not change an LIPM run, nor LIPM options a
-  // multibody one).
+  // The options of the plant that ran belong to the protocol; another plant's do not (one
+  // plant's robot spec section does not change another plant's run, nor its option section).
+  // Which sections are whose, the plant registry says.
   const nlohmann::json plant = get("plant");
-  const bool lipm = plant.is_string() && plant.get<std::string>() == "lipm";
-  if (lipm) p["lipm"] = get("lipm");
+  const std::string plant_name = plant.is_string() ? plant.get<std::string>() : std::string();
+  const PlantRegistry& plants = BuiltinPlants();
+  if (const PlantRegistration* ran = plants.Find(plant_name); ran && !ran->options_key.empty())
+    p[ran->options_key] = get(ran->options_key.c_str());
   nlohmann::json robot = get("robot");
   if (robot.is_object()) {
     robot.erase("limits");
     robot.erase("name");
-    if (plant.is_string() && plant.get<std::string>() != "gtx3") robot.erase("multibody");
+    if (plant.is_string())
+      for (const auto& other : plants.entries())
+        if (other.name != plant_name && !other.robot_section.empty()) robot.erase(other.robot_section);
   }
   p["robot"] = robot;
   nlohmann::json reqs = nlohmann::json::array();

@@ -8,7 +8,9 @@
 #include <set>
 #include <sstream>
 
+#include "core/config.h"
 #include "core/error.h"
+#include "core/robot_spec.h"
 #include "report/baseline.h"
 #include "report/io.h"
 #include "report/summary.h"
@@ -208,23 +210,19 @@ std::string MarginHistogram(const CampaignAnalysis& a, std::size_t j) {
 // ---------------------------------------------------------------------------------------------
 // The worst episode's trace.
 
-struct FootGeometry {
-  double length_m{0.14};
-  double width_m{0.08};
-  double ankle_forward_m{0.01};
-};
-
-FootGeometry FootOf(const nlohmann::json& config) {
-  FootGeometry g;
-  if (!config.is_object() || !config.contains("robot") || !config["robot"].is_object()) return g;
+/// The robot's foot as the run had it: the config's robot.foot read as the robot spec reads it
+/// (core/robot_spec.h FootSpec, its defaults for absent keys; all defaults if it does not load).
+FootSpec FootOf(const nlohmann::json& config) {
+  FootSpec foot;
+  if (!config.is_object() || !config.contains("robot") || !config["robot"].is_object()) return foot;
   const auto& robot = config["robot"];
-  if (!robot.contains("foot") || !robot["foot"].is_object()) return g;
-  const auto& f = robot["foot"];
-  if (f.contains("length_m") && f["length_m"].is_number()) g.length_m = f["length_m"].get<double>();
-  if (f.contains("width_m") && f["width_m"].is_number()) g.width_m = f["width_m"].get<double>();
-  if (f.contains("ankle_forward_of_centre_m") && f["ankle_forward_of_centre_m"].is_number())
-    g.ankle_forward_m = f["ankle_forward_of_centre_m"].get<double>();
-  return g;
+  if (!robot.contains("foot") || !robot["foot"].is_object()) return foot;
+  try {
+    LoadValue(ParseYamlText(robot["foot"].dump(), "config robot.foot"), foot, Range::Any());
+  } catch (const InputError&) {
+    foot = FootSpec{};
+  }
+  return foot;
 }
 
 std::vector<double> Strided(const std::vector<double>& v, std::size_t stride) {
@@ -278,15 +276,15 @@ std::string TraceFigures(const CampaignAnalysis& a, const EpisodeDigest& e, cons
   std::string out;
 
   // Ground plane, equal scales.
-  const FootGeometry foot = FootOf(a.manifest.config);
+  const FootSpec foot = FootOf(a.manifest.config);
   std::vector<std::vector<double>> soles_x, soles_y;
   std::vector<double> ankles_x, ankles_y;
   for (std::size_t i = 0; i < fx.size(); ++i) {
     if (i > 0 && fx[i] == fx[i - 1] && fy[i] == fy[i - 1] && fyaw[i] == fyaw[i - 1]) continue;
     ankles_x.push_back(fx[i]);
     ankles_y.push_back(fy[i]);
-    const double xb = -0.5 * foot.length_m - foot.ankle_forward_m;
-    const double xf = 0.5 * foot.length_m - foot.ankle_forward_m;
+    const double xb = -0.5 * foot.length_m - foot.ankle_forward_of_centre_m;
+    const double xf = 0.5 * foot.length_m - foot.ankle_forward_of_centre_m;
     const double yr = -0.5 * foot.width_m, yl = 0.5 * foot.width_m;
     const double c = std::cos(fyaw[i]), s = std::sin(fyaw[i]);
     std::vector<double> sx, sy;
