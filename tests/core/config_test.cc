@@ -52,3 +52,21 @@ TEST_CASE("Resolved config round-trips through JSON and hashes stably") {
   spec.mass_kg = 4.9;
   CHECK(Sha256Hex(CanonicalJson(ToJson(spec))) != Sha256Hex(CanonicalJson(j)));
 }
+
+TEST_CASE("A robot spec keeps a plant's section untyped, for the plant to load") {
+  const RobotSpec spec = LoadRobotSpec(SpecPath());
+  REQUIRE(spec.plant_sections.Has("multibody"));
+  const ConfigNode servo = spec.plant_sections.Get("multibody").Child("servo");
+  CHECK(servo.path() == "multibody.servo");
+  CHECK(servo.file() == SpecPath());
+  CHECK(servo.Child("kp_Nm_per_rad").AsDouble() == 30.9);
+  const nlohmann::json j = ToJson(spec);
+  CHECK(j["multibody"]["servo"]["kp_Nm_per_rad"] == 30.9);
+  CHECK(j["multibody"]["servo"]["armature_model"] == "joint_space");
+  CHECK(j["multibody"]["imu"]["rate_hz"] == 500);
+  CHECK_FALSE(spec.plant_sections.Get("absent").node().IsDefined());
+  // A key that is not the spec's own and holds no map is still an unknown key.
+  RobotSpec s;
+  CHECK_THROWS_WITH(LoadValue(ParseYamlText("multibody: 3\n", "robot.yaml"), s, Range::Any()),
+                    Catch::Contains("unknown key 'multibody'"));
+}

@@ -59,6 +59,18 @@ TEST_CASE("An unknown monitor kind is an InputError naming the requirement") {
   CHECK_THROWS_WITH(MakeMonitor(r, RobotSpec{}), Catch::Contains("BAD-01") && Catch::Contains("zmp_inside"));
 }
 
+TEST_CASE("Requirement loading takes any kind and the registry refuses an unknown one, naming file and key") {
+  const ConfigNode n = ParseYamlText("requirements:\n  - {id: A-01, monitor: fall}\n  - {id: B-01, monitor: falll}\n",
+                                     "req.yaml");
+  RequirementSet set;
+  LoadValue(n, set, Range::Any());
+  CHECK(set.requirements[1].monitor == "falll");
+  CHECK_THROWS_WITH(CheckMonitorKinds(n), Catch::Contains("req.yaml:3") &&
+                                              Catch::Contains("key 'requirements[1].monitor'") &&
+                                              Catch::Contains("got 'falll'"));
+  CHECK_NOTHROW(CheckMonitorKinds(ParseYamlText("requirements:\n  - {id: A-01, monitor: fall}\n", "req.yaml")));
+}
+
 TEST_CASE("Monitor parameters load from YAML with defaults and are range-checked") {
   auto load = [](const std::string& extra) {
     RequirementSet set;
