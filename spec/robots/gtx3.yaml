@@ -25,7 +25,7 @@ limits:
   t_eps_s: 0.02
   step_yaw_max_rad: 0.3
   com_x_max_m: 0            # 0: the optional sagittal timing bound is off
-multibody:                  # the Simbody plant (plants/gtx3); every key has a default in src/core/multibody_spec.h
+multibody:                  # the Simbody plant (plants/gtx3); every key has a default in plants/gtx3/multibody_spec.h
   urdf: plants/gtx3/gtx3.urdf
   control_period_s: 0.008
   servo:
