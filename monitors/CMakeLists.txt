@@ -13,11 +13,15 @@ set(GP_MONITOR_SOURCES_FILE ${CMAKE_CURRENT_BINARY_DIR}/monitor_sources.txt)
 string(REPLACE ";" "\n" GP_MONITOR_SOURCES_LINES "${GP_MONITOR_SOURCES}")
 file(CONFIGURE OUTPUT ${GP_MONITOR_SOURCES_FILE} CONTENT "${GP_MONITOR_SOURCES_LINES}\n")
 set(GP_MONITOR_LIST ${CMAKE_BINARY_DIR}/generated/monitor_registrations.cc)
-add_custom_command(OUTPUT ${GP_MONITOR_LIST}
+# The list is rewritten only when it changes (no recompilation for an unrelated edit); the stamp
+# records that it is up to date.
+set(GP_MONITOR_STAMP ${CMAKE_CURRENT_BINARY_DIR}/monitor_registrations.stamp)
+add_custom_command(OUTPUT ${GP_MONITOR_STAMP} BYPRODUCTS ${GP_MONITOR_LIST}
   COMMAND ${CMAKE_COMMAND} -DSOURCES_FILE=${GP_MONITOR_SOURCES_FILE} -DOUT=${GP_MONITOR_LIST}
           -P ${PROJECT_SOURCE_DIR}/cmake/monitor_registrations.cmake
+  COMMAND ${CMAKE_COMMAND} -E touch ${GP_MONITOR_STAMP}
   DEPENDS ${GP_MONITOR_SOURCES} ${GP_MONITOR_SOURCES_FILE} ${PROJECT_SOURCE_DIR}/cmake/monitor_registrations.cmake
   COMMENT "monitor registrations" VERBATIM)
-add_library(gaitproof_monitors STATIC ${GP_MONITOR_SOURCES} ${GP_MONITOR_LIST})
+add_library(gaitproof_monitors STATIC ${GP_MONITOR_SOURCES} ${GP_MONITOR_LIST} ${GP_MONITOR_STAMP})
 target_include_directories(gaitproof_monitors PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gaitproof_monitors PUBLIC gaitproof_core PRIVATE gaitproof_warnings)
