@@ -5,13 +5,6 @@
 
 namespace gaitproof::gtx3 {
 
-void LipmAdvance(double omega, double h, double z, double* x, double* v) {
-  const double ch = std::cosh(omega * h), sh = std::sinh(omega * h);
-  const double dx = *x - z;
-  *x = z + dx * ch + (*v / omega) * sh;
-  *v = dx * omega * sh + *v * ch;
-}
-
 void Quintic::Plan(double p, double v, double a, double target, double tau) {
   const double D = target - p;
   c[0] = p;
@@ -42,7 +35,7 @@ double Quintic::Acc(double t) const {
   return 2 * c[2] + t * (6 * c[3] + t * (12 * c[4] + t * 20 * c[5]));
 }
 
-PatternGenerator::PatternGenerator(const Kinematics& kin, const RobotSpec& spec)
+PatternGenerator::PatternGenerator(const Kinematics& kin, const Gtx3RobotSpec& spec)
     : kin_(kin), p_(spec.multibody.pattern), servo_(spec.multibody.servo), foot_(spec.foot),
       omega_(DeriveGait(spec).C), mass_kg_(kin.model().TotalMass()), g_(spec.gravity_mps2) {}
 

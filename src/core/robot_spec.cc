@@ -3,6 +3,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "core/lipm.h"
+
 namespace gaitproof {
 
 void Interval::Load(const ConfigNode& n) {
@@ -10,6 +12,34 @@ void Interval::Load(const ConfigNode& n) {
   lo = n.Element(0).AsDouble();
   hi = n.Element(1).AsDouble();
   if (!(lo <= hi)) n.Fail("expected lo <= hi in [lo, hi]");
+}
+
+ConfigNode PlantSections::Get(const std::string& key) const {
+  const auto it = sections.find(key);
+  if (it != sections.end()) return it->second;
+  return ConfigNode(YAML::Node(YAML::NodeType::Undefined), "", key);
+}
+
+void RobotSpec::Load(const ConfigNode& n) {
+  if (!n.IsMap()) n.Fail("expected a map of keys");
+  YamlLoader loader(n);
+  Visit(loader);
+  plant_sections.sections.clear();
+  for (const auto& kv : n.node()) {
+    const std::string key = kv.first.as<std::string>();
+    if (loader.Seen(key) || !kv.second.IsMap()) continue;
+    plant_sections.sections.emplace(key, n.Child(key));
+    loader.MarkSeen(key);
+  }
+  loader.CheckNoUnknownKeys();
+}
+
+nlohmann::json RobotSpec::ToJson() const {
+  JsonWriter w;
+  const_cast<RobotSpec*>(this)->Visit(w);
+  nlohmann::json j = w.Take();
+  for (const auto& [key, node] : plant_sections.sections) j[key] = YamlToJson(node.node());
+  return j;
 }
 
 void RobotSpec::Validate(const std::string& origin) const {
@@ -41,14 +71,6 @@ void RobotSpec::Validate(const std::string& origin) const {
     fail("limits.zmp_x_m", "must lie inside the foot sole");
   if (-limits.zmp_y_m.lo > 0.5 * foot.width_m || limits.zmp_y_m.hi > 0.5 * foot.width_m)
     fail("limits.zmp_y_m", "must lie inside the foot sole");
-  const bool semi_implicit = multibody.integrator.method == "semi_implicit";
-  if (multibody.servo.armature_model == "joint_space" && !semi_implicit)
-    fail("multibody.servo.armature_model",
-         "joint_space needs multibody.integrator.method semi_implicit (Simbody's integrators have no "
-         "mass-matrix armature)");
-  if (multibody.servo.armature_model == "geared_rotor" && semi_implicit)
-    fail("multibody.integrator.method",
-         "semi_implicit handles no constraints: use multibody.servo.armature_model joint_space, not geared_rotor");
 }
 
 GaitParameters DeriveGait(const RobotSpec& spec) {
@@ -61,7 +83,7 @@ GaitParameters DeriveGait(const RobotSpec& spec) {
   g.alpha = g.beta / std::cosh(g.C * g.tau0);
   g.vx_max = spec.gait.vx_max_mps;
   g.phi = g.C * g.tau0 * g.vx_max / std::sinh(g.C * g.tau0);
-  const double tau_delta = std::acosh(g.delta / g.alpha) / g.C;
+  const double tau_delta = lipm::TimeFromApex(g.delta, g.alpha, g.C);
   g.vy_max = (g.delta - g.beta) / (tau_delta + g.tau0);
   g.vyaw_max = spec.gait.vyaw_max_radps;
   g.gamma = spec.limits.step_yaw_max_rad;

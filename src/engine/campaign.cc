@@ -8,8 +8,8 @@
 
 #include "control/controller.h"
 #include "engine/faults.h"
-#include "monitors/registry.h"
 #include "engine/plants.h"
+#include "monitors/registry.h"
 
 namespace gaitproof {
 
@@ -145,6 +145,7 @@ void RobotRef::Load(const ConfigNode& n) {
     const std::string path = ResolveRelative(n.file(), n.AsString());
     try {
       spec = LoadRobotSpec(path);
+      ResolveRobotSpec(spec, path);  // the plant sections, by their plants
     } catch (const InputError& e) {
       n.Fail(std::string("in the file it names: ") + e.what());  // the campaign and the key, then the file's own error
     }
@@ -152,15 +153,24 @@ void RobotRef::Load(const ConfigNode& n) {
   }
   RobotSpec s;
   LoadValue(n, s, Range::Any());
-  s.Validate(n.file() + " (key '" + n.path() + "')");
+  const std::string origin = n.file() + " (key '" + n.path() + "')";
+  s.Validate(origin);
+  ResolveRobotSpec(s, origin);
   spec = s;
 }
+
+nlohmann::json RobotRef::ToJson() const { return ResolveRobotSpec(spec, "robot spec"); }
 
 void RequirementsRef::Load(const ConfigNode& n) {
   if (n.IsScalar()) {
     const std::string path = ResolveRelative(n.file(), n.AsString());
     try {
-      set = LoadRequirementSet(path);
+      const ConfigNode file = LoadYamlNode(path);
+      RequirementSet s;
+      LoadValue(file, s, Range::Any());
+      CheckMonitorKinds(file);  // the kinds the monitor registry knows
+      s.Validate(path);
+      set = s;
     } catch (const InputError& e) {
       n.Fail(std::string("in the file it names: ") + e.what());  // the campaign and the key, then the file's own error
     }
@@ -168,6 +178,7 @@ void RequirementsRef::Load(const ConfigNode& n) {
   }
   RequirementSet s;
   LoadValue(n, s, Range::Any());
+  CheckMonitorKinds(n);
   s.Validate(n.file() + " (key '" + n.path() + "')");
   set = s;
 }
@@ -193,7 +204,7 @@ void ValidateCampaign(const Campaign& c, const std::string& origin) {
   for (char ch : c.name)
     if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '-' || ch == '_' || ch == '.'))
       Fail(origin, "name", "expected letters, digits, '-', '_' or '.' (it names the output folder)");
-  c.lipm.Validate(origin);
+  c.plant_options.Validate(origin);
   if (c.gait.empty()) Fail(origin, "gait", "expected at least one velocity segment");
   const GaitParameters gp = DeriveGait(c.robot.spec);
   for (std::size_t i = 0; i < c.gait.size(); ++i) {

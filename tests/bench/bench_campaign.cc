@@ -13,6 +13,7 @@
 #include <string>
 
 #include "engine/campaign.h"
+#include "plants/lipm/lipm_plant.h"
 #include "engine/episode.h"
 #include "engine/runner.h"
 #include "engine/scenario.h"
@@ -23,7 +24,7 @@ namespace {
 
 gp::Campaign Paper(const std::string& integrator) {
   gp::Campaign c = gp::LoadCampaign(std::string(GAITPROOF_SOURCE_DIR) + "/campaigns/paper_lipm.yaml");
-  c.lipm.integrator = integrator;
+  c.plant_options.Get<gaitproof::LipmOptions>("lipm").integrator = integrator;
   return c;
 }
 
