@@ -35,5 +35,5 @@ faults:
     trigger: {step: 4, phase: [0.25, 1.0]}
     impulse_Ns: {uniform: [0.2, 0.4]}
     direction_deg: {uniform: [0, 360]}
-    duration_s: 0.1
+    pulse_s: 0.1
     profile: half_sine

@@ -15,4 +15,4 @@ faults:
   - channel: push.com
     trigger: {every: gait_cycle, from_s: 4.8}
     force_N: {x: {uniform: [-10, 10]}, y: {uniform: [-10, 10]}, z: {uniform: [-10, 10]}}
-    duration_s: 0.05
+    pulse_s: 0.05

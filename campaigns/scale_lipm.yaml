@@ -16,4 +16,4 @@ faults:
   - channel: push.com
     trigger: {at_s: 0.2}
     force_N: {x: {uniform: [-10, 10]}, y: {uniform: [-10, 10]}, z: {uniform: [-10, 10]}}
-    duration_s: 0.05
+    pulse_s: 0.05

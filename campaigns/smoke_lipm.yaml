@@ -14,4 +14,4 @@ faults:
   - channel: push.com
     trigger: {every: gait_cycle, from_s: 1.6}
     force_N: {x: {uniform: [-10, 10]}, y: {uniform: [-10, 10]}, z: {uniform: [-10, 10]}}
-    duration_s: 0.05
+    pulse_s: 0.05

@@ -173,11 +173,11 @@ Campaign EnvelopeCampaign(const Campaign& c, const EnvelopeOptions& o, std::size
   if (o.duration_s) {
     if (!(*o.duration_s > 0.0) || !std::isfinite(*o.duration_s)) Bad("--duration", "expected a pulse length > 0 s");
     pulse = *o.duration_s;
-  } else if (push.duration_s.Min() == push.duration_s.Max()) {
-    pulse = push.duration_s.Min();
+  } else if (push.pulse_s.Min() == push.pulse_s.Max()) {
+    pulse = push.pulse_s.Min();
   } else {
     Bad("--duration", "the campaign's push duration (faults[" + std::to_string(f0) +
-                          "].duration_s) is not fixed: give the pulse length with --duration");
+                          "].pulse_s) is not fixed: give the pulse length with --duration");
   }
   const double max_J = o.max_impulse_Ns > 0.0 ? o.max_impulse_Ns : c.robot.spec.mass_kg * 1.0;
   if (o.max_impulse_Ns > 0.0 && o.max_impulse_Ns <= o.resolution_Ns)
@@ -197,7 +197,7 @@ Campaign EnvelopeCampaign(const Campaign& c, const EnvelopeOptions& o, std::size
   dir.a = 0.0;
   dir.b = 360.0;
   f.direction_deg = dir;
-  f.duration_s = Distribution::Fixed(pulse);
+  f.pulse_s = Distribution::Fixed(pulse);
   f.probability = 1.0;
   if (push_fault) *push_fault = f0;
   // Through the loader once more: the derived campaign is checked as any campaign is.
@@ -237,7 +237,7 @@ EnvelopeResult RunEnvelope(const Campaign& c, const EnvelopeOptions& options) {
   if (options.out_dir.empty()) Bad("--out", "expected an output folder");
   EnvelopeResult res;
   res.options = options;
-  res.duration_s = d.faults[f0].duration_s.Min();
+  res.duration_s = d.faults[f0].pulse_s.Min();
   res.max_impulse_Ns = d.faults[f0].impulse_Ns->Max();
   std::filesystem::create_directories(options.out_dir);
   res.db_path = (std::filesystem::path(options.out_dir) / "results.db").string();

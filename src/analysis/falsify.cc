@@ -305,7 +305,7 @@ FalsifyResult RunFalsify(const Campaign& c, const FalsifyOptions& options) {
       if (!probe.faults[i].present) continue;
       if (box[i].push) {
         PushOccurrence zero;
-        zero.values.duration_s = std::max(c.faults[i].duration_s.Min(), 1e-3);
+        zero.values.duration_s = std::max(c.faults[i].pulse_s.Min(), 1e-3);
         zero.values.profile = c.faults[i].profile;
         probe.faults[i].pushes.assign(4096, zero);
       } else {

@@ -52,7 +52,9 @@ gp::EpisodeResult ReplayEpisode(const std::string& db_path, std::int64_t index, 
   auto store = gp::ResultStore::Open(db_path, true);
   const gp::Manifest m = store->ReadManifest();
   const gp::Campaign c = gp::LoadResolvedCampaign(m.config, db_path + " (manifest)");
-  if (gp::ConfigHash(c) != m.config_hash)
+  // The stored campaign is what hashed to config_hash (a manifest written before a key was
+  // renamed loads into today's form, whose hash differs; the stored text is what is checked).
+  if (gp::Sha256Hex(gp::CanonicalJson(m.config)) != m.config_hash)
     throw gp::RuntimeFailure(db_path + ": the stored campaign does not hash to its config_hash");
   const std::string kind = store->Kind();
   gp::EpisodeRequest request;

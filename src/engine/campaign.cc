@@ -270,7 +270,15 @@ Campaign LoadCampaign(const std::string& file) {
 
 Campaign LoadResolvedCampaign(const nlohmann::json& resolved, const std::string& origin) {
   Campaign c;
-  LoadValue(ParseYamlText(resolved.dump(), origin), c, Range::Any());
+  // Manifests written before a push's length was renamed `pulse_s` call it `duration_s`.
+  nlohmann::json upgraded = resolved;
+  if (upgraded.is_object() && upgraded.contains("faults") && upgraded["faults"].is_array())
+    for (auto& f : upgraded["faults"])
+      if (f.is_object() && f.contains("duration_s") && !f.contains("pulse_s")) {
+        f["pulse_s"] = f["duration_s"];
+        f.erase("duration_s");
+      }
+  LoadValue(ParseYamlText(upgraded.dump(), origin), c, Range::Any());
   ValidateCampaign(c, origin);
   return c;
 }

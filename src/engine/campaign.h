@@ -137,7 +137,7 @@ struct TriggerSpec {
 /// (seed, episode, "fault/<i>/params")):
 ///   push (push.*)       force_N {x, y, z} [N], or magnitude_N (or impulse_Ns) with
 ///                       direction_deg (azimuth in {W}, 0 = +x, 90 = +y) and elevation_deg;
-///                       duration_s [s]; profile rect (constant force) or half_sine (peak
+///                       pulse_s [s]; profile rect (constant force) or half_sine (peak
 ///                       magnitude, impulse = peak·duration·2/π, applied as 8 constant pieces)
 ///   off (= dropout)     the signal reads zero
 ///   stuck               the signal holds its last value before the fault
@@ -155,7 +155,9 @@ struct FaultSpec {
   std::string type{"push"};
   TriggerSpec trigger;
   Vec3Distribution force_N;               ///< pushes: force through the COM / on the torso [N]
-  Distribution duration_s{Distribution::Fixed(0.05)};  ///< pushes: pulse duration [s]
+  /// Pushes: pulse length [s] (key `pulse_s`; `duration_s` is the episode's length, at the top
+  /// level of the campaign).
+  Distribution pulse_s{Distribution::Fixed(0.05)};
   std::optional<Distribution> magnitude_N;
   std::optional<Distribution> impulse_Ns;
   std::optional<Distribution> direction_deg;
@@ -182,7 +184,11 @@ struct FaultSpec {
     }
     a.Required("trigger", trigger);
     a.Field("force_N", force_N);
-    a.Field("duration_s", duration_s);
+    if constexpr (A::kLoading) {
+      if (a.node().node()["duration_s"])
+        a.node().Child("duration_s").Fail("a push's length is 'pulse_s' (renamed); 'duration_s' is the episode's length, at the top level of the campaign");
+    }
+    a.Field("pulse_s", pulse_s);
     FieldUnlessDefault(a, "magnitude_N", magnitude_N, std::optional<Distribution>{});
     FieldUnlessDefault(a, "impulse_Ns", impulse_Ns, std::optional<Distribution>{});
     FieldUnlessDefault(a, "direction_deg", direction_deg, std::optional<Distribution>{});

@@ -39,7 +39,7 @@ std::vector<std::string> GivenParameters(const FaultSpec& f) {
   std::vector<std::string> g;
   const FaultSpec d;
   if (!IsDefault(ToJson(f.force_N), ToJson(d.force_N))) g.push_back("force_N");
-  if (!IsDefault(ToJson(f.duration_s), ToJson(d.duration_s))) g.push_back("duration_s");
+  if (!IsDefault(ToJson(f.pulse_s), ToJson(d.pulse_s))) g.push_back("pulse_s");
   if (f.magnitude_N) g.push_back("magnitude_N");
   if (f.impulse_Ns) g.push_back("impulse_Ns");
   if (f.direction_deg) g.push_back("direction_deg");
@@ -58,7 +58,7 @@ std::vector<std::string> GivenParameters(const FaultSpec& f) {
 void ParametersOf(const std::string& type, std::vector<std::string>* required,
                   std::vector<std::string>* allowed) {
   if (type == "push") {
-    *allowed = {"force_N", "duration_s", "magnitude_N", "impulse_Ns", "direction_deg", "elevation_deg", "profile"};
+    *allowed = {"force_N", "pulse_s", "magnitude_N", "impulse_Ns", "direction_deg", "elevation_deg", "profile"};
   } else if (type == "bias") {
     *required = *allowed = {"offset"};
   } else if (type == "scale") {
@@ -124,7 +124,7 @@ void ValidateFaults(const Campaign& c, const std::string& origin, Plant& probe) 
         Fail(origin, key + ".trigger", "expected exactly one of at_s, every, or a gait state (step, support, phase)");
       if (t.every == "period" && !(t.period_s > 0.0))
         Fail(origin, key + ".trigger.period_s", "expected a positive period with every: period");
-      if (!(f.duration_s.Min() > 0.0)) Fail(origin, key + ".duration_s", "expected a positive pulse duration");
+      if (!(f.pulse_s.Min() > 0.0)) Fail(origin, key + ".pulse_s", "expected a positive pulse length");
       const bool polar = f.magnitude_N || f.impulse_Ns;
       if (f.magnitude_N && f.impulse_Ns) Fail(origin, key + ".impulse_Ns", "expected magnitude_N or impulse_Ns, not both");
       if (polar && Contains(given, "force_N")) Fail(origin, key + ".force_N", "expected force_N or magnitude_N/impulse_Ns with direction_deg, not both");
@@ -163,9 +163,9 @@ void ValidateFaults(const Campaign& c, const std::string& origin, Plant& probe) 
       if (f.magnitude_N && !(bound(*f.magnitude_N) <= limit))
         refuse(key + ".magnitude_N", bound(*f.magnitude_N), "a magnitude bound of");
       if (f.impulse_Ns) {
-        const double peak = bound(*f.impulse_Ns) / f.duration_s.Min() *
+        const double peak = bound(*f.impulse_Ns) / f.pulse_s.Min() *
                             (f.profile == "half_sine" ? 1.5707963267948966 : 1.0);
-        if (!(peak <= limit)) refuse(key + ".impulse_Ns", peak, "an impulse over the shortest duration_s of");
+        if (!(peak <= limit)) refuse(key + ".impulse_Ns", peak, "an impulse over the shortest pulse_s of");
       }
       continue;
     }

@@ -186,12 +186,12 @@ std::optional<PushOccurrence> SampledFaults::TriggeredPush(std::size_t i, std::i
     const double m = f.magnitude_N ? f.magnitude_N->Sample(rng) : f.impulse_Ns->Sample(rng);
     const double az = f.direction_deg->Sample(rng) * M_PI / 180.0;
     const double el = f.elevation_deg ? f.elevation_deg->Sample(rng) * M_PI / 180.0 : 0.0;
-    o.values.duration_s = f.duration_s.Sample(rng);
+    o.values.duration_s = f.pulse_s.Sample(rng);
     const double peak = f.impulse_Ns ? PeakForForImpulse(m, o.values.duration_s, f.profile) : m;
     o.values.force_W = PolarForce(peak, az, el);
   } else {
     o.values.force_W = Vec3(f.force_N.x.Sample(rng), f.force_N.y.Sample(rng), f.force_N.z.Sample(rng));
-    o.values.duration_s = f.duration_s.Sample(rng);
+    o.values.duration_s = f.pulse_s.Sample(rng);
   }
   return o;
 }
@@ -398,7 +398,7 @@ std::vector<FaultBox> SearchBox(const Campaign& c) {
         b.ranges.push_back(RangeOf(base + "force_N.y", f.force_N.y, "N"));
         b.ranges.push_back(RangeOf(base + "force_N.z", f.force_N.z, "N"));
       }
-      b.ranges.push_back(RangeOf(base + "duration_s", f.duration_s, "s"));
+      b.ranges.push_back(RangeOf(base + "duration_s", f.pulse_s, "s"));
     } else {
       b.ranges = ChannelRanges(f, i, ChannelDimension(f));
     }

@@ -365,6 +365,14 @@ nlohmann::json ProtocolOf(const nlohmann::json& config) {
   nlohmann::json p = nlohmann::json::object();
   for (const char* key : {"plant", "plant_options", "gait", "duration_s", "faults", "seed"})
     p[key] = get(key);
+  // A push's length was the fault's `duration_s` until it became `pulse_s`: the protocol keeps
+  // the first name, so baselines written before the rename compare as the same protocol.
+  if (p["faults"].is_array())
+    for (auto& f : p["faults"])
+      if (f.is_object() && f.contains("pulse_s") && !f.contains("duration_s")) {
+        f["duration_s"] = f["pulse_s"];
+        f.erase("pulse_s");
+      }
   // The options of the plant that ran belong to the protocol; another plant's do not (one
   // plant's robot spec section does not change another plant's run, nor its option section).
   // Which sections are whose, the plant registry says.

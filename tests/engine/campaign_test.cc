@@ -28,7 +28,7 @@ TEST_CASE("The shipped campaigns load, validate and hash stably") {
   CHECK(paper.faults[0].trigger.from_s == 4.8);
   CHECK(paper.faults[0].force_N.x.kind == "uniform");
   CHECK(paper.faults[0].force_N.z.Max() == 10.0);
-  CHECK(paper.faults[0].duration_s.a == 0.05);
+  CHECK(paper.faults[0].pulse_s.a == 0.05);
 }
 
 TEST_CASE("Campaign errors name the file, the key and what was expected") {
@@ -113,4 +113,22 @@ TEST_CASE("Every shipped campaign file loads and validates") {
     }
   }
   CHECK(checked >= 5);
+}
+
+TEST_CASE("A push's length is pulse_s: duration_s on a fault is refused with the new name, and older manifests still load") {
+  const auto dir = gaitproof::testing::ScratchDir("campaign_pulse_rename");
+  const std::string file = gaitproof::testing::WriteCampaign(
+      dir, "old.yaml",
+      "name: old\nplant: lipm\ngait:\n  - {until_s: 4.0, vx_mps: 0.0625}\nduration_s: 4.0\n"
+      "faults:\n  - {channel: push.com, trigger: {at_s: 1.0}, force_N: {x: 5, y: 0, z: 0}, duration_s: 0.05}\n");
+  CHECK_THROWS_WITH(LoadCampaign(file), Catch::Contains("old.yaml") && Catch::Contains("duration_s") &&
+                                            Catch::Contains("pulse_s") && Catch::Contains("episode's length"));
+  // A manifest written before the rename names the push's length duration_s.
+  const Campaign now = LoadCampaign(std::string(GAITPROOF_SOURCE_DIR) + "/campaigns/smoke_lipm.yaml");
+  nlohmann::json old = ResolvedJson(now);
+  old["faults"][0]["duration_s"] = old["faults"][0]["pulse_s"];
+  old["faults"][0].erase("pulse_s");
+  const Campaign back = LoadResolvedCampaign(old, "old manifest");
+  CHECK(back.faults[0].pulse_s.a == 0.05);
+  CHECK(ConfigHash(back) == ConfigHash(now));
 }

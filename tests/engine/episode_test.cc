@@ -20,7 +20,7 @@ Campaign OnePush(const std::string& name, double fx, double fy, double at_s) {
   const std::string body =
       "name: " + name + "\nplant: lipm\ngait:\n  - {until_s: 8.0, vx_mps: 0.0625}\nduration_s: 8.0\n"
       "episodes: 1\nseed: 1\nfaults:\n  - {channel: push.com, trigger: {at_s: " + std::to_string(at_s) +
-      "}, force_N: {x: " + std::to_string(fx) + ", y: " + std::to_string(fy) + ", z: 0}, duration_s: 0.05}\n";
+      "}, force_N: {x: " + std::to_string(fx) + ", y: " + std::to_string(fy) + ", z: 0}, pulse_s: 0.05}\n";
   return LoadCampaign(WriteCampaign(dir, "c.yaml", body));
 }
 

@@ -195,7 +195,7 @@ TEST_CASE("Every fault type changes the loop: each alone moves the episode off i
       "{channel: feedback.com, type: intermittent, period_s: 0.05, duty: 0.5, trigger: {from_s: 1.0}}",
       "{channel: command.zmp, type: bias, offset: [0.002, -0.002], trigger: {support: right}}",
       "{channel: command.step, type: scale, factor: [1.1, 1.0, 1.0], trigger: {phase: [0.5, 1.0]}}",
-      "{channel: push.com, magnitude_N: 20, direction_deg: 90, duration_s: 0.02, trigger: {at_s: 1.0}}",
+      "{channel: push.com, magnitude_N: 20, direction_deg: 90, pulse_s: 0.02, trigger: {at_s: 1.0}}",
   };
   std::string clean_export;
   {
