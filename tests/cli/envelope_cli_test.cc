@@ -50,3 +50,31 @@ TEST_CASE("gaitproof envelope writes the cells, the database and the figures, an
   CHECK(again.exit_code == 2);
   CHECK(again.output.find("already exists") != std::string::npos);
 }
+
+TEST_CASE("gaitproof falsify refuses bad options with exit 2 naming the option, and finds a fall on the smoke campaign") {
+  if (Run("falsify --help").exit_code != 0) {
+    WARN("this build has no falsify (pagmo 2 not found)");
+    return;
+  }
+  const auto dir = Scratch("gaitproof_cli_falsify", "bad");
+  struct Case {
+    const char* args;
+    const char* named;
+  };
+  for (const Case& k : {Case{"--requirement NOPE-01 --budget 10", "--requirement"},
+                        Case{"--requirement FALL-01 --budget 0", "--budget"},
+                        Case{"--requirement FALL-01 --budget 10 --optimizer annealing", "--optimizer"}}) {
+    const auto out = dir / "out";
+    const auto r = Run("falsify " + Smoke() + " --out " + out.string() + " --quiet " + k.args);
+    INFO(k.args << ": " << r.output);
+    CHECK(r.exit_code == 2);
+    CHECK(r.output.find(k.named) != std::string::npos);
+    CHECK_FALSE(std::filesystem::exists(out));
+  }
+  const auto out = dir / "found";
+  const auto r = Run("falsify " + Smoke() + " --requirement FALL-01 --budget 150 --seed 2 --quiet --out " + out.string());
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  CHECK(r.output.find("falsified at episode") != std::string::npos);
+  CHECK(std::filesystem::exists(out / "falsify.json"));
+}
