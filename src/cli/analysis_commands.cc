@@ -9,6 +9,7 @@
 #include "analysis/falsify.h"
 #endif
 #include "report/envelope_report.h"
+#include "report/falsify_report.h"
 #include "store/store.h"
 
 namespace gaitproof {
@@ -87,7 +88,8 @@ int CmdFalsify(const FalsifyArgs& a) {
   } else {
     std::printf("not falsified (best robustness %.4g)\n", r.best_robustness);
   }
-  std::printf("wrote %s\nresults: %s\n", r.json_path.c_str(), r.db_path.c_str());
+  const std::string html = WriteFalsifyReport(*ResultStore::Open(r.db_path, true), a.out);
+  std::printf("wrote %s\nwrote %s\nresults: %s\n", r.json_path.c_str(), html.c_str(), r.db_path.c_str());
   return 0;
 }
 #endif

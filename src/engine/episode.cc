@@ -244,6 +244,15 @@ EpisodeResult EpisodeRunner::Run(const EpisodeRequest& request, Trace* trace) {
     if (values.profile != "rect") entry["profile"] = values.profile;
     pushes.push_back(std::move(entry));
   };
+  // When the step the controller is in began: the plant's exchange time while the plant agrees
+  // with the controller on the step count (the LIPM, exactly); the tick at which the controller
+  // exchanged while the plant's own exchange still lags behind it (a multibody plant's contact
+  // detection), so that a phase means the same gait event on every plant.
+  std::int64_t fb_step = fb.step_count;
+  double fb_exchange_t = 0.0;
+  auto StepStart = [&](const Truth& tr) {
+    return tr.step_count == fb_step ? tr.t_s - tr.t_since_exchange_s : fb_exchange_t;
+  };
   // The trigger of fault i fires at t_fire: its next occurrence pushes now, later in the step
   // (a phase start), or not at all (an explicit scenario with no occurrence left).
   auto trigger_fires = [&](std::size_t i, double t_fire, const Truth& truth_now, double t_now) {
@@ -253,7 +262,7 @@ EpisodeResult EpisodeRunner::Run(const EpisodeRequest& request, Trace* trace) {
     realised.faults[i].pushes.push_back(*o);
     double t_start = t_fire;
     if (o->start.kind == PushStart::Kind::kPhase)
-      t_start = std::max(t_fire, truth_now.t_s - truth_now.t_since_exchange_s + o->start.phase * nominal_step_s);
+      t_start = std::max(t_fire, StepStart(truth_now) + o->start.phase * nominal_step_s);
     if (t_start < t_now + dt) {
       fire(i, t_start, o->values, truth_now, t_now);
     } else {
@@ -278,6 +287,8 @@ EpisodeResult EpisodeRunner::Run(const EpisodeRequest& request, Trace* trace) {
 
       // Fault triggers, evaluated at the start of each tick.
       const bool exchanged = fb.step_count != last_step;
+      if (exchanged) fb_exchange_t = t;
+      fb_step = fb.step_count;
       if (exchanged) {
         exchange_times.push_back(truth0.t_s - truth0.t_since_exchange_s);
         last_step = fb.step_count;
@@ -314,8 +325,8 @@ EpisodeResult EpisodeRunner::Run(const EpisodeRequest& request, Trace* trace) {
       // Occurrences with a start of their own (explicit scenarios only).
       if (!step_bound.empty()) {
         for (std::size_t j = 0; j < step_bound.size();) {
-          if (truth0.step_count >= step_bound[j].step) {
-            const double t_ex = truth0.t_s - truth0.t_since_exchange_s;
+          if (fb.step_count >= step_bound[j].step) {
+            const double t_ex = StepStart(truth0);
             pending.push_back({step_bound[j].fault, std::max(t, t_ex + step_bound[j].phase * nominal_step_s),
                                step_bound[j].values});
             step_bound.erase(step_bound.begin() + static_cast<std::ptrdiff_t>(j));

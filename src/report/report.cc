@@ -17,6 +17,7 @@
 #include "report/io.h"
 #include "report/summary.h"
 #include "report/envelope_report.h"
+#include "report/falsify_report.h"
 #include "report/svg.h"
 
 namespace gaitproof {
@@ -629,6 +630,8 @@ void RunReport(const ReportOptions& options, const TraceProvider& trace_provider
   // A push-recovery envelope's database also gets its polar figures.
   const std::string envelope = WriteEnvelopeReport(*ResultStore::Open(options.db_path, true), dir);
   if (!envelope.empty()) out << "wrote " << envelope << "\n";
+  const std::string falsify = WriteFalsifyReport(*ResultStore::Open(options.db_path, true), dir);
+  if (!falsify.empty()) out << "wrote " << falsify << "\n";
 }
 
 }  // namespace gaitproof

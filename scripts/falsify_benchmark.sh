@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Falsification against uniform random search at equal budget, over several seeds:
+#   scripts/falsify_benchmark.sh CAMPAIGN.yaml REQUIREMENT BUDGET RUNS [OUT_DIR]
+# Prints, per optimizer, the episodes each run needed to its first falsifier, the success rate
+# and the median (a run that does not succeed counts as the budget).
+set -euo pipefail
+campaign=$1 req=$2 budget=$3 runs=$4
+out=${5:-$(mktemp -d)}
+gp=${GAITPROOF:-./build/src/cli/gaitproof}
+mkdir -p "$out"
+for opt in cmaes random; do
+  eps=()
+  ok=0
+  for ((s = 1; s <= runs; s++)); do
+    dir="$out/$opt-$s"
+    rm -rf "$dir"
+    "$gp" falsify "$campaign" --requirement "$req" --budget "$budget" --optimizer "$opt" --seed "$s" --quiet --out "$dir" > /dev/null
+    n=$(python3 -c "import json,sys; j=json.load(open('$dir/falsify.json')); print(j['episodes_to_first_falsification'] or '')")
+    if [ -n "$n" ]; then ok=$((ok + 1)); eps+=("$n"); else eps+=("$budget"); fi
+  done
+  median=$(printf '%s\n' "${eps[@]}" | sort -n | python3 -c "import sys; v=[int(x) for x in sys.stdin]; v.sort(); n=len(v); print(v[n//2] if n%2 else (v[n//2-1]+v[n//2])/2)")
+  echo "$opt: $ok of $runs runs falsified within $budget episodes; episodes to the first falsifier: ${eps[*]}; median $median"
+done
