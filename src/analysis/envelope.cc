@@ -5,7 +5,9 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
+#include <sstream>
+
+#include "core/files.h"
 
 #include <unistd.h>
 
@@ -375,26 +377,16 @@ EnvelopeResult RunEnvelope(const Campaign& c, const EnvelopeOptions& options) {
   res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   {
-    const std::string part = res.csv_path + ".part";
-    std::ofstream csv(part);
+    std::ostringstream csv;
     csv << "direction_deg,phase,impulse_max_Ns,impulse_fail_Ns,episodes,monotone\n";
     for (const EnvelopeCell& cell : res.cells)
       csv << Num(cell.direction_deg) << ',' << Num(cell.phase) << ',' << Num(cell.impulse_max_Ns) << ','
           << Num(cell.impulse_fail_Ns) << ',' << cell.evaluations.size() << ',' << (cell.monotone ? "true" : "false")
           << '\n';
-    csv.close();
-    if (!csv) throw RuntimeFailure(part + ": write failed");
-    std::filesystem::rename(part, res.csv_path);
+    WriteFileAtomically(res.csv_path, csv.str());
   }
   const nlohmann::json j = res.ToJson();
-  {
-    const std::string part = res.json_path + ".part";
-    std::ofstream out(part);
-    out << j.dump(1) << '\n';
-    out.close();
-    if (!out) throw RuntimeFailure(part + ": write failed");
-    std::filesystem::rename(part, res.json_path);
-  }
+  WriteFileAtomically(res.json_path, j.dump(1) + "\n");
   ResultStore* store = session.mutable_store();
   store->SetInfo("envelope", j);
   store->MarkComplete();

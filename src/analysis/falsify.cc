@@ -7,7 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
+#include "core/files.h"
 #include <map>
 #include <memory>
 
@@ -380,14 +380,7 @@ FalsifyResult RunFalsify(const Campaign& c, const FalsifyOptions& options) {
   res.episodes = session.store()->Count();
   res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const nlohmann::json j = res.ToJson(options);
-  const std::string part = res.json_path + ".part";
-  {
-    std::ofstream out(part);
-    out << j.dump(1) << '\n';
-    out.close();
-    if (!out) throw RuntimeFailure(part + ": write failed");
-  }
-  std::filesystem::rename(part, res.json_path);
+  WriteFileAtomically(res.json_path, j.dump(1) + "\n");
   session.mutable_store()->SetInfo("falsify", j);
   session.mutable_store()->MarkComplete();
   return res;

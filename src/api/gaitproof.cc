@@ -9,17 +9,6 @@
 
 namespace gaitproof {
 
-namespace {
-
-std::string UtcNow() {
-  const std::time_t now = std::time(nullptr);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
-  return buf;
-}
-
-}  // namespace
-
 std::unique_ptr<ResultStore> CreateChosenStore(const Campaign& c, const std::string& path, const std::string& kind,
                                                const nlohmann::json& info) {
   if (kind.empty() || kind == "sampled")

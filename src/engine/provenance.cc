@@ -2,6 +2,8 @@
 
 #include "gaitproof_version.h"  // GAITPROOF_GIT_DESCRIBE, generated at build time
 
+#include <ctime>
+
 #include <Eigen/Core>
 #include <boost/version.hpp>
 #include <sqlite3.h>
@@ -21,6 +23,13 @@
 namespace gaitproof {
 
 std::string CodeVersion() { return GAITPROOF_GIT_DESCRIBE; }
+
+std::string UtcNow() {
+  const std::time_t now = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  return buf;
+}
 
 nlohmann::json BuildProvenance() {
   nlohmann::json p;

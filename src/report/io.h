@@ -3,13 +3,9 @@
 /// number formatting.
 #include <string>
 
-namespace gaitproof {
+#include "core/files.h"  // WriteFileAtomically
 
-/// Writes `content` to `path` so that a reader sees either the old file or the whole new one,
-/// never a part: the bytes go to a temporary file in the same folder, which is flushed and then
-/// renamed over `path`. On failure the temporary file is removed, `path` is left as it was,
-/// and RuntimeFailure names the file.
-void WriteFileAtomically(const std::string& path, const std::string& content);
+namespace gaitproof {
 
 /// Reads a whole file; InputError naming it when it cannot be read.
 std::string ReadWholeFile(const std::string& path);
