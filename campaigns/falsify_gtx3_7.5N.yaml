@@ -1,7 +1,7 @@
-# The paper protocol on the GTX-III with each force component narrowed to ±8.5 N (a rare-enough
+# The paper protocol on the GTX-III with each force component narrowed to ±7.5 N (a rare-enough
 # fall to compare falsification with random search: scripts/falsify_benchmark.sh).
-name: falsify-gtx3-8.5N
-description: paper protocol on the GTX-III, force components uniform in [-8.5, 8.5] N
+name: falsify-gtx3-7.5N
+description: paper protocol on the GTX-III, force components uniform in [-7.5, 7.5] N
 plant: gtx3
 robot: ../spec/robots/gtx3.yaml
 controller: {kind: capture_step, period_s: 0.008}
@@ -14,5 +14,5 @@ requirements: ../spec/requirements/walking.yaml
 faults:
   - channel: push.com
     trigger: {every: gait_cycle, from_s: 4.8}
-    force_N: {x: {uniform: [-8.5, 8.5]}, y: {uniform: [-8.5, 8.5]}, z: {uniform: [-8.5, 8.5]}}
+    force_N: {x: {uniform: [-7.5, 7.5]}, y: {uniform: [-7.5, 7.5]}, z: {uniform: [-7.5, 7.5]}}
     pulse_s: 0.05
