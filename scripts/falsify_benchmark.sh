@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Falsification against uniform random search at equal budget, over several seeds:
 #   scripts/falsify_benchmark.sh CAMPAIGN.yaml REQUIREMENT BUDGET RUNS [OUT_DIR]
+# OPTIMIZERS="cmaes random" (default) chooses which to run; THREADS (default: all cores) the
+# worker threads of each search.
 # Prints, per optimizer, the episodes each run needed to its first falsifier, the success rate
 # and the median (a run that does not succeed counts as the budget).
 set -euo pipefail
@@ -8,13 +10,13 @@ campaign=$1 req=$2 budget=$3 runs=$4
 out=${5:-$(mktemp -d)}
 gp=${GAITPROOF:-./build/src/cli/gaitproof}
 mkdir -p "$out"
-for opt in cmaes random; do
+for opt in ${OPTIMIZERS:-cmaes random}; do
   eps=()
   ok=0
   for ((s = 1; s <= runs; s++)); do
     dir="$out/$opt-$s"
     rm -rf "$dir"
-    "$gp" falsify "$campaign" --requirement "$req" --budget "$budget" --optimizer "$opt" --seed "$s" --quiet --out "$dir" > /dev/null
+    "$gp" falsify "$campaign" --requirement "$req" --budget "$budget" --optimizer "$opt" --seed "$s" --threads "${THREADS:-0}" --quiet --out "$dir" > /dev/null
     n=$(python3 -c "import json,sys; j=json.load(open('$dir/falsify.json')); print(j['episodes_to_first_falsification'] or '')")
     if [ -n "$n" ]; then ok=$((ok + 1)); eps+=("$n"); else eps+=("$budget"); fi
   done
