@@ -289,3 +289,29 @@ TEST_CASE("The episode pool returns batches in request order, the same for 1 and
     CHECK(ResultToJson(b2[k]).dump() == want);
   }
 }
+
+TEST_CASE("On the GTX-III, a push's phase is measured from the controller's exchange, not the lagging plant's") {
+  Campaign c = Shipped("paper_gtx3.yaml");
+  c.duration_s = 6.6;
+  auto pushed_at = [&](double phase) {
+    Scenario s;
+    s.noise = {c.seed, 0};
+    FaultDraw d;
+    PushOccurrence o;
+    o.values = {Vec3(0.0, 0.5, 0.0), 0.05, "rect"};
+    o.start.kind = PushStart::Kind::kPhase;
+    o.start.phase = phase;
+    d.pushes = {o};
+    s.faults = {d};
+    ValidateScenario(c, s, "test");
+    EpisodeRequest q;
+    q.scenario = s;
+    const EpisodeResult r = EpisodeRunner(c).Run(q);
+    REQUIRE(r.params["pushes"].size() == 1);
+    return r.params["pushes"][0]["t_s"].get<double>();
+  };
+  const double t0 = pushed_at(0.0), t_half = pushed_at(0.5);
+  // 0.5 of the 0.8 s nominal step later: the phases do not collapse onto the trigger's tick.
+  CHECK(t_half - t0 == Approx(0.4).margin(1e-9));
+  CHECK(t0 >= 4.8);
+}
