@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
 
+#include "engine/engine_test_util.h"  // ScratchDir
+
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -25,13 +27,6 @@ EnvelopeCell Search(const std::function<bool(double)>& survives, double guess, b
   EnvelopeCell c;
   s.Fill(&c);
   return c;
-}
-
-std::filesystem::path Scratch(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / "gaitproof_tests" / name;
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
 }
 
 }  // namespace
@@ -74,7 +69,7 @@ TEST_CASE("Envelope bisection flags a non-monotone outcome and reports the first
 }
 
 TEST_CASE("A small LIPM envelope: one push per cell where asked, every episode stored and replayable") {
-  const auto dir = Scratch("envelope_small");
+  const auto dir = gaitproof::testing::ScratchDir("envelope_small");
   const Campaign c = LoadCampaign(std::string(GAITPROOF_SOURCE_DIR) + "/campaigns/smoke_lipm.yaml");
   EnvelopeOptions o;
   o.directions = 4;

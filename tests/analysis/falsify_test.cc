@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
 
+#include "engine/engine_test_util.h"  // ScratchDir
+
 // Built with pagmo 2 only (scripts/setup.sh installs it); without it there is no falsify.
 #ifdef GAITPROOF_HAVE_FALSIFY
 
@@ -13,13 +15,6 @@
 using namespace gaitproof;
 
 namespace {
-
-std::filesystem::path Scratch(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / "gaitproof_tests" / name;
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
 
 /// A shifted sphere on [0, 1]^n: minimum 0 at x* = (0.8, 0.2, 0.8, ...).
 double Sphere(const std::vector<double>& x) {
@@ -80,7 +75,7 @@ TEST_CASE("The CMA-ES wiring minimises an analytic objective in parallel batches
 }
 
 TEST_CASE("A small falsification on the LIPM finds a fall, stores every episode, and the falsifier replays") {
-  const auto dir = Scratch("falsify_small");
+  const auto dir = gaitproof::testing::ScratchDir("falsify_small");
   const Campaign c = LoadCampaign(std::string(GAITPROOF_SOURCE_DIR) + "/campaigns/smoke_lipm.yaml");
   FalsifyOptions o;
   o.requirement = "FALL-01";
@@ -105,7 +100,7 @@ TEST_CASE("A small falsification on the LIPM finds a fall, stores every episode,
   const Campaign stored = LoadResolvedCampaign(store->ReadManifest().config, "manifest");
   CHECK(ResultToJson(EpisodeRunner(stored).Run(q)).dump() == ResultToJson(row).dump());
   // Same seed, same path, with one thread.
-  const auto dir1 = Scratch("falsify_small_1");
+  const auto dir1 = gaitproof::testing::ScratchDir("falsify_small_1");
   o.threads = 1;
   o.out_dir = dir1.string();
   const FalsifyResult r1 = RunFalsify(c, o);

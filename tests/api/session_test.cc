@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
 
+#include "engine/engine_test_util.h"  // ScratchDir
+
 #include <filesystem>
 
 #include "gaitproof/gaitproof.h"
@@ -9,12 +11,6 @@ using namespace gaitproof;
 
 namespace {
 std::string Smoke() { return std::string(GAITPROOF_SOURCE_DIR) + "/campaigns/smoke_lipm.yaml"; }
-std::filesystem::path Scratch(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / "gaitproof_tests" / name;
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
 Scenario OnePush(const Session& s, double fy, double phase) {
   Scenario sc = s.EmptyScenario();
   PushOccurrence o;
@@ -27,7 +23,7 @@ Scenario OnePush(const Session& s, double fy, double phase) {
 }  // namespace
 
 TEST_CASE("Session runs chosen scenarios, returns verdicts in order and stores every episode") {
-  const auto dir = Scratch("api_session");
+  const auto dir = gaitproof::testing::ScratchDir("api_session");
   SessionOptions o;
   o.threads = 2;
   o.db_path = (dir / "chosen.db").string();
