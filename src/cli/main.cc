@@ -10,6 +10,9 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -91,6 +94,43 @@ extern "C" void OnStopSignal(int) {
   (void)ignored;
 }
 
+/// Bounds the time from a stop signal to the end of the process, whatever an episode is doing.
+/// After SIGINT/SIGTERM the run normally ends within a batch (isolated: within the stop grace,
+/// its children killed); a plant stuck inside one step in-process never returns, so after
+/// kStopBoundS this thread ends the process with exit 130. What was committed stays committed
+/// (a batch is one transaction) and `--resume` continues the run.
+class StopWatchdog {
+ public:
+  static constexpr double kStopBoundS = 10.0;
+  StopWatchdog()
+      : thread_([this] {
+          std::unique_lock<std::mutex> lock(mu_);
+          while (!done_ && !g_stop.load()) cv_.wait_for(lock, std::chrono::milliseconds(100));
+          if (done_) return;
+          if (cv_.wait_for(lock, std::chrono::duration<double>(kStopBoundS), [this] { return done_; })) return;
+          const char msg[] =
+              "gaitproof: the episodes in flight did not finish within 10 s of the stop signal: exiting now "
+              "(committed episodes are kept; continue with --resume)\n";
+          const ssize_t ignored = write(STDERR_FILENO, msg, sizeof msg - 1);
+          (void)ignored;
+          _exit(kExitInterrupted);
+        }) {}
+  ~StopWatchdog() {
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      done_ = true;
+    }
+    cv_.notify_all();
+    thread_.join();
+  }
+
+ private:
+  std::mutex mu_;
+  std::condition_variable cv_;
+  bool done_{false};
+  std::thread thread_;
+};
+
 void InstallStopHandlers() {
   struct sigaction sa {};
   sa.sa_handler = OnStopSignal;
@@ -104,7 +144,7 @@ struct RunArgs {
   std::string campaign_file, out_dir, shard;
   int threads{0};
   std::int64_t episodes{0}, seed{-1};
-  bool quiet{false}, resume{false};
+  bool quiet{false}, resume{false}, isolate{false};
 };
 
 /// The command that continues an interrupted run.
@@ -114,6 +154,7 @@ std::string ResumeCommand(const RunArgs& a, const std::string& out_dir) {
   if (a.episodes > 0) cmd += " --episodes " + std::to_string(a.episodes);
   if (a.seed >= 0) cmd += " --seed " + std::to_string(a.seed);
   if (a.threads > 0) cmd += " --threads " + std::to_string(a.threads);
+  if (a.isolate) cmd += " --isolate";
   return cmd;
 }
 
@@ -147,10 +188,13 @@ std::size_t WarnIneffective(const nlohmann::json& coverage) {
 }
 
 void PrintSummary(const std::string& name, const std::string& db, const gp::StoreTotals& t, double wall_s) {
-  std::printf("%s: %lld episodes, %lld falls (survival %.2f %%), %lld solver failures, %lld timeouts, %.1f s wall\n",
+  // Crashes exist only in isolated runs; the line of any other run is what it always was.
+  const std::string crashes = t.crashes > 0 ? ", " + std::to_string(t.crashes) + " crashes" : std::string();
+  std::printf("%s: %lld episodes, %lld falls (survival %.2f %%), %lld solver failures, %lld timeouts%s, %.1f s wall\n",
               name.c_str(), static_cast<long long>(t.episodes), static_cast<long long>(t.falls),
               t.episodes ? 100.0 * static_cast<double>(t.episodes - t.falls) / static_cast<double>(t.episodes) : 0.0,
-              static_cast<long long>(t.not_ok - t.timeouts), static_cast<long long>(t.timeouts), wall_s);
+              static_cast<long long>(t.not_ok - t.timeouts - t.crashes), static_cast<long long>(t.timeouts),
+              crashes.c_str(), wall_s);
   std::printf("results: %s\n", db.c_str());
   std::fflush(stdout);
 }
@@ -243,6 +287,7 @@ int CmdRun(const RunArgs& a) {
   opt.threads = a.threads;
   opt.progress = !a.quiet;
   opt.resume = a.resume;
+  opt.isolate = a.isolate;
   opt.stop = &g_stop;
   opt.extra_provenance = CliProvenance();
 
@@ -275,7 +320,10 @@ int CmdRun(const RunArgs& a) {
     opt.db_path = my_db;
     opt.shard = shard;
     InstallStopHandlers();
-    const LocalRun r = RunLocal(c, opt);
+    const LocalRun r = [&] {
+      StopWatchdog watchdog;
+      return RunLocal(c, opt);
+    }();
     if (!r.error.empty()) std::fprintf(stderr, "%s\n", r.error.c_str());
     if (r.code == kExitInput) {
       if (!db_existed) {  // a database this run created and then refused to fill
@@ -346,16 +394,27 @@ int CmdRun(const RunArgs& a) {
   opt.progress = !a.quiet && rank == 0;
   opt.progress_label = "rank 0/" + std::to_string(size) + ": ";
   LocalRun r;
+  // One writer here too: each rank holds the lock of its own database, and rank 0 that of the
+  // folder's results.db, so a second job (MPI or not) into the folder is refused at once.
+  std::optional<gp::FolderLock> rank_lock, folder_lock;
   try {
     fs::create_directories(shard_dir);
+    if (rank == 0) folder_lock.emplace(gp::FolderLock::Acquire(db));
+    rank_lock.emplace(gp::FolderLock::Acquire(opt.db_path));
+  } catch (const gp::InputError& e) {
+    r.code = kExitInput;
+    r.error = std::string("error: ") + e.what();
   } catch (const std::exception& e) {
     r.code = kExitRuntime;
     r.error = std::string("runtime failure: ") + e.what();
   }
   if (r.code == kExitOk) {
     InstallStopHandlers();
+    StopWatchdog watchdog;
     r = RunLocal(c, opt);
   }
+  // The rank's database is written; its lock file goes so that the shards folder can go.
+  if (rank_lock) rank_lock->ReleaseAndRemove();
   if (!r.error.empty()) std::fprintf(stderr, "rank %d: %s\n", rank, r.error.c_str());
   int worst = 0;
   MPI_Allreduce(&r.code, &worst, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
@@ -510,6 +569,7 @@ int main(int argc, char** argv) {
   run->add_option("--seed", ra.seed, "override the campaign's seed")->check(CLI::Range(std::int64_t{0}, std::int64_t{9007199254740992}));
   run->add_option("--shard", ra.shard, "run only shard K of N (K/N, 0 <= K < N, strided: i mod N == K)")->check(non_empty);
   run->add_flag("--resume", ra.resume, "continue the run stored in --out (start it if absent)");
+  run->add_flag("--isolate", ra.isolate, "run each episode in a worker process: a crash or a hung episode is that episode's row (status crash or timeout) and the run goes on");
   run->add_flag("--quiet", ra.quiet, "no progress output");
   run->callback([&] { exit_code = CmdRun(ra); });
 

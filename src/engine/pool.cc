@@ -5,10 +5,19 @@
 
 namespace gaitproof {
 
-EpisodePool::EpisodePool(const Campaign& campaign, int threads) : campaign_(campaign) {
+EpisodePool::EpisodePool(const Campaign& campaign, int threads, IsolationOptions isolation)
+    : campaign_(campaign), isolation_(isolation) {
   int n = threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency());
   if (n < 1) n = 1;
-  for (int i = 0; i < n; ++i) workers_.emplace_back([this] { WorkerLoop(); });
+  if (isolation_.enabled) {
+    // Children are forked here, while this pool has no thread of its own yet.
+    for (int i = 0; i < n; ++i) {
+      processes_.push_back(std::make_unique<EpisodeProcess>(campaign_, isolation_));
+      processes_.back()->Start();
+    }
+  }
+  for (int i = 0; i < n; ++i)
+    workers_.emplace_back([this, i] { WorkerLoop(static_cast<std::size_t>(i)); });
 }
 
 EpisodePool::~EpisodePool() {
@@ -20,9 +29,11 @@ EpisodePool::~EpisodePool() {
   for (auto& t : workers_) t.join();
 }
 
-void EpisodePool::WorkerLoop() {
-  // The plant is built on first use, in this thread, and kept for every later job.
+void EpisodePool::WorkerLoop(std::size_t worker) {
+  // The plant is built on first use, in this thread (or in this worker's child process), and
+  // kept for every later job.
   std::unique_ptr<EpisodeRunner> runner;
+  EpisodeProcess* process = isolation_.enabled ? processes_[worker].get() : nullptr;
   std::unique_lock<std::mutex> lock(mu_);
   for (;;) {
     work_cv_.wait(lock, [&] { return shutdown_ || (!exhausted_ && next_ != nullptr); });
@@ -35,12 +46,19 @@ void EpisodePool::WorkerLoop() {
     }
     ++busy_;
     const std::int64_t seq = taken_++;
+    const std::atomic<bool>* stop = stop_;
     lock.unlock();
     try {
-      if (!runner) runner = std::make_unique<EpisodeRunner>(campaign_);
-      EpisodeResult r = runner->Run(request);
-      lock.lock();
-      results_.emplace_back(seq, std::move(r));
+      if (process) {
+        std::optional<EpisodeResult> r = process->Run(request, stop);
+        lock.lock();
+        if (r) results_.emplace_back(seq, std::move(*r));
+      } else {
+        if (!runner) runner = std::make_unique<EpisodeRunner>(campaign_);
+        EpisodeResult r = runner->Run(request);
+        lock.lock();
+        results_.emplace_back(seq, std::move(r));
+      }
     } catch (...) {
       lock.lock();
       if (!error_) error_ = std::current_exception();
@@ -59,6 +77,7 @@ std::int64_t EpisodePool::Run(const Generator& next, const Sink& sink, const Opt
   {
     std::lock_guard<std::mutex> lock(mu_);
     next_ = &gated;
+    stop_ = options.stop;
     exhausted_ = false;
     taken_ = 0;
     error_ = nullptr;
@@ -103,6 +122,7 @@ std::int64_t EpisodePool::Run(const Generator& next, const Sink& sink, const Opt
   {
     std::lock_guard<std::mutex> lock(mu_);
     next_ = nullptr;
+    stop_ = nullptr;
     worker_error = error_;
     error_ = nullptr;
   }

@@ -23,13 +23,16 @@
 #include <vector>
 
 #include "engine/episode.h"
+#include "engine/isolation.h"
 
 namespace gaitproof {
 
 class EpisodePool {
  public:
-  /// `threads` <= 0: all cores. The campaign must outlive the pool.
-  EpisodePool(const Campaign& campaign, int threads);
+  /// `threads` <= 0: all cores. The campaign must outlive the pool. With isolation enabled,
+  /// each worker runs its episodes in its own child process (engine/isolation.h), started here
+  /// before any worker thread exists and restarted after a crash or a hard timeout.
+  EpisodePool(const Campaign& campaign, int threads, IsolationOptions isolation = {});
   ~EpisodePool();
   EpisodePool(const EpisodePool&) = delete;
   EpisodePool& operator=(const EpisodePool&) = delete;
@@ -46,7 +49,8 @@ class EpisodePool {
     std::size_t batch_size{64};   ///< the sink is called at this many results ...
     double flush_s{0.5};          ///< ... or when this long has passed with at least one
     /// Set (e.g. by a signal handler) to stop taking requests; those in flight finish and
-    /// reach the sink.
+    /// reach the sink (isolated: within the isolation's stop grace, else they are killed and
+    /// dropped).
     const std::atomic<bool>* stop{nullptr};
   };
 
@@ -60,15 +64,18 @@ class EpisodePool {
   int threads() const { return static_cast<int>(workers_.size()); }
 
  private:
-  void WorkerLoop();
+  void WorkerLoop(std::size_t worker);
 
   const Campaign& campaign_;
+  IsolationOptions isolation_;
+  std::vector<std::unique_ptr<EpisodeProcess>> processes_;  // one per worker when isolated
   std::vector<std::thread> workers_;
   std::mutex mu_;
   std::condition_variable work_cv_;   // workers wait for a job
   std::condition_variable done_cv_;   // the caller waits for results
   // The job in progress (guarded by mu_).
   const Generator* next_{nullptr};
+  const std::atomic<bool>* stop_{nullptr};
   bool exhausted_{true};
   int busy_{0};
   std::int64_t taken_{0};                               // requests handed out in this Run

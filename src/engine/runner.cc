@@ -159,7 +159,10 @@ RunSummary RunCampaign(const Campaign& campaign, const RunOptions& options) {
   Progress progress(expected, totals.episodes, options.progress, stderr, isatty(STDERR_FILENO) != 0,
                     options.progress_label);
   if (n_pending > 0) {
-    EpisodePool pool(campaign, threads);
+    IsolationOptions isolation;
+    isolation.enabled = options.isolate;
+    isolation.hard_timeout_s = HardTimeout(campaign);
+    EpisodePool pool(campaign, threads, isolation);
     EpisodePool::Options po;
     po.batch_size = options.batch_size;
     po.stop = options.stop;
@@ -182,6 +185,7 @@ RunSummary RunCampaign(const Campaign& campaign, const RunOptions& options) {
   summary.falls = totals.falls;
   summary.failures = totals.not_ok;
   summary.timeouts = totals.timeouts;
+  summary.crashes = totals.crashes;
   summary.complete = totals.episodes == expected;
   summary.interrupted = !summary.complete && stop_requested();
   if (summary.complete) {

@@ -47,6 +47,10 @@ struct RunOptions {
   /// Set (e.g. by a signal handler) to stop taking new episodes: those in flight finish and
   /// are committed, and RunCampaign returns with `interrupted`.
   const std::atomic<bool>* stop{nullptr};
+  /// Runs every episode in a worker process (engine/isolation.h): a crash is that episode's row
+  /// (status "crash", the signal in figures.error), an episode past HardTimeout(campaign) is
+  /// killed (status "timeout"), and the run goes on. The rows are those of an in-process run.
+  bool isolate{false};
   /// Merged into the manifest's provenance (e.g. the CLI's CLI11 and MPI versions).
   nlohmann::json extra_provenance = nlohmann::json::object();
 };
@@ -58,6 +62,7 @@ struct RunSummary {
   std::int64_t falls{0};        ///< over the stored episodes
   std::int64_t failures{0};     ///< stored episodes with status != ok
   std::int64_t timeouts{0};
+  std::int64_t crashes{0};      ///< stored episodes with status "crash" (isolated runs only)
   bool complete{false};         ///< every episode of the shard is stored
   bool interrupted{false};      ///< stopped by options.stop before completion
   /// The fault coverage recorded at completion (see engine/faults.h), or null.

@@ -11,7 +11,9 @@
 namespace gaitproof {
 
 /// Episode status: "ok", "solver_failure" (the plant threw, refused an input, or produced a
-/// NaN), "timeout" (the wall-clock budget was exceeded).
+/// NaN), "timeout" (the wall-clock budget was exceeded, or an isolated episode passed its hard
+/// limit and was killed), "crash" (an isolated episode's worker process died: figures.error
+/// names the signal; engine/isolation.h).
 struct EpisodeResult {
   std::int64_t index{0};
   std::uint64_t seed{0};             ///< the campaign seed (episode i is keyed by (seed, i))

@@ -435,10 +435,10 @@ std::int64_t ResultStore::Count() const {
 StoreTotals ResultStore::Totals() const {
   Stmt s(db_,
          "SELECT COUNT(*), COALESCE(SUM(fell), 0), COALESCE(SUM(status != 'ok'), 0), "
-         "COALESCE(SUM(status = 'timeout'), 0) FROM episodes",
+         "COALESCE(SUM(status = 'timeout'), 0), COALESCE(SUM(status = 'crash'), 0) FROM episodes",
          path_);
   s.Step(path_);
-  return {s.Int(0), s.Int(1), s.Int(2), s.Int(3)};
+  return {s.Int(0), s.Int(1), s.Int(2), s.Int(3), s.Int(4)};
 }
 
 std::vector<FaultTally> ResultStore::FaultTallies() const {

@@ -55,8 +55,9 @@ struct Manifest {
 struct StoreTotals {
   std::int64_t episodes{0};
   std::int64_t falls{0};
-  std::int64_t not_ok{0};     ///< status != "ok" (solver_failure, timeout)
+  std::int64_t not_ok{0};     ///< status != "ok" (solver_failure, timeout, crash)
   std::int64_t timeouts{0};
+  std::int64_t crashes{0};    ///< status "crash": the worker process of an isolated run died
 };
 
 /// Per fault of the campaign, over the stored episodes: in how many episodes it was present

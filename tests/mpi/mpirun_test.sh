@@ -41,3 +41,28 @@ mpirun --allow-run-as-root --oversubscribe -np "$np" "$exe" run "$campaign" --ou
 cmp -s "$work/one.jsonl" <("$exe" export "$work/mpi/results.db")
 lines=$(wc -l <"$work/one.jsonl")
 echo "mpirun_test: -np $np export identical to the 1-thread export ($lines episodes)"
+
+# One writer per folder under mpirun too: two jobs started together into one folder, exactly
+# one proceeds and the other exits 2 (the lock, or the database the winner left); the winner's
+# export is the 1-thread export.
+"$exe" run "$root/campaigns/paper_lipm.yaml" --episodes 400 --out "$work/one400" --threads 1 --quiet >/dev/null
+"$exe" export "$work/one400/results.db" >"$work/one400.jsonl"
+set +e
+mpirun --allow-run-as-root --oversubscribe -np "$np" "$exe" run "$root/campaigns/paper_lipm.yaml" --episodes 400 \
+  --out "$work/race" --threads 1 --quiet >"$work/race1.log" 2>&1 &
+p1=$!
+mpirun --allow-run-as-root --oversubscribe -np "$np" "$exe" run "$root/campaigns/paper_lipm.yaml" --episodes 400 \
+  --out "$work/race" --threads 1 --quiet >"$work/race2.log" 2>&1 &
+p2=$!
+wait $p1; c1=$?
+wait $p2; c2=$?
+set -e
+codes=$(printf '%s\n' "$c1" "$c2" | sort | tr '\n' ' ')
+if [ "$codes" != "0 2 " ]; then
+  echo "mpirun_test: two jobs into one folder exited $c1 and $c2 (expected one 0 and one 2)" >&2
+  cat "$work/race1.log" "$work/race2.log" | tail -20 >&2
+  exit 1
+fi
+cmp -s "$work/one400.jsonl" <("$exe" export "$work/race/results.db") ||
+  { echo "mpirun_test: the winning job's export differs from the 1-thread export" >&2; exit 1; }
+echo "mpirun_test: two jobs into one folder: one ran, the other exited 2"
