@@ -183,6 +183,66 @@ TEST_CASE("A campaign of 1e12 episodes starts at once and stops on SIGINT") {
   CHECK(ReadText(dir / "log").find("--resume") != std::string::npos);
 }
 
+namespace {
+
+/// Starts `gaitproof run FILE --out OUT --threads 1 --quiet [EXTRA]` with its output in `log`,
+/// waits until its database exists, sends SIGTERM, and returns the wait status.
+int RunThenTerminate(const fs::path& dir, const std::string& file, const char* extra) {
+  const std::string out = (dir / "out").string();
+  const pid_t pid = fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    std::FILE* f = std::fopen((dir / "log").c_str(), "w");
+    if (f) {
+      dup2(fileno(f), STDOUT_FILENO);
+      dup2(fileno(f), STDERR_FILENO);
+    }
+    execl(GAITPROOF_EXE, GAITPROOF_EXE, "run", file.c_str(), "--out", out.c_str(), "--threads", "1", "--quiet",
+          extra, static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!fs::exists(out + "/results.db") && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(20))
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  kill(pid, SIGTERM);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return status;
+}
+
+}  // namespace
+
+// One unpushed episode of 80,000 s at 8 ms (the 1e7-tick limit) takes the CVODE LIPM far
+// longer than the 10 s bound, so only the bound can end the run.
+TEST_CASE("SIGTERM ends a run within its bound while an episode is far from done, in-process and isolated") {
+  const auto dir = Scratch("bounded_stop");
+  const std::string file = SmokeWith(dir, "c.yaml", "duration_s: 8.0", "duration_s: 80000.0");
+  {
+    std::string text = ReadText(file);
+    text.erase(text.find("faults:"));  // no pushes: the walk never ends early
+    WriteFile(file, text);
+  }
+  SECTION("in-process: the watchdog exits 130 after 10 s and says so") {
+    const int status = RunThenTerminate(dir, file, nullptr);
+    INFO(ReadText(dir / "log"));
+    REQUIRE(WIFEXITED(status));
+    CHECK(WEXITSTATUS(status) == 130);
+    CHECK(ReadText(dir / "log").find("did not finish within 10 s") != std::string::npos);
+  }
+  SECTION("isolated: the episode's process is killed after the 2 s grace and nothing is stored for it") {
+    const int status = RunThenTerminate(dir, file, "--isolate");
+    INFO(ReadText(dir / "log"));
+    REQUIRE(WIFEXITED(status));
+    CHECK(WEXITSTATUS(status) == 130);
+    CHECK(ReadText(dir / "log").find("did not finish within 10 s") == std::string::npos);
+    CHECK(ReadText(dir / "log").find("--threads 1 --isolate") != std::string::npos);  // the resume command
+    const Outcome st = Run("status " + (dir / "out" / "results.db").string());
+    CHECK(st.exit_code == 0);
+    CHECK(st.output.find("episodes: 0 of 24 stored") != std::string::npos);
+  }
+}
+
 TEST_CASE("compare and report --baseline refuse an incomplete run unless --allow-incomplete") {
   const auto dir = Scratch("incomplete");
   const std::string db = IncompleteRun(dir, 8, 3);
