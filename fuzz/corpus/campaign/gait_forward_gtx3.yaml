@@ -1,0 +1,13 @@
+# GTX-III gait campaign: walk forward at 0.0625 m/s (0.05 m steps), no disturbances.
+name: gait-forward-gtx3
+description: forward walking on the GTX-III multibody plant, no pushes
+plant: gtx3
+robot: ../spec/robots/gtx3.yaml
+controller: {kind: capture_step, period_s: 0.008}
+gait:
+  - {until_s: 20.0, vx_mps: 0.0625, vy_mps: 0.0, vyaw_radps: 0.0}
+duration_s: 20.0
+episodes: 20
+seed: 2025
+requirements: ../spec/requirements/walking.yaml
+faults: []                           # no pushes: the gait alone
