@@ -1,0 +1,62 @@
+#pragma once
+/// Online robustness of a formula (core/stl.h), one sample per control tick, allocation-free
+/// after construction (docs/requirements.md §3).
+///
+/// Every node is a stream operator that emits its robustness at sample i as soon as the inputs
+/// it needs have arrived: a future operator with window [a, b] a fixed b samples after its
+/// operand, a past operator at once. The formula's output is therefore delayed by Delay()
+/// samples; Close() ends the input and emits the remaining outputs with their windows cut at
+/// the end of the trace, so that the outputs equal EvaluateOffline's exactly. Windowed min and
+/// max use a monotone deque (O(1) amortised per sample), until and since a two-stack window
+/// aggregate of (φ, ψ) pairs (O(1) amortised).
+///
+/// The evaluated node is the formula's verdict body when the formula is `always φ` (unbounded):
+/// the body's robustness at each sample is the requirement's margin signal. An unbounded future
+/// operator anywhere else is refused (InputError naming it and its column).
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "core/stl.h"
+#include "core/stl_window.h"
+
+namespace gaitproof::stl {
+
+class OnlineEvaluator {
+ public:
+  /// Receives one output: the robustness of the evaluated node at sample `index`.
+  using Sink = void (*)(void* context, std::int64_t index, double value);
+
+  /// `f` must be discretised. Throws InputError for an unbounded future operator.
+  explicit OnlineEvaluator(const Formula& f);
+  ~OnlineEvaluator();
+  OnlineEvaluator(const OnlineEvaluator&) = delete;
+  OnlineEvaluator& operator=(const OnlineEvaluator&) = delete;
+
+  /// Back to an empty trace (keeps every buffer).
+  void Reset();
+  /// Appends sample n (the next index): `values[s]` is signal s (indexed as in the signal list
+  /// the formula was parsed against; only the used signals are read). Emits at most one output.
+  void Push(const double* values, Sink sink, void* context);
+  /// Ends the trace: emits every output not yet emitted, in index order.
+  void Close(Sink sink, void* context);
+
+  /// Samples between an input and the output for the same index.
+  std::int64_t Delay() const { return delay_; }
+  /// The node evaluated (the verdict body, or the root).
+  int Evaluated() const { return top_; }
+  /// Samples pushed since Reset.
+  std::int64_t Samples() const { return n_; }
+
+ private:
+  struct Stream;
+  void Run(bool closing, Sink sink, void* context);
+  Formula f_;
+  int top_;
+  std::int64_t delay_;
+  std::int64_t n_{0};
+  std::vector<std::unique_ptr<Stream>> streams_;  // one per node, children first
+  std::vector<int> order_;                        // nodes of the evaluated subtree, children first
+};
+
+}  // namespace gaitproof::stl
