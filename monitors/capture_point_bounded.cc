@@ -71,6 +71,6 @@ Verdict CapturePointBoundedMonitor::GetVerdict() const {
   return v;
 }
 
-GAITPROOF_REGISTER_MONITOR(CapturePointBoundedMonitor, "capture_point_bounded");
+GAITPROOF_REGISTER_MONITOR(CapturePointBoundedMonitor, "capture_point_bounded", "cp_margin", "m");
 
 }  // namespace gaitproof

@@ -143,6 +143,6 @@ Verdict FallMonitor::GetVerdict() const {
   return v;
 }
 
-GAITPROOF_REGISTER_MONITOR(FallMonitor, "fall");
+GAITPROOF_REGISTER_MONITOR(FallMonitor, "fall", "fall_margin", "1");
 
 }  // namespace gaitproof

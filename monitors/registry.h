@@ -1,7 +1,8 @@
 #pragma once
 /// The monitor registry, the one place that knows the monitor kinds. Each monitor file
-/// registers its kind with one line at namespace gaitproof scope:
-///   GAITPROOF_REGISTER_MONITOR(FallMonitor, "fall");
+/// registers its kind with one line at namespace gaitproof scope, naming the signal its margin
+/// gives formula requirements (docs/requirements.md §5; "" for none) and that signal's unit:
+///   GAITPROOF_REGISTER_MONITOR(FallMonitor, "fall", "fall_margin", "1");
 /// (monitors/CMakeLists.txt generates the list that runs those registrations). The kind is
 /// Requirement::monitor; the requirement supplies the id and the monitor's parameters, the robot
 /// spec the foot, z0 and the step limits.
@@ -25,10 +26,14 @@ std::unique_ptr<Monitor> MakeMonitorOf(const Requirement& r, const RobotSpec& s)
 
 class MonitorRegistry {
  public:
-  void Add(const char* kind, MonitorFactory make) { entries_.push_back({kind, make}); }
+  void Add(const char* kind, MonitorFactory make, const char* signal, const char* unit) {
+    entries_.push_back({kind, make, signal, unit});
+  }
   struct Entry {
     std::string kind;
     MonitorFactory make;
+    std::string signal;  ///< the margin's name as a formula signal ("" for none)
+    std::string unit;
   };
   const std::vector<Entry>& entries() const { return entries_; }
 
@@ -40,25 +45,30 @@ class MonitorRegistry {
 void RegisterMonitorKinds(MonitorRegistry& registry);
 
 /// Defines the registration function of monitor class `Class` under `kind` (see above).
-#define GAITPROOF_REGISTER_MONITOR(Class, kind)                                      \
+#define GAITPROOF_REGISTER_MONITOR(Class, kind, signal, unit)                        \
   void GaitproofRegisterMonitor_##Class(::gaitproof::MonitorRegistry& registry) {    \
-    registry.Add(kind, &::gaitproof::MakeMonitorOf<Class>);                          \
+    registry.Add(kind, &::gaitproof::MakeMonitorOf<Class>, signal, unit);            \
   }                                                                                  \
   static_assert(true, "")
 
 /// A new monitor for `requirement`. Throws InputError naming the requirement id for an unknown
-/// monitor kind.
+/// monitor kind, and for a formula (which needs MakeMonitors with the control period).
 std::unique_ptr<Monitor> MakeMonitor(const Requirement& requirement, const RobotSpec& spec);
 
-/// One monitor per requirement of `set`, in the set's order.
-std::vector<std::unique_ptr<Monitor>> MakeMonitors(const RequirementSet& set, const RobotSpec& spec);
+/// One monitor per requirement of `set`, in the set's order. A formula requirement
+/// (monitors/stl_requirement.h) is compiled for `period_s`, the control period; 0 refuses one.
+std::vector<std::unique_ptr<Monitor>> MakeMonitors(const RequirementSet& set, const RobotSpec& spec,
+                                                   double period_s = 0.0);
 
 /// The registered monitor kinds, in registration order.
 std::vector<std::string> MonitorKinds();
+/// The registry's entries (kind, factory, margin signal, unit), in registration order.
+const std::vector<MonitorRegistry::Entry>& MonitorEntries();
 
 /// Checks every `requirements[i].monitor` of the requirement set read from `set_node` names a
-/// registered kind; throws InputError "<file>:<line>: key 'requirements[i].monitor': expected
-/// one of: ...; got '...'" otherwise. (Requirement loading in core takes any kind string.)
+/// registered kind (or is a formula, `stl:`); throws InputError "<file>:<line>: key
+/// 'requirements[i].monitor': expected one of: ...; got '...'" otherwise. (Requirement loading
+/// in core takes any kind string.)
 void CheckMonitorKinds(const ConfigNode& set_node);
 
 }  // namespace gaitproof

@@ -34,6 +34,6 @@ Verdict SolverHealthMonitor::GetVerdict() const {
   return v;
 }
 
-GAITPROOF_REGISTER_MONITOR(SolverHealthMonitor, "solver_health");
+GAITPROOF_REGISTER_MONITOR(SolverHealthMonitor, "solver_health", "solver_margin", "1");
 
 }  // namespace gaitproof

@@ -43,6 +43,6 @@ Verdict ZmpInSupportPolygonMonitor::GetVerdict() const {
   return v;
 }
 
-GAITPROOF_REGISTER_MONITOR(ZmpInSupportPolygonMonitor, "zmp_in_support_polygon");
+GAITPROOF_REGISTER_MONITOR(ZmpInSupportPolygonMonitor, "zmp_in_support_polygon", "zmp_margin", "m");
 
 }  // namespace gaitproof

@@ -3,7 +3,7 @@
 if(NOT TARGET gaitproof_engine)
   return()
 endif()
-add_executable(gaitproof main.cc)
+add_executable(gaitproof main.cc stl_command.cc)
 target_link_libraries(gaitproof PRIVATE gaitproof_engine CLI11::CLI11 gaitproof_warnings)
 if(TARGET gaitproof_analysis AND TARGET gaitproof_report)
   target_sources(gaitproof PRIVATE analysis_commands.cc)

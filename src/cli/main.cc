@@ -23,6 +23,7 @@
 #include "engine/episode.h"
 #include "engine/faults.h"
 #include "engine/runner.h"
+#include "cli/stl_command.h"
 #include "store/folder_lock.h"
 #include "store/store.h"
 #ifdef GAITPROOF_HAVE_REPORT
@@ -549,6 +550,7 @@ int main(int argc, char** argv) {
 #ifdef GAITPROOF_HAVE_ANALYSIS
   gp::RegisterAnalysisCommands(app, exit_code);
 #endif
+  gp::RegisterStlCommands(app, exit_code);
 
   try {
     app.parse(argc, argv);

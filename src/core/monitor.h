@@ -3,6 +3,7 @@
 /// Truth once per control period, never changes what it watches, and latches a verdict: its worst
 /// quantitative margin (signed, in its own unit; positive = satisfied, 0 passes), the time the
 /// worst margin was first attained, and the time of the first violation.
+#include <cstdint>
 #include <limits>
 #include <optional>
 #include <string>
@@ -70,6 +71,15 @@ class Monitor {
   /// The requirement margin of the last observed sample, in the verdict's unit (NaN when the
   /// sample had none). Its minimum over an episode is the verdict's worst_margin.
   virtual double LastMargin() const = 0;
+  /// How many ticks before the last observed one LastMargin() belongs to: 0 for a margin of
+  /// the last tick; a formula with future windows emits each tick's margin a fixed number of
+  /// ticks later (docs/requirements.md §3). Before that many ticks, LastMargin() is NaN.
+  virtual std::int64_t MarginDelayTicks() const { return 0; }
+  /// Receives a margin emitted at the end: the tick it belongs to (0 = the first Observe).
+  using MarginSink = void (*)(void* context, std::int64_t tick, double margin);
+  /// Called once after the last Observe (also when the episode stopped early): a monitor with a
+  /// delay emits the margins of its last MarginDelayTicks() ticks, its windows cut at the end.
+  virtual void Finish(MarginSink /*sink*/, void* /*context*/) {}
 };
 
 }  // namespace gaitproof

@@ -1,8 +1,28 @@
 #include "core/requirements.h"
 
+#include <cctype>
 #include <set>
 
 namespace gaitproof {
+
+void NamedConstants::Load(const ConfigNode& n) {
+  if (!n.IsMap()) n.Fail("expected a map of names to numbers");
+  values.clear();
+  for (const auto& kv : n.node()) {
+    const std::string name = kv.first.as<std::string>();
+    bool ok = !name.empty() && (std::isalpha(static_cast<unsigned char>(name[0])) || name[0] == '_');
+    for (char c : name) ok = ok && (std::isalnum(static_cast<unsigned char>(c)) || c == '_');
+    const ConfigNode v = n.Child(name);
+    if (!ok) v.Fail("expected a name of letters, digits and '_' (not starting with a digit)");
+    values[name] = v.AsDouble();
+  }
+}
+
+nlohmann::json NamedConstants::ToJson() const {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& [k, v] : values) j[k] = v;
+  return j;
+}
 
 void RequirementSet::Validate(const std::string& origin) const {
   if (requirements.empty()) throw InputError(origin + ": key 'requirements': expected at least one requirement");

@@ -2,6 +2,7 @@
 /// Requirement sets (spec/requirements/*.yaml): what "correct" means, as data. Each
 /// requirement ties a monitor kind to an id, its parameters and the failure probability a
 /// certification run must bound at the set's one-sided confidence.
+#include <map>
 #include <string>
 #include <vector>
 
@@ -11,7 +12,9 @@ namespace gaitproof {
 
 struct Requirement {
   std::string id;                       ///< e.g. "ZMP-01"
-  std::string monitor;                  ///< monitor kind (the monitor registry's, monitors/registry.h)
+  std::string monitor;                  ///< monitor kind (the monitor registry's, monitors/registry.h); "stl" for a formula
+  std::string stl;                      ///< a formula (core/stl.h, docs/requirements.md) instead of a monitor kind
+  double char_scale{1.0};               ///< a formula's characteristic scale, in its unit (normalised margins only)
   double safety_margin_m{0.0};          ///< δ_safe subtracted from a distance margin
   double max_failure_probability{0.01}; ///< bound `certify` checks the Clopper-Pearson bound against
   std::string description;
@@ -28,7 +31,26 @@ struct Requirement {
   template <class A>
   void Visit(A& a) {
     a.Required("id", id);
-    a.Required("monitor", monitor);  // a registered kind: monitors/registry.h CheckMonitorKinds
+    if constexpr (A::kLoading) {
+      // Either a registered monitor kind (monitors/registry.h CheckMonitorKinds) or a formula.
+      a.Field("monitor", monitor);
+      a.Field("stl", stl);
+      if (stl.empty() && monitor.empty())
+        a.node().Fail("missing required key 'monitor' (a monitor kind) or 'stl' (a formula)");
+      if (!stl.empty() && monitor.empty()) monitor = "stl";
+      if (!stl.empty() && monitor != "stl")
+        a.node().Child("stl").Fail("expected either 'monitor' or 'stl' in one requirement, got both");
+      if (a.Seen("stl") && a.node().node()["stl"] && stl.empty()) a.node().Child("stl").Fail("expected a non-empty formula");
+      if (monitor == "stl" && stl.empty()) a.node().Child("monitor").Fail("expected a monitor kind; a formula is given as 'stl: ...'");
+    } else {
+      a.Required("monitor", monitor);
+      if (!stl.empty()) a.Field("stl", stl);
+    }
+    if constexpr (A::kLoading) {
+      if (!stl.empty()) a.Field("char_scale", char_scale, Range::Positive());
+    } else if (!stl.empty()) {
+      a.Field("char_scale", char_scale);
+    }
     a.Field("safety_margin_m", safety_margin_m, Range::NonNegative());
     a.Field("max_failure_probability", max_failure_probability, Range::Closed(0.0, 1.0));
     a.Field("description", description);
@@ -41,13 +63,26 @@ struct Requirement {
   }
 };
 
+/// Named constants a formula may use in place of a number (`constants: {zmp_tol_s: 0.1}`).
+struct NamedConstants {
+  std::map<std::string, double> values;
+  void Load(const ConfigNode& n);
+  nlohmann::json ToJson() const;
+};
+
 struct RequirementSet {
   double confidence{0.95};              ///< one-sided confidence of certification bounds
+  NamedConstants constants;             ///< for formulas; written only when there are some
   std::vector<Requirement> requirements;
 
   template <class A>
   void Visit(A& a) {
     a.Field("confidence", confidence, Range::Open(0.0, 1.0));
+    if constexpr (A::kLoading) {
+      a.Field("constants", constants);
+    } else if (!constants.values.empty()) {
+      a.Field("constants", constants);
+    }
     a.Required("requirements", requirements);
   }
   /// Checks ids are unique and the set is not empty; throws InputError naming `origin`.

@@ -72,6 +72,7 @@ struct Truth {
   double tilt_rad{0.0};            ///< torso tilt (multibody) or pendulum lean atan(|c−a|/z0) (LIPM)
   double com_height_m{0.0};        ///< COM height above the support ground
   bool non_foot_contact{false};    ///< any contact force > threshold on a non-foot body
+  bool push_active{false};         ///< a push acted during the last control period (set by the engine, not the plant)
   SolverStatus solver{SolverStatus::kOk};
 
   /// Capture point ξ = c + ċ/ω0 in {W} (ground plane).

@@ -10,6 +10,7 @@
 #include "engine/faults.h"
 #include "engine/plants.h"
 #include "monitors/registry.h"
+#include "monitors/stl_requirement.h"
 
 namespace gaitproof {
 
@@ -170,7 +171,9 @@ void RequirementsRef::Load(const ConfigNode& n) {
       LoadValue(file, s, Range::Any());
       CheckMonitorKinds(file);  // the kinds the monitor registry knows
       s.Validate(path);
+      CheckFormulaSyntax(file, s);
       set = s;
+      origin = path;
     } catch (const InputError& e) {
       n.Fail(std::string("in the file it names: ") + e.what());  // the campaign and the key, then the file's own error
     }
@@ -180,6 +183,7 @@ void RequirementsRef::Load(const ConfigNode& n) {
   LoadValue(n, s, Range::Any());
   CheckMonitorKinds(n);
   s.Validate(n.file() + " (key '" + n.path() + "')");
+  CheckFormulaSyntax(n, s);
   set = s;
 }
 
@@ -244,11 +248,15 @@ void ValidateCampaign(const Campaign& c, const std::string& origin) {
     throw InputError(origin + ": plant '" + c.plant + "': " + e.what());
   }
   ValidateFaults(c, origin, *probe);
+  // Formula bounds need the control period.
+  CheckFormulaBounds(c.requirements.set, c.controller.period_s,
+                     c.requirements.origin.empty() || c.requirements.origin == origin
+                         ? origin : origin + ": requirements file " + c.requirements.origin);
   // The episode's start as the runner makes it (controller, monitors, nominal initial state),
   // so that what an episode would refuse is refused here, with the campaign named.
   try {
     const std::unique_ptr<Controller> controller = MakeController(c.controller, c.robot.spec);
-    const std::vector<std::unique_ptr<Monitor>> monitors = MakeMonitors(c.requirements.set, c.robot.spec);
+    const std::vector<std::unique_ptr<Monitor>> monitors = MakeMonitors(c.requirements.set, c.robot.spec, c.controller.period_s);
     const InitialState init = controller->NominalStart(c.CommandAt(0.0));
     if (!(std::isfinite(init.com_A.x()) && std::isfinite(init.com_A.y()) && std::isfinite(init.com_vel_A.x()) &&
           std::isfinite(init.com_vel_A.y())))

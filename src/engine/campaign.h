@@ -235,6 +235,7 @@ struct RobotRef {
 /// `requirements:` a path to a requirement set file or the set inline.
 struct RequirementsRef {
   RequirementSet set;
+  std::string origin;  ///< where the set was read (file, or campaign and key), for messages; not stored
   void Load(const ConfigNode& n);
   nlohmann::json ToJson() const { return gaitproof::ToJson(set); }
 };

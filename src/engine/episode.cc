@@ -12,6 +12,7 @@
 #include "engine/scenario.h"
 #include "engine/plants.h"
 #include "monitors/registry.h"
+#include "monitors/stl_signals.h"
 
 namespace gaitproof {
 
@@ -141,7 +142,7 @@ EpisodeResult EpisodeRunner::Run(const EpisodeRequest& request, Trace* trace) {
   realised.noise = noise;
 
   std::unique_ptr<Controller> controller = MakeController(c.controller, spec);
-  std::vector<std::unique_ptr<Monitor>> monitors = MakeMonitors(c.requirements.set, spec);
+  std::vector<std::unique_ptr<Monitor>> monitors = MakeMonitors(c.requirements.set, spec, dt);
 
   const VelocityCommand v0 = c.CommandAt(0.0);
   const InitialState init = controller->NominalStart(v0);
@@ -217,11 +218,17 @@ EpisodeResult EpisodeRunner::Run(const EpisodeRequest& request, Trace* trace) {
   std::vector<double> exchange_times;
   const Vec3 com_start = plant_->GetTruth().com_W;
 
+  // A trace also carries every formula signal, sampled as the monitors see it.
+  std::unique_ptr<StlSignalSampler> trace_signals;
+  const std::size_t margin_base = TraceColumns().size();
   if (trace) {
     trace->columns = TraceColumns();
     for (const Requirement& r : c.requirements.set.requirements) trace->columns.push_back(MarginColumn(r.id));
+    for (const stl::Signal& s : StlSignals()) trace->columns.push_back(s.name);
     trace->rows.clear();
+    trace_signals = std::make_unique<StlSignalSampler>(spec, std::vector<int>{});
   }
+  Truth observed;  // the plant's truth after the tick, with the engine's push flag
 
   // Schedules one push of fault i starting at t_start (inside the current tick).
   auto fire = [&](std::size_t i, double t_start, const PushValues& values, const Truth& truth_now, double t_now) {
@@ -395,11 +402,26 @@ EpisodeResult EpisodeRunner::Run(const EpisodeRequest& request, Trace* trace) {
 
       plant_->Advance(cmd, dt);
       const Truth& truth = plant_->GetTruth();
+      observed = truth;
+      observed.push_active = false;
+      for (const auto& a : active) observed.push_active = observed.push_active || (a.t0 < t + dt && a.t1 > t);
       bool terminal = false;
-      for (auto& m : monitors) {
-        m->Observe(truth, cmd, dt);
-        terminal = terminal || m->Terminal();
-        if (trace) trace->rows.back().push_back(m->LastMargin());
+      for (std::size_t mi = 0; mi < monitors.size(); ++mi) {
+        Monitor& m = *monitors[mi];
+        m.Observe(observed, cmd, dt);
+        terminal = terminal || m.Terminal();
+        if (trace) {
+          // A delayed margin belongs to an earlier tick's row.
+          const std::int64_t delay = m.MarginDelayTicks();
+          trace->rows.back().push_back(delay == 0 ? m.LastMargin() : std::numeric_limits<double>::quiet_NaN());
+          if (delay > 0 && k >= delay)
+            trace->rows[static_cast<std::size_t>(k - delay)][margin_base + mi] = m.LastMargin();
+        }
+      }
+      if (trace) {
+        trace_signals->Observe(observed, cmd, dt);
+        trace->rows.back().insert(trace->rows.back().end(), trace_signals->values(),
+                                  trace_signals->values() + trace_signals->size());
       }
       if (truth.solver != SolverStatus::kOk) {
         result.status = "solver_failure";
@@ -441,6 +463,21 @@ EpisodeResult EpisodeRunner::Run(const EpisodeRequest& request, Trace* trace) {
     out.figures = {{"error", "wall-clock budget episode_timeout_s = " + std::to_string(timeout_s) + " s exceeded"}};
     out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     return out;
+  }
+
+  // Monitors with a delayed margin emit their last ones (windows cut at the episode's end).
+  struct TraceColumn {
+    Trace* trace;
+    std::size_t column;
+    static void Write(void* self, std::int64_t tick, double margin) {
+      auto* tc = static_cast<TraceColumn*>(self);
+      if (tc->trace && tick >= 0 && static_cast<std::size_t>(tick) < tc->trace->rows.size())
+        tc->trace->rows[static_cast<std::size_t>(tick)][tc->column] = margin;
+    }
+  };
+  for (std::size_t mi = 0; mi < monitors.size(); ++mi) {
+    TraceColumn tc{trace, margin_base + mi};
+    monitors[mi]->Finish(&TraceColumn::Write, &tc);
   }
 
   const Truth& truth = plant_->GetTruth();

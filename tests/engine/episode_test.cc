@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
 
+#include "monitors/stl_signals.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -118,7 +120,9 @@ TEST_CASE("An episode is a pure function of its index") {
   CHECK(ResultToJson(r5) != ResultToJson(a.Run(6)));
   REQUIRE(trace.columns.size() >= TraceColumns().size());
   CHECK(std::equal(TraceColumns().begin(), TraceColumns().end(), trace.columns.begin()));
-  CHECK(trace.columns.back() == MarginColumn(c.requirements.set.requirements.back().id));
+  CHECK(trace.columns[TraceColumns().size() + c.requirements.set.requirements.size() - 1] ==
+        MarginColumn(c.requirements.set.requirements.back().id));
+  CHECK(trace.columns.back() == StlSignals().back().name);
   CHECK(static_cast<double>(trace.rows.size()) == Approx(r5.sim_time_s / c.controller.period_s));
 }
 
@@ -130,7 +134,8 @@ TEST_CASE("The trace carries each monitor's margin per tick, its minimum is the 
   for (std::int64_t i = 0; i < 8; ++i) {
     Trace trace;
     const EpisodeResult r = runner.Run(i, &trace);
-    REQUIRE(trace.columns.size() == TraceColumns().size() + c.requirements.set.requirements.size());
+    REQUIRE(trace.columns.size() ==
+            TraceColumns().size() + c.requirements.set.requirements.size() + StlSignals().size());
     REQUIRE(r.verdicts.size() == c.requirements.set.requirements.size());
     const std::vector<double> t = trace.Values("t");
     for (const Verdict& v : r.verdicts) {

@@ -1,0 +1,110 @@
+#include "monitors/stl_requirement.h"
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace gaitproof {
+
+stl::Formula CompileRequirementFormula(const Requirement& r, const std::map<std::string, double>& constants,
+                                       double period_s) {
+  try {
+    stl::Formula f = stl::Parse(r.stl, StlSignals(), constants);
+    stl::Discretise(f, period_s);
+    stl::OnlineEvaluator check(f);  // refuses an unbounded future operator
+    return f;
+  } catch (const InputError& e) {
+    throw InputError("requirement '" + r.id + "': " + e.what());
+  }
+}
+
+void CheckFormulaSyntax(const ConfigNode& set_node, const RequirementSet& set) {
+  for (std::size_t i = 0; i < set.requirements.size(); ++i) {
+    const Requirement& r = set.requirements[i];
+    if (r.stl.empty()) continue;
+    try {
+      stl::Parse(r.stl, StlSignals(), set.constants.values);
+    } catch (const InputError& e) {
+      set_node.Child("requirements").Element(i).Child("stl").Fail("requirement '" + r.id + "': " + e.what());
+    }
+  }
+}
+
+void CheckFormulaBounds(const RequirementSet& set, double period_s, const std::string& origin) {
+  for (std::size_t i = 0; i < set.requirements.size(); ++i) {
+    const Requirement& r = set.requirements[i];
+    if (r.stl.empty()) continue;
+    try {
+      CompileRequirementFormula(r, set.constants.values, period_s);
+    } catch (const InputError& e) {
+      std::ostringstream os;
+      os.precision(10);
+      os << origin << ": key 'requirements[" << i << "].stl': " << e.what() << " (controller.period_s = " << period_s
+         << " s)";
+      throw InputError(os.str());
+    }
+  }
+}
+
+StlRequirementMonitor::StlRequirementMonitor(const Requirement& requirement,
+                                             const std::map<std::string, double>& constants,
+                                             const RobotSpec& spec, double period_s)
+    : id_(requirement.id),
+      text_(requirement.stl),
+      char_scale_(requirement.char_scale),
+      formula_(CompileRequirementFormula(requirement, constants, period_s)),
+      eval_(std::make_unique<stl::OnlineEvaluator>(formula_)),
+      sampler_(spec, formula_.signals_used),
+      over_body_(formula_.VerdictBody() >= 0),
+      times_(static_cast<std::size_t>(eval_->Delay() + 1), 0.0),
+      last_(std::numeric_limits<double>::quiet_NaN()) {
+  unit_ = stl::UnitOf(formula_, StlSignals());
+}
+
+StlRequirementMonitor::~StlRequirementMonitor() = default;
+
+void StlRequirementMonitor::OnMargin(void* self, std::int64_t index, double value) {
+  auto* m = static_cast<StlRequirementMonitor*>(self);
+  // Without an outermost always the requirement is the robustness at the first sample only.
+  if (!m->over_body_ && index > 0) return;
+  const double t = m->times_[static_cast<std::size_t>(index) % m->times_.size()];
+  m->tracker_.Observe(t, value, m->dt_s_);
+  m->last_ = value;
+  if (m->finish_sink_) m->finish_sink_(m->finish_context_, index, value);
+}
+
+void StlRequirementMonitor::Observe(const Truth& truth, const StepCommand& command, double dt_s) {
+  if (finished_) return;
+  dt_s_ = dt_s;
+  times_[static_cast<std::size_t>(eval_->Samples()) % times_.size()] = truth.t_s;
+  sampler_.Observe(truth, command, dt_s);
+  last_ = std::numeric_limits<double>::quiet_NaN();
+  eval_->Push(sampler_.values(), &OnMargin, this);
+}
+
+void StlRequirementMonitor::Finish(MarginSink sink, void* context) {
+  if (finished_) return;
+  finished_ = true;
+  finish_sink_ = sink;
+  finish_context_ = context;
+  eval_->Close(&OnMargin, this);
+  finish_sink_ = nullptr;
+  finish_context_ = nullptr;
+}
+
+Verdict StlRequirementMonitor::GetVerdict() const {
+  Verdict v;
+  v.requirement_id = id_;
+  v.monitor = "stl";
+  v.unit = unit_;
+  v.char_scale = char_scale_;
+  std::ostringstream os;
+  os << "stl{" << text_ << "} delay_ticks=" << eval_->Delay();
+  if (!finished_) os << " (not finished)";
+  if (tracker_.samples() == 0) os << "; no defined samples";
+  v.reason = os.str();
+  tracker_.FillVerdict(&v);
+  return v;
+}
+
+}  // namespace gaitproof

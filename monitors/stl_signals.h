@@ -1,0 +1,49 @@
+#pragma once
+/// The signals a formula requirement may name (docs/requirements.md §5), sampled from Truth
+/// after each control tick: quantities of the state in {W}, the gait state, and the margin of
+/// every registered monitor kind that names a signal (monitors/registry.h), computed by a
+/// monitor of that kind with its default parameters (no safety margin: zmp_margin is the
+/// signed distance of the ZMP to the support polygon, cp_margin the box capture margin of
+/// docs/monitors.md §2.3 with N = 8).
+///
+///   time_s              s     Truth.t_s
+///   com_x_m, com_y_m    m     COM in {W}                com_vx_mps, com_vy_mps  m/s  its velocity
+///   com_height_m        m     COM height                cp_x_m, cp_y_m          m    capture point ξ in {W}
+///   zmp_x_m, zmp_y_m    m     ZMP / COP in {W}          tilt_rad                rad  Truth.tilt_rad
+///   t_since_exchange_s  s     time since the last support exchange
+///   support             1     λ: +1 right foot supports, −1 left
+///   push_active         1     1 while a push acts during the tick, else 0
+///   steps               1     support exchanges since the start
+///   <monitor signal>    unit  e.g. zmp_margin [m], cp_margin [m], fall_margin [1], solver_margin [1]
+///
+/// A replayed trace (store/trace.h) carries every signal as a column of that name.
+#include <memory>
+#include <utility>
+#include <vector>
+
+#include "core/monitor.h"
+#include "core/robot_spec.h"
+#include "core/stl.h"
+
+namespace gaitproof {
+
+/// Every signal, in column order.
+const std::vector<stl::Signal>& StlSignals();
+
+/// Samples the signals once per tick, allocation-free after construction.
+class StlSignalSampler {
+ public:
+  /// Samples the signals whose indices are in `used` (all of them when empty).
+  StlSignalSampler(const RobotSpec& spec, const std::vector<int>& used);
+  ~StlSignalSampler();
+  void Observe(const Truth& truth, const StepCommand& command, double dt_s);
+  /// One value per signal of StlSignals() (NaN for those not sampled).
+  const double* values() const { return values_.data(); }
+  std::size_t size() const { return values_.size(); }
+
+ private:
+  std::vector<double> values_;
+  std::vector<std::pair<int, std::unique_ptr<Monitor>>> margins_;
+};
+
+}  // namespace gaitproof

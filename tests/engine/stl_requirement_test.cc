@@ -1,0 +1,159 @@
+// Formula requirements in an episode (monitors/stl_requirement.h, docs/requirements.md §4-§6):
+// a formula equal to a built-in monitor gives its verdict exactly; the replayed trace carries
+// every signal and the formula's margin per tick; the offline robustness over that trace equals
+// the online verdict, for formulas with future windows (delayed output) too.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "core/monitor.h"
+#include "core/stl.h"
+#include "engine/campaign.h"
+#include "engine/episode.h"
+#include "engine_test_util.h"
+#include "monitors/stl_signals.h"
+
+using namespace gaitproof;
+
+namespace {
+
+const char* kFormulaSet = R"yaml(
+confidence: 0.95
+constants: {zmp_safety_m: 0.005, tol_s: 0.024}
+requirements:
+  - {id: ZMP-01, monitor: zmp_in_support_polygon, safety_margin_m: 0.005, max_failure_probability: 0.01}
+  - {id: CP-01, monitor: capture_point_bounded, max_failure_probability: 0.01}
+  - {id: FALL-01, monitor: fall, max_failure_probability: 0.001}
+  - {id: ZMP-STL, stl: "always zmp_margin >= zmp_safety_m", max_failure_probability: 0.01}
+  - {id: CP-STL, stl: "always (cp_margin >= 0.0)", max_failure_probability: 0.01}
+  - {id: ZMP-TOL, stl: "always (not historically[0,tol_s] (zmp_margin < 0.03))"}
+  - {id: REC, stl: "always ((not push_active > 0.5 and once[0.008,0.008] push_active > 0.5) implies eventually[0,0.4] cp_margin >= 0.002)"}
+  - {id: UNTIL, stl: "always (cp_margin > 0.004 until[0,0.2] zmp_margin > 0.035)"}
+  - {id: FIRST, stl: "eventually[0,0.1] zmp_margin > 0.0399"}
+)yaml";
+
+Campaign SmokeWithFormulas(const std::string& name) {
+  const auto dir = testing::ScratchDir(name);
+  const std::string root = GAITPROOF_SOURCE_DIR;
+  {
+    std::ofstream out(dir / "set.yaml");
+    out << kFormulaSet;
+  }
+  std::ofstream out(dir / "c.yaml");
+  out << "name: stl-smoke\nplant: lipm\nrobot: " << root << "/spec/robots/gtx3.yaml\n"
+      << "controller: {kind: capture_step, period_s: 0.008}\n"
+      << "gait:\n  - {until_s: 8.0, vx_mps: 0.0625}\nduration_s: 8.0\nepisodes: 24\nseed: 7\n"
+      << "requirements: set.yaml\n"
+      << "faults:\n  - channel: push.com\n    trigger: {every: gait_cycle, from_s: 1.6}\n"
+      << "    force_N: {x: {uniform: [-10, 10]}, y: {uniform: [-10, 10]}, z: {uniform: [-10, 10]}}\n"
+      << "    pulse_s: 0.05\n";
+  out.close();
+  return LoadCampaign((dir / "c.yaml").string());
+}
+
+const Verdict& Find(const EpisodeResult& r, const std::string& id) {
+  for (const Verdict& v : r.verdicts)
+    if (v.requirement_id == id) return v;
+  FAIL("no verdict " << id);
+  return r.verdicts.front();
+}
+
+bool Same(double a, double b) { return (std::isnan(a) && std::isnan(b)) || a == b; }
+
+}  // namespace
+
+TEST_CASE("stl: always zmp_margin >= 0.005 gives the built-in ZMP-01 verdict exactly, and CP likewise") {
+  const Campaign c = SmokeWithFormulas("stl_builtin");
+  EpisodeRunner runner(c);
+  int failing = 0;
+  for (std::int64_t i = 0; i < 24; ++i) {
+    const EpisodeResult r = runner.Run(i);
+    for (const auto& [builtin, formula] : {std::pair<std::string, std::string>{"ZMP-01", "ZMP-STL"}, {"CP-01", "CP-STL"}}) {
+      const Verdict& a = Find(r, builtin);
+      const Verdict& b = Find(r, formula);
+      INFO("episode " << i << " " << builtin);
+      CHECK(a.passed == b.passed);
+      CHECK(a.worst_margin == b.worst_margin);
+      CHECK(a.t_worst_s == b.t_worst_s);
+      CHECK(a.first_violation_s == b.first_violation_s);
+      CHECK(a.violation_duration_s == b.violation_duration_s);
+      CHECK(a.undefined_duration_s == b.undefined_duration_s);
+      CHECK(a.n_samples == b.n_samples);
+      CHECK(b.unit == "m");
+      CHECK(b.monitor == "stl");
+      failing += !a.passed;
+    }
+  }
+  CHECK(failing > 0);  // the comparison covers failing verdicts
+}
+
+TEST_CASE("stl: the replayed trace's signals give offline the online verdict of every formula") {
+  const Campaign c = SmokeWithFormulas("stl_offline");
+  EpisodeRunner runner(c);
+  const double dt = c.controller.period_s;
+  std::vector<stl::Signal> signals;
+  int negative = 0;
+  for (std::int64_t i = 0; i < 6; ++i) {
+    Trace trace;
+    const EpisodeResult r = runner.Run(i, &trace);
+    // The trace's own columns are the signals (what `gaitproof stl check` reads).
+    signals.clear();
+    for (const std::string& col : trace.columns) signals.push_back({col, ""});
+    std::vector<std::vector<double>> cols(trace.columns.size());
+    std::vector<const double*> ptrs(trace.columns.size());
+    for (std::size_t k = 0; k < trace.columns.size(); ++k) {
+      cols[k] = trace.Values(trace.columns[k]);
+      ptrs[k] = cols[k].data();
+    }
+    const std::vector<double> t = trace.Values("time_s");
+    REQUIRE(t.size() == trace.rows.size());
+    for (const Requirement& req : c.requirements.set.requirements) {
+      if (req.stl.empty()) continue;
+      INFO("episode " << i << " " << req.id);
+      stl::Formula f = stl::Parse(req.stl, signals, c.requirements.set.constants.values);
+      stl::Discretise(f, dt);
+      const auto rho = stl::EvaluateOffline(f, ptrs, trace.rows.size());
+      const int body = f.VerdictBody();
+      MarginTracker tracker;
+      if (body >= 0) {
+        for (std::size_t k = 0; k < t.size(); ++k) tracker.Observe(t[k], rho[static_cast<std::size_t>(body)][k], dt);
+        // The margin column holds the body's robustness at each tick, aligned despite the delay.
+        const std::vector<double> m = trace.Values(MarginColumn(req.id));
+        for (std::size_t k = 0; k < t.size(); ++k) CHECK(Same(m[k], rho[static_cast<std::size_t>(body)][k]));
+      } else {
+        tracker.Observe(t[0], rho[static_cast<std::size_t>(f.root)][0], dt);
+      }
+      Verdict expected;
+      tracker.FillVerdict(&expected);
+      const Verdict& v = Find(r, req.id);
+      CHECK(v.worst_margin == expected.worst_margin);
+      CHECK(v.t_worst_s == expected.t_worst_s);
+      CHECK(v.first_violation_s == expected.first_violation_s);
+      CHECK(v.violation_duration_s == expected.violation_duration_s);
+      CHECK(v.n_samples == expected.n_samples);
+      CHECK(v.passed == expected.passed);
+      negative += v.worst_margin < 0;
+    }
+  }
+  CHECK(negative > 0);
+}
+
+TEST_CASE("stl: the trace's push flag is set while a push acts") {
+  const Campaign c = SmokeWithFormulas("stl_push");
+  EpisodeRunner runner(c);
+  Trace trace;
+  runner.Run(0, &trace);
+  const std::vector<double> flag = trace.Values("push_active");
+  const std::vector<double> fx = trace.Values("push_x_N");
+  long on = 0, agree = 0;
+  for (std::size_t k = 0; k < flag.size(); ++k) {
+    on += flag[k] > 0.5;
+    agree += (flag[k] > 0.5) == (fx[k] != 0.0);
+  }
+  CHECK(on >= 6);  // 0.05 s pushes at 8 ms ticks, one every gait cycle from 1.6 s
+  CHECK(agree == static_cast<long>(flag.size()));
+}
