@@ -33,3 +33,8 @@ if(TARGET bench_lipm)
            COMMAND bench_lipm --benchmark_filter=BM_LipmWalkingLoop --benchmark_min_time=0.01)
   set_tests_properties("bench: bench_lipm runs" PROPERTIES LABELS "bench")
 endif()
+if(TARGET bench_stl)
+  add_test(NAME "bench: bench_stl runs"
+           COMMAND bench_stl --benchmark_filter=BM_OnlineSample/4 --benchmark_min_time=0.01)
+  set_tests_properties("bench: bench_stl runs" PROPERTIES LABELS "bench")
+endif()
