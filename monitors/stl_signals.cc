@@ -22,7 +22,7 @@ const std::vector<stl::Signal>& StlSignals() {
         {"time_s", "s"},        {"com_x_m", "m"},      {"com_y_m", "m"},   {"com_vx_mps", "m/s"},
         {"com_vy_mps", "m/s"},  {"com_height_m", "m"}, {"cp_x_m", "m"},    {"cp_y_m", "m"},
         {"zmp_x_m", "m"},       {"zmp_y_m", "m"},      {"tilt_rad", "rad"}, {"t_since_exchange_s", "s"},
-        {"support", "1"},       {"push_active", "1"},  {"steps", "1"}};
+        {"support", "flag"},    {"push_active", "flag"},  {"steps", "1"}};
     for (const auto& e : MonitorEntries())
       if (!e.signal.empty()) s.push_back({e.signal, e.unit});
     return s;

@@ -11,8 +11,8 @@
 ///   com_height_m        m     COM height                cp_x_m, cp_y_m          m    capture point ξ in {W}
 ///   zmp_x_m, zmp_y_m    m     ZMP / COP in {W}          tilt_rad                rad  Truth.tilt_rad
 ///   t_since_exchange_s  s     time since the last support exchange
-///   support             1     λ: +1 right foot supports, −1 left
-///   push_active         1     1 while a push acts during the tick, else 0
+///   support             flag  λ: +1 right foot supports, −1 left
+///   push_active         flag  1 while a push acts during the tick, else 0
 ///   steps               1     support exchanges since the start
 ///   <monitor signal>    unit  e.g. zmp_margin [m], cp_margin [m], fall_margin [1], solver_margin [1]
 ///

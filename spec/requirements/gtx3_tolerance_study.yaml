@@ -5,6 +5,7 @@
 #   Z<w>: min over t of the best ZMP margin in the window [t − w, t]  (a violation shorter than w is tolerated)
 #   C<w>: the same for the capture-point margin
 #   R<T>: the capture-point margin outside the pushes and the T seconds after each
+#   REC<T>: at the end of each push, the best capture-point margin within T (0.5 in an episode without a push)
 confidence: 0.95
 requirements:
   - {id: FALL-01, monitor: fall, max_failure_probability: 0.001}
@@ -24,3 +25,7 @@ requirements:
   - {id: R800, stl: "always (cp_margin >= 0 or once[0,0.8] push_active > 0.5)"}
   - {id: R1200, stl: "always (cp_margin >= 0 or once[0,1.2] push_active > 0.5)"}
   - {id: R800C096, stl: "always ((not historically[0,0.096] (cp_margin < 0)) or once[0,0.8] push_active > 0.5)"}
+  - {id: REC400, stl: "always ((push_active < 0.5 and once[0.008,0.008] push_active > 0.5) implies eventually[0,0.4] cp_margin >= 0)"}
+  - {id: REC800, stl: "always ((push_active < 0.5 and once[0.008,0.008] push_active > 0.5) implies eventually[0,0.8] cp_margin >= 0)"}
+  - {id: REC1200, stl: "always ((push_active < 0.5 and once[0.008,0.008] push_active > 0.5) implies eventually[0,1.2] cp_margin >= 0)"}
+  - {id: REC800H096, stl: "always ((push_active < 0.5 and once[0.008,0.008] push_active > 0.5) implies eventually[0,0.8] historically[0,0.096] cp_margin >= 0)"}

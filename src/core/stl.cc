@@ -471,6 +471,7 @@ std::string UnitOf(const Formula& f, const std::vector<Signal>& signals) {
   std::string unit;
   for (int s : f.signals_used) {
     const std::string& u = signals[static_cast<std::size_t>(s)].unit;
+    if (u == "flag") continue;  // a flag's atoms say when, not how much
     if (unit.empty()) unit = u;
     else if (unit != u) return "mixed";
   }

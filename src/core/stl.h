@@ -66,7 +66,7 @@ struct Formula {
   std::int64_t Horizon(int node) const;
 };
 
-/// A signal the formula may name, with its unit ("m", "1", "rad", "s", ...).
+/// A signal the formula may name, with its unit ("m", "1", "rad", "s", "flag" for 0/1, ...).
 struct Signal {
   std::string name;
   std::string unit;
@@ -96,7 +96,9 @@ Formula Parse(const std::string& text, const std::vector<Signal>& signals,
 /// sample.
 void Discretise(Formula& f, double period_s);
 
-/// The unit of the formula's robustness: the atoms' common unit, or "mixed".
+/// The unit of the formula's robustness: the common unit of the signals its atoms compare,
+/// leaving out signals of unit "flag" (0/1 conditions that say when, not how much), or "mixed";
+/// "1" when only flags are compared.
 std::string UnitOf(const Formula& f, const std::vector<Signal>& signals);
 
 /// Offline robustness of every node at every sample: result[node][k]. `columns[s]` holds the n

@@ -330,6 +330,53 @@ std::size_t BinOf(const std::vector<double>& edges, double impulse_Ns) {
   return std::min(last, static_cast<std::size_t>(it - edges.begin()) - 1);
 }
 
+namespace {
+double Median(std::vector<double> v) {
+  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(v.begin(), v.end());
+  const std::size_t m = v.size() / 2;
+  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+}
+}  // namespace
+
+FallWarnings FallLeadTimes(const CampaignAnalysis& a) {
+  FallWarnings w;
+  const std::size_t nr = a.requirements.size();
+  w.warned_by.assign(nr, 0);
+  std::vector<std::vector<double>> per(nr);
+  std::vector<double> all;
+  for (const EpisodeDigest& e : a.episodes) {
+    if (!e.fell || !e.t_fall_s) continue;
+    FallWarning f;
+    f.episode = e.index;
+    f.t_fall_s = *e.t_fall_s;
+    std::optional<double> first;
+    for (std::size_t j = 0; j < nr && j < e.outcomes.size(); ++j) {
+      const RequirementOutcome& o = e.outcomes[j];
+      if (!o.failed || !o.first_violation_s || !(*o.first_violation_s < *e.t_fall_s)) continue;
+      ++w.warned_by[j];
+      per[j].push_back(*e.t_fall_s - *o.first_violation_s);
+      if (!first || *o.first_violation_s < *first) {
+        first = o.first_violation_s;
+        f.first_requirement = a.requirements[j].target.id;
+      }
+    }
+    if (first) {
+      f.lead_s = *e.t_fall_s - *first;
+      all.push_back(*f.lead_s);
+      ++w.warned;
+    }
+    w.falls.push_back(f);
+  }
+  for (std::size_t j = 0; j < nr; ++j) w.median_lead_s.push_back(Median(per[j]));
+  if (!all.empty()) {
+    w.min_lead_s = *std::min_element(all.begin(), all.end());
+    w.max_lead_s = *std::max_element(all.begin(), all.end());
+    w.median_lead_s_all = Median(all);
+  }
+  return w;
+}
+
 std::vector<BinCount> CountImpulseBins(const CampaignAnalysis& a, const std::vector<double>& edges) {
   std::vector<BinCount> out;
   if (edges.size() < 2) return out;

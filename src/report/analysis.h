@@ -141,6 +141,25 @@ CampaignAnalysis Analyze(const ResultStore& store,
 CampaignAnalysis AnalyzeDatabase(const std::string& db_path,
                                  const std::optional<RequirementTargets>& targets = std::nullopt);
 
+/// Falls and the violations before them (docs/requirements.md §7): for each fallen episode, the
+/// earliest first violation of any requirement strictly before t_fall (the requirement that
+/// detects the fall is violated at t_fall, not before), and the lead time t_fall − that.
+struct FallWarning {
+  std::int64_t episode{0};
+  double t_fall_s{0.0};
+  std::optional<double> lead_s;     ///< absent: no requirement was violated before the fall
+  std::string first_requirement;    ///< the requirement violated first
+};
+struct FallWarnings {
+  std::vector<FallWarning> falls;   ///< ascending episode index
+  std::int64_t warned{0};           ///< falls with a lead time
+  /// Per requirement (parallel to CampaignAnalysis::requirements): falls it was violated before.
+  std::vector<std::int64_t> warned_by;
+  std::vector<double> median_lead_s;  ///< per requirement, over the falls it warned (NaN if none)
+  double min_lead_s{0.0}, median_lead_s_all{0.0}, max_lead_s{0.0};  ///< over the warned falls
+};
+FallWarnings FallLeadTimes(const CampaignAnalysis& a);
+
 /// Impulse bins: ascending edges e_0 < … < e_B in N·s; bin b is [e_b, e_{b+1}), the last bin
 /// closed. Impulses beyond the last edge fall in the last bin, below the first in the first.
 struct BinCount {

@@ -518,6 +518,20 @@ std::string ReportHtml(const CampaignAnalysis& a, const WorstTrace& worst) {
   }
   h << "</table>\n";
 
+  if (a.falls > 0) {
+    const FallWarnings w = FallLeadTimes(a);
+    h << "<h2>Falls and the violations before them</h2>\n<p>" << w.warned << " of " << w.falls.size()
+      << " falls were preceded by a violation of another requirement";
+    if (w.warned)
+      h << "; lead time (fall − first violation) min " << FormatG(w.min_lead_s, 4) << " s, median "
+        << FormatG(w.median_lead_s_all, 4) << " s, max " << FormatG(w.max_lead_s, 4) << " s";
+    h << ".</p>\n<table><tr><th>requirement</th><th>falls it was violated before</th><th>median lead time</th></tr>\n";
+    for (std::size_t r = 0; r < a.requirements.size(); ++r)
+      h << "<tr><td>" << Esc(a.requirements[r].target.id) << "</td><td>" << w.warned_by[r] << " / " << w.falls.size()
+        << "</td><td>" << (std::isfinite(w.median_lead_s[r]) ? FormatG(w.median_lead_s[r], 4) + " s" : std::string("—"))
+        << "</td></tr>\n";
+    h << "</table>\n";
+  }
   h << "<h2>Survival against push impulse</h2>\n" << SurvivalFigure(a);
   h << "<h2>Failure map by push direction and gait phase</h2>\n" << FailureMaps(a);
   h << "<h2>Margins</h2>\n";

@@ -131,6 +131,23 @@ nlohmann::json SummaryJson(const CampaignAnalysis& a) {
     reqs.push_back(std::move(o));
   }
   j["requirements"] = std::move(reqs);
+  if (a.falls > 0) {
+    const FallWarnings w = FallLeadTimes(a);
+    nlohmann::json fw;
+    fw["falls"] = w.falls.size();
+    fw["violated_before_the_fall"] = w.warned;
+    fw["lead_time_s"] = w.warned ? nlohmann::json{{"min", w.min_lead_s}, {"median", w.median_lead_s_all}, {"max", w.max_lead_s}}
+                                 : nlohmann::json(nullptr);
+    nlohmann::json per = nlohmann::json::object();
+    for (std::size_t r = 0; r < a.requirements.size(); ++r)
+      per[a.requirements[r].target.id] = {{"falls", w.warned_by[r]}, {"median_lead_time_s", FiniteOrNull(w.median_lead_s[r])}};
+    fw["by_requirement"] = std::move(per);
+    nlohmann::json unwarned = nlohmann::json::array();
+    for (const FallWarning& f : w.falls)
+      if (!f.lead_s) unwarned.push_back(f.episode);
+    fw["falls_without_earlier_violation"] = std::move(unwarned);
+    j["fall_warnings"] = std::move(fw);
+  }
   return j;
 }
 
@@ -196,6 +213,19 @@ std::string SummaryMarkdown(const CampaignAnalysis& a) {
   for (const auto& r : a.requirements) {
     if (r.failing_episodes.empty()) continue;
     md << "- " << r.target.id << " fails in episodes " << IndexList(r.failing_episodes, 20) << "\n";
+  }
+  if (a.falls > 0) {
+    const FallWarnings w = FallLeadTimes(a);
+    md << "## Falls and the violations before them\n\n";
+    md << w.warned << " of " << w.falls.size() << " falls were preceded by a violation of another requirement";
+    if (w.warned)
+      md << "; lead time (fall − first violation) min " << FormatG(w.min_lead_s, 4) << " s, median "
+         << FormatG(w.median_lead_s_all, 4) << " s, max " << FormatG(w.max_lead_s, 4) << " s";
+    md << ".\n\n| requirement | falls it was violated before | median lead time |\n|---|---|---|\n";
+    for (std::size_t r = 0; r < a.requirements.size(); ++r)
+      md << "| " << a.requirements[r].target.id << " | " << w.warned_by[r] << " / " << w.falls.size() << " | "
+         << (std::isfinite(w.median_lead_s[r]) ? FormatG(w.median_lead_s[r], 4) + " s" : std::string("—")) << " |\n";
+    md << "\n";
   }
   if (a.worst_episode) {
     md << "\nWorst episode (most negative normalised margin): " << *a.worst_episode

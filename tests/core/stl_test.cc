@@ -19,14 +19,14 @@ namespace {
 const double kInf = std::numeric_limits<double>::infinity();
 
 const std::vector<stl::Signal>& Signals() {
-  static const std::vector<stl::Signal> s = {{"x", "m"}, {"y", "m"}, {"flag", "1"}};
+  static const std::vector<stl::Signal> s = {{"x", "m"}, {"y", "m"}, {"flag", "flag"}, {"count", "1"}};
   return s;
 }
 
 // The trace of docs/requirements.md §2, one sample per second.
 const std::vector<std::vector<double>>& Trace() {
   static const std::vector<std::vector<double>> t = {
-      {1, 3, -2, 0, 2}, {0, -1, 2, 2, -3}, {0, 0, 1, 1, 0}};
+      {1, 3, -2, 0, 2}, {0, -1, 2, 2, -3}, {0, 0, 1, 1, 0}, {0, 0, 0, 0, 0}};
   return t;
 }
 
@@ -142,7 +142,7 @@ TEST_CASE("stl: a tolerated violation, the recovery pattern and the verdict body
 }
 
 TEST_CASE("stl: an undefined sample makes what depends on it undefined") {
-  const std::vector<std::vector<double>> t = {{1, std::nan(""), 2, 3}, {0, 0, 0, 0}, {0, 0, 0, 0}};
+  const std::vector<std::vector<double>> t = {{1, std::nan(""), 2, 3}, {0, 0, 0, 0}, {0, 0, 0, 0}, {0, 0, 0, 0}};
   const stl::Formula f = Compile("always[0,1] x > 0");
   const std::vector<double> off = Offline(f, t, f.root);
   CHECK(std::isnan(off[0]));
@@ -153,7 +153,9 @@ TEST_CASE("stl: an undefined sample makes what depends on it undefined") {
 
 TEST_CASE("stl: units of the robustness") {
   CHECK(stl::UnitOf(Compile("x > 0 and y < 1"), Signals()) == "m");
-  CHECK(stl::UnitOf(Compile("x > 0 and flag < 1"), Signals()) == "mixed");
+  CHECK(stl::UnitOf(Compile("x > 0 and count < 1"), Signals()) == "mixed");
+  CHECK(stl::UnitOf(Compile("x > 0 or once[0,2] flag > 0.5"), Signals()) == "m");  // a flag says when
+  CHECK(stl::UnitOf(Compile("flag > 0.5"), Signals()) == "1");
 }
 
 TEST_CASE("stl: parse errors name the column and what was expected") {
@@ -170,7 +172,7 @@ TEST_CASE("stl: parse errors name the column and what was expected") {
 
 TEST_CASE("stl: an unknown signal lists the available ones") {
   const std::string e = ErrorOf("always (zmp_margn > 0)");
-  CHECK(e == "column 9: unknown signal 'zmp_margn'; available signals: x, y, flag; named constants: limit");
+  CHECK(e == "column 9: unknown signal 'zmp_margn'; available signals: x, y, flag, count; named constants: limit");
 }
 
 TEST_CASE("stl: bad bounds are refused: b < a, a < 0, finer than the control period, no tick") {
