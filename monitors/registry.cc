@@ -1,5 +1,7 @@
 #include "monitors/registry.h"
 
+#include <algorithm>
+
 #include "core/error.h"
 #include "monitors/stl_requirement.h"
 
@@ -34,15 +36,41 @@ std::unique_ptr<Monitor> MakeMonitor(const Requirement& requirement, const Robot
 
 std::vector<std::unique_ptr<Monitor>> MakeMonitors(const RequirementSet& set, const RobotSpec& spec,
                                                    double period_s) {
-  std::vector<std::unique_ptr<Monitor>> monitors;
-  monitors.reserve(set.requirements.size());
-  for (const Requirement& r : set.requirements) {
-    if (!r.stl.empty()) {
-      if (!(period_s > 0.0)) throw InputError("requirement '" + r.id + "': a formula requirement needs the control period");
-      monitors.push_back(std::make_unique<StlRequirementMonitor>(r, set.constants.values, spec, period_s));
-    } else {
-      monitors.push_back(MakeMonitor(r, spec));
+  std::vector<std::unique_ptr<Monitor>> monitors(set.requirements.size());
+  std::vector<int> used;
+  for (std::size_t i = 0; i < set.requirements.size(); ++i) {
+    const Requirement& r = set.requirements[i];
+    if (r.stl.empty()) {
+      monitors[i] = MakeMonitor(r, spec);
+      continue;
     }
+    if (!(period_s > 0.0)) throw InputError("requirement '" + r.id + "': a formula requirement needs the control period");
+    for (int s : CompileRequirementFormula(r, set.constants.values, period_s).signals_used)
+      if (std::find(used.begin(), used.end(), s) == used.end()) used.push_back(s);
+  }
+  if (used.empty()) return monitors;
+  // A monitor of the set with its kind's default parameters already computes that kind's margin
+  // signal: the formulas read it instead of computing it again.
+  std::vector<std::pair<int, const Monitor*>> provided;
+  for (std::size_t i = 0; i < set.requirements.size(); ++i) {
+    const Requirement& r = set.requirements[i];
+    if (!r.stl.empty()) continue;
+    const int s = MarginSignalIndex(r.monitor);
+    if (s < 0 || std::find(used.begin(), used.end(), s) == used.end()) continue;
+    bool taken = false;
+    for (const auto& p : provided) taken = taken || p.first == s;
+    Requirement defaults;
+    defaults.id = r.id;
+    defaults.monitor = r.monitor;
+    defaults.max_failure_probability = r.max_failure_probability;
+    defaults.description = r.description;
+    if (!taken && ToJson(defaults) == ToJson(r)) provided.emplace_back(s, monitors[i].get());
+  }
+  auto hub = std::make_shared<StlSignalHub>(spec, used, provided);
+  for (std::size_t i = 0; i < set.requirements.size(); ++i) {
+    const Requirement& r = set.requirements[i];
+    if (!r.stl.empty())
+      monitors[i] = std::make_unique<StlRequirementMonitor>(r, set.constants.values, spec, period_s, hub);
   }
   return monitors;
 }

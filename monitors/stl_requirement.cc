@@ -48,13 +48,14 @@ void CheckFormulaBounds(const RequirementSet& set, double period_s, const std::s
 
 StlRequirementMonitor::StlRequirementMonitor(const Requirement& requirement,
                                              const std::map<std::string, double>& constants,
-                                             const RobotSpec& spec, double period_s)
+                                             const RobotSpec& spec, double period_s,
+                                             std::shared_ptr<StlSignalHub> hub)
     : id_(requirement.id),
       text_(requirement.stl),
       char_scale_(requirement.char_scale),
       formula_(CompileRequirementFormula(requirement, constants, period_s)),
       eval_(std::make_unique<stl::OnlineEvaluator>(formula_)),
-      sampler_(spec, formula_.signals_used),
+      hub_(hub ? std::move(hub) : std::make_shared<StlSignalHub>(spec, formula_.signals_used)),
       over_body_(formula_.VerdictBody() >= 0),
       times_(static_cast<std::size_t>(eval_->Delay() + 1), 0.0),
       last_(std::numeric_limits<double>::quiet_NaN()) {
@@ -77,9 +78,9 @@ void StlRequirementMonitor::Observe(const Truth& truth, const StepCommand& comma
   if (finished_) return;
   dt_s_ = dt_s;
   times_[static_cast<std::size_t>(eval_->Samples()) % times_.size()] = truth.t_s;
-  sampler_.Observe(truth, command, dt_s);
+  const double* values = hub_->Sample(truth, command, dt_s);
   last_ = std::numeric_limits<double>::quiet_NaN();
-  eval_->Push(sampler_.values(), &OnMargin, this);
+  eval_->Push(values, &OnMargin, this);
 }
 
 void StlRequirementMonitor::Finish(MarginSink sink, void* context) {

@@ -39,14 +39,16 @@ void CheckFormulaBounds(const RequirementSet& set, double period_s, const std::s
 
 class StlRequirementMonitor final : public Monitor {
  public:
+  /// `hub`: the episode's shared signals (MakeMonitors makes one per set); null: its own.
   StlRequirementMonitor(const Requirement& requirement, const std::map<std::string, double>& constants,
-                        const RobotSpec& spec, double period_s);
+                        const RobotSpec& spec, double period_s, std::shared_ptr<StlSignalHub> hub = nullptr);
   ~StlRequirementMonitor() override;
   void Observe(const Truth& truth, const StepCommand& command, double dt_s) override;
   Verdict GetVerdict() const override;
   double LastMargin() const override { return last_; }
   std::int64_t MarginDelayTicks() const override { return eval_->Delay(); }
   void Finish(MarginSink sink, void* context) override;
+  bool ReadsOtherMonitors() const override { return true; }
 
  private:
   static void OnMargin(void* self, std::int64_t index, double value);
@@ -56,7 +58,7 @@ class StlRequirementMonitor final : public Monitor {
   double char_scale_;
   stl::Formula formula_;
   std::unique_ptr<stl::OnlineEvaluator> eval_;
-  StlSignalSampler sampler_;
+  std::shared_ptr<StlSignalHub> hub_;
   bool over_body_;             // the margin signal is the body of an outermost always
   std::vector<double> times_;  // ring of the last Delay() + 1 sample times
   double dt_s_{0.0};

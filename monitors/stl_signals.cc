@@ -30,12 +30,25 @@ const std::vector<stl::Signal>& StlSignals() {
   return signals;
 }
 
-StlSignalSampler::StlSignalSampler(const RobotSpec& spec, const std::vector<int>& used)
-    : values_(StlSignals().size(), std::numeric_limits<double>::quiet_NaN()) {
+int MarginSignalIndex(const std::string& kind) {
   int index = kQuantities;
   for (const auto& e : MonitorEntries()) {
     if (e.signal.empty()) continue;
-    if (used.empty() || std::find(used.begin(), used.end(), index) != used.end()) {
+    if (e.kind == kind) return index;
+    ++index;
+  }
+  return -1;
+}
+
+StlSignalSampler::StlSignalSampler(const RobotSpec& spec, const std::vector<int>& used,
+                                   const std::vector<std::pair<int, const Monitor*>>& provided)
+    : values_(StlSignals().size(), std::numeric_limits<double>::quiet_NaN()), provided_(provided) {
+  int index = kQuantities;
+  for (const auto& e : MonitorEntries()) {
+    if (e.signal.empty()) continue;
+    bool given = false;
+    for (const auto& p : provided) given = given || p.first == index;
+    if (!given && (used.empty() || std::find(used.begin(), used.end(), index) != used.end())) {
       Requirement r;  // the kind's defaults, no safety margin
       r.id = e.signal;
       r.monitor = e.kind;
@@ -69,6 +82,7 @@ void StlSignalSampler::Observe(const Truth& truth, const StepCommand& command, d
     monitor->Observe(truth, command, dt_s);
     v[index] = monitor->LastMargin();
   }
+  for (const auto& [index, monitor] : provided_) v[index] = monitor->LastMargin();
 }
 
 }  // namespace gaitproof

@@ -17,7 +17,9 @@
 ///   <monitor signal>    unit  e.g. zmp_margin [m], cp_margin [m], fall_margin [1], solver_margin [1]
 ///
 /// A replayed trace (store/trace.h) carries every signal as a column of that name.
+#include <limits>
 #include <memory>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -29,12 +31,17 @@ namespace gaitproof {
 
 /// Every signal, in column order.
 const std::vector<stl::Signal>& StlSignals();
+/// The index in StlSignals() of the margin signal of monitor kind `kind`; −1 when it has none.
+int MarginSignalIndex(const std::string& kind);
 
 /// Samples the signals once per tick, allocation-free after construction.
 class StlSignalSampler {
  public:
-  /// Samples the signals whose indices are in `used` (all of them when empty).
-  StlSignalSampler(const RobotSpec& spec, const std::vector<int>& used);
+  /// Samples the signals whose indices are in `used` (all of them when empty), except the
+  /// margins in `provided`: pairs (signal index, a monitor whose LastMargin() is that signal,
+  /// observed before Observe is called).
+  StlSignalSampler(const RobotSpec& spec, const std::vector<int>& used,
+                   const std::vector<std::pair<int, const Monitor*>>& provided = {});
   ~StlSignalSampler();
   void Observe(const Truth& truth, const StepCommand& command, double dt_s);
   /// One value per signal of StlSignals() (NaN for those not sampled).
@@ -44,6 +51,27 @@ class StlSignalSampler {
  private:
   std::vector<double> values_;
   std::vector<std::pair<int, std::unique_ptr<Monitor>>> margins_;
+  std::vector<std::pair<int, const Monitor*>> provided_;
+};
+
+/// The signals of one episode for every formula of a requirement set, sampled once per tick
+/// (the first formula monitor to observe a tick samples it; the others read the same values).
+class StlSignalHub {
+ public:
+  StlSignalHub(const RobotSpec& spec, const std::vector<int>& used,
+               const std::vector<std::pair<int, const Monitor*>>& provided = {})
+      : sampler_(spec, used, provided) {}
+  const double* Sample(const Truth& truth, const StepCommand& command, double dt_s) {
+    if (!(truth.t_s == last_t_s_)) {
+      sampler_.Observe(truth, command, dt_s);
+      last_t_s_ = truth.t_s;
+    }
+    return sampler_.values();
+  }
+
+ private:
+  StlSignalSampler sampler_;
+  double last_t_s_{std::numeric_limits<double>::quiet_NaN()};
 };
 
 }  // namespace gaitproof

@@ -80,6 +80,9 @@ class Monitor {
   /// Called once after the last Observe (also when the episode stopped early): a monitor with a
   /// delay emits the margins of its last MarginDelayTicks() ticks, its windows cut at the end.
   virtual void Finish(MarginSink /*sink*/, void* /*context*/) {}
+  /// True for a monitor that reads other monitors' margins of the same tick (a formula over
+  /// their signals): the episode lets it observe after every monitor for which this is false.
+  virtual bool ReadsOtherMonitors() const { return false; }
 };
 
 }  // namespace gaitproof

@@ -33,27 +33,31 @@ inline double Max(double a, double b) {
 template <class T>
 class IndexedRing {
  public:
-  explicit IndexedRing(std::size_t capacity = 1) : data_(capacity ? capacity : 1) {}
+  explicit IndexedRing(std::size_t capacity = 1) : data_(capacity ? capacity : 1), cap_(data_.size()) {}
   void Clear() { head_ = size_ = 0; }
   std::size_t size() const { return size_; }
   bool empty() const { return size_ == 0; }
-  std::size_t capacity() const { return data_.size(); }
+  std::size_t capacity() const { return cap_; }
   T& front() { return data_[head_]; }
-  T& back() { return data_[(head_ + size_ - 1) % data_.size()]; }
-  T& at(std::size_t k) { return data_[(head_ + k) % data_.size()]; }
+  const T& front() const { return data_[head_]; }
+  T& back() { return data_[Wrap(head_ + size_ - 1)]; }
+  T& at(std::size_t k) { return data_[Wrap(head_ + k)]; }
   /// Precondition: size() < capacity() (the owner sizes the ring for its window).
   void push_back(const T& v) {
-    data_[(head_ + size_) % data_.size()] = v;
+    data_[Wrap(head_ + size_)] = v;
     ++size_;
   }
   void pop_front() {
-    head_ = (head_ + 1) % data_.size();
+    head_ = Wrap(head_ + 1);
     --size_;
   }
   void pop_back() { --size_; }
 
  private:
+  // Indices stay below 2·capacity, so one subtraction wraps them (no division per access).
+  std::size_t Wrap(std::size_t i) const { return i >= cap_ ? i - cap_ : i; }
   std::vector<T> data_;
+  std::size_t cap_;
   std::size_t head_{0};
   std::size_t size_{0};
 };
@@ -85,7 +89,7 @@ class MonotoneWindow {
   double Query(std::int64_t lo) const {
     if (last_nan_ >= lo) return kNaN;
     if (ring_.empty()) return is_min_ ? kInf : -kInf;
-    return const_cast<IndexedRing<Entry>&>(ring_).front().v;
+    return ring_.front().v;
   }
 
  private:

@@ -229,6 +229,8 @@ EpisodeResult EpisodeRunner::Run(const EpisodeRequest& request, Trace* trace) {
     trace_signals = std::make_unique<StlSignalSampler>(spec, std::vector<int>{});
   }
   Truth observed;  // the plant's truth after the tick, with the engine's push flag
+  bool any_formula = false;
+  for (const auto& m : monitors) any_formula = any_formula || m->ReadsOtherMonitors();
 
   // Schedules one push of fault i starting at t_start (inside the current tick).
   auto fire = [&](std::size_t i, double t_start, const PushValues& values, const Truth& truth_now, double t_now) {
@@ -406,11 +408,17 @@ EpisodeResult EpisodeRunner::Run(const EpisodeRequest& request, Trace* trace) {
       observed.push_active = false;
       for (const auto& a : active) observed.push_active = observed.push_active || (a.t0 < t + dt && a.t1 > t);
       bool terminal = false;
-      for (std::size_t mi = 0; mi < monitors.size(); ++mi) {
-        Monitor& m = *monitors[mi];
-        m.Observe(observed, cmd, dt);
-        terminal = terminal || m.Terminal();
-        if (trace) {
+      // Formulas read the other monitors' margins of this tick: they observe last.
+      for (int pass = 0; pass < (any_formula ? 2 : 1); ++pass)
+        for (std::size_t mi = 0; mi < monitors.size(); ++mi) {
+          Monitor& m = *monitors[mi];
+          if (any_formula && m.ReadsOtherMonitors() != (pass == 1)) continue;
+          m.Observe(observed, cmd, dt);
+          terminal = terminal || m.Terminal();
+        }
+      if (trace) {
+        for (std::size_t mi = 0; mi < monitors.size(); ++mi) {
+          const Monitor& m = *monitors[mi];
           // A delayed margin belongs to an earlier tick's row.
           const std::int64_t delay = m.MarginDelayTicks();
           trace->rows.back().push_back(delay == 0 ? m.LastMargin() : std::numeric_limits<double>::quiet_NaN());
