@@ -15,9 +15,10 @@ requirements:
     stl: "always (not historically[0,0.048] (zmp_margin < 0))"
     char_scale: 0.04
     max_failure_probability: 0.01
-  # The capture point may be outside the time-aware 8-step capture region for at most 0.4 s at a time.
+  # The capture point may be outside the time-aware 8-step capture region for at most 0.4 s at a
+  # time, and never by more than 0.12 m (a fall can be over before a tolerance window ends).
   - id: CP-02
-    stl: "always (not historically[0,0.4] (cp_margin < 0))"
+    stl: "always ((not historically[0,0.4] (cp_margin < 0)) and cp_margin >= -0.12)"
     char_scale: 0.026014
     max_failure_probability: 0.01
   # Within one nominal step (0.8 s) of the end of every push, the capture point is back inside the
