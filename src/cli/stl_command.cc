@@ -10,7 +10,7 @@
 #include "core/monitor.h"
 #include "core/requirements.h"
 #include "core/stl.h"
-#include "monitors/stl_signals.h"
+#include "engine/episode.h"
 #include "store/trace.h"
 
 namespace gaitproof {
@@ -58,7 +58,7 @@ int CmdStlCheck(const StlCheckArgs& a) {
   std::vector<stl::Signal> signals;
   for (const std::string& c : trace.columns) {
     std::string unit = "?";
-    for (const stl::Signal& s : StlSignals())
+    for (const stl::Signal& s : FormulaSignals())
       if (s.name == c) unit = s.unit;
     signals.push_back({c, unit});
   }

@@ -28,6 +28,8 @@ const std::vector<std::string>& TraceColumns() {
 
 std::string MarginColumn(const std::string& requirement_id) { return "margin_" + requirement_id; }
 
+const std::vector<stl::Signal>& FormulaSignals() { return StlSignals(); }
+
 nlohmann::json SampledOrigin(std::int64_t index) { return {{"kind", "sampled"}, {"index", index}}; }
 
 EpisodeRunner::EpisodeRunner(const Campaign& campaign)

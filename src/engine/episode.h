@@ -19,6 +19,7 @@
 #include <optional>
 
 #include "core/plant.h"
+#include "core/stl.h"
 #include "engine/campaign.h"
 #include "engine/scenario.h"
 #include "store/result.h"
@@ -68,5 +69,7 @@ class EpisodeRunner {
 /// end of the tick (NaN where undefined), whose minimum is the verdict's worst_margin.
 const std::vector<std::string>& TraceColumns();
 std::string MarginColumn(const std::string& requirement_id);
+/// The formula signals (monitors/stl_signals.h), which a trace carries as its last columns.
+const std::vector<stl::Signal>& FormulaSignals();
 
 }  // namespace gaitproof

@@ -7,7 +7,8 @@
 ///   y_offset, dT, L_y, x_offset, L_x, true_cx, true_vx, true_cy, true_vy, zmp_x, zmp_y, cp_x, cp_y,
 ///   step_count, foot_x_W, foot_y_W, foot_yaw_W, com_x_W, com_y_W, zmp_x_W, zmp_y_W, cp_x_W, cp_y_W,
 ///   push_x_N, push_y_N, push_z_N, then margin_<requirement id> for each requirement of the
-///   campaign (the monitor's margin after the tick; NaN where it has none)
+///   campaign (the monitor's margin after the tick; NaN where it has none), then the formula
+///   signals after the tick (time_s, com_x_m, …, zmp_margin, cp_margin, …; docs/requirements.md §5)
 /// est_/true_ states are in the current support frame {A} at the start of the tick; the five
 /// outputs (y_offset, dT, L_y, x_offset, L_x) are what the controller computed that tick;
 /// zmp/cp are in {A}; *_W columns are in the world frame; foot_* is the support ankle.
