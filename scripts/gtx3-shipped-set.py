@@ -48,7 +48,7 @@ def main():
             key = (name, r["index"])
             if key not in depth:
                 unknown += 1
-            elif depth[key] is not None and depth[key] < tf:
+            elif depth[key] is not None and depth[key] < tf - 1e-6:  # printed to 9 digits: the same tick is not before
                 firsts.append(depth[key])
             if firsts:
                 warned += 1
