@@ -15,6 +15,8 @@
 #include "engine/campaign.h"
 #include "engine/episode.h"
 #include "engine_test_util.h"
+#include "core/robot_spec.h"
+#include "monitors/registry.h"
 #include "monitors/stl_signals.h"
 
 using namespace gaitproof;
@@ -156,4 +158,24 @@ TEST_CASE("stl: the trace's push flag is set while a push acts") {
   }
   CHECK(on >= 6);  // 0.05 s pushes at 8 ms ticks, one every gait cycle from 1.6 s
   CHECK(agree == static_cast<long>(flag.size()));
+}
+
+TEST_CASE("stl: the shipped GTX-III requirement set loads and compiles at the campaigns' control period") {
+  const RequirementSet set = LoadRequirementSet(std::string(GAITPROOF_SOURCE_DIR) + "/spec/requirements/walking_gtx3.yaml");
+  const RobotSpec spec = LoadRobotSpec(std::string(GAITPROOF_SOURCE_DIR) + "/spec/robots/gtx3.yaml");
+  const auto monitors = MakeMonitors(set, spec, 0.008);
+  REQUIRE(monitors.size() == set.requirements.size());
+  int formulas = 0;
+  for (std::size_t i = 0; i < set.requirements.size(); ++i) {
+    if (set.requirements[i].stl.empty()) continue;
+    ++formulas;
+    CHECK(monitors[i]->ReadsOtherMonitors());
+    CHECK(monitors[i]->GetVerdict().unit == "m");
+  }
+  CHECK(formulas == 3);
+  // REC-01 looks 0.8 s ahead: 100 ticks of delay.
+  CHECK(monitors.back()->MarginDelayTicks() == 100);
+  // The study set too.
+  const RequirementSet study = LoadRequirementSet(std::string(GAITPROOF_SOURCE_DIR) + "/spec/requirements/gtx3_tolerance_study.yaml");
+  CHECK(MakeMonitors(study, spec, 0.008).size() == study.requirements.size());
 }
