@@ -1,4 +1,4 @@
-# Writes OUT: a call to the registration function of every GAITPROOF_REGISTER_MONITOR(Class, kind)
+# Writes OUT: a call to the registration function of every GAITPROOF_REGISTER_MONITOR(Class, kind, signal, unit)
 # line found in the files listed (one per line) in SOURCES_FILE. Run at build time by
 # monitors/CMakeLists.txt whenever a monitor source changes; rewrites OUT only when it changes.
 cmake_minimum_required(VERSION 3.22)

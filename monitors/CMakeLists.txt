@@ -1,5 +1,6 @@
 # gaitproof_monitors: one file per monitor behind the one Monitor interface. A monitor is its
-# file: its GAITPROOF_REGISTER_MONITOR(Class, "kind") line registers it (monitors/registry.h).
+# file: its GAITPROOF_REGISTER_MONITOR(Class, "kind", "signal", "unit") line registers it and names
+# its margin as a formula signal (monitors/registry.h).
 #
 # The registrations are called from a list generated from those lines at build time, not run
 # by static registrar objects: this is a static library, and a linker drops an archive member
