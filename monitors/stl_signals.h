@@ -1,0 +1,77 @@
+#pragma once
+/// The signals a formula requirement may name (docs/requirements.md §5), sampled from Truth
+/// after each control tick: quantities of the state in {W}, the gait state, and the margin of
+/// every registered monitor kind that names a signal (monitors/registry.h), computed by a
+/// monitor of that kind with its default parameters (no safety margin: zmp_margin is the
+/// signed distance of the ZMP to the support polygon, cp_margin the box capture margin of
+/// docs/monitors.md §2.3 with N = 8).
+///
+///   time_s              s     Truth.t_s
+///   com_x_m, com_y_m    m     COM in {W}                com_vx_mps, com_vy_mps  m/s  its velocity
+///   com_height_m        m     COM height                cp_x_m, cp_y_m          m    capture point ξ in {W}
+///   zmp_x_m, zmp_y_m    m     ZMP / COP in {W}          tilt_rad                rad  Truth.tilt_rad
+///   t_since_exchange_s  s     time since the last support exchange
+///   support             flag  λ: +1 right foot supports, −1 left
+///   push_active         flag  1 while a push acts during the tick, else 0
+///   steps               1     support exchanges since the start
+///   <monitor signal>    unit  e.g. zmp_margin [m], cp_margin [m], fall_margin [1], solver_margin [1]
+///
+/// A replayed trace (store/trace.h) carries every signal as a column of that name.
+#include <limits>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/monitor.h"
+#include "core/robot_spec.h"
+#include "core/stl.h"
+
+namespace gaitproof {
+
+/// Every signal, in column order.
+const std::vector<stl::Signal>& StlSignals();
+/// The index in StlSignals() of the margin signal of monitor kind `kind`; −1 when it has none.
+int MarginSignalIndex(const std::string& kind);
+
+/// Samples the signals once per tick, allocation-free after construction.
+class StlSignalSampler {
+ public:
+  /// Samples the signals whose indices are in `used` (all of them when empty), except the
+  /// margins in `provided`: pairs (signal index, a monitor whose LastMargin() is that signal,
+  /// observed before Observe is called).
+  StlSignalSampler(const RobotSpec& spec, const std::vector<int>& used,
+                   const std::vector<std::pair<int, const Monitor*>>& provided = {});
+  ~StlSignalSampler();
+  void Observe(const Truth& truth, const StepCommand& command, double dt_s);
+  /// One value per signal of StlSignals() (NaN for those not sampled).
+  const double* values() const { return values_.data(); }
+  std::size_t size() const { return values_.size(); }
+
+ private:
+  std::vector<double> values_;
+  std::vector<std::pair<int, std::unique_ptr<Monitor>>> margins_;
+  std::vector<std::pair<int, const Monitor*>> provided_;
+};
+
+/// The signals of one episode for every formula of a requirement set, sampled once per tick
+/// (the first formula monitor to observe a tick samples it; the others read the same values).
+class StlSignalHub {
+ public:
+  StlSignalHub(const RobotSpec& spec, const std::vector<int>& used,
+               const std::vector<std::pair<int, const Monitor*>>& provided = {})
+      : sampler_(spec, used, provided) {}
+  const double* Sample(const Truth& truth, const StepCommand& command, double dt_s) {
+    if (!(truth.t_s == last_t_s_)) {
+      sampler_.Observe(truth, command, dt_s);
+      last_t_s_ = truth.t_s;
+    }
+    return sampler_.values();
+  }
+
+ private:
+  StlSignalSampler sampler_;
+  double last_t_s_{std::numeric_limits<double>::quiet_NaN()};
+};
+
+}  // namespace gaitproof
