@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Builds gaitproof with AddressSanitizer and UndefinedBehaviorSanitizer (clang, -O1) in
-# build-asan/ and runs the test suite there; also builds the libFuzzer targets (fuzz/) and runs
-# each over its committed corpus and for a few seconds more (the "fuzz" ctest label).
+# Builds gaitproof with AddressSanitizer and UndefinedBehaviorSanitizer (gcc, -O1) in
+# build-asan/ and runs the test suite there; builds the libFuzzer targets (fuzz/, clang) in
+# build-fuzz/ and runs each over its committed corpus and for 10 s more (the "fuzz" label).
 #
 #   scripts/sanitize.sh            # build + every test
 #   scripts/sanitize.sh -L fast    # extra arguments go to ctest
@@ -11,23 +11,36 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
-# Coverage instrumentation (fuzzer-no-link) everywhere, so the fuzz targets are guided through
-# the loaders they call; the tests do not notice it.
-SAN="-fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=all -fno-omit-frame-pointer"
+# The suite: gcc (the compiler of the default build), -O1 with AddressSanitizer and
+# UndefinedBehaviorSanitizer, in build-asan/.
+SAN="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 \
   -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
   -DCMAKE_C_FLAGS="$SAN" -DCMAKE_CXX_FLAGS="$SAN" \
   -DCMAKE_EXE_LINKER_FLAGS="$SAN" -DCMAKE_SHARED_LINKER_FLAGS="$SAN" \
-  -DGAITPROOF_WERROR=OFF -DGAITPROOF_BUILD_BENCH=OFF -DGAITPROOF_FUZZ=ON \
+  -DGAITPROOF_WERROR=OFF -DGAITPROOF_BUILD_BENCH=OFF \
   > build-asan.configure.log 2>&1 || { cat build-asan.configure.log; exit 1; }
 rm -f build-asan.configure.log
 cmake --build build-asan -j"$(nproc)"
+# The fuzz targets: clang with libFuzzer, the same sanitizers and coverage instrumentation of
+# every library they call, in build-fuzz/ (only the fuzz targets and what they link are built).
+FUZZ="-fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=all -fno-omit-frame-pointer"
+cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 \
+  -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
+  -DCMAKE_C_FLAGS="$FUZZ" -DCMAKE_CXX_FLAGS="$FUZZ" \
+  -DCMAKE_EXE_LINKER_FLAGS="$FUZZ" -DCMAKE_SHARED_LINKER_FLAGS="$FUZZ" \
+  -DGAITPROOF_WERROR=OFF -DGAITPROOF_BUILD_BENCH=OFF -DGAITPROOF_FUZZ=ON \
+  > build-fuzz.configure.log 2>&1 || { cat build-fuzz.configure.log; exit 1; }
+rm -f build-fuzz.configure.log
+cmake --build build-fuzz -j"$(nproc)" --target fuzz_campaign fuzz_robot_spec fuzz_requirements fuzz_urdf \
+  fuzz_baseline fuzz_results_db
 export ASAN_OPTIONS="halt_on_error=1:abort_on_error=0:detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
 export LSAN_OPTIONS="suppressions=$PWD/scripts/lsan.supp:print_suppressions=0"
 # Open MPI's shared-memory transport and ASan's shadow memory disagree on some machines;
 # the TCP/self transports keep the MPI test meaningful under the sanitizers.
 export OMPI_MCA_btl="self,tcp"
+(cd build-fuzz && ctest --output-on-failure -j"$(nproc)" -L fuzz)
 cd build-asan
 ctest --output-on-failure -j"$(nproc)" "$@"

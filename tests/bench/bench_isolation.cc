@@ -39,9 +39,9 @@ void PoolEpisodes(benchmark::State& state, const std::string& file, std::int64_t
     benchmark::DoNotOptimize(results);
   }
   state.SetItemsProcessed(state.iterations() * batch);
-  state.counters["ms_per_episode"] = benchmark::Counter(
-      1e3 * static_cast<double>(state.iterations() * batch),
-      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  // Wall seconds per episode (printed with an SI prefix: 12.3m = 12.3 ms).
+  state.counters["s_per_episode"] = benchmark::Counter(
+      static_cast<double>(state.iterations() * batch), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.SetLabel(iso.enabled ? "isolated" : "in-process");
 }
 
