@@ -2,7 +2,7 @@
 # form as oracle).
 #
 # SUNDIALS is linked statically and its symbols are kept out of the executables' dynamic symbol
-# tables (--exclude-libs): Simbody's SimTKmath bundles an old CPODES with its own N_Vector,
+# tables (--exclude-libs, naming their archives): Simbody's SimTKmath bundles an old CPODES with its own N_Vector,
 # dense-matrix and Gram-Schmidt functions under the very same names (about 100 symbols), and
 # with the shared SUNDIALS libraries loaded the dynamic linker binds SimTKmath's calls to
 # SUNDIALS' versions, which crashes the multibody plant's integrator. The static archives
@@ -18,5 +18,8 @@ target_link_libraries(gaitproof_plant_lipm PUBLIC gaitproof_core
   SUNDIALS::sunmatrixdense_static SUNDIALS::sunlinsoldense_static SUNDIALS::sunnonlinsolfixedpoint_static
   SUNDIALS::sunnonlinsolnewton_static SUNDIALS::generic_static
   gaitproof_warnings)
-target_link_options(gaitproof_plant_lipm INTERFACE "LINKER:--exclude-libs,ALL")
+# Only SUNDIALS' archives: `ALL` would also hide a sanitizer's static runtime (clang links
+# ASan's as an archive), whose malloc and operator new the shared libraries must bind to.
+target_link_options(gaitproof_plant_lipm INTERFACE
+  "LINKER:--exclude-libs,libsundials_cvode.a:libsundials_arkode.a:libsundials_nvecserial.a:libsundials_sunmatrixdense.a:libsundials_sunlinsoldense.a:libsundials_sunnonlinsolfixedpoint.a:libsundials_sunnonlinsolnewton.a:libsundials_generic.a")
 gaitproof_register_plant(RegisterLipmPlant gaitproof_plant_lipm)

@@ -138,8 +138,13 @@ std::string SqliteError(sqlite3* db) {
 class Stmt {
  public:
   Stmt(sqlite3* db, const char* sql, const std::string& path) : db_(db) {
-    if (sqlite3_prepare_v2(db, sql, -1, &s_, nullptr) != SQLITE_OK)
+    if (const int rc = sqlite3_prepare_v2(db, sql, -1, &s_, nullptr); rc != SQLITE_OK) {
+      const int primary = rc & 0xff;
+      if (primary == SQLITE_CORRUPT || primary == SQLITE_NOTADB)
+        throw InputError(path + ": the results database is damaged (" + sqlite3_errmsg(db) +
+                         "); restore it, or re-run the campaign into a new folder");
       throw RuntimeFailure(path + ": SQLite prepare failed: " + sqlite3_errmsg(db));
+    }
   }
   ~Stmt() { sqlite3_finalize(s_); }
   Stmt(const Stmt&) = delete;
@@ -158,6 +163,12 @@ class Stmt {
     const int rc = sqlite3_step(s_);
     if (rc == SQLITE_ROW) return true;
     if (rc == SQLITE_DONE) return false;
+    // A damaged file is bad input, like any other malformed input file (exit 2), not a
+    // failure of the machine.
+    const int primary = rc & 0xff;
+    if (primary == SQLITE_CORRUPT || primary == SQLITE_NOTADB)
+      throw InputError(path + ": the results database is damaged (" + SqliteError(db_) +
+                       "); restore it, or re-run the campaign into a new folder");
     throw RuntimeFailure(path + ": SQLite step failed: " + SqliteError(db_));
   }
   void Reset() {
