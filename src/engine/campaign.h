@@ -86,8 +86,9 @@ void FieldUnlessDefault(A& a, const char* key, T& value, const T& def, const Ran
 ///
 /// Pushes (push.* channels) are events. Exactly one of:
 ///   at_s: once, at that time;
-///   every: gait_cycle — at the start of each gait cycle of two steps (the support exchanges
-///          that begin a right-support step), from from_s on;
+///   every: gait_cycle — at the start of each gait cycle of two steps (the controller's
+///          exchanges onto the right foot: its step count and its support side, the same gait
+///          event on every plant), from from_s on;
 ///          step — at every support exchange from from_s on;
 ///          period — every period_s seconds from from_s on;
 ///   gait state (step / support / phase): once each time the gait state enters the condition

@@ -223,6 +223,16 @@ EpisodeResult EpisodeRunner::Run(const EpisodeRequest& request, Trace* trace) {
     trace->rows.clear();
   }
 
+  // When the step the controller is in began: the plant's exchange time while the plant agrees
+  // with the controller on the step count (the LIPM, exactly); the tick at which the controller
+  // exchanged while the plant's own exchange still lags behind it (a multibody plant's contact
+  // detection), so that a phase means the same gait event on every plant.
+  std::int64_t fb_step = fb.step_count;
+  Side fb_support = fb.support;  // the controller's support side, updated with fb_step
+  double fb_exchange_t = 0.0;
+  auto StepStart = [&](const Truth& tr) {
+    return tr.step_count == fb_step ? tr.t_s - tr.t_since_exchange_s : fb_exchange_t;
+  };
   // Schedules one push of fault i starting at t_start (inside the current tick).
   auto fire = [&](std::size_t i, double t_start, const PushValues& values, const Truth& truth_now, double t_now) {
     for (const Push& piece : PushPieces(values, t_start)) {
@@ -232,26 +242,28 @@ EpisodeResult EpisodeRunner::Run(const EpisodeRequest& request, Trace* trace) {
     PushEvidence& ev = push_evidence[i];
     if (!ev.t_first_s) ev.t_first_s = t_start;
     ev.max_force_N = std::max(ev.max_force_N, values.force_W.norm());
-    const double t_in_step = truth_now.t_since_exchange_s + (t_start - t_now);
+    // The gait event the push meets is the controller's: its support side, its step count and
+    // the time since its exchange. While the plant agrees with the controller on the step (the
+    // LIPM, exactly) this is the plant's own exchange; while the plant's exchange lags behind
+    // the controller's (a multibody plant's contact), the plant's side and step are recorded
+    // beside it.
+    const bool plant_agrees = truth_now.step_count == fb_step && truth_now.support == fb_support;
+    const double t_in_step = plant_agrees ? truth_now.t_since_exchange_s + (t_start - t_now)
+                                          : t_start - StepStart(truth_now);
     nlohmann::json entry = {{"fault", i},
                             {"t_s", t_start},
                             {"duration_s", values.duration_s},
                             {"force_N", {values.force_W.x(), values.force_W.y(), values.force_W.z()}},
                             {"impulse_Ns", PushImpulse(values)},
-                            {"support", SideName(truth_now.support)},
+                            {"support", SideName(fb_support)},
                             {"phase", t_in_step / nominal_step_s},
-                            {"step", truth_now.step_count}};
+                            {"step", fb_step}};
+    if (!plant_agrees) {
+      entry["plant_support"] = SideName(truth_now.support);
+      entry["plant_step"] = truth_now.step_count;
+    }
     if (values.profile != "rect") entry["profile"] = values.profile;
     pushes.push_back(std::move(entry));
-  };
-  // When the step the controller is in began: the plant's exchange time while the plant agrees
-  // with the controller on the step count (the LIPM, exactly); the tick at which the controller
-  // exchanged while the plant's own exchange still lags behind it (a multibody plant's contact
-  // detection), so that a phase means the same gait event on every plant.
-  std::int64_t fb_step = fb.step_count;
-  double fb_exchange_t = 0.0;
-  auto StepStart = [&](const Truth& tr) {
-    return tr.step_count == fb_step ? tr.t_s - tr.t_since_exchange_s : fb_exchange_t;
   };
   // The trigger of fault i fires at t_fire: its next occurrence pushes now, later in the step
   // (a phase start), or not at all (an explicit scenario with no occurrence left).
@@ -289,6 +301,7 @@ EpisodeResult EpisodeRunner::Run(const EpisodeRequest& request, Trace* trace) {
       const bool exchanged = fb.step_count != last_step;
       if (exchanged) fb_exchange_t = t;
       fb_step = fb.step_count;
+      fb_support = fb.support;
       if (exchanged) {
         exchange_times.push_back(truth0.t_s - truth0.t_since_exchange_s);
         last_step = fb.step_count;
@@ -306,11 +319,13 @@ EpisodeResult EpisodeRunner::Run(const EpisodeRequest& request, Trace* trace) {
         }
         if (ts.every == "step" || ts.every == "gait_cycle") {
           if (!exchanged) continue;
-          const double t_ex = truth0.t_s - truth0.t_since_exchange_s;
+          // The controller's exchange: its time (StepStart) and the side it exchanged onto, so
+          // that a gait cycle starts at the same gait event on every plant.
+          const double t_ex = StepStart(truth0);
           if (t_ex >= ts.until_s) { st.done = true; continue; }
           // Half a period of slack: an exchange computed at 4.7999999 belongs to from_s = 4.8.
           if (t_ex + 0.5 * dt < ts.from_s) continue;
-          if (ts.every == "gait_cycle" && truth0.support != Side::kRight) continue;
+          if (ts.every == "gait_cycle" && fb.support != Side::kRight) continue;
           trigger_fires(i, t, truth0, t);
         } else {
           // at_s and period: fire at the exact time if it falls inside this tick.

@@ -18,8 +18,10 @@ struct EpisodeResult {
   /// Drawn parameters, deterministic. Shape:
   ///   {"pushes": [{"t_s", "duration_s", "force_N": [x, y, z], "impulse_Ns", "support",
   ///                "phase", "step"}...]}
-  /// where "phase" is t_since_exchange / nominal step time at the push start, "support" the
-  /// stance side ("right"/"left") and "step" the step count at the push start.
+  /// where "phase" is the time since the controller's exchange / nominal step time at the push
+  /// start, "support" the controller's stance side ("right"/"left") and "step" its step count
+  /// at the push start; while the plant's own exchange lags the controller's (a multibody
+  /// plant's contact), "plant_support" and "plant_step" record the plant's.
   nlohmann::json params = nlohmann::json::object();
   bool fell{false};
   std::optional<double> t_fall_s;

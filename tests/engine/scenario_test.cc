@@ -315,3 +315,44 @@ TEST_CASE("On the GTX-III, a push's phase is measured from the controller's exch
   CHECK(t_half - t0 == Approx(0.4).margin(1e-9));
   CHECK(t0 >= 4.8);
 }
+
+namespace {
+
+/// Runs sampled episode 0 of `campaign` for `duration_s` with its trace and checks, for every
+/// push, that the controller stands on the right foot at the tick the push begins (the trace's
+/// lambda, which is the controller's support side), that the push starts the controller's step
+/// (phase near 0) and that the evidence records the controller's side and step.
+void CheckGaitCyclePushesMeetRightExchange(const std::string& campaign, double duration_s) {
+  Campaign c = Shipped(campaign);
+  c.duration_s = duration_s;
+  c.gait.back().until_s = duration_s;
+  Trace trace;
+  const EpisodeResult r = EpisodeRunner(c).Run(0, &trace);
+  const auto& pushes = r.params["pushes"];
+  REQUIRE(pushes.size() >= 2);
+  const double dt = c.controller.period_s;
+  for (const auto& p : pushes) {
+    const double t_s = p["t_s"].get<double>();
+    const std::vector<double>* row = nullptr;
+    for (const auto& rw : trace.rows)
+      if (rw[0] <= t_s + 1e-9 && t_s < rw[0] + dt - 1e-9) row = &rw;
+    REQUIRE(row != nullptr);
+    INFO(campaign << ": push at " << t_s << " s, trace lambda " << (*row)[1] << ", evidence "
+                  << p.dump());
+    CHECK((*row)[1] == 1.0);
+    CHECK(p["support"] == "right");
+    CHECK(p["phase"].get<double>() < 0.05);
+    // Each push starts a gait cycle of two controller steps after the last.
+    CHECK(p["step"].get<std::int64_t>() % 2 == pushes[0]["step"].get<std::int64_t>() % 2);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("A gait-cycle push meets the controller's exchange onto the right foot, on the LIPM") {
+  CheckGaitCyclePushesMeetRightExchange("paper_lipm.yaml", 8.0);
+}
+
+TEST_CASE("A gait-cycle push meets the controller's exchange onto the right foot, on the GTX-III, and its evidence says so") {
+  CheckGaitCyclePushesMeetRightExchange("paper_gtx3.yaml", 8.0);
+}
