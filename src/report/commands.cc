@@ -5,6 +5,8 @@
 
 #include "report/certify.h"
 #include "report/compare.h"
+#include "report/diff.h"
+#include "report/history.h"
 #include "report/report.h"
 
 namespace gaitproof {
@@ -52,6 +54,31 @@ void RegisterReportCommands(CLI::App& app, const ReportHooks& hooks, int& exit_c
   cmp->add_flag("--allow-incomplete", compare->allow_incomplete,
                "compare incomplete databases (killed, interrupted, still being written), saying so");
   cmp->callback([compare, &exit_code] { exit_code = RunCompare(*compare, std::cout); });
+
+  auto diff = std::make_shared<DiffOptions>();
+  auto* dif = app.add_subcommand(
+      "diff", "pair two runs of the same scenarios (two plants or two builds): agreement, McNemar, triage");
+  dif->add_option("a", diff->a_db, "results database A")->required();
+  dif->add_option("b", diff->b_db, "results database B (the same scenarios)")->required();
+  dif->add_option("--out", diff->out_dir, "folder for diff.json and diff.html (default: the current folder)");
+  dif->add_option("--cp-threshold", diff->thresholds.cp_threshold_m,
+                  "capture points this far apart (m, world frame) count as diverged")
+      ->capture_default_str();
+  dif->add_option("--step-time-tol", diff->thresholds.step_time_tol_s,
+                  "controller steps further apart than this (s) differ")
+      ->capture_default_str();
+  dif->add_option("--foothold-tol", diff->thresholds.foothold_tol_m,
+                  "footholds further apart than this (m) differ")
+      ->capture_default_str();
+  dif->add_option("--triage-limit", diff->triage_limit,
+                  "replay at most this many disagreeing episodes (those disagreeing on a fall first)")
+      ->capture_default_str();
+  dif->add_option("--threads", diff->threads, "replay threads (default: all cores)")->check(CLI::Range(1, 1024));
+  dif->add_flag("--allow-incomplete", diff->allow_incomplete, "diff incomplete databases, saying so");
+  const auto replay = hooks.replay_trace;
+  dif->callback([diff, replay, &exit_code] { exit_code = RunDiff(*diff, replay, std::cout); });
+
+  RegisterHistoryCommands(app, exit_code);
 }
 
 }  // namespace gaitproof
