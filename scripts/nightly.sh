@@ -5,7 +5,7 @@
 # database, writes the nightly page (nightly.html) and a JUnit file, and exits non-zero on a
 # regression.
 #
-#   scripts/nightly.sh [--budget small|full] [--out DIR] [--history FILE] [--threads N]
+#   scripts/nightly.sh [--budget small|full] [--out DIR] [--history FILE] [--threads N] [--campaigns A,B]
 #
 #   --budget small   100 episodes per LIPM campaign, 6 per GTX-III campaign (a quick signal)
 #   --budget full    every campaign's own episode count (the default; hours on two cores)
@@ -13,9 +13,11 @@
 #                    nightly.json and junit.xml are written (default reports/out/nightly)
 #   --history FILE   the history database, kept across nights (default DIR/history.db)
 #   --threads N      worker threads per run (default: all cores)
+#   --campaigns A,B  campaign file names without .yaml (default: the four paper campaigns)
 #
 # The gaitproof binary is $GAITPROOF when set, else build/src/cli/gaitproof (built by
-# scripts/build.sh when absent). Exit codes: 0 no regression, 1 a regression (a comparison with
+# scripts/build.sh when absent); the baselines are read from $GAITPROOF_BASELINES when set, else
+# reports/baselines. Exit codes: 0 no regression, 1 a regression (a comparison with
 # a baseline, or the history's latest build against the build before it), 2 bad usage or input,
 # 3 a run or report that failed.
 set -uo pipefail
@@ -25,14 +27,16 @@ budget=full
 out="$root/reports/out/nightly"
 history=""
 threads=""
+campaign_list="paper_lipm,paper_lipm_open_loop,paper_gtx3,paper_gtx3_open_loop"
 while [ $# -gt 0 ]; do
   case "$1" in
     --budget) budget="${2:-}"; shift 2 ;;
     --out) out="${2:-}"; shift 2 ;;
     --history) history="${2:-}"; shift 2 ;;
     --threads) threads="${2:-}"; shift 2 ;;
-    -h|--help) sed -n '2,21p' "$0"; exit 0 ;;
-    *) echo "nightly: unknown argument '$1' (expected --budget small|full, --out DIR, --history FILE, --threads N)" >&2; exit 2 ;;
+    --campaigns) campaign_list="${2:-}"; shift 2 ;;
+    -h|--help) sed -n '2,24p' "$0"; exit 0 ;;
+    *) echo "nightly: unknown argument '$1' (expected --budget small|full, --out DIR, --history FILE, --threads N, --campaigns A,B)" >&2; exit 2 ;;
   esac
 done
 case "$budget" in
@@ -51,7 +55,12 @@ if [ ! -x "$exe" ]; then
   bash "$root/scripts/build.sh" || { echo "nightly: the build failed" >&2; exit 3; }
 fi
 
-campaigns=(paper_lipm paper_lipm_open_loop paper_gtx3 paper_gtx3_open_loop)
+IFS=',' read -r -a campaigns <<<"$campaign_list"
+[ ${#campaigns[@]} -gt 0 ] || { echo "nightly: --campaigns: expected campaign names, got '$campaign_list'" >&2; exit 2; }
+for c in "${campaigns[@]}"; do
+  [ -f "$root/campaigns/$c.yaml" ] || { echo "nightly: --campaigns: no campaign file campaigns/$c.yaml" >&2; exit 2; }
+done
+baselines="${GAITPROOF_BASELINES:-$root/reports/baselines}"
 stamp="$(date -u +%Y%m%dT%H%M%SZ)"
 night="$out/$stamp"
 mkdir -p "$night" || { echo "nightly: cannot create $night" >&2; exit 3; }
@@ -99,7 +108,7 @@ for c in "${campaigns[@]}"; do
   fi
   add_case "$c: run" pass "" ""
   dbs+=("$dir/results.db")
-  baseline="$root/reports/baselines/$c.json"
+  baseline="$baselines/$c.json"
   if [ ! -f "$baseline" ]; then
     add_case "$c: compare with its baseline" error "no baseline $baseline" ""
     failed=1

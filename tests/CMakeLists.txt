@@ -69,6 +69,13 @@ if(TARGET gaitproof)
     set_tests_properties("cli: smoke run against its committed baseline, report renders in a browser"
                          PROPERTIES LABELS "cli;report" TIMEOUT 600)
   endif()
+  if(TARGET gaitproof_report AND TARGET gaitproof_plant_gtx3)
+    add_test(NAME "cli: scripts/nightly.sh at its smallest budget, two nights, the page, JUnit, a regression exits 1"
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/nightly_test.sh $<TARGET_FILE:gaitproof>
+                     ${PROJECT_SOURCE_DIR})
+    set_tests_properties("cli: scripts/nightly.sh at its smallest budget, two nights, the page, JUnit, a regression exits 1"
+                         PROPERTIES LABELS "cli;report" TIMEOUT 600)
+  endif()
   if(GAITPROOF_WITH_MPI AND TARGET MPI::MPI_CXX)
     add_test(NAME "mpi: mpirun -np 2 gives one database whose export equals the 1-thread export"
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpirun_test.sh $<TARGET_FILE:gaitproof>

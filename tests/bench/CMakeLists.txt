@@ -13,7 +13,13 @@ foreach(src ${GP_BENCH_SOURCES})
   if(name STREQUAL "bench_gtx3" AND NOT TARGET gaitproof_plant_gtx3)
     continue()
   endif()
+  if(name STREQUAL "bench_history" AND NOT TARGET gaitproof_report)
+    continue()
+  endif()
   add_executable(${name} ${src})
+  if(name STREQUAL "bench_history")
+    target_link_libraries(${name} PRIVATE gaitproof_report)
+  endif()
   # Only through the engine, which orders the LIPM plant's static SUNDIALS ahead of Simbody's
   # libraries (plants/lipm/CMakeLists.txt explains why the order matters).
   target_link_libraries(${name} PRIVATE benchmark::benchmark gaitproof_engine gaitproof_warnings)
