@@ -464,34 +464,40 @@ std::string OverlayFigures(const Diff& d, const TriageResult& t, const Trace& a,
   return out;
 }
 
-/// Pushes that felled one side only, by direction and gait phase of the push the fall is
-/// attributed to.
+/// Pushes that felled one side only, by direction and impulse of the push the fall is
+/// attributed to (every push of a gait-cycle trigger starts at the same gait event).
 std::string OnlyOneFellFigure(const Diff& d) {
   std::vector<double> xa, ya, xb, yb;
-  for (std::int64_t i : d.survival.only_a) {
-    const EpisodeDigest* e = d.a.Find(i);
-    if (e && e->fall_push && e->pushes[*e->fall_push].phase) {
-      xa.push_back(e->pushes[*e->fall_push].direction_deg);
-      ya.push_back(*e->pushes[*e->fall_push].phase);
+  auto add = [](const CampaignAnalysis& a, const std::vector<std::int64_t>& idx, std::vector<double>* x, std::vector<double>* y) {
+    for (std::int64_t i : idx) {
+      const EpisodeDigest* e = a.Find(i);
+      if (!e || !e->fall_push) continue;
+      x->push_back(e->pushes[*e->fall_push].direction_deg);
+      y->push_back(e->pushes[*e->fall_push].impulse_Ns);
     }
-  }
-  for (std::int64_t i : d.survival.only_b) {
-    const EpisodeDigest* e = d.b.Find(i);
-    if (e && e->fall_push && e->pushes[*e->fall_push].phase) {
-      xb.push_back(e->pushes[*e->fall_push].direction_deg);
-      yb.push_back(*e->pushes[*e->fall_push].phase);
-    }
-  }
-  double y1 = 1.0;
+  };
+  add(d.a, d.survival.only_a, &xa, &ya);
+  add(d.b, d.survival.only_b, &xb, &yb);
+  double y1 = 0.0;
   for (double v : ya) y1 = std::max(y1, v);
   for (double v : yb) y1 = std::max(y1, v);
-  SvgPlot p("Pushes that felled one side only", {0.0, 360.0, "push direction atan2(F_y, F_x) (deg; 90 = left)"},
-            {0.0, y1 * 1.05, "gait phase at the push (time since exchange / nominal step)"}, 900, 380);
+  if (!(y1 > 0.0)) y1 = 1.0;
+  SvgPlot p("Pushes that felled one side only", {0.0, 360.0, "push direction atan2(F_y, F_x) (deg; 0 = forward, 90 = left)"},
+            {0.0, y1 * 1.05, "push impulse |J| = |F|·Δt (N·s)"}, 900, 380);
   p.Crosses(xa, ya, kAColor, "only A (" + d.plant_a + ") fell: " + std::to_string(xa.size()));
   p.Crosses(xb, yb, kBColor, "only B (" + d.plant_b + ") fell: " + std::to_string(xb.size()));
   for (double v : {90.0, 180.0, 270.0}) p.VLine(v, "#bbbbbb", "", "2 3");
-  return Figure(p.Render(), "Each cross is an episode that fell on one side only, at the direction and phase of the push "
-                            "its fall is attributed to (the last push before the fall), as recorded by that side.");
+  std::string cap = "Each cross is an episode that fell on one side only, at the direction and impulse of the push its "
+                    "fall is attributed to (the last push before the fall).";
+  // Where each side fell alone, by quadrant of the push direction.
+  auto quadrants = [](const std::vector<double>& x) {
+    std::int64_t q[4] = {0, 0, 0, 0};
+    for (double v : x) ++q[static_cast<int>(std::fmod(v + 45.0, 360.0) / 90.0) % 4];
+    return "forward " + std::to_string(q[0]) + ", left " + std::to_string(q[1]) + ", backward " + std::to_string(q[2]) +
+           ", right " + std::to_string(q[3]);
+  };
+  cap += " Only A fell, by push direction (±45°): " + quadrants(xa) + "; only B: " + quadrants(xb) + ".";
+  return Figure(p.Render(), cap);
 }
 
 }  // namespace
@@ -668,7 +674,7 @@ int RunDiff(const DiffOptions& options, const DiffTraceProvider& provider, std::
         r.index = i;
         r.error = e.what();
       }
-      r.disagreeing = disagree[i];
+      r.disagreeing = disagree.at(i);
     }
   };
   const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
