@@ -164,8 +164,19 @@ TriageResult TriagePair(const Trace& a, const Trace& b, const EpisodeDigest& da,
   }
 
   // Gait events from the first push on, compared in time order.
+  // Steps are numbered from the first push on (the exchange at which it fires is step 1 when a
+  // gait-cycle trigger fired it): the two plants' step counts need not agree before it (the
+  // GTX-III's steps are shorter than the nominal ones).
   auto after = [&](std::vector<GaitEvent> v) {
+    std::int64_t steps_before = 0;
+    for (const auto& e : v)
+      if (e.t_s + 1e-12 < from_s && e.kind == "step") steps_before = std::max(steps_before, e.step);
     v.erase(std::remove_if(v.begin(), v.end(), [&](const GaitEvent& e) { return e.t_s + 1e-12 < from_s; }), v.end());
+    std::int64_t footholds = 0;
+    for (auto& e : v) {
+      if (e.kind == "foothold") e.step = ++footholds;
+      else e.step -= steps_before;
+    }
     return v;
   };
   const auto ea = after(GaitEvents(a, limits_a)), eb = after(GaitEvents(b, limits_b));
@@ -188,7 +199,7 @@ TriageResult TriagePair(const Trace& a, const Trace& b, const EpisodeDigest& da,
     if (it == sb.end()) continue;
     if (std::abs(e->t_s - it->second->t_s) > th.step_time_tol_s) {
       found.push_back({std::min(e->t_s, it->second->t_s), "step time",
-                       "controller step " + std::to_string(k) + " at " + FormatF(e->t_s, 3) + " s (A) and " +
+                       "controller step " + std::to_string(k) + " after the first push at " + FormatF(e->t_s, 3) + " s (A) and " +
                            FormatF(it->second->t_s, 3) + " s (B)"});
       break;
     }
@@ -200,7 +211,7 @@ TriageResult TriagePair(const Trace& a, const Trace& b, const EpisodeDigest& da,
     const double d = std::hypot(e->x - it->second->x, e->y - it->second->y);
     if (d > th.foothold_tol_m) {
       found.push_back({std::max(e->t_s, it->second->t_s), "foothold",
-                       "foothold of step " + std::to_string(k) + " " + FormatF(1000.0 * d, 0) +
+                       "foothold " + std::to_string(k) + " after the first push " + FormatF(1000.0 * d, 0) +
                            " mm apart (A (" + FormatF(e->x, 3) + ", " + FormatF(e->y, 3) + ") m, B (" +
                            FormatF(it->second->x, 3) + ", " + FormatF(it->second->y, 3) + ") m)"});
       break;

@@ -20,7 +20,6 @@ namespace {
 constexpr std::int64_t kEpisodes = 200;
 bool BaseFalls(std::int64_t i) { return i % 40 >= 36; }  // 20 of 200
 bool WeakFalls(std::int64_t i) { return i % 40 >= 28; }  // 60 of 200, a superset
-bool Never(std::int64_t) { return false; }
 
 /// A synthetic run of campaign `name` created at `created` (so each is a distinct run).
 std::string Run(const std::string& dir, const std::string& name, const std::string& created, std::uint64_t seed,
