@@ -71,11 +71,10 @@ std::vector<double> Strided(const std::vector<double>& v, std::size_t stride) {
   return out;
 }
 
-/// The first push's start over both episodes (the scenarios are the same up to it).
-double FirstPushTime(const EpisodeDigest& a, const EpisodeDigest& b) {
+/// The first push's start in an episode (0 without a push).
+double FirstPushTime(const EpisodeDigest& e) {
   double t = std::numeric_limits<double>::infinity();
-  for (const auto* e : {&a, &b})
-    for (const auto& p : e->pushes) t = std::min(t, p.t_s);
+  for (const auto& p : e.pushes) t = std::min(t, p.t_s);
   return std::isfinite(t) ? t : 0.0;
 }
 
@@ -135,11 +134,12 @@ std::vector<GaitEvent> GaitEvents(const Trace& tr, const nlohmann::json& limits)
 }
 
 TriageResult TriagePair(const Trace& a, const Trace& b, const EpisodeDigest& da, const EpisodeDigest& db,
-                        const nlohmann::json& limits_a, const nlohmann::json& limits_b, double from_s,
-                        const DiffThresholds& th) {
+                        const nlohmann::json& limits_a, const nlohmann::json& limits_b, double from_a,
+                        double from_b, const DiffThresholds& th) {
   TriageResult r;
   r.index = da.index;
-  r.from_s = from_s;
+  r.from_s = from_a;
+  r.from_b_s = from_b;
   r.fell_a = da.fell || da.status != "ok";
   r.fell_b = db.fell || db.status != "ok";
   r.t_fall_a = da.t_fall_s;
@@ -147,19 +147,24 @@ TriageResult TriagePair(const Trace& a, const Trace& b, const EpisodeDigest& da,
   r.reason_a = da.fell ? da.fall_reason : (da.status != "ok" ? da.status : "");
   r.reason_b = db.fell ? db.fall_reason : (db.status != "ok" ? db.status : "");
 
-  // Capture points in the world frame, tick by tick over the common time.
+  // Capture points, each side aligned at its own first push (the same gait event, which the two
+  // plants reach at different times) and taken relative to where it was then: how differently
+  // the two capture points respond to the same push.
   {
     const std::size_t ta = a.Column("t"), xa = a.Column("cp_x_W"), ya = a.Column("cp_y_W");
     const std::size_t tb = b.Column("t"), xb = b.Column("cp_x_W"), yb = b.Column("cp_y_W");
-    const std::size_t n = std::min(a.rows.size(), b.rows.size());
-    for (std::size_t k = 0; k < n; ++k) {
-      const double t = a.rows[k][ta];
-      if (std::abs(t - b.rows[k][tb]) > 1e-9) break;  // same control period on both sides
-      if (t + 1e-12 < from_s) continue;
-      const double d = std::hypot(a.rows[k][xa] - b.rows[k][xb], a.rows[k][ya] - b.rows[k][yb]);
-      if (!std::isfinite(d)) continue;
-      r.cp_max_distance_m = std::max(r.cp_max_distance_m, d);
-      if (!r.cp_divergence_s && d > th.cp_threshold_m) r.cp_divergence_s = t;
+    std::size_t ka = 0, kb = 0;
+    while (ka < a.rows.size() && a.rows[ka][ta] + 1e-12 < from_a) ++ka;
+    while (kb < b.rows.size() && b.rows[kb][tb] + 1e-12 < from_b) ++kb;
+    if (ka < a.rows.size() && kb < b.rows.size()) {
+      const double ax0 = a.rows[ka][xa], ay0 = a.rows[ka][ya], bx0 = b.rows[kb][xb], by0 = b.rows[kb][yb];
+      for (std::size_t ia = ka, ib = kb; ia < a.rows.size() && ib < b.rows.size(); ++ia, ++ib) {
+        const double d = std::hypot((a.rows[ia][xa] - ax0) - (b.rows[ib][xb] - bx0),
+                                    (a.rows[ia][ya] - ay0) - (b.rows[ib][yb] - by0));
+        if (!std::isfinite(d)) continue;
+        r.cp_max_distance_m = std::max(r.cp_max_distance_m, d);
+        if (!r.cp_divergence_s && d > th.cp_threshold_m) r.cp_divergence_s = a.rows[ia][ta];
+      }
     }
   }
 
@@ -167,7 +172,7 @@ TriageResult TriagePair(const Trace& a, const Trace& b, const EpisodeDigest& da,
   // Steps are numbered from the first push on (the exchange at which it fires is step 1 when a
   // gait-cycle trigger fired it): the two plants' step counts need not agree before it (the
   // GTX-III's steps are shorter than the nominal ones).
-  auto after = [&](std::vector<GaitEvent> v) {
+  auto after = [&](std::vector<GaitEvent> v, double from_s) {
     std::int64_t steps_before = 0;
     for (const auto& e : v)
       if (e.t_s + 1e-12 < from_s && e.kind == "step") steps_before = std::max(steps_before, e.step);
@@ -179,7 +184,7 @@ TriageResult TriagePair(const Trace& a, const Trace& b, const EpisodeDigest& da,
     }
     return v;
   };
-  const auto ea = after(GaitEvents(a, limits_a)), eb = after(GaitEvents(b, limits_b));
+  const auto ea = after(GaitEvents(a, limits_a), from_a), eb = after(GaitEvents(b, limits_b), from_b);
   struct Candidate {
     double t;
     std::string kind, detail;
@@ -197,10 +202,12 @@ TriageResult TriagePair(const Trace& a, const Trace& b, const EpisodeDigest& da,
   for (const auto& [k, e] : sa) {
     const auto it = sb.find(k);
     if (it == sb.end()) continue;
-    if (std::abs(e->t_s - it->second->t_s) > th.step_time_tol_s) {
-      found.push_back({std::min(e->t_s, it->second->t_s), "step time",
-                       "controller step " + std::to_string(k) + " after the first push at " + FormatF(e->t_s, 3) + " s (A) and " +
-                           FormatF(it->second->t_s, 3) + " s (B)"});
+    const double da_s = e->t_s - from_a, db_s = it->second->t_s - from_b;
+    if (std::abs(da_s - db_s) > th.step_time_tol_s) {
+      found.push_back({std::min(da_s, db_s), "step time",
+                       "controller step " + std::to_string(k) + " after the first push, " + FormatF(da_s, 3) +
+                           " s after it (A, at " + FormatF(e->t_s, 3) + " s) and " + FormatF(db_s, 3) + " s (B, at " +
+                           FormatF(it->second->t_s, 3) + " s)"});
       break;
     }
   }
@@ -210,7 +217,7 @@ TriageResult TriagePair(const Trace& a, const Trace& b, const EpisodeDigest& da,
     if (it == fb.end()) continue;
     const double d = std::hypot(e->x - it->second->x, e->y - it->second->y);
     if (d > th.foothold_tol_m) {
-      found.push_back({std::max(e->t_s, it->second->t_s), "foothold",
+      found.push_back({std::max(e->t_s - from_a, it->second->t_s - from_b), "foothold",
                        "foothold " + std::to_string(k) + " after the first push " + FormatF(1000.0 * d, 0) +
                            " mm apart (A (" + FormatF(e->x, 3) + ", " + FormatF(e->y, 3) + ") m, B (" +
                            FormatF(it->second->x, 3) + ", " + FormatF(it->second->y, 3) + ") m)"});
@@ -226,26 +233,27 @@ TriageResult TriagePair(const Trace& a, const Trace& b, const EpisodeDigest& da,
       if (e.kind == "clamp") cb.emplace(std::make_pair(e.step, e.what), e.t_s);
     const std::int64_t last_a = sa.empty() ? 0 : sa.rbegin()->first, last_b = sb.empty() ? 0 : sb.rbegin()->first;
     std::optional<Candidate> best;
-    auto scan = [&](const auto& mine, const auto& theirs, std::int64_t their_last, const char* who) {
-      for (const auto& [key, t] : mine) {
+    auto scan = [&](const auto& mine, const auto& theirs, std::int64_t their_last, const char* who, double from) {
+      for (const auto& [key, t_abs] : mine) {
         if (key.first > their_last) continue;  // the other side never reached that step
         if (theirs.count(key)) continue;
+        const double t = t_abs - from;
         if (!best || t < best->t)
           best = Candidate{t, "clamp hit",
                            std::string(who) + " only: " + key.second + " in controller step " +
-                               std::to_string(key.first) + " at " + FormatF(t, 3) + " s"};
+                               std::to_string(key.first) + " at " + FormatF(t_abs, 3) + " s"};
       }
     };
-    scan(ca, cb, last_b, "A");
-    scan(cb, ca, last_a, "B");
+    scan(ca, cb, last_b, "A", from_a);
+    scan(cb, ca, last_a, "B", from_b);
     if (best) found.push_back(*best);
   }
   // The outcome: one side fell, or both fell for different reasons.
   if (r.fell_a != r.fell_b || (r.fell_a && r.fell_b && r.reason_a != r.reason_b)) {
-    const double t = std::min(r.fell_a && r.t_fall_a ? *r.t_fall_a : 1e300, r.fell_b && r.t_fall_b ? *r.t_fall_b : 1e300);
+    const double t = std::min(r.fell_a && r.t_fall_a ? *r.t_fall_a - from_a : 1e300, r.fell_b && r.t_fall_b ? *r.t_fall_b - from_b : 1e300);
     std::string detail = "A " + (r.fell_a ? "fell (" + r.reason_a + ")" + (r.t_fall_a ? " at " + FormatF(*r.t_fall_a, 3) + " s" : "") : std::string("walked on")) +
                          ", B " + (r.fell_b ? "fell (" + r.reason_b + ")" + (r.t_fall_b ? " at " + FormatF(*r.t_fall_b, 3) + " s" : "") : std::string("walked on"));
-    found.push_back({t < 1e299 ? t : from_s, "fall", detail});
+    found.push_back({t < 1e299 ? t : 0.0, "fall", detail});
   }
   if (found.empty()) {
     r.first_kind = "none";
@@ -254,7 +262,7 @@ TriageResult TriagePair(const Trace& a, const Trace& b, const EpisodeDigest& da,
   }
   const auto first = std::min_element(found.begin(), found.end(), [](const Candidate& x, const Candidate& y) { return x.t < y.t; });
   r.first_kind = first->kind;
-  r.first_t_s = first->t;
+  r.first_t_s = from_a + first->t;  // on A's clock: the time after the push, from A's push
   r.first_detail = first->detail;
   return r;
 }
@@ -365,6 +373,7 @@ nlohmann::json DiffToJson(const Diff& d) {
     eps.push_back({{"index", t.index},
                    {"disagreeing", t.disagreeing},
                    {"from_s", t.from_s},
+                   {"from_b_s", t.from_b_s},
                    {"cp_divergence_s", opt(t.cp_divergence_s)},
                    {"cp_max_distance_m", t.cp_max_distance_m},
                    {"first_event", {{"kind", t.first_kind}, {"t_s", opt(t.first_t_s)}, {"detail", t.first_detail}}},
@@ -677,7 +686,7 @@ int RunDiff(const DiffOptions& options, const DiffTraceProvider& provider, std::
         if (!provider) throw RuntimeFailure("no replay is available to diff");
         Trace ta = provider(options.a_db, i);
         Trace tb = provider(options.b_db, i);
-        r = TriagePair(ta, tb, ea, eb, la, lb, FirstPushTime(ea, eb), d.thresholds);
+        r = TriagePair(ta, tb, ea, eb, la, lb, FirstPushTime(ea), FirstPushTime(eb), d.thresholds);
         kept[k] = std::make_pair(std::move(ta), std::move(tb));
       } catch (const std::exception& e) {
         std::lock_guard<std::mutex> lock(error_mutex);

@@ -72,7 +72,8 @@ std::vector<GaitEvent> GaitEvents(const Trace& trace, const nlohmann::json& limi
 struct TriageResult {
   std::int64_t index{0};
   std::vector<std::string> disagreeing;  ///< requirement ids failing on one side only
-  double from_s{0.0};                    ///< events compared from here (the first push)
+  double from_s{0.0};                    ///< A's first push (events compared from it)
+  double from_b_s{0.0};                  ///< B's first push
   std::optional<double> cp_divergence_s;
   double cp_max_distance_m{0.0};          ///< over the common time, from from_s
   std::string first_kind;                 ///< "step time", "foothold", "clamp hit", "fall", "none"
@@ -85,9 +86,13 @@ struct TriageResult {
 };
 
 /// Compares the traces of one paired episode from `from_s` on.
+/// `from_a`, `from_b`: each side's first push. The same push fires at the same gait event, which
+/// the two plants reach at different times, so each side is measured from its own push: steps
+/// and footholds numbered from it, times taken after it, capture points relative to where each
+/// was at it. Event times are reported on A's clock (A's push + the time after the push).
 TriageResult TriagePair(const Trace& a, const Trace& b, const EpisodeDigest& da, const EpisodeDigest& db,
-                        const nlohmann::json& limits_a, const nlohmann::json& limits_b, double from_s,
-                        const DiffThresholds& th);
+                        const nlohmann::json& limits_a, const nlohmann::json& limits_b, double from_a,
+                        double from_b, const DiffThresholds& th);
 
 struct Diff {
   CampaignAnalysis a, b;

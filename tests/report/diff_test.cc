@@ -130,7 +130,7 @@ TEST_CASE("diff: the triage finds the first differing gait event and the capture
   auto zero = [](double) { return 0.0; };
   SECTION("a step later on one side") {
     const Trace a = Walk(false, zero), b = Walk(true, [](double t) { return t > 5.5 ? 0.1 : 0.0; });
-    const TriageResult r = TriagePair(a, b, Digest(3, false), Digest(3, true, 6.5), kLimits, kLimits, 4.8, {});
+    const TriageResult r = TriagePair(a, b, Digest(3, false), Digest(3, true, 6.5), kLimits, kLimits, 4.8, 4.8, {});
     CHECK(r.first_kind == "step time");
     REQUIRE(r.first_t_s);
     CHECK(*r.first_t_s == Approx(5.25).margin(0.009));  // step 7: 5.6 s against 5.25 s
@@ -141,7 +141,7 @@ TEST_CASE("diff: the triage finds the first differing gait event and the capture
   }
   SECTION("the same steps, a clamp hit on one side only") {
     const Trace a = Walk(false, zero), b = Walk(false, zero, 7);
-    const TriageResult r = TriagePair(a, b, Digest(4, false), Digest(4, true, 7.0), kLimits, kLimits, 4.8, {});
+    const TriageResult r = TriagePair(a, b, Digest(4, false), Digest(4, true, 7.0), kLimits, kLimits, 4.8, 4.8, {});
     CHECK(r.first_kind == "clamp hit");
     CHECK(r.first_detail.find("step width at its maximum") != std::string::npos);
     REQUIRE(r.first_t_s);
@@ -150,14 +150,14 @@ TEST_CASE("diff: the triage finds the first differing gait event and the capture
   }
   SECTION("nothing differs but the outcome") {
     const Trace a = Walk(false, zero), b = Walk(false, zero);
-    const TriageResult r = TriagePair(a, b, Digest(5, false), Digest(5, true, 7.5), kLimits, kLimits, 4.8, {});
+    const TriageResult r = TriagePair(a, b, Digest(5, false), Digest(5, true, 7.5), kLimits, kLimits, 4.8, 4.8, {});
     CHECK(r.first_kind == "fall");
     REQUIRE(r.first_t_s);
     CHECK(*r.first_t_s == Approx(7.5));
   }
   SECTION("events before the first push are not compared") {
     const Trace a = Walk(false, zero), b = Walk(false, zero, 2);  // a clamp at 1.6-2.4 s only on B
-    const TriageResult r = TriagePair(a, b, Digest(6, false), Digest(6, false), kLimits, kLimits, 4.8, {});
+    const TriageResult r = TriagePair(a, b, Digest(6, false), Digest(6, false), kLimits, kLimits, 4.8, 4.8, {});
     CHECK(r.first_kind == "none");
   }
 }
