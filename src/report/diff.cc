@@ -173,13 +173,23 @@ TriageResult TriagePair(const Trace& a, const Trace& b, const EpisodeDigest& da,
   // gait-cycle trigger fired it): the two plants' step counts need not agree before it (the
   // GTX-III's steps are shorter than the nominal ones).
   auto after = [&](std::vector<GaitEvent> v, double from_s) {
+    // Footholds relative to the support ankle at the push (the plants have walked different
+    // distances by then).
     std::int64_t steps_before = 0;
+    double x0 = 0.0, y0 = 0.0;
     for (const auto& e : v)
-      if (e.t_s + 1e-12 < from_s && e.kind == "step") steps_before = std::max(steps_before, e.step);
+      if (e.t_s + 1e-12 < from_s) {
+        if (e.kind == "step") steps_before = std::max(steps_before, e.step);
+        if (e.kind == "foothold") { x0 = e.x; y0 = e.y; }
+      }
     v.erase(std::remove_if(v.begin(), v.end(), [&](const GaitEvent& e) { return e.t_s + 1e-12 < from_s; }), v.end());
     std::int64_t footholds = 0;
     for (auto& e : v) {
-      if (e.kind == "foothold") e.step = ++footholds;
+      if (e.kind == "foothold") {
+        e.step = ++footholds;
+        e.x -= x0;
+        e.y -= y0;
+      }
       else e.step -= steps_before;
     }
     return v;
@@ -219,8 +229,9 @@ TriageResult TriagePair(const Trace& a, const Trace& b, const EpisodeDigest& da,
     if (d > th.foothold_tol_m) {
       found.push_back({std::max(e->t_s - from_a, it->second->t_s - from_b), "foothold",
                        "foothold " + std::to_string(k) + " after the first push " + FormatF(1000.0 * d, 0) +
-                           " mm apart (A (" + FormatF(e->x, 3) + ", " + FormatF(e->y, 3) + ") m, B (" +
-                           FormatF(it->second->x, 3) + ", " + FormatF(it->second->y, 3) + ") m)"});
+                           " mm apart, relative to the support ankle at the push (A (" + FormatF(e->x, 3) + ", " +
+                           FormatF(e->y, 3) + ") m, B (" + FormatF(it->second->x, 3) + ", " +
+                           FormatF(it->second->y, 3) + ") m)"});
       break;
     }
   }
