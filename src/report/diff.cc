@@ -415,7 +415,7 @@ td, th { border: 1px solid #ccc; padding: 3px 7px; text-align: left; vertical-al
 th { background: #f3f3f3; }
 .fail { color: #b00020; font-weight: bold; } .pass { color: #1b7f3b; font-weight: bold; }
 figure { margin: 12px 0 20px 0; } figcaption { font-size: 12px; color: #555; max-width: 900px; }
-code { background: #f5f5f5; padding: 1px 4px; font-size: 12px; }
+code { background: #f5f5f5; padding: 1px 4px; font-size: 12px; overflow-wrap: anywhere; }
 .note { color: #666; font-size: 13px; }
 )CSS";
 
@@ -578,9 +578,10 @@ std::string DiffHtml(const Diff& d, const std::vector<DiffFigureTraces>& traces)
   h << "<h2>Triage of the disagreeing episodes</h2>\n<p>" << d.disagreeing
     << " episodes fail a requirement on one side only; " << d.triage.size() << " triaged"
     << (static_cast<std::int64_t>(d.triage.size()) < d.disagreeing ? " (those disagreeing on a fall first, then by index, up to the limit of " + std::to_string(d.triage_limit) + ")" : "")
-    << ". Each pair was replayed and compared from the first push on: capture points (world frame) more than "
+    << ". Each pair was replayed and each side measured from its own first push (the same gait event, reached at different "
+       "times): capture points, relative to where each was at the push, more than "
     << FormatG(d.thresholds.cp_threshold_m, 3) << " m apart; a controller step more than "
-    << FormatG(d.thresholds.step_time_tol_s, 3) << " s apart; a foothold more than "
+    << FormatG(d.thresholds.step_time_tol_s, 3) << " s apart in time after the push; a foothold (relative to the support ankle at the push) more than "
     << FormatG(d.thresholds.foothold_tol_m, 3) << " m apart; a clamp hit on one side only; the fall. "
        "Neither plant reports contact slip or torque saturation in its trace, so neither is compared.</p>\n";
   std::map<std::string, std::vector<const TriageResult*>> groups;
