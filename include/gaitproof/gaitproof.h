@@ -17,6 +17,7 @@
 /// thread at a time. Results are a pure function of the scenarios: the same for any thread
 /// count.
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -39,6 +40,25 @@ struct SessionOptions {
   /// the order the scenarios were given.
   std::string db_path;
   std::string kind{"explicit"};
+  /// run_info entries written with a new database (beside "kind"): what chose its episodes
+  /// (e.g. a search's options). When resuming, each must equal the stored one.
+  nlohmann::json info = nlohmann::json::object();
+  /// With db_path naming an existing database: continue it instead of refusing. Its rows are
+  /// the first episodes this session runs, in order: Run serves each of them from its row
+  /// (checking that the row's origin and scenario are the ones asked for) and runs only the
+  /// episodes past the stored ones. So a deterministic search killed at any moment and started
+  /// again with the same inputs walks the same path, writes no row twice and ends with the
+  /// database an uninterrupted search writes. A database of another campaign (config hash), of
+  /// another kind, or whose `info` differs, or a row that is not the episode asked for, is
+  /// refused (InputError naming it).
+  bool resume{false};
+  /// Runs one batch of requests in place of the session's own pool, e.g. spread over the
+  /// processes of an MPI job; `local` runs requests on this process's pool. Results in request
+  /// order. Absent: the pool runs every request.
+  using BatchRunner = std::function<std::vector<EpisodeResult>(const std::vector<EpisodeRequest>&)>;
+  std::function<std::vector<EpisodeResult>(const Campaign& campaign, const std::vector<EpisodeRequest>& requests,
+                                           const BatchRunner& local)>
+      executor;
 };
 
 class Session {
@@ -75,10 +95,17 @@ class Session {
   /// The database episodes are written to, or null.
   const ResultStore* store() const { return store_.get(); }
   ResultStore* mutable_store() { return store_.get(); }
+  /// Episodes served from a resumed database's rows so far (none were run again).
+  std::int64_t resumed_episodes() const { return served_; }
+  /// Rows the database held when the session opened it (0 for a new one).
+  std::int64_t stored_at_start() const { return stored_; }
 
  private:
   std::unique_ptr<Campaign> campaign_;
   SessionOptions options_;
+  std::int64_t next_row_{0};
+  std::int64_t stored_{0};
+  std::int64_t served_{0};
   std::unique_ptr<EpisodePool> pool_;
   std::unique_ptr<ResultStore> store_;
 };
@@ -88,6 +115,11 @@ const Verdict* FindVerdict(const EpisodeResult& r, const std::string& id);
 
 /// The results database of chosen episodes: creates `path` (which must not exist) with the
 /// campaign's manifest and run_info kind. Used by Session and by the analysis commands.
+/// True when `served` (a row's realised scenario) is what running `asked` serves: the same
+/// noise key, presence and channel values, and push occurrences a prefix of those asked for (an
+/// episode that ends early, at a fall, never reaches its later triggers).
+bool ScenarioServedFrom(const nlohmann::json& asked, const nlohmann::json& served);
+
 std::unique_ptr<ResultStore> CreateChosenStore(const Campaign& c, const std::string& path, const std::string& kind,
                                                const nlohmann::json& info = nlohmann::json::object());
 

@@ -206,6 +206,14 @@ Campaign EnvelopeCampaign(const Campaign& c, const EnvelopeOptions& o, std::size
   return LoadResolvedCampaign(ResolvedJson(d), "envelope campaign derived from '" + c.name + "'");
 }
 
+nlohmann::json EnvelopeResult::OptionsJson() const {
+  return {{"directions", options.directions},
+          {"phases", options.phases},
+          {"resolution_Ns", options.resolution_Ns},
+          {"max_impulse_Ns", max_impulse_Ns},
+          {"duration_s", duration_s}};
+}
+
 nlohmann::json EnvelopeResult::ToJson() const {
   nlohmann::json cells_j = nlohmann::json::array();
   auto fin = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
@@ -241,16 +249,25 @@ EnvelopeResult RunEnvelope(const Campaign& c, const EnvelopeOptions& options) {
   res.options = options;
   res.duration_s = d.faults[f0].pulse_s.Min();
   res.max_impulse_Ns = d.faults[f0].impulse_Ns->Max();
-  std::filesystem::create_directories(options.out_dir);
   res.db_path = (std::filesystem::path(options.out_dir) / "results.db").string();
   res.csv_path = (std::filesystem::path(options.out_dir) / "envelope.csv").string();
   res.json_path = (std::filesystem::path(options.out_dir) / "envelope.json").string();
+  if (!options.resume && std::filesystem::exists(res.db_path))
+    throw InputError(res.db_path + ": results database already exists; give a new --out folder, or continue it with --resume");
+  std::filesystem::create_directories(options.out_dir);
 
   SessionOptions so;
   so.threads = options.threads;
   so.db_path = res.db_path;
   so.kind = "envelope";
+  so.resume = options.resume;
+  so.info = {{"envelope_options", res.OptionsJson()}};
+  so.executor = options.executor;
   Session session(d, so);
+  auto stopped = [&] {
+    return (options.stop && options.stop->load()) ||
+           (options.stop_after_episodes > 0 && session.store()->Count() >= options.stop_after_episodes);
+  };
   const std::string profile = d.faults[f0].profile;
   const double T = d.robot.spec.gait.step_time_s;
 
@@ -371,9 +388,18 @@ EnvelopeResult RunEnvelope(const Campaign& c, const EnvelopeOptions& options) {
       ch.search.emplace(guess, res.max_impulse_Ns, options.resolution_Ns, true);
     }
     progress();
+    if (stopped()) {
+      if (options.progress && tty) std::fputc('\n', stderr);
+      res.interrupted = true;
+      res.episodes = session.store()->Count();
+      res.resumed_episodes = session.resumed_episodes();
+      res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      return res;
+    }
   }
   if (options.progress && tty) std::fputc('\n', stderr);
   res.episodes = session.store()->Count();
+  res.resumed_episodes = session.resumed_episodes();
   res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   {

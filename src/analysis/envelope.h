@@ -22,6 +22,7 @@
 /// Every episode is kept in a results database of kind "envelope" (replayable), the cells in
 /// envelope.csv and envelope.json, and the database's run_info "envelope" (what the report
 /// draws its polar figures from).
+#include <atomic>
 #include <cstdint>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -30,6 +31,7 @@
 #include <vector>
 
 #include "engine/campaign.h"
+#include "gaitproof/gaitproof.h"
 
 namespace gaitproof {
 
@@ -45,6 +47,19 @@ struct EnvelopeOptions {
   int threads{0};
   bool progress{true};
   std::string out_dir;
+  /// Continue the search stored in out_dir/results.db (start it when absent): the search walks
+  /// its path again, serving the stored rows instead of running them, so the output equals an
+  /// uninterrupted search's and no row is written twice. The options must be those it was
+  /// started with (InputError otherwise).
+  bool resume{false};
+  /// Checked after every batch: when set (e.g. by a signal handler), the search stops with what
+  /// it has stored and EnvelopeResult::interrupted set; nothing else is written.
+  const std::atomic<bool>* stop{nullptr};
+  /// Stop the same way once at least this many episodes are stored (0: never): a cut at a
+  /// chosen point, for tests of resume.
+  std::int64_t stop_after_episodes{0};
+  /// Where batches run (SessionOptions::executor): e.g. over the ranks of an MPI job.
+  decltype(SessionOptions::executor) executor;
 };
 
 struct EnvelopeEvaluation {
@@ -71,9 +86,13 @@ struct EnvelopeResult {
   double max_impulse_Ns{0.0};
   std::vector<EnvelopeCell> cells;   ///< phase-major: cells[j * directions + i]
   std::int64_t episodes{0};
+  std::int64_t resumed_episodes{0};  ///< episodes served from the stored rows of a resumed search
+  bool interrupted{false};           ///< stopped early (options.stop): cells, csv and json not written
   double wall_time_s{0.0};
   std::string db_path, csv_path, json_path;
   nlohmann::json ToJson() const;
+  /// The options that decide the search's path (stored in run_info "envelope_options").
+  nlohmann::json OptionsJson() const;
 };
 
 /// The campaign the envelope's scenarios are checked against and stored with: the campaign

@@ -13,6 +13,7 @@
 
 #include <pagmo/algorithm.hpp>
 #include <pagmo/algorithms/cmaes.hpp>
+#include <pagmo/algorithms/xnes.hpp>
 #include <pagmo/population.hpp>
 #include <pagmo/problem.hpp>
 
@@ -201,8 +202,8 @@ std::int64_t MinimiseBatched(std::size_t n, std::int64_t budget, const std::stri
     }
     return used;
   }
-  // CMA-ES: population 4 + 3 ln n (at least 5, pagmo's minimum), restarted from a fresh Latin
-  // hypercube whenever pagmo's own exit conditions end a run.
+  // CMA-ES or xNES: population 4 + 3 ln n (at least 5, pagmo's minimum), restarted from a
+  // fresh Latin hypercube whenever pagmo's own exit conditions end a run.
   const auto lambda = static_cast<std::size_t>(std::max(5.0, 4.0 + std::floor(3.0 * std::log(static_cast<double>(n)))));
   unsigned restart = 0;
   while (used < budget && !stop()) {
@@ -215,8 +216,10 @@ std::int64_t MinimiseBatched(std::size_t n, std::int64_t budget, const std::stri
     if (m < lambda || stop()) break;
     pagmo::population pop{prob, 0u, static_cast<unsigned>(seed + restart)};
     for (std::size_t i = 0; i < m; ++i) pop.push_back(init[i], {f0[i]});
-    pagmo::algorithm algo{pagmo::cmaes(1u, -1, -1, -1, -1, 0.3, 1e-12, 1e-12, true, true,
-                                       static_cast<unsigned>(seed * 7919u + restart))};
+    const auto algo_seed = static_cast<unsigned>(seed * 7919u + restart);
+    pagmo::algorithm algo = optimizer == "xnes"
+                                ? pagmo::algorithm{pagmo::xnes(1u, -1, -1, -1, 0.3, 1e-12, 1e-12, true, true, algo_seed)}
+                                : pagmo::algorithm{pagmo::cmaes(1u, -1, -1, -1, -1, 0.3, 1e-12, 1e-12, true, true, algo_seed)};
     for (;;) {
       if (used >= budget || stop()) return used;
       // The recorded pass on a copy: the generation's candidates, drawn as the real pass will.
@@ -252,12 +255,17 @@ void CheckFalsifyOptions(const Campaign& c, const FalsifyOptions& o) {
   }
   if (!known) Bad("--requirement", "campaign '" + c.name + "' has no requirement '" + o.requirement + "' (it has: " + ids + ")");
   if (o.budget < 1) Bad("--budget", "expected at least 1 episode, got " + std::to_string(o.budget));
-  if (o.optimizer != "cmaes" && o.optimizer != "random")
-    Bad("--optimizer", "expected cmaes or random, got '" + o.optimizer + "'");
+  if (o.optimizer != "cmaes" && o.optimizer != "xnes" && o.optimizer != "random")
+    Bad("--optimizer", "expected cmaes, xnes or random, got '" + o.optimizer + "'");
   // Searchable at all? (Occurrence counts are known only after a run; one occurrence per push
   // fault is enough to tell.)
   std::vector<std::int64_t> one(c.faults.size(), 1);
   SearchDimensions(c, one, o.search_timing);
+}
+
+nlohmann::json FalsifyOptionsJson(const FalsifyOptions& o) {
+  return {{"requirement", o.requirement}, {"budget", o.budget},           {"optimizer", o.optimizer},
+          {"seed", o.seed},               {"minimise_impulse", o.minimise_impulse}, {"search_timing", o.search_timing}};
 }
 
 nlohmann::json FalsifyResult::ToJson(const FalsifyOptions& o) const {
@@ -289,9 +297,10 @@ FalsifyResult RunFalsify(const Campaign& c, const FalsifyOptions& options) {
   CheckFalsifyOptions(c, options);
   if (options.out_dir.empty()) Bad("--out", "expected an output folder");
   FalsifyResult res;
-  std::filesystem::create_directories(options.out_dir);
   res.db_path = (std::filesystem::path(options.out_dir) / "results.db").string();
   res.json_path = (std::filesystem::path(options.out_dir) / "falsify.json").string();
+  if (!options.resume && std::filesystem::exists(res.db_path))
+    throw InputError(res.db_path + ": results database already exists; give a new --out folder, or continue it with --resume");
 
   // How many occurrences each push fault's trigger fires in an unpushed walk.
   std::vector<std::int64_t> occurrences(c.faults.size(), 0);
@@ -320,10 +329,14 @@ FalsifyResult RunFalsify(const Campaign& c, const FalsifyOptions& options) {
   const std::vector<SearchDimension> dims = SearchDimensions(c, occurrences, options.search_timing);
   res.dimensions = dims.size();
 
+  std::filesystem::create_directories(options.out_dir);
   SessionOptions so;
   so.threads = options.threads;
   so.db_path = res.db_path;
   so.kind = "falsify";
+  so.resume = options.resume;
+  so.info = {{"falsify_options", FalsifyOptionsJson(options)}};
+  so.executor = options.executor;
   Session session(c, so);
   const NoiseKey noise{c.seed, 0};
   const bool tty = isatty(STDERR_FILENO) != 0;
@@ -374,10 +387,20 @@ FalsifyResult RunFalsify(const Campaign& c, const FalsifyOptions& options) {
     }
     return obj;
   };
-  auto stop = [&] { return !options.minimise_impulse && res.first_falsified >= 0; };
+  auto stop = [&] {
+    if ((options.stop && options.stop->load()) ||
+        (options.stop_after_episodes > 0 && session.store()->Count() >= options.stop_after_episodes))
+      res.interrupted = true;
+    return res.interrupted || (!options.minimise_impulse && res.first_falsified >= 0);
+  };
   res.episodes = MinimiseBatched(dims.size(), options.budget, options.optimizer, options.seed, evaluate, stop);
   if (options.progress && tty) std::fputc('\n', stderr);
   res.episodes = session.store()->Count();
+  res.resumed_episodes = session.resumed_episodes();
+  if (res.interrupted) {
+    res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return res;
+  }
   res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const nlohmann::json j = res.ToJson(options);
   WriteFileAtomically(res.json_path, j.dump(1) + "\n");

@@ -20,7 +20,9 @@
 /// run; the real algorithm then evolves against a problem that serves the batch's results. The
 /// candidates of a generation are all drawn before any is evaluated, so both passes draw the
 /// same ones. The initial population is a Latin hypercube of the population size.
+#include <atomic>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -28,19 +30,30 @@
 
 #include "engine/campaign.h"
 #include "engine/scenario.h"
+#include "gaitproof/gaitproof.h"
 
 namespace gaitproof {
 
 struct FalsifyOptions {
   std::string requirement;         ///< requirement id, e.g. "FALL-01"
   std::int64_t budget{200};        ///< episodes at most
-  std::string optimizer{"cmaes"};  ///< "cmaes" or "random"
+  std::string optimizer{"cmaes"};  ///< "cmaes", "xnes" (pagmo 2) or "random"
   std::uint64_t seed{0};
   bool minimise_impulse{false};    ///< after the first falsifier, look for the one of smallest total impulse
   bool search_timing{false};
   int threads{0};
   bool progress{true};
   std::string out_dir;
+  /// Continue the search stored in out_dir/results.db (start it when absent); see
+  /// EnvelopeOptions::resume. The options must be those it was started with.
+  bool resume{false};
+  /// Checked after every batch: when set, the search stops with what it has stored and
+  /// FalsifyResult::interrupted set; falsify.json is not written.
+  const std::atomic<bool>* stop{nullptr};
+  /// Stop the same way once at least this many episodes are stored (0: never), for tests.
+  std::int64_t stop_after_episodes{0};
+  /// Where batches run (SessionOptions::executor).
+  decltype(SessionOptions::executor) executor;
 };
 
 struct FalsifyResult {
@@ -53,6 +66,8 @@ struct FalsifyResult {
   std::int64_t smallest_impulse_row{-1};
   std::vector<double> best_so_far;       ///< best robustness after each episode
   std::size_t dimensions{0};
+  std::int64_t resumed_episodes{0};      ///< served from the stored rows of a resumed search
+  bool interrupted{false};               ///< stopped early (options.stop); falsify.json not written
   double wall_time_s{0.0};
   std::string db_path, json_path;
   nlohmann::json ToJson(const FalsifyOptions& o) const;
@@ -90,5 +105,8 @@ FalsifyResult RunFalsify(const Campaign& c, const FalsifyOptions& options);
 
 /// Checks the options against the campaign without running anything (InputError naming the option).
 void CheckFalsifyOptions(const Campaign& c, const FalsifyOptions& options);
+
+/// The options that decide a falsification's path (stored in run_info "falsify_options").
+nlohmann::json FalsifyOptionsJson(const FalsifyOptions& options);
 
 }  // namespace gaitproof

@@ -1,6 +1,7 @@
 #include "gaitproof/gaitproof.h"
 
 #include <ctime>
+#include <filesystem>
 #include <utility>
 
 #include "engine/pool.h"
@@ -31,9 +32,53 @@ Session Session::Load(const std::string& campaign_file, const SessionOptions& op
   return Session(LoadCampaign(campaign_file), options);
 }
 
+bool ScenarioServedFrom(const nlohmann::json& asked, const nlohmann::json& served) {
+  if (!asked.is_object() || !served.is_object()) return false;
+  if (asked.value("noise", nlohmann::json()) != served.value("noise", nlohmann::json())) return false;
+  const nlohmann::json& fa = asked["faults"];
+  const nlohmann::json& fs = served["faults"];
+  if (!fa.is_array() || !fs.is_array() || fa.size() != fs.size()) return false;
+  for (std::size_t i = 0; i < fa.size(); ++i) {
+    if (fa[i].value("present", false) != fs[i].value("present", false)) return false;
+    if (fa[i].value("value", nlohmann::json()) != fs[i].value("value", nlohmann::json())) return false;
+    const nlohmann::json pa = fa[i].value("pushes", nlohmann::json::array());
+    const nlohmann::json ps = fs[i].value("pushes", nlohmann::json::array());
+    if (ps.size() > pa.size()) return false;
+    for (std::size_t k = 0; k < ps.size(); ++k)
+      if (pa[k] != ps[k]) return false;
+  }
+  return true;
+}
+
 Session::Session(Campaign campaign, const SessionOptions& options)
     : campaign_(std::make_unique<Campaign>(std::move(campaign))), options_(options) {
-  if (!options_.db_path.empty()) store_ = CreateChosenStore(*campaign_, options_.db_path, options_.kind);
+  if (!options_.db_path.empty()) {
+    if (options_.resume && std::filesystem::exists(options_.db_path)) {
+      store_ = ResultStore::Open(options_.db_path, false);
+      const std::string& db = options_.db_path;
+      const Manifest m = store_->ReadManifest();
+      const std::string hash = ConfigHash(*campaign_);
+      if (m.config_hash != hash)
+        throw InputError(db + ": cannot resume: the database holds config hash " + m.config_hash +
+                         ", the campaign and options given now hash to " + hash);
+      if (store_->Kind() != options_.kind)
+        throw InputError(db + ": cannot resume: the database holds " + store_->Kind() + " episodes, not " + options_.kind);
+      if (options_.info.is_object())
+        for (auto it = options_.info.begin(); it != options_.info.end(); ++it) {
+          const auto stored = store_->GetInfo(it.key());
+          if (!stored || *stored != it.value())
+            throw InputError(db + ": cannot resume: run_info '" + it.key() + "' is " +
+                             (stored ? stored->dump() : std::string("absent")) + " in the database, " + it.value().dump() +
+                             " now (continue it with the options it was started with, or give a new --out)");
+        }
+      stored_ = store_->NextIndex();
+      if (store_->Count() != stored_)
+        throw InputError(db + ": cannot resume: rows 0.." + std::to_string(stored_ - 1) + " are not all present (" +
+                         std::to_string(store_->Count()) + " stored)");
+    } else {
+      store_ = CreateChosenStore(*campaign_, options_.db_path, options_.kind, options_.info);
+    }
+  }
   pool_ = std::make_unique<EpisodePool>(*campaign_, options_.threads);
 }
 
@@ -66,7 +111,7 @@ std::vector<EpisodeResult> Session::Run(const std::vector<Scenario>& scenarios, 
                      std::to_string(scenarios.size()) + " scenarios");
   for (std::size_t i = 0; i < scenarios.size(); ++i)
     ValidateScenario(*campaign_, scenarios[i], campaign_->name + ", scenario " + std::to_string(i));
-  const std::int64_t first = store_ ? store_->NextIndex() : 0;
+  const std::int64_t first = store_ ? next_row_ : 0;
   std::vector<EpisodeRequest> requests(scenarios.size());
   for (std::size_t i = 0; i < scenarios.size(); ++i) {
     requests[i].index = first + static_cast<std::int64_t>(i);
@@ -75,8 +120,34 @@ std::vector<EpisodeResult> Session::Run(const std::vector<Scenario>& scenarios, 
     if (!requests[i].origin.is_object() || !requests[i].origin.contains("kind"))
       requests[i].origin["kind"] = options_.kind;
   }
-  std::vector<EpisodeResult> results = pool_->RunBatch(requests);
-  if (store_) store_->Write(results);
+  if (store_) next_row_ += static_cast<std::int64_t>(requests.size());
+  // A resumed database serves its rows; only the requests past them run.
+  std::vector<EpisodeResult> results(requests.size());
+  std::vector<EpisodeRequest> to_run;
+  std::vector<std::size_t> at;
+  for (std::size_t i = 0; i < requests.size(); ++i) {
+    if (store_ && requests[i].index < stored_) {
+      EpisodeResult row = store_->Read(requests[i].index);
+      if (row.origin != requests[i].origin || !ScenarioServedFrom(ScenarioToJson(*requests[i].scenario), row.scenario))
+        throw InputError(store_->path() + ": cannot resume: row " + std::to_string(row.index) +
+                         " is not the episode this search asks for next (origin " + row.origin.dump() + ", asked " +
+                         requests[i].origin.dump() + "); give a new --out");
+      results[i] = std::move(row);
+      ++served_;
+    } else {
+      to_run.push_back(requests[i]);
+      at.push_back(i);
+    }
+  }
+  if (!to_run.empty()) {
+    const SessionOptions::BatchRunner local = [this](const std::vector<EpisodeRequest>& r) { return pool_->RunBatch(r); };
+    std::vector<EpisodeResult> ran = options_.executor ? options_.executor(*campaign_, to_run, local) : local(to_run);
+    if (ran.size() != to_run.size())
+      throw RuntimeFailure("Session::Run: " + std::to_string(ran.size()) + " results for " + std::to_string(to_run.size()) +
+                           " requests");
+    if (store_) store_->Write(ran);
+    for (std::size_t k = 0; k < ran.size(); ++k) results[at[k]] = std::move(ran[k]);
+  }
   return results;
 }
 

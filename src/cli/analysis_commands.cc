@@ -1,20 +1,174 @@
 #include "cli/analysis_commands.h"
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <functional>
 #include <memory>
+#include <optional>
+#include <thread>
 
 #include "analysis/envelope.h"
 #ifdef GAITPROOF_HAVE_FALSIFY
 #include "analysis/falsify.h"
 #endif
+#include "cli/process.h"
+#include "core/files.h"
 #include "report/envelope_report.h"
 #include "report/falsify_report.h"
+#include "store/folder_lock.h"
 #include "store/store.h"
+#ifdef GAITPROOF_HAVE_MPI
+#include <mpi.h>
+
+#include "cli/mpi_batches.h"
+#endif
 
 namespace gaitproof {
 
 namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int kExitInput = 2;
+constexpr int kExitRuntime = 3;
+constexpr int kExitInterrupted = 130;
+
+/// How a search runs: in this process, or as rank 0 of an MPI job spreading its batches.
+struct SearchContext {
+  decltype(SessionOptions::executor) executor;
+  int ranks{1};
+  int threads{0};
+};
+
+/// Runs `search` (a search's command body, given where its batches run) in this process, or
+/// under mpirun as rank 0 with the other ranks running the batches they are sent. Options are
+/// checked by the caller before this, on every rank alike, so a refusal needs no messages.
+int InSearchJob(int threads, const std::function<int(const SearchContext&)>& search) {
+  SearchContext ctx;
+  ctx.threads = threads;
+  const int world = cli::MpiWorldSizeFromEnv();
+  if (world <= 1) return search(ctx);
+#ifndef GAITPROOF_HAVE_MPI
+  throw InputError("launched as one of " + std::to_string(world) +
+                   " MPI processes, but this gaitproof was built without MPI: every process would run the whole "
+                   "search (rebuild with libopenmpi-dev)");
+#else
+  int provided = 0;
+  MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
+  int rank = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &ctx.ranks);
+  if (threads == 0) {
+    const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    ctx.threads = std::max(1, hw / cli::LocalProcessesFromEnv());
+  }
+  cli::InstallStopHandlers();  // the job's signals reach every rank; rank 0 decides when to stop
+  if (rank != 0) {
+    int code = kExitRuntime;
+    try {
+      code = cli::MpiBatchWorker(ctx.threads);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "rank %d: runtime failure: %s\n", rank, e.what());
+    }
+    MPI_Finalize();
+    return code;
+  }
+  auto batches = std::make_shared<cli::MpiBatches>();
+  ctx.executor = [batches](const Campaign& c, const std::vector<EpisodeRequest>& q, const SessionOptions::BatchRunner& local) {
+    return batches->Run(c, q, local);
+  };
+  int code = kExitRuntime;
+  try {
+    code = search(ctx);
+  } catch (const InputError&) {
+    batches->Finish(kExitInput);
+    MPI_Finalize();
+    throw;
+  } catch (...) {
+    batches->Finish(kExitRuntime);
+    MPI_Finalize();
+    throw;
+  }
+  batches->Finish(code);
+  MPI_Finalize();
+  return code;
+#endif
+}
+
+/// The output folder of a search, held for its whole run: refused when it holds a database
+/// already (unless resuming), locked against a second writer (store/folder_lock.h). A search
+/// refused as bad input removes what it created.
+class SearchFolder {
+ public:
+  SearchFolder(const std::string& dir, bool resume) : dir_(dir), db_((fs::path(dir) / "results.db").string()) {
+    std::error_code ec;
+    const fs::file_status st = fs::status(dir, ec);
+    if (fs::exists(st) && !fs::is_directory(st))
+      throw InputError("--out " + dir + ": exists and is not a folder (expected an output folder)");
+    if (!resume && fs::exists(db_))
+      throw InputError(db_ + ": results database already exists; give a new --out folder, or continue it with --resume");
+    made_ = fs::create_directories(dir, ec);
+    if (ec) throw InputError("--out " + dir + ": cannot create the output folder: " + ec.message());
+    try {
+      lock_.emplace(FolderLock::Acquire(db_));
+      if (!resume && fs::exists(db_))
+        throw InputError(db_ + ": results database already exists; give a new --out folder, or continue it with --resume");
+      existed_ = fs::exists(db_);
+    } catch (...) {
+      if (lock_) lock_->ReleaseAndRemove();
+      if (made_) fs::remove(dir, ec);
+      throw;
+    }
+  }
+  ~SearchFolder() {
+    if (lock_) lock_->ReleaseAndRemove();
+  }
+  /// Removes the database (when this search created it), the lock and the folder (when this
+  /// search made it and it is empty).
+  void Undo() {
+    std::error_code ec;
+    if (!existed_)
+      for (const char* suffix : {"", "-wal", "-shm", "-journal"}) fs::remove(db_ + suffix, ec);
+    if (lock_) lock_->ReleaseAndRemove();
+    lock_.reset();
+    if (made_) fs::remove(dir_, ec);
+  }
+  const std::string& db() const { return db_; }
+
+ private:
+  std::string dir_, db_;
+  bool made_{false}, existed_{false};
+  std::optional<FolderLock> lock_;
+};
+
+/// Runs `body` in the folder; bad input found while running undoes what was created.
+template <class Body>
+auto InFolder(SearchFolder& folder, Body body) {
+  try {
+    return body();
+  } catch (const InputError&) {
+    folder.Undo();
+    throw;
+  }
+}
+
+void PrintInterrupted(const std::string& db, std::int64_t episodes, int ranks, const std::string& resume_cmd) {
+  std::fprintf(stderr, "interrupted: %lld episodes stored in %s; continue with:\n  %s%s\n",
+               static_cast<long long>(episodes), db.c_str(),
+               ranks > 1 ? ("mpirun -np " + std::to_string(ranks) + " ").c_str() : "", resume_cmd.c_str());
+}
+
+/// " NAME V" with V in the fewest digits that read back as v.
+std::string Arg(const char* name, double v) {
+  char buf[64];
+  for (int digits = 6; digits <= 17; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+    if (std::strtod(buf, nullptr) == v) break;
+  }
+  return std::string(" ") + name + " " + buf;
+}
 
 struct EnvelopeArgs {
   std::string campaign;
@@ -22,41 +176,72 @@ struct EnvelopeArgs {
   EnvelopeOptions options;
   double duration_s{0.0};
   bool quiet{false};
+  bool resume{false};
+  CLI::Option* max_impulse{nullptr};
+  CLI::Option* duration{nullptr};
 };
+
+std::string EnvelopeResumeCommand(const EnvelopeArgs& a) {
+  std::string cmd = "gaitproof envelope " + a.campaign + " --out " + a.out + " --directions " +
+                    std::to_string(a.options.directions) + " --phases " + std::to_string(a.options.phases) +
+                    Arg("--resolution", a.options.resolution_Ns);
+  if (a.max_impulse->count() > 0) cmd += Arg("--max-impulse", a.options.max_impulse_Ns);
+  if (a.duration->count() > 0) cmd += Arg("--duration", a.duration_s);
+  if (a.options.threads > 0) cmd += " --threads " + std::to_string(a.options.threads);
+  return cmd + " --resume";
+}
 
 int CmdEnvelope(const EnvelopeArgs& a) {
   const Campaign c = LoadCampaign(a.campaign);
   EnvelopeOptions o = a.options;
   if (a.out.empty()) throw InputError("envelope: --out: expected an output folder");
+  if (a.max_impulse->count() > 0 && !(o.max_impulse_Ns > 0.0))
+    throw InputError("envelope: --max-impulse: expected an impulse > 0 N·s");
+  if (a.duration->count() > 0 && !(a.duration_s > 0.0))
+    throw InputError("envelope: --duration: expected a pulse length > 0 s");
   o.out_dir = a.out;
-  if (a.duration_s != 0.0) o.duration_s = a.duration_s;
+  if (a.duration->count() > 0) o.duration_s = a.duration_s;
   o.progress = !a.quiet;
+  o.resume = a.resume;
+  o.stop = &cli::StopFlag();
   // Options are checked before anything is created.
   EnvelopeCampaign(c, o, nullptr);
-  if (std::filesystem::exists(std::filesystem::path(a.out) / "results.db"))
-    throw InputError(a.out + "/results.db: results database already exists; give a new --out folder");
-  const EnvelopeResult r = RunEnvelope(c, o);
-  const std::string html = WriteEnvelopeReport(*ResultStore::Open(r.db_path, true), a.out);
-  std::int64_t nonmono = 0;
-  double weakest = r.max_impulse_Ns;
-  const EnvelopeCell* weak = nullptr;
-  for (const auto& cell : r.cells) {
-    nonmono += cell.monotone ? 0 : 1;
-    if (cell.impulse_max_Ns < weakest || !weak) {
-      weakest = cell.impulse_max_Ns;
-      weak = &cell;
+  return InSearchJob(o.threads, [&](const SearchContext& ctx) {
+    SearchFolder folder(a.out, a.resume);
+    o.threads = ctx.threads;
+    o.executor = ctx.executor;
+    if (ctx.ranks == 1) cli::InstallStopHandlers();
+    const EnvelopeResult r = InFolder(folder, [&] { return RunEnvelope(c, o); });
+    if (r.interrupted) {
+      PrintInterrupted(r.db_path, r.episodes, ctx.ranks, EnvelopeResumeCommand(a));
+      return kExitInterrupted;
     }
-  }
-  std::printf("%s: envelope of %zu cells (%d directions x %d phases), %lld episodes (%.2f per cell), %.1f s wall\n",
-              c.name.c_str(), r.cells.size(), o.directions, o.phases, static_cast<long long>(r.episodes),
-              static_cast<double>(r.episodes) / static_cast<double>(r.cells.size()), r.wall_time_s);
-  if (weak)
-    std::printf("weakest cell: direction %.1f deg, phase %.3f: survived %.4f N·s\n", weak->direction_deg, weak->phase,
-                weak->impulse_max_Ns);
-  std::printf("non-monotone cells: %lld\n", static_cast<long long>(nonmono));
-  std::printf("wrote %s\nwrote %s\nwrote %s\nresults: %s\n", r.csv_path.c_str(), r.json_path.c_str(), html.c_str(),
-              r.db_path.c_str());
-  return 0;
+    const std::string html = WriteEnvelopeReport(*ResultStore::Open(r.db_path, true), a.out);
+    std::int64_t nonmono = 0;
+    double weakest = r.max_impulse_Ns;
+    const EnvelopeCell* weak = nullptr;
+    for (const auto& cell : r.cells) {
+      nonmono += cell.monotone ? 0 : 1;
+      if (cell.impulse_max_Ns < weakest || !weak) {
+        weakest = cell.impulse_max_Ns;
+        weak = &cell;
+      }
+    }
+    std::printf("%s: envelope of %zu cells (%d directions x %d phases), %lld episodes (%.2f per cell), %.1f s wall%s\n",
+                c.name.c_str(), r.cells.size(), o.directions, o.phases, static_cast<long long>(r.episodes),
+                static_cast<double>(r.episodes) / static_cast<double>(r.cells.size()), r.wall_time_s,
+                ctx.ranks > 1 ? (", " + std::to_string(ctx.ranks) + " MPI ranks").c_str() : "");
+    if (r.resumed_episodes > 0)
+      std::printf("resumed: %lld episodes read from the database, %lld run now\n",
+                  static_cast<long long>(r.resumed_episodes), static_cast<long long>(r.episodes - r.resumed_episodes));
+    if (weak)
+      std::printf("weakest cell: direction %.1f deg, phase %.3f: survived %.4f N·s\n", weak->direction_deg, weak->phase,
+                  weak->impulse_max_Ns);
+    std::printf("non-monotone cells: %lld\n", static_cast<long long>(nonmono));
+    std::printf("wrote %s\nwrote %s\nwrote %s\nresults: %s\n", r.csv_path.c_str(), r.json_path.c_str(), html.c_str(),
+                r.db_path.c_str());
+    return 0;
+  });
 }
 
 #ifdef GAITPROOF_HAVE_FALSIFY
@@ -65,7 +250,19 @@ struct FalsifyArgs {
   std::string out;
   FalsifyOptions options;
   bool quiet{false};
+  bool resume{false};
 };
+
+std::string FalsifyResumeCommand(const FalsifyArgs& a) {
+  const FalsifyOptions& o = a.options;
+  std::string cmd = "gaitproof falsify " + a.campaign + " --requirement " + o.requirement + " --budget " +
+                    std::to_string(o.budget) + " --out " + a.out + " --optimizer " + o.optimizer + " --seed " +
+                    std::to_string(o.seed);
+  if (o.minimise_impulse) cmd += " --minimise-impulse";
+  if (o.search_timing) cmd += " --search-timing";
+  if (o.threads > 0) cmd += " --threads " + std::to_string(o.threads);
+  return cmd + " --resume";
+}
 
 int CmdFalsify(const FalsifyArgs& a) {
   const Campaign c = LoadCampaign(a.campaign);
@@ -73,54 +270,131 @@ int CmdFalsify(const FalsifyArgs& a) {
   if (a.out.empty()) throw InputError("falsify: --out: expected an output folder");
   o.out_dir = a.out;
   o.progress = !a.quiet;
+  o.resume = a.resume;
+  o.stop = &cli::StopFlag();
   CheckFalsifyOptions(c, o);
-  if (std::filesystem::exists(std::filesystem::path(a.out) / "results.db"))
-    throw InputError(a.out + "/results.db: results database already exists; give a new --out folder");
-  const FalsifyResult r = RunFalsify(c, o);
-  std::printf("%s: falsify %s with %s (seed %llu), %zu dimensions: %lld episodes, ", c.name.c_str(), o.requirement.c_str(),
-              o.optimizer.c_str(), static_cast<unsigned long long>(o.seed), r.dimensions, static_cast<long long>(r.episodes));
-  if (r.first_falsified >= 0) {
-    std::printf("falsified at episode %lld (best robustness %.4g)\n", static_cast<long long>(r.first_falsified), r.best_robustness);
-    if (o.minimise_impulse) std::printf("smallest-impulse falsifier: row %lld, %.4f N·s in total\n",
-                                        static_cast<long long>(r.smallest_impulse_row), r.best_impulse_Ns);
-    std::printf("replay: gaitproof replay %s --episode %lld --trace falsifier.csv\n", r.db_path.c_str(),
-                static_cast<long long>(o.minimise_impulse ? r.smallest_impulse_row : r.best_row));
-  } else {
-    std::printf("not falsified (best robustness %.4g)\n", r.best_robustness);
-  }
-  const std::string html = WriteFalsifyReport(*ResultStore::Open(r.db_path, true), a.out);
-  std::printf("wrote %s\nwrote %s\nresults: %s\n", r.json_path.c_str(), html.c_str(), r.db_path.c_str());
-  return 0;
+  return InSearchJob(o.threads, [&](const SearchContext& ctx) {
+    SearchFolder folder(a.out, a.resume);
+    o.threads = ctx.threads;
+    o.executor = ctx.executor;
+    if (ctx.ranks == 1) cli::InstallStopHandlers();
+    const FalsifyResult r = InFolder(folder, [&] { return RunFalsify(c, o); });
+    if (r.interrupted) {
+      PrintInterrupted(r.db_path, r.episodes, ctx.ranks, FalsifyResumeCommand(a));
+      return kExitInterrupted;
+    }
+    std::printf("%s: falsify %s with %s (seed %llu), %zu dimensions: %lld episodes, ", c.name.c_str(),
+                o.requirement.c_str(), o.optimizer.c_str(), static_cast<unsigned long long>(o.seed), r.dimensions,
+                static_cast<long long>(r.episodes));
+    if (r.first_falsified >= 0) {
+      std::printf("falsified at episode %lld (best robustness %.4g)\n", static_cast<long long>(r.first_falsified),
+                  r.best_robustness);
+      if (o.minimise_impulse)
+        std::printf("smallest-impulse falsifier: row %lld, %.4f N·s in total\n",
+                    static_cast<long long>(r.smallest_impulse_row), r.best_impulse_Ns);
+      std::printf("replay: gaitproof replay %s --episode %lld --trace falsifier.csv\n", r.db_path.c_str(),
+                  static_cast<long long>(o.minimise_impulse ? r.smallest_impulse_row : r.best_row));
+    } else {
+      std::printf("not falsified (best robustness %.4g)\n", r.best_robustness);
+    }
+    if (r.resumed_episodes > 0)
+      std::printf("resumed: %lld episodes read from the database, %lld run now\n",
+                  static_cast<long long>(r.resumed_episodes), static_cast<long long>(r.episodes - r.resumed_episodes));
+    const std::string html = WriteFalsifyReport(*ResultStore::Open(r.db_path, true), a.out);
+    std::printf("wrote %s\nwrote %s\nresults: %s\n", r.json_path.c_str(), html.c_str(), r.db_path.c_str());
+    return 0;
+  });
 }
 #endif
+
+struct CompareArgs {
+  std::string a, b, out;
+  std::vector<std::string> labels;
+};
+
+nlohmann::json ReadEnvelopeJson(const std::string& path) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) throw InputError(path + ": no such envelope file (expected DIR/envelope.json)");
+  std::ifstream f(path);
+  try {
+    return nlohmann::json::parse(f);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path + ": not JSON (" + e.what() + ")");
+  }
+}
+
+int CmdEnvelopeCompare(const CompareArgs& a) {
+  if (!a.labels.empty() && a.labels.size() != 2)
+    throw InputError("envelope-compare: --labels: expected two names (A,B), got " + std::to_string(a.labels.size()));
+  for (const auto& l : a.labels)
+    if (l.empty() || l.find_first_of(",\n\"<>&") != std::string::npos)
+      throw InputError("envelope-compare: --labels: expected plain names, got '" + l + "'");
+  auto label = [](const std::string& path) {
+    const std::string dir = fs::absolute(path).parent_path().filename().string();
+    return dir.empty() ? std::string("envelope") : dir;
+  };
+  const std::string la = a.labels.empty() ? label(a.a) : a.labels[0];
+  const std::string lb = a.labels.empty() ? label(a.b) : a.labels[1];
+  if (a.out.empty()) throw InputError("envelope-compare: --out: expected an output folder");
+  const EnvelopeComparison cmp = CompareEnvelopes(ReadEnvelopeJson(a.a), la, a.a, ReadEnvelopeJson(a.b), lb, a.b);
+  fs::create_directories(a.out);
+  const std::string html = (fs::path(a.out) / "envelope_compare.html").string();
+  const std::string csv = (fs::path(a.out) / "envelope_compare.csv").string();
+  WriteFileAtomically(csv, cmp.csv);
+  WriteFileAtomically(html, cmp.html);
+  std::printf("%zu common cells; %s / %s impulse survived: median ratio %.3g\nwrote %s\nwrote %s\n", cmp.common_cells,
+              lb.c_str(), la.c_str(), cmp.median_ratio, csv.c_str(), html.c_str());
+  return 0;
+}
 
 }  // namespace
 
 void RegisterAnalysisCommands(CLI::App& app, int& exit_code) {
+  const char* footer =
+      "Exit codes: 0 done, 2 bad input (nothing written), 3 runtime failure, 130 interrupted by SIGINT/SIGTERM\n"
+      "(the batch in flight finishes and is stored; the resume command is printed). --resume continues a\n"
+      "search killed at any moment (SIGKILL included) with the options it was started with: the stored\n"
+      "episodes are read back, none runs twice, and the outputs equal an uninterrupted search's. Under\n"
+      "`mpirun -np R` rank 0 runs the search and writes every output; each batch is spread over the R ranks.";
   auto args = std::make_shared<EnvelopeArgs>();
   auto* env = app.add_subcommand("envelope", "push-recovery envelope: the largest impulse survived per push direction and step phase");
+  env->footer(footer);
   env->add_option("campaign", args->campaign, "campaign file")->required();
   env->add_option("--out", args->out, "output folder (results.db, envelope.csv, envelope.json, envelope.html)")->required();
   env->add_option("--directions", args->options.directions, "push directions over 360 degrees (default 24)");
   env->add_option("--phases", args->options.phases, "step phases in [0, 1) (default 4)");
   env->add_option("--resolution", args->options.resolution_Ns, "impulse resolution in N·s (default 0.01)");
-  env->add_option("--max-impulse", args->options.max_impulse_Ns, "largest impulse searched in N·s (default: mass x 1 m/s)");
-  env->add_option("--duration", args->duration_s, "push length in s (default: the campaign push's, when fixed)");
+  args->max_impulse =
+      env->add_option("--max-impulse", args->options.max_impulse_Ns, "largest impulse searched in N·s (default: mass x 1 m/s)");
+  args->duration = env->add_option("--duration", args->duration_s, "push length in s (default: the campaign push's, when fixed)");
   env->add_option("--threads", args->options.threads, "worker threads (default: all cores)");
+  env->add_flag("--resume", args->resume, "continue the search stored in --out (start it if absent)");
+  // Not listed: stop as if interrupted once this many episodes are stored (tests of --resume).
+  env->add_option("--stop-after-episodes", args->options.stop_after_episodes)->group("");
   env->add_flag("--quiet", args->quiet, "no progress on stderr");
   env->callback([args, &exit_code] { exit_code = CmdEnvelope(*args); });
+  auto ca = std::make_shared<CompareArgs>();
+  auto* cmp = app.add_subcommand("envelope-compare", "two envelopes side by side: polar figures overlaid per phase, ratios per cell");
+  cmp->add_option("a", ca->a, "the first envelope (DIR/envelope.json)")->required();
+  cmp->add_option("b", ca->b, "the second envelope (DIR/envelope.json)")->required();
+  cmp->add_option("--out", ca->out, "output folder (envelope_compare.html, envelope_compare.csv)")->required();
+  cmp->add_option("--labels", ca->labels, "names of the two envelopes (default: their folders' names)")->delimiter(',');
+  cmp->callback([ca, &exit_code] { exit_code = CmdEnvelopeCompare(*ca); });
 #ifdef GAITPROOF_HAVE_FALSIFY
   auto fa = std::make_shared<FalsifyArgs>();
   auto* fal = app.add_subcommand("falsify", "search the campaign's fault box for a scenario that violates a requirement");
+  fal->footer(footer);
   fal->add_option("campaign", fa->campaign, "campaign file")->required();
   fal->add_option("--requirement", fa->options.requirement, "requirement id to violate (e.g. FALL-01)")->required();
   fal->add_option("--budget", fa->options.budget, "episodes at most (default 200)");
   fal->add_option("--out", fa->out, "output folder (results.db, falsify.json)")->required();
-  fal->add_option("--optimizer", fa->options.optimizer, "cmaes (pagmo 2) or random (default cmaes)");
+  fal->add_option("--optimizer", fa->options.optimizer, "cmaes or xnes (pagmo 2), or random (default cmaes)");
   fal->add_option("--seed", fa->options.seed, "seed of the search (default 0)");
   fal->add_flag("--minimise-impulse", fa->options.minimise_impulse, "after the first falsifier, search for the one of smallest total impulse");
   fal->add_flag("--search-timing", fa->options.search_timing, "also search each push's start phase in its step (beyond the campaign's distribution)");
   fal->add_option("--threads", fa->options.threads, "worker threads (default: all cores)");
+  fal->add_flag("--resume", fa->resume, "continue the search stored in --out (start it if absent)");
+  fal->add_option("--stop-after-episodes", fa->options.stop_after_episodes)->group("");
   fal->add_flag("--quiet", fa->quiet, "no progress on stderr");
   fal->callback([fa, &exit_code] { exit_code = CmdFalsify(*fa); });
 #endif

@@ -18,6 +18,7 @@
 #include <string>
 #include <thread>
 
+#include "cli/process.h"
 #include "core/error.h"
 #include "engine/campaign.h"
 #include "engine/episode.h"
@@ -81,24 +82,8 @@ gp::EpisodeResult ReplayEpisode(const std::string& db_path, std::int64_t index, 
 constexpr int kExitInterrupted = 130;
 
 // Set by SIGINT/SIGTERM during `run`; a second signal kills at once (SA_RESETHAND).
-std::atomic<bool> g_stop{false};
-static_assert(std::atomic<bool>::is_always_lock_free, "the signal handler needs a lock-free flag");
-
-extern "C" void OnStopSignal(int) {
-  g_stop.store(true);
-  const char msg[] = "\ngaitproof: stopping: finishing the episodes in flight (signal again to kill)\n";
-  const ssize_t ignored = write(STDERR_FILENO, msg, sizeof msg - 1);
-  (void)ignored;
-}
-
-void InstallStopHandlers() {
-  struct sigaction sa {};
-  sa.sa_handler = OnStopSignal;
-  sigemptyset(&sa.sa_mask);
-  sa.sa_flags = SA_RESETHAND;
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-}
+std::atomic<bool>& g_stop = gp::cli::StopFlag();
+using gp::cli::InstallStopHandlers;
 
 struct RunArgs {
   std::string campaign_file, out_dir, shard;
@@ -117,23 +102,9 @@ std::string ResumeCommand(const RunArgs& a, const std::string& out_dir) {
   return cmd;
 }
 
-/// The number of processes of the MPI job this process belongs to (1 outside one).
-int MpiWorldSizeFromEnv() {
-  for (const char* var : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"})
-    if (const char* v = std::getenv(var)) return std::max(1, std::atoi(v));
-  return 1;
-}
-
-int MpiRankFromEnv() {
-  for (const char* var : {"OMPI_COMM_WORLD_RANK", "PMI_RANK", "PMIX_RANK"})
-    if (const char* v = std::getenv(var)) return std::atoi(v);
-  return 0;
-}
-
-int LocalProcessesFromEnv() {
-  if (const char* v = std::getenv("OMPI_COMM_WORLD_LOCAL_SIZE")) return std::max(1, std::atoi(v));
-  return MpiWorldSizeFromEnv();
-}
+using gp::cli::LocalProcessesFromEnv;
+using gp::cli::MpiRankFromEnv;
+using gp::cli::MpiWorldSizeFromEnv;
 
 /// Prints the warning line for every fault that never took effect; returns their number.
 std::size_t WarnIneffective(const nlohmann::json& coverage) {

@@ -1,10 +1,13 @@
 #include "report/envelope_report.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <sstream>
 #include <vector>
 
+#include "core/error.h"
 #include "report/io.h"
 #include "report/svg.h"
 
@@ -124,6 +127,139 @@ std::string WriteEnvelopeReport(const ResultStore& store, const std::string& dir
   const std::string path = (std::filesystem::path(dir) / "envelope.html").string();
   WriteFileAtomically(path, EnvelopeHtml(store.ReadManifest(), *env, store.path()));
   return path;
+}
+
+namespace {
+
+struct Boundary {
+  std::map<long, double> survived;  // key: direction in millidegrees
+  std::map<long, double> fell;
+};
+
+long Key(double v) { return std::lround(v * 1000.0); }
+
+/// Per phase (key: millionths), the boundary of each direction of an envelope.json record.
+std::map<long, Boundary> Boundaries(const nlohmann::json& env, const std::string& source) {
+  if (!env.is_object() || !env.contains("cells") || !env["cells"].is_array() || !env.contains("max_impulse_Ns"))
+    throw InputError(source + ": not an envelope record (expected the envelope.json that gaitproof envelope writes)");
+  std::map<long, Boundary> out;
+  const double max_J = Num(env["max_impulse_Ns"], 1.0);
+  for (const auto& c : env["cells"]) {
+    if (!c.is_object() || !c.contains("phase") || !c.contains("direction_deg") || !c.contains("impulse_max_Ns"))
+      throw InputError(source + ": a cell without phase, direction_deg or impulse_max_Ns");
+    Boundary& b = out[std::lround(Num(c["phase"]) * 1e6)];
+    b.survived[Key(Num(c["direction_deg"]))] = Num(c["impulse_max_Ns"]);
+    b.fell[Key(Num(c["direction_deg"]))] = Num(c.value("impulse_fail_Ns", nlohmann::json()), max_J);
+  }
+  return out;
+}
+
+std::string CompareFigure(double phase, const Boundary& a, const std::string& la, const Boundary& b,
+                          const std::string& lb) {
+  double rmax = 0.0;
+  for (const auto* m : {&a.survived, &b.survived})
+    for (const auto& [k, v] : *m) rmax = std::max(rmax, v);
+  if (!(rmax > 0)) rmax = 1.0;
+  rmax *= 1.15;
+  SvgPlot p("phase " + FormatG(phase, 3) + " of the step", {-rmax, rmax, "impulse along +x, walking direction (N·s)"},
+            {-rmax, rmax, "impulse along +y, left (N·s)"}, 460, 460);
+  p.EqualAspect();
+  for (double r : NiceTicks(0.0, rmax, 4)) {
+    if (!(r > 0)) continue;
+    std::vector<double> x, y;
+    for (int k = 0; k <= 72; ++k) {
+      x.push_back(r * std::cos(2 * M_PI * k / 72));
+      y.push_back(r * std::sin(2 * M_PI * k / 72));
+    }
+    p.Line(x, y, "#ddd", "", 0.8);
+  }
+  auto draw = [&](const std::map<long, double>& m, const std::string& color, const std::string& legend, const char* dash) {
+    std::vector<double> x, y;
+    for (const auto& [k, v] : m) {
+      x.push_back(v * std::cos(static_cast<double>(k) / 1000.0 * M_PI / 180.0));
+      y.push_back(v * std::sin(static_cast<double>(k) / 1000.0 * M_PI / 180.0));
+    }
+    if (!x.empty()) {
+      x.push_back(x.front());
+      y.push_back(y.front());
+    }
+    p.Line(x, y, color, legend, 2.0, dash);
+  };
+  draw(a.survived, "#1f5fa8", la + ": survived", "");
+  draw(b.survived, "#c0392b", lb + ": survived", "6 3");
+  return p.Render();
+}
+
+}  // namespace
+
+EnvelopeComparison CompareEnvelopes(const nlohmann::json& a, const std::string& la, const std::string& sa,
+                                    const nlohmann::json& b, const std::string& lb, const std::string& sb) {
+  const std::map<long, Boundary> ba = Boundaries(a, sa), bb = Boundaries(b, sb);
+  EnvelopeComparison out;
+  std::ostringstream csv, figs, rows;
+  csv << "direction_deg,phase," << la << "_impulse_max_Ns," << lb << "_impulse_max_Ns,ratio\n";
+  std::vector<double> all_ratios;
+  std::ostringstream summary;
+  for (const auto& [ph, A] : ba) {
+    const auto it = bb.find(ph);
+    if (it == bb.end()) continue;
+    const Boundary& B = it->second;
+    const double phase = static_cast<double>(ph) / 1e6;
+    std::vector<double> ratios;
+    double weak_a = 1e300, weak_b = 1e300, dir_a = 0, dir_b = 0;
+    for (const auto& [k, va] : A.survived) {
+      const auto jt = B.survived.find(k);
+      if (jt == B.survived.end()) continue;
+      const double vb = jt->second;
+      const double ratio = va > 0 ? vb / va : std::nan("");
+      ++out.common_cells;
+      if (std::isfinite(ratio)) {
+        ratios.push_back(ratio);
+        all_ratios.push_back(ratio);
+      }
+      if (va < weak_a) { weak_a = va; dir_a = static_cast<double>(k) / 1000.0; }
+      if (vb < weak_b) { weak_b = vb; dir_b = static_cast<double>(k) / 1000.0; }
+      csv << FormatG(static_cast<double>(k) / 1000.0, 6) << ',' << FormatG(phase, 6) << ',' << FormatG(va, 6) << ',' << FormatG(vb, 6) << ','
+          << (std::isfinite(ratio) ? FormatG(ratio, 4) : std::string("nan")) << '\n';
+      rows << "<tr><td>" << FormatG(static_cast<double>(k) / 1000.0, 4) << "</td><td>" << FormatG(phase, 3) << "</td><td>" << FormatG(va, 4)
+           << "</td><td>" << FormatG(vb, 4) << "</td><td>" << (std::isfinite(ratio) ? FormatG(ratio, 3) : "") << "</td></tr>\n";
+    }
+    if (ratios.empty()) continue;
+    std::sort(ratios.begin(), ratios.end());
+    const double med = ratios[ratios.size() / 2];
+    figs << "<figure>" << CompareFigure(phase, A, la, B, lb) << "<figcaption>Phase " << FormatG(phase, 3)
+         << ": the largest impulse survived against push direction, " << XmlEscape(la) << " (blue) and " << XmlEscape(lb)
+         << " (red, dashed).</figcaption></figure>\n";
+    summary << "<tr><td>" << FormatG(phase, 3) << "</td><td>" << ratios.size() << "</td><td>" << FormatG(weak_a, 4) << " at "
+            << FormatG(dir_a, 4) << "°</td><td>" << FormatG(weak_b, 4) << " at " << FormatG(dir_b, 4) << "°</td><td>"
+            << FormatG(ratios.front(), 3) << "</td><td>" << FormatG(med, 3) << "</td><td>" << FormatG(ratios.back(), 3)
+            << "</td></tr>\n";
+  }
+  if (out.common_cells == 0)
+    throw InputError(sb + ": shares no cell (phase and direction) with " + sa +
+                     " (compare envelopes whose phases and directions overlap, e.g. 24 x 4 against 72 x 8)");
+  std::sort(all_ratios.begin(), all_ratios.end());
+  out.median_ratio = all_ratios.empty() ? std::nan("") : all_ratios[all_ratios.size() / 2];
+  std::ostringstream h;
+  h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>gaitproof envelopes: " << XmlEscape(la)
+    << " and " << XmlEscape(lb) << "</title>\n<style>body{font-family:sans-serif;max-width:1000px;margin:2em auto;}"
+    << "figure{display:inline-block;margin:0.5em;} table{border-collapse:collapse;font-size:13px;}"
+    << "td,th{border:1px solid #ccc;padding:2px 6px;text-align:right;}</style></head><body>\n";
+  h << "<h1>Push-recovery envelopes: " << XmlEscape(la) << " and " << XmlEscape(lb) << "</h1>\n";
+  h << "<p>The largest impulse survived per push direction and step phase, on the cells both envelopes have ("
+    << out.common_cells << " cells). Ratio: " << XmlEscape(lb) << " / " << XmlEscape(la) << "; median over all common cells "
+    << FormatG(out.median_ratio, 3) << ". Resolutions: " << FormatG(Num(a["resolution_Ns"]), 3) << " and "
+    << FormatG(Num(b["resolution_Ns"]), 3) << " N·s.</p>\n";
+  h << "<table><tr><th>phase</th><th>cells</th><th>weakest, " << XmlEscape(la) << " (N·s)</th><th>weakest, " << XmlEscape(lb)
+    << " (N·s)</th><th>ratio min</th><th>median</th><th>max</th></tr>\n"
+    << summary.str() << "</table>\n";
+  h << figs.str();
+  h << "<h2>Cells</h2>\n<table><tr><th>direction (°)</th><th>phase</th><th>" << XmlEscape(la) << " (N·s)</th><th>"
+    << XmlEscape(lb) << " (N·s)</th><th>ratio</th></tr>\n"
+    << rows.str() << "</table>\n</body></html>\n";
+  out.html = h.str();
+  out.csv = csv.str();
+  return out;
 }
 
 }  // namespace gaitproof

@@ -17,4 +17,19 @@ std::string EnvelopeHtml(const Manifest& manifest, const nlohmann::json& envelop
 /// empty string when the database holds none.
 std::string WriteEnvelopeReport(const ResultStore& store, const std::string& dir);
 
+/// Two envelopes side by side (e.g. one controller on two plants): for every phase both have,
+/// one polar figure with both boundaries overlaid, and per direction both have, the two
+/// impulses survived and their ratio (second / first).
+struct EnvelopeComparison {
+  std::string html;   ///< envelope_compare.html
+  std::string csv;    ///< direction_deg,phase,<a>_impulse_max_Ns,<b>_impulse_max_Ns,ratio
+  std::size_t common_cells{0};
+  double median_ratio{0.0};
+};
+/// `a` and `b` are envelope.json records, `label_a` and `label_b` their names. Throws
+/// InputError naming `source_a`/`source_b` when a record is not an envelope or the two share no
+/// cell.
+EnvelopeComparison CompareEnvelopes(const nlohmann::json& a, const std::string& label_a, const std::string& source_a,
+                                    const nlohmann::json& b, const std::string& label_b, const std::string& source_b);
+
 }  // namespace gaitproof

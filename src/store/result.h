@@ -45,4 +45,10 @@ struct EpisodeResult {
 /// Infinite margins are written as null.
 nlohmann::json ResultToJson(const EpisodeResult& r);
 
+/// Every field of a result, wall time, origin and scenario included, with non-finite doubles
+/// as strings ("inf", "-inf", "nan"), so that ResultFromWire gives back the same result bit for
+/// bit (what the ranks of an MPI search send each other).
+nlohmann::json ResultToWire(const EpisodeResult& r);
+EpisodeResult ResultFromWire(const nlohmann::json& j);
+
 }  // namespace gaitproof

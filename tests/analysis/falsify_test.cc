@@ -74,6 +74,19 @@ TEST_CASE("The CMA-ES wiring minimises an analytic objective in parallel batches
   CHECK(s.best < 0.05);
 }
 
+TEST_CASE("The xNES wiring minimises an analytic objective in parallel batches, deterministically") {
+  const Run a = Minimise("xnes", 6, 900, 3);
+  CHECK(a.used == 900);
+  CHECK(a.batch_sizes.front() == 9);
+  CHECK(a.batch_sizes.size() > 10);
+  const Run b = Minimise("xnes", 6, 900, 3);
+  CHECK(a.best == b.best);
+  CHECK(a.batch_sizes == b.batch_sizes);
+  // Far better than uniform random search at equal budget.
+  const Run u = Minimise("random", 6, 900, 3);
+  CHECK(u.best > 100 * a.best);
+}
+
 TEST_CASE("A small falsification on the LIPM finds a fall, stores every episode, and the falsifier replays") {
   const auto dir = gaitproof::testing::ScratchDir("falsify_small");
   const Campaign c = LoadCampaign(std::string(GAITPROOF_SOURCE_DIR) + "/campaigns/smoke_lipm.yaml");
@@ -119,6 +132,8 @@ TEST_CASE("Falsification options are checked, naming the option") {
   o.budget = 10;
   o.optimizer = "annealing";
   CHECK_THROWS_WITH(CheckFalsifyOptions(c, o), Catch::Contains("--optimizer"));
+  o.optimizer = "xnes";
+  CHECK_NOTHROW(CheckFalsifyOptions(c, o));
   o.optimizer = "cmaes";
   Campaign fixed = c;
   fixed.faults[0].force_N.x = Distribution::Fixed(1.0);
