@@ -138,7 +138,8 @@ TEST_CASE("gaitproof envelope and falsify interrupted exit 130 and print the res
   const auto again = Run("envelope " + Smoke() + " --out " + (dir / "cut").string() + args);
   CHECK(again.exit_code == 2);
   CHECK(again.output.find("--resume") != std::string::npos);
-  const auto other = Run("envelope " + Smoke() + " --out " + (dir / "cut").string() + args + " --phases 3 --resume");
+  const auto other = Run("envelope " + Smoke() + " --out " + (dir / "cut").string() +
+                         " --quiet --directions 3 --phases 3 --resolution 0.05 --max-impulse 3 --resume");
   CHECK(other.exit_code == 2);
   CHECK(other.output.find("cannot resume") != std::string::npos);
   const auto resumed = Run(ResumeCommand(cut.output));
