@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # Falsification against uniform random search at equal budget, over several seeds:
 #   scripts/falsify_benchmark.sh CAMPAIGN.yaml REQUIREMENT BUDGET RUNS [OUT_DIR]
-# OPTIMIZERS="cmaes random" (default) chooses which to run; THREADS (default: all cores) the
-# worker threads of each search.
+# OPTIMIZERS="cmaes random" (default) chooses which to run (cmaes, xnes, random); THREADS
+# (default: all cores) the worker threads of each search. RESUME=1 keeps the runs already in
+# OUT_DIR: a finished one (its falsify.json) is read, an interrupted one continued with --resume
+# (same result as an uninterrupted run).
 # Prints, per optimizer, the episodes each run needed to its first falsifier, the success rate
 # and the median (a run that does not succeed counts as the budget).
 set -euo pipefail
@@ -15,8 +17,13 @@ for opt in ${OPTIMIZERS:-cmaes random}; do
   ok=0
   for ((s = 1; s <= runs; s++)); do
     dir="$out/$opt-$s"
-    rm -rf "$dir"
-    "$gp" falsify "$campaign" --requirement "$req" --budget "$budget" --optimizer "$opt" --seed "$s" --threads "${THREADS:-0}" --quiet --out "$dir" > /dev/null
+    if [ "${RESUME:-0}" = 1 ]; then
+      [ -f "$dir/falsify.json" ] ||
+        "$gp" falsify "$campaign" --requirement "$req" --budget "$budget" --optimizer "$opt" --seed "$s" --threads "${THREADS:-0}" --quiet --out "$dir" --resume > /dev/null
+    else
+      rm -rf "$dir"
+      "$gp" falsify "$campaign" --requirement "$req" --budget "$budget" --optimizer "$opt" --seed "$s" --threads "${THREADS:-0}" --quiet --out "$dir" > /dev/null
+    fi
     n=$(python3 -c "import json,sys; j=json.load(open('$dir/falsify.json')); print(j['episodes_to_first_falsification'] or '')")
     if [ -n "$n" ]; then ok=$((ok + 1)); eps+=("$n"); else eps+=("$budget"); fi
   done
