@@ -4,7 +4,8 @@
 # OPTIMIZERS="cmaes random" (default) chooses which to run (cmaes, xnes, random); THREADS
 # (default: all cores) the worker threads of each search. RESUME=1 keeps the runs already in
 # OUT_DIR: a finished one (its falsify.json) is read, an interrupted one continued with --resume
-# (same result as an uninterrupted run).
+# (same result as an uninterrupted run). SEEDS="3 4 5" runs those seeds only (default 1..RUNS),
+# e.g. to split one optimizer's runs over two processes into one OUT_DIR.
 # Prints, per optimizer, the episodes each run needed to its first falsifier, the success rate
 # and the median (a run that does not succeed counts as the budget).
 set -euo pipefail
@@ -15,7 +16,7 @@ mkdir -p "$out"
 for opt in ${OPTIMIZERS:-cmaes random}; do
   eps=()
   ok=0
-  for ((s = 1; s <= runs; s++)); do
+  for s in ${SEEDS:-$(seq 1 "$runs")}; do
     dir="$out/$opt-$s"
     if [ "${RESUME:-0}" = 1 ]; then
       [ -f "$dir/falsify.json" ] ||
@@ -28,5 +29,5 @@ for opt in ${OPTIMIZERS:-cmaes random}; do
     if [ -n "$n" ]; then ok=$((ok + 1)); eps+=("$n"); else eps+=("$budget"); fi
   done
   median=$(printf '%s\n' "${eps[@]}" | sort -n | python3 -c "import sys; v=[int(x) for x in sys.stdin]; v.sort(); n=len(v); print(v[n//2] if n%2 else (v[n//2-1]+v[n//2])/2)")
-  echo "$opt: $ok of $runs runs falsified within $budget episodes; episodes to the first falsifier: ${eps[*]}; median $median"
+  echo "$opt: $ok of ${#eps[@]} runs falsified within $budget episodes; episodes to the first falsifier: ${eps[*]}; median $median"
 done
