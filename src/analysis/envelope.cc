@@ -23,12 +23,18 @@ namespace gaitproof {
 // One cell's search.
 
 CellSearch::CellSearch(double guess_Ns, double max_Ns, double resolution_Ns, bool warm)
-    : max_(max_Ns), res_(resolution_Ns), step_(warm ? 3.0 * resolution_Ns : 0.25 * max_Ns) {
+    : max_(max_Ns), res_(resolution_Ns), step_(warm ? 2.0 * resolution_Ns : 0.25 * max_Ns) {
   next_ = std::clamp(guess_Ns, resolution_Ns, max_Ns);
 }
 
+bool CellSearch::Resolved(double width) const {
+  // One resolution, to within rounding: a bracket of two resolutions halves to exactly one, which
+  // the subtraction of two impulses may leave a few ulps above it.
+  return width <= res_ * (1.0 + 1e-9);
+}
+
 void CellSearch::AfterBracket() {
-  if (f_ - s_ <= res_) {
+  if (Resolved(f_ - s_)) {
     // Converged: probe once, at 1.5 times the smallest fall, for a survived harder push.
     const double p = std::min(max_, 1.5 * f_);
     if (!std::isfinite(f_) || p <= f_ + res_) {
@@ -61,7 +67,7 @@ void CellSearch::Record(double J, bool survived, std::int64_t row) {
         f_ = std::min(f_, J);
         const bool have_survivor = std::any_of(evals_.begin(), evals_.end(), [&](const auto& e) { return e.survived && e.impulse_Ns < f_; });
         const double down = J - step_;
-        if (f_ - s_ <= res_ || have_survivor || down <= s_ + res_) {
+        if (Resolved(f_ - s_) || have_survivor || down <= s_ + res_) {
           AfterBracket();
         } else {
           next_ = down;

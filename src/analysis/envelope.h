@@ -11,7 +11,7 @@
 ///
 /// Search, per cell: start at a guess (the boundary extrapolated linearly from the two
 /// previous directions, or the LIPM capture-region prediction for the first direction, or half
-/// the maximum), bracket with steps doubling from 3·resolution, bisect to the resolution, then
+/// the maximum), bracket with steps doubling from 2·resolution, bisect to the resolution, then
 /// probe once at 1.5× the smallest fall. A survived probe (a harder push survived where a softer one
 /// fell) flags the cell non-monotone and searches above it for the next fall (up to three more
 /// episodes); the reported impulse_max is always the largest impulse survived below the
@@ -128,6 +128,7 @@ class CellSearch {
   int above_left_{3};
   std::vector<EnvelopeEvaluation> evals_;
   void AfterBracket();
+  bool Resolved(double width) const;
 };
 
 }  // namespace gaitproof

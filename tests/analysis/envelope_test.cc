@@ -45,9 +45,20 @@ TEST_CASE("Envelope bisection finds a monotone boundary to the resolution, cold 
       for (const auto& e : c.evaluations) CHECK(e.survived == (e.impulse_Ns <= t));
     }
   }
-  // Warm starts near the boundary are cheap.
+  // Warm starts near the boundary are cheap: within two resolutions of it, the guess, one step
+  // of two resolutions, one bisection and the probe.
   const EnvelopeCell near = Search([](double J) { return J <= 1.0; }, 1.02, true);
   CHECK(near.evaluations.size() <= 6);
+  for (double t : {0.1 + 0.2, 0.7, 1.1, 2.3, 4.4}) {
+    for (double off : {-0.019, -0.004, 0.0, 0.006, 0.013}) {
+      INFO("boundary " << t << ", guess off by " << off);
+      const EnvelopeCell c = Search([&](double J) { return J <= t; }, t + off, true);
+      CHECK(c.evaluations.size() <= 4);
+      CHECK(c.impulse_max_Ns <= t);
+      CHECK(c.impulse_fail_Ns > t);
+      CHECK(c.impulse_fail_Ns - c.impulse_max_Ns <= 0.01 * (1 + 1e-9));
+    }
+  }
   // Nothing falls up to the maximum.
   const EnvelopeCell strong = Search([](double) { return true; }, 2.5, false);
   CHECK(strong.impulse_max_Ns == 5.0);
