@@ -71,6 +71,24 @@ TEST_CASE("gaitproof envelope writes the cells, the database and the figures, an
   const auto again = Run("envelope " + Smoke() + " --out " + out.string() + " --quiet --directions 3 --phases 1");
   CHECK(again.exit_code == 2);
   CHECK(again.output.find("already exists") != std::string::npos);
+  // Compared with itself: every cell shared, every ratio 1.
+  const auto cmp = Run("envelope-compare " + (out / "envelope.json").string() + " " + (out / "envelope.json").string() +
+                       " --labels first,second --out " + (dir / "cmp").string());
+  INFO(cmp.output);
+  CHECK(cmp.exit_code == 0);
+  CHECK(cmp.output.find("3 common cells") != std::string::npos);
+  CHECK(cmp.output.find("median ratio 1") != std::string::npos);
+  CHECK(std::filesystem::exists(dir / "cmp" / "envelope_compare.html"));
+  CHECK(std::filesystem::exists(dir / "cmp" / "envelope_compare.csv"));
+  const auto missing = Run("envelope-compare " + (out / "envelope.json").string() + " " + (dir / "nope.json").string() +
+                           " --out " + (dir / "cmp2").string());
+  CHECK(missing.exit_code == 2);
+  CHECK(missing.output.find("nope.json") != std::string::npos);
+  CHECK_FALSE(std::filesystem::exists(dir / "cmp2"));
+  const auto labels = Run("envelope-compare " + (out / "envelope.json").string() + " " + (out / "envelope.json").string() +
+                          " --labels one --out " + (dir / "cmp3").string());
+  CHECK(labels.exit_code == 2);
+  CHECK(labels.output.find("--labels") != std::string::npos);
 }
 
 TEST_CASE("gaitproof falsify refuses bad options with exit 2 naming the option, and finds a fall on the smoke campaign") {
