@@ -62,6 +62,13 @@ if(TARGET gaitproof)
                    ${PROJECT_SOURCE_DIR} 20 5)
   set_tests_properties("cli: two runs into one folder, 20 times: exactly one proceeds, the other exits 2"
                        PROPERTIES LABELS "cli" TIMEOUT 300)
+  if(TARGET gaitproof_analysis)
+    add_test(NAME "cli: an envelope killed with SIGKILL and resumed equals the uninterrupted envelope"
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/search_kill_resume.sh $<TARGET_FILE:gaitproof>
+                     ${PROJECT_SOURCE_DIR})
+    set_tests_properties("cli: an envelope killed with SIGKILL and resumed equals the uninterrupted envelope"
+                         PROPERTIES LABELS "cli" TIMEOUT 300)
+  endif()
   if(TARGET gaitproof_report)
     add_test(NAME "cli: smoke run against its committed baseline, report renders in a browser"
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/baseline_gate.sh $<TARGET_FILE:gaitproof>
