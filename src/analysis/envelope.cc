@@ -23,12 +23,18 @@ namespace gaitproof {
 // One cell's search.
 
 CellSearch::CellSearch(double guess_Ns, double max_Ns, double resolution_Ns, bool warm)
-    : max_(max_Ns), res_(resolution_Ns), step_(warm ? 3.0 * resolution_Ns : 0.25 * max_Ns) {
+    : max_(max_Ns), res_(resolution_Ns), step_(warm ? 2.0 * resolution_Ns : 0.25 * max_Ns) {
   next_ = std::clamp(guess_Ns, resolution_Ns, max_Ns);
 }
 
+bool CellSearch::Resolved(double width) const {
+  // One resolution, to within rounding: a bracket of two resolutions halves to exactly one, which
+  // the subtraction of two impulses may leave a few ulps above it.
+  return width <= res_ * (1.0 + 1e-9);
+}
+
 void CellSearch::AfterBracket() {
-  if (f_ - s_ <= res_) {
+  if (Resolved(f_ - s_)) {
     // Converged: probe once, at 1.5 times the smallest fall, for a survived harder push.
     const double p = std::min(max_, 1.5 * f_);
     if (!std::isfinite(f_) || p <= f_ + res_) {
@@ -61,7 +67,7 @@ void CellSearch::Record(double J, bool survived, std::int64_t row) {
         f_ = std::min(f_, J);
         const bool have_survivor = std::any_of(evals_.begin(), evals_.end(), [&](const auto& e) { return e.survived && e.impulse_Ns < f_; });
         const double down = J - step_;
-        if (f_ - s_ <= res_ || have_survivor || down <= s_ + res_) {
+        if (Resolved(f_ - s_) || have_survivor || down <= s_ + res_) {
           AfterBracket();
         } else {
           next_ = down;
@@ -206,6 +212,14 @@ Campaign EnvelopeCampaign(const Campaign& c, const EnvelopeOptions& o, std::size
   return LoadResolvedCampaign(ResolvedJson(d), "envelope campaign derived from '" + c.name + "'");
 }
 
+nlohmann::json EnvelopeResult::OptionsJson() const {
+  return {{"directions", options.directions},
+          {"phases", options.phases},
+          {"resolution_Ns", options.resolution_Ns},
+          {"max_impulse_Ns", max_impulse_Ns},
+          {"duration_s", duration_s}};
+}
+
 nlohmann::json EnvelopeResult::ToJson() const {
   nlohmann::json cells_j = nlohmann::json::array();
   auto fin = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
@@ -241,16 +255,25 @@ EnvelopeResult RunEnvelope(const Campaign& c, const EnvelopeOptions& options) {
   res.options = options;
   res.duration_s = d.faults[f0].pulse_s.Min();
   res.max_impulse_Ns = d.faults[f0].impulse_Ns->Max();
-  std::filesystem::create_directories(options.out_dir);
   res.db_path = (std::filesystem::path(options.out_dir) / "results.db").string();
   res.csv_path = (std::filesystem::path(options.out_dir) / "envelope.csv").string();
   res.json_path = (std::filesystem::path(options.out_dir) / "envelope.json").string();
+  if (!options.resume && std::filesystem::exists(res.db_path))
+    throw InputError(res.db_path + ": results database already exists; give a new --out folder, or continue it with --resume");
+  std::filesystem::create_directories(options.out_dir);
 
   SessionOptions so;
   so.threads = options.threads;
   so.db_path = res.db_path;
   so.kind = "envelope";
+  so.resume = options.resume;
+  so.info = {{"envelope_options", res.OptionsJson()}};
+  so.executor = options.executor;
   Session session(d, so);
+  auto stopped = [&] {
+    return (options.stop && options.stop->load()) ||
+           (options.stop_after_episodes > 0 && session.store()->Count() >= options.stop_after_episodes);
+  };
   const std::string profile = d.faults[f0].profile;
   const double T = d.robot.spec.gait.step_time_s;
 
@@ -371,9 +394,18 @@ EnvelopeResult RunEnvelope(const Campaign& c, const EnvelopeOptions& options) {
       ch.search.emplace(guess, res.max_impulse_Ns, options.resolution_Ns, true);
     }
     progress();
+    if (stopped()) {
+      if (options.progress && tty) std::fputc('\n', stderr);
+      res.interrupted = true;
+      res.episodes = session.store()->Count();
+      res.resumed_episodes = session.resumed_episodes();
+      res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      return res;
+    }
   }
   if (options.progress && tty) std::fputc('\n', stderr);
   res.episodes = session.store()->Count();
+  res.resumed_episodes = session.resumed_episodes();
   res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   {
