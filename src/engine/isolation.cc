@@ -27,91 +27,6 @@ double HardTimeout(const Campaign& campaign) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Lossless result JSON.
-
-namespace {
-
-nlohmann::json OptionalJson(const std::optional<double>& v) {
-  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
-}
-std::optional<double> OptionalFrom(const nlohmann::json& j) {
-  if (j.is_null()) return std::nullopt;
-  return j.get<double>();
-}
-
-}  // namespace
-
-nlohmann::json ResultToFullJson(const EpisodeResult& r) {
-  nlohmann::json j;
-  j["index"] = r.index;
-  j["seed"] = r.seed;
-  j["params"] = r.params;
-  j["fell"] = r.fell;
-  j["t_fall_s"] = OptionalJson(r.t_fall_s);
-  j["fall_reason"] = r.fall_reason;
-  j["status"] = r.status;
-  j["steps"] = r.steps;
-  j["sim_time_s"] = r.sim_time_s;
-  j["terminated_early"] = r.terminated_early;
-  j["figures"] = r.figures;
-  nlohmann::json vs = nlohmann::json::array();
-  for (const Verdict& v : r.verdicts) {
-    vs.push_back({{"id", v.requirement_id},
-                  {"monitor", v.monitor},
-                  {"unit", v.unit},
-                  {"passed", v.passed},
-                  {"worst_margin", v.worst_margin},
-                  {"t_worst_s", v.t_worst_s},
-                  {"first_violation_s", OptionalJson(v.first_violation_s)},
-                  {"violation_duration_s", v.violation_duration_s},
-                  {"undefined_duration_s", v.undefined_duration_s},
-                  {"char_scale", v.char_scale},
-                  {"n_samples", v.n_samples},
-                  {"reason", v.reason}});
-  }
-  j["verdicts"] = std::move(vs);
-  j["wall_time_s"] = r.wall_time_s;
-  j["origin"] = r.origin;
-  j["scenario"] = r.scenario;
-  return j;
-}
-
-EpisodeResult ResultFromFullJson(const nlohmann::json& j) {
-  EpisodeResult r;
-  r.index = j.at("index").get<std::int64_t>();
-  r.seed = j.at("seed").get<std::uint64_t>();
-  r.params = j.at("params");
-  r.fell = j.at("fell").get<bool>();
-  r.t_fall_s = OptionalFrom(j.at("t_fall_s"));
-  r.fall_reason = j.at("fall_reason").get<std::string>();
-  r.status = j.at("status").get<std::string>();
-  r.steps = j.at("steps").get<std::int64_t>();
-  r.sim_time_s = j.at("sim_time_s").get<double>();
-  r.terminated_early = j.at("terminated_early").get<bool>();
-  r.figures = j.at("figures");
-  for (const auto& o : j.at("verdicts")) {
-    Verdict v;
-    v.requirement_id = o.at("id").get<std::string>();
-    v.monitor = o.at("monitor").get<std::string>();
-    v.unit = o.at("unit").get<std::string>();
-    v.passed = o.at("passed").get<bool>();
-    v.worst_margin = o.at("worst_margin").get<double>();
-    v.t_worst_s = o.at("t_worst_s").get<double>();
-    v.first_violation_s = OptionalFrom(o.at("first_violation_s"));
-    v.violation_duration_s = o.at("violation_duration_s").get<double>();
-    v.undefined_duration_s = o.at("undefined_duration_s").get<double>();
-    v.char_scale = o.at("char_scale").get<double>();
-    v.n_samples = o.at("n_samples").get<long>();
-    v.reason = o.at("reason").get<std::string>();
-    r.verdicts.push_back(std::move(v));
-  }
-  r.wall_time_s = j.at("wall_time_s").get<double>();
-  r.origin = j.at("origin");
-  r.scenario = j.at("scenario");
-  return r;
-}
-
-// ---------------------------------------------------------------------------------------------
 // Frames: an 8-byte little-endian length, then that many bytes of CBOR.
 
 namespace {
@@ -179,7 +94,7 @@ bool ReadFrame(int fd, std::vector<std::uint8_t>* payload) {
         request.index = j.at("index").get<std::int64_t>();
         if (!j.at("scenario").is_null()) request.scenario = ScenarioFromJson(j.at("scenario"), "episode request");
         request.origin = j.at("origin");
-        reply = {{"result", ResultToFullJson(runner.Run(request))}};
+        reply = {{"result", ResultToWire(runner.Run(request))}};
       } catch (const std::exception& e) {
         reply = {{"error", e.what()}};
       }
@@ -307,7 +222,7 @@ std::optional<EpisodeResult> EpisodeProcess::Run(const EpisodeRequest& request,
   }
   const nlohmann::json reply = nlohmann::json::from_cbor(in);
   if (reply.contains("error")) throw std::runtime_error(reply.at("error").get<std::string>());
-  return ResultFromFullJson(reply.at("result"));
+  return ResultFromWire(reply.at("result"));
 }
 
 }  // namespace gaitproof

@@ -7,7 +7,7 @@
 /// reloaded), one request at a time over a socket pair:
 ///
 ///   parent → child   request frame  (index, scenario, origin; CBOR)
-///   child  → parent  result frame   (the whole EpisodeResult; CBOR keeps NaN and ±inf)
+///   child  → parent  result frame   (the whole EpisodeResult, ResultToWire, as CBOR)
 ///
 /// The child runs the very same EpisodeRunner, so a row is bit-for-bit the row the episode gives
 /// in-process. When the child dies mid-episode the episode's row has status "crash" and
@@ -66,10 +66,5 @@ class EpisodeProcess {
   pid_t pid_{-1};
   int fd_{-1};
 };
-
-/// The full JSON of a result, every field, lossless (for CBOR; NaN and ±inf kept as numbers),
-/// and its inverse. ResultFromFullJson(ResultToFullJson(r)) equals r field by field.
-nlohmann::json ResultToFullJson(const EpisodeResult& r);
-EpisodeResult ResultFromFullJson(const nlohmann::json& j);
 
 }  // namespace gaitproof

@@ -101,7 +101,7 @@ RunOptions Options(const std::filesystem::path& dir, const std::string& name, bo
 
 }  // namespace
 
-TEST_CASE("A result survives the worker's wire format field by field, NaN and infinities included") {
+TEST_CASE("A result survives the worker's wire format (ResultToWire as CBOR) field by field, NaN and infinities included") {
   EpisodeResult r;
   r.index = 12;
   r.seed = 9007199254740991ULL;
@@ -131,8 +131,8 @@ TEST_CASE("A result survives the worker's wire format field by field, NaN and in
   r.origin = {{"kind", "envelope"}, {"direction_deg", 90}};
   r.scenario = {{"noise", 3}};
 
-  const auto bytes = nlohmann::json::to_cbor(ResultToFullJson(r));
-  const EpisodeResult b = ResultFromFullJson(nlohmann::json::from_cbor(bytes));
+  const auto bytes = nlohmann::json::to_cbor(ResultToWire(r));
+  const EpisodeResult b = ResultFromWire(nlohmann::json::from_cbor(bytes));
   CHECK(ResultToJson(b).dump() == ResultToJson(r).dump());  // dump: NaN != NaN as a value
   CHECK(std::isnan(b.figures["nan"].get<double>()));
   CHECK(b.wall_time_s == r.wall_time_s);
