@@ -280,18 +280,6 @@ nlohmann::json NightlyJson(const std::vector<HistorySeries>& series, double alph
 
 namespace {
 
-constexpr const char* kCss = R"CSS(
-body { font-family: -apple-system, "Segoe UI", Helvetica, Arial, sans-serif; margin: 24px auto;
-       max-width: 1000px; color: #222; background: #fff; }
-h1 { font-size: 22px; } h2 { font-size: 18px; margin-top: 32px; border-bottom: 1px solid #ddd; }
-table { border-collapse: collapse; margin: 8px 0; font-size: 13px; }
-td, th { border: 1px solid #ccc; padding: 3px 7px; text-align: left; vertical-align: top; }
-th { background: #f3f3f3; }
-.fail { color: #b00020; font-weight: bold; } .pass { color: #1b7f3b; font-weight: bold; }
-figure { margin: 12px 0 20px 0; } figcaption { font-size: 12px; color: #555; max-width: 900px; }
-code { background: #f5f5f5; padding: 1px 4px; font-size: 12px; }
-.note { color: #666; font-size: 13px; }
-)CSS";
 
 std::string SeriesHtml(const HistorySeries& s, double alpha, std::int64_t builds_shown) {
   std::ostringstream h;
@@ -492,7 +480,7 @@ std::string NightlyHtml(const std::vector<HistorySeries>& series, const std::str
                         std::int64_t builds_shown) {
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>gaitproof nightly</title>\n<style>"
-    << kCss << "</style></head><body>\n<h1>gaitproof nightly</h1>\n";
+    << PageCss() << "</style></head><body>\n<h1>gaitproof nightly</h1>\n";
   h << "<p>History <code>" << Esc(history_path) << "</code>: " << series.size() << " campaigns. Each build is compared "
        "with the build before it in its campaign: Fisher's exact one-sided test per row (survival and each requirement), "
        "Holm's adjustment over the rows, flagged at α = "

@@ -430,18 +430,6 @@ std::string ReplayCommand(const std::string& db, std::int64_t i) {
          std::to_string(i) + ".csv";
 }
 
-constexpr const char* kCss = R"CSS(
-body { font-family: -apple-system, "Segoe UI", Helvetica, Arial, sans-serif; margin: 24px auto;
-       max-width: 1000px; color: #222; background: #fff; }
-h1 { font-size: 22px; } h2 { font-size: 18px; margin-top: 32px; border-bottom: 1px solid #ddd; }
-table { border-collapse: collapse; margin: 8px 0; font-size: 13px; }
-td, th { border: 1px solid #ccc; padding: 3px 7px; text-align: left; vertical-align: top; }
-th { background: #f3f3f3; }
-.fail { color: #b00020; font-weight: bold; } .pass { color: #1b7f3b; font-weight: bold; }
-figure { margin: 12px 0 20px 0; } figcaption { font-size: 12px; color: #555; max-width: 900px; }
-code { background: #f5f5f5; padding: 1px 4px; font-size: 12px; }
-.note { color: #666; font-size: 13px; }
-)CSS";
 
 }  // namespace
 
@@ -449,7 +437,7 @@ std::string ReportHtml(const CampaignAnalysis& a, const WorstTrace& worst) {
   const auto& m = a.manifest;
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>gaitproof report: "
-    << Esc(m.campaign_name) << "</title>\n<style>" << kCss << "</style></head><body>\n";
+    << Esc(m.campaign_name) << "</title>\n<style>" << PageCss() << "</style></head><body>\n";
   h << "<h1>gaitproof report: " << Esc(m.campaign_name) << "</h1>\n";
   if (m.config.is_object() && m.config.contains("description") && m.config["description"].is_string())
     h << "<p>" << Esc(m.config["description"].get<std::string>()) << "</p>\n";

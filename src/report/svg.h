@@ -88,4 +88,7 @@ class SvgPlot {
 /// A colour on a white → dark red ramp for a fraction in [0, 1].
 std::string RampColor(double fraction);
 
+/// The style sheet shared by the HTML pages (report.html, nightly.html).
+const char* PageCss();
+
 }  // namespace gaitproof
