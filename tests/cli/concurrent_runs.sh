@@ -50,25 +50,43 @@ for i in $(seq 1 "$pairs"); do
 done
 runs_ok=$one
 
-# Two --resume at once into a folder holding an interrupted run of the whole smoke campaign.
+# Two --resume at once into a folder holding an interrupted run. The run is long enough
+# (RESUME_EPISODES, about a second on one core) that the interrupt lands before it finishes and
+# the two resumes overlap; an interrupted run that nevertheless completed is detected and
+# interrupted again sooner, so the pair always tests a resume with work left.
 one=0
 resume_pairs="${4:-5}"
-cp "$root/tests/engine/data/smoke_lipm.export.jsonl" "$work/expected.jsonl"
+resume_episodes=120
+"$exe" run "$campaign" --out "$work/uninterrupted" --episodes "$resume_episodes" --threads 1 --quiet > /dev/null 2>&1
+"$exe" export "$work/uninterrupted/results.db" > "$work/expected.jsonl"
+if ! head -n 24 "$work/expected.jsonl" | cmp -s - "$root/tests/engine/data/smoke_lipm.export.jsonl"; then
+  echo "the uninterrupted $resume_episodes-episode run does not begin with the committed smoke export"; fail=1
+fi
 for i in $(seq 1 "$resume_pairs"); do
   d="$work/resume$i"
-  "$exe" run "$campaign" --out "$d" --threads 1 --quiet > /dev/null 2>&1 &
-  pk=$!
-  sleep 0.3
-  kill -INT "$pk" 2>/dev/null  # the episodes in flight finish and are committed, the rest is absent
-  wait "$pk"
-  resume_args=(run "$campaign" --out "$d" --threads 1 --quiet --resume)
+  delay=0.3
+  for attempt in 1 2 3 4 5; do
+    rm -rf "$d"
+    "$exe" run "$campaign" --out "$d" --episodes "$resume_episodes" --threads 1 --quiet > /dev/null 2>&1 &
+    pk=$!
+    sleep "$delay"
+    kill -INT "$pk" 2>/dev/null  # the episodes in flight finish and are committed, the rest is absent
+    wait "$pk"
+    kept=$("$exe" export "$d/results.db" 2>/dev/null | wc -l)
+    (( kept < resume_episodes )) && break
+    delay=$(awk -v d="$delay" 'BEGIN { print d / 3 }')
+  done
+  if (( kept >= resume_episodes )); then
+    echo "pair $i (resume): five interrupted runs all completed; nothing was left to resume"; fail=1; continue
+  fi
+  resume_args=(run "$campaign" --out "$d" --episodes "$resume_episodes" --threads 1 --quiet --resume)
   "$exe" "${resume_args[@]}" > "$work/ra$i" 2>&1 &
   pa=$!
   "$exe" "${resume_args[@]}" > "$work/rb$i" 2>&1 &
   pb=$!
   wait "$pa"; ra=$?
   wait "$pb"; rb=$?
-  check_pair "pair $i (resume)" "$d" "$ra" "$rb" "$work/ra$i" "$work/rb$i"
+  check_pair "pair $i (resume, $kept of $resume_episodes kept)" "$d" "$ra" "$rb" "$work/ra$i" "$work/rb$i"
 done
 echo "concurrent_runs: run: exactly one proceeded in $runs_ok of $pairs pairs; resume: in $one of $resume_pairs pairs"
 [[ "$fail" == 0 && "$runs_ok" == "$pairs" && "$one" == "$resume_pairs" ]]
