@@ -9,7 +9,7 @@ PACKAGES=(
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libsqlite3-dev sqlite3
   librandom123-dev libboost-math-dev libfmt-dev
   libopenmpi-dev openmpi-bin
-  libpagmo-dev
+  libpagmo-dev libopenturns-dev
   chromium libxml2-utils
   clang-14 libclang-rt-14-dev
 )

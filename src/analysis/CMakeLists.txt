@@ -1,5 +1,6 @@
 # gaitproof_analysis: questions answered by searching chosen scenarios through the public API
-# (push-recovery envelopes). Depends on the API and on the monitors' capture-region math.
+# (push-recovery envelopes, falsification, rare-event estimates). Depends on the API and on the
+# monitors' capture-region math.
 if(NOT TARGET gaitproof_api)
   return()
 endif()
@@ -10,9 +11,23 @@ if(NOT TARGET Pagmo::pagmo)
   list(FILTER GP_ANALYSIS_SOURCES EXCLUDE REGEX "falsify\\.cc$")
   message(STATUS "gaitproof: pagmo not found: falsify is not built")
 endif()
+find_package(OpenTURNS QUIET CONFIG)
+if(NOT TARGET OT)
+  # Rare-event estimation needs OpenTURNS (Debian libopenturns-dev, installed by scripts/setup.sh).
+  list(FILTER GP_ANALYSIS_SOURCES EXCLUDE REGEX "(estimate|rare_event)\\.cc$")
+  message(STATUS "gaitproof: OpenTURNS not found: estimate is not built")
+endif()
 add_library(gaitproof_analysis STATIC ${GP_ANALYSIS_SOURCES})
 target_link_libraries(gaitproof_analysis PUBLIC gaitproof_api gaitproof_monitors PRIVATE gaitproof_warnings)
 if(TARGET Pagmo::pagmo)
   target_link_libraries(gaitproof_analysis PRIVATE Pagmo::pagmo)
   target_compile_definitions(gaitproof_analysis PUBLIC GAITPROOF_HAVE_FALSIFY=1)
+endif()
+if(TARGET OT)
+  if(TARGET Boost::headers)
+    target_link_libraries(gaitproof_analysis PRIVATE OT Boost::headers)
+  else()
+    target_link_libraries(gaitproof_analysis PRIVATE OT Boost::boost)
+  endif()
+  target_compile_definitions(gaitproof_analysis PUBLIC GAITPROOF_HAVE_ESTIMATE=1)
 endif()

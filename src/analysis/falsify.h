@@ -28,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/dimensions.h"
 #include "engine/campaign.h"
 #include "engine/scenario.h"
 #include "gaitproof/gaitproof.h"
@@ -72,23 +73,6 @@ struct FalsifyResult {
   std::string db_path, json_path;
   nlohmann::json ToJson(const FalsifyOptions& o) const;
 };
-
-/// One coordinate of the decision vector.
-struct SearchDimension {
-  std::size_t fault{0};
-  std::int64_t occurrence{-1};   ///< push occurrence, -1 for a channel fault's value
-  std::size_t range{0};          ///< index into FaultBox::ranges; ranges.size() = the phase
-  ParameterRange r;
-};
-
-/// The dimensions of the campaign's box (non-fixed ranges), `occurrences[i]` occurrences of
-/// push fault i. Throws InputError if there is none (nothing to search).
-std::vector<SearchDimension> SearchDimensions(const Campaign& c, const std::vector<std::int64_t>& occurrences,
-                                              bool search_timing);
-/// The scenario of the unit-box point `u` (one coordinate per dimension, each in [0, 1]).
-Scenario ScenarioAt(const Campaign& c, const std::vector<SearchDimension>& dims,
-                    const std::vector<std::int64_t>& occurrences, const std::vector<double>& u,
-                    const NoiseKey& noise);
 
 /// Minimises `objective` over [0, 1]^n with the CMA-ES batch wiring above (or uniform random):
 /// `evaluate` gets a batch of points and returns their objective values. Stops when `stop`

@@ -13,6 +13,10 @@
 #ifdef GAITPROOF_HAVE_FALSIFY
 #include "analysis/falsify.h"
 #endif
+#ifdef GAITPROOF_HAVE_ESTIMATE
+#include "analysis/estimate.h"
+#include "report/estimate_report.h"
+#endif
 #include "cli/process.h"
 #include "core/files.h"
 #include "report/envelope_report.h"
@@ -307,6 +311,52 @@ int CmdFalsify(const FalsifyArgs& a) {
 }
 #endif
 
+#ifdef GAITPROOF_HAVE_ESTIMATE
+struct EstimateArgs {
+  std::string campaign;
+  std::string out;
+  EstimateOptions options;
+  bool quiet{false};
+};
+
+int CmdEstimate(const EstimateArgs& a) {
+  const Campaign c = LoadCampaign(a.campaign);
+  EstimateOptions o = a.options;
+  if (a.out.empty()) throw InputError("estimate: --out: expected an output folder");
+  o.out_dir = a.out;
+  o.progress = !a.quiet;
+  o.stop = &cli::StopFlag();
+  CheckEstimateOptions(c, o);
+  return InSearchJob(o.threads, [&](const SearchContext& ctx) {
+    SearchFolder folder(a.out, false);
+    o.threads = ctx.threads;
+    o.executor = ctx.executor;
+    if (ctx.ranks == 1) cli::InstallStopHandlers();
+    const EstimateResult r = InFolder(folder, [&] { return RunEstimate(c, o); });
+    if (r.interrupted) {
+      std::fprintf(stderr, "interrupted: %lld episodes stored in %s; an estimate does not resume: start it again\n",
+                   static_cast<long long>(r.estimate.evaluations), r.db_path.c_str());
+      return kExitInterrupted;
+    }
+    const RareEventEstimate& e = r.estimate;
+    std::printf("%s: estimate of P(%s fails) by %s (seed %llu), %zu dimensions: %lld episodes, %lld in the failure domain\n",
+                c.name.c_str(), o.requirement.c_str(), e.method.c_str(), static_cast<unsigned long long>(o.settings.seed),
+                r.dims.size(), static_cast<long long>(e.evaluations), static_cast<long long>(e.failures));
+    if (e.converged) {
+      std::printf("p = %.4g, CoV %.3g, %.0f %% interval [%.4g, %.4g] (%s)\n", e.probability, e.cov, 100.0 * e.confidence,
+                  e.lo, e.hi, e.interval.c_str());
+      std::printf("plain Monte Carlo would need %.4g episodes for the same CoV; this is an estimate, not a certificate\n",
+                  e.mc_equivalent);
+    } else {
+      std::printf("no estimate: %s\n", e.note.c_str());
+    }
+    const std::string html = WriteEstimateReport(*ResultStore::Open(r.db_path, true), a.out);
+    std::printf("wrote %s\nwrote %s\nresults: %s\n", r.json_path.c_str(), html.c_str(), r.db_path.c_str());
+    return e.converged ? 0 : kExitRuntime;
+  });
+}
+#endif
+
 struct CompareArgs {
   std::string a, b, out;
   std::vector<std::string> labels;
@@ -397,6 +447,29 @@ void RegisterAnalysisCommands(CLI::App& app, int& exit_code) {
   fal->add_option("--stop-after-episodes", fa->options.stop_after_episodes)->group("");
   fal->add_flag("--quiet", fa->quiet, "no progress on stderr");
   fal->callback([fa, &exit_code] { exit_code = CmdFalsify(*fa); });
+#endif
+#ifdef GAITPROOF_HAVE_ESTIMATE
+  auto ea = std::make_shared<EstimateArgs>();
+  auto* est = app.add_subcommand("estimate", "estimate a requirement's failure probability under the campaign's fault distributions");
+  est->footer(
+      "Methods: subset (subset simulation, OpenTURNS SubsetSampling), nais (non-parametric adaptive importance\n"
+      "sampling, OpenTURNS NAIS), mc (plain Monte Carlo through the same path). Every episode is stored in\n"
+      "DIR/results.db and replays. The result is an estimate with its interval, never a certificate: certify\n"
+      "bounds the probability from a plain run. Exit codes: 0 done, 2 bad input (nothing written), 3 runtime\n"
+      "failure or the budget ran out before an estimate, 130 interrupted. Under `mpirun -np R` rank 0 runs\n"
+      "the method and each batch is spread over the R ranks.");
+  est->add_option("campaign", ea->campaign, "campaign file")->required();
+  est->add_option("--requirement", ea->options.requirement, "requirement id, or 'any' (the failure of any requirement)")->required();
+  est->add_option("--method", ea->options.settings.method, "subset, nais or mc (default subset)");
+  est->add_option("--budget", ea->options.settings.budget, "episodes at most (default 10000)");
+  est->add_option("--per-level", ea->options.settings.per_level,
+                  "samples per subset level / NAIS iteration / MC batch (default 1000)");
+  est->add_option("--p0", ea->options.settings.p0, "subset: conditional probability per level; nais: quantile level (default 0.1)");
+  est->add_option("--seed", ea->options.settings.seed, "seed of the method (default 0)");
+  est->add_option("--out", ea->out, "output folder (results.db, estimate.json, estimate.html)")->required();
+  est->add_option("--threads", ea->options.threads, "worker threads (default: all cores)");
+  est->add_flag("--quiet", ea->quiet, "no progress on stderr");
+  est->callback([ea, &exit_code] { exit_code = CmdEstimate(*ea); });
 #endif
 }
 

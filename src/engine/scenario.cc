@@ -36,6 +36,11 @@ ParameterRange RangeOf(std::string key, const Distribution& d, std::string unit)
   r.hi = d.Max();
   r.unit = std::move(unit);
   if (d.kind == "choice") r.choices = d.choices;
+  r.distribution = d.kind;
+  if (d.kind == "normal") {
+    r.mean = d.a;
+    r.std = d.b;
+  }
   return r;
 }
 
@@ -73,9 +78,11 @@ std::vector<ParameterRange> ChannelRanges(const FaultSpec& f, std::size_t i, std
   std::vector<ParameterRange> out;
   auto vec = [&](const VectorDistribution& v) {
     const std::size_t n = v.broadcast ? dimension : v.components.size();
-    for (std::size_t j = 0; j < n; ++j)
+    for (std::size_t j = 0; j < n; ++j) {
       out.push_back(RangeOf(base + "[" + std::to_string(j) + "]", v.broadcast ? v.components.front() : v.components[j],
                             ValueUnit(f)));
+      out.back().broadcast = v.broadcast && n > 1;
+    }
   };
   if (f.type == "bias") vec(*f.offset);
   if (f.type == "scale") vec(*f.factor);

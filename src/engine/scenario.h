@@ -108,6 +108,13 @@ struct ParameterRange {
   double hi{0.0};
   std::string unit;     ///< "N", "s", "Ns", "deg", "1" or the channel's unit
   std::vector<double> choices;
+  /// The campaign's distribution over the range: "fixed", "uniform" (on [lo, hi]), "normal"
+  /// (mean, std; truncated to [lo, hi]) or "choice" (uniform over `choices`).
+  std::string distribution{"fixed"};
+  double mean{0.0};  ///< normal
+  double std{0.0};   ///< normal
+  /// A channel fault's vector drawn once for every component: this value equals component 0's.
+  bool broadcast{false};
   bool Fixed() const { return lo == hi; }
   bool Contains(double v) const;
 };
