@@ -48,6 +48,8 @@ struct RareEventEstimate {
   std::string method;
   double probability{0.0};
   double cov{std::numeric_limits<double>::quiet_NaN()};  ///< coefficient of variation as the method estimates it
+  /// subset: Au and Beck's CoV for fully correlated levels (the interval's); NaN otherwise
+  double cov_upper{std::numeric_limits<double>::quiet_NaN()};
   double lo{0.0}, hi{1.0};        ///< the interval at `confidence`
   double confidence{0.95};
   std::string interval;           ///< how the interval is defined (method-specific, stated)

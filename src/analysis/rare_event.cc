@@ -18,6 +18,7 @@
 #include <openturns/RandomGenerator.hxx>
 #include <openturns/ResourceMap.hxx>
 #include <openturns/SubsetSampling.hxx>
+#include <openturns/TBB.hxx>
 #include <openturns/ThresholdEvent.hxx>
 
 #include "analysis/estimate.h"
@@ -119,6 +120,7 @@ nlohmann::json RareEventEstimate::ToJson() const {
   nlohmann::json j = {{"method", method},
                       {"probability", fin(probability)},
                       {"coefficient_of_variation", fin(cov)},
+                      {"coefficient_of_variation_correlated_levels", fin(cov_upper)},
                       {"interval", {{"lo", fin(lo)}, {"hi", fin(hi)}, {"confidence", confidence}, {"definition", interval}}},
                       {"effective_sample_size", fin(ess)},
                       {"episodes", evaluations},
@@ -164,6 +166,9 @@ RareEventEstimate EstimateInStandardSpace(std::size_t n, const RareEventSettings
   r.method = s.method;
   r.confidence = s.confidence;
   OT::Log::Show(OT::Log::NONE);  // its warnings (e.g. NAIS's dropped mixture weights) are not the user's to act on
+  // OpenTURNS sorts and evaluates densities with its own TBB threads; the episodes have the
+  // pool's, so it keeps to the calling thread (its results do not depend on it).
+  OT::TBB::SetThreadsNumber(1);
   OT::RandomGenerator::SetSeed(s.seed);
   const OT::Normal input(static_cast<OT::UnsignedInteger>(n));
   const OT::Function f(BatchEvaluation(n, ledger));
@@ -215,7 +220,20 @@ RareEventEstimate EstimateInStandardSpace(std::size_t n, const RareEventSettings
     r.evaluations = ledger->evaluations;
     r.failures = ledger->failures;
     if (!r.converged) {
+      for (double t : algo.getThresholdPerStep()) r.level_thresholds.push_back(t);
       r.note = "the budget (or a stop) ended the levels before the failure domain was reached: no estimate";
+      const std::size_t L = r.level_thresholds.size();
+      if (L >= 3) {
+        // Thresholds that stopped falling: the robustness may have a positive minimum over the
+        // whole input space (no failure there at all), or a plateau the levels cannot descend.
+        const double a = r.level_thresholds[L - 3], b = r.level_thresholds[L - 1];
+        r.note += "; the level thresholds went from " + std::to_string(r.level_thresholds.front()) + " to " +
+                  std::to_string(b) + " in " + std::to_string(L) + " levels" +
+                  (a - b < 0.01 * std::max(std::abs(a), 1e-12)
+                       ? ", and barely moved over the last three: the robustness may be bounded away from 0 over the "
+                         "whole input distribution, or flat (a plateau the levels cannot descend)"
+                       : "");
+      }
       r.probability = std::numeric_limits<double>::quiet_NaN();
       return r;
     }
@@ -225,8 +243,23 @@ RareEventEstimate EstimateInStandardSpace(std::size_t n, const RareEventSettings
     for (double t : algo.getThresholdPerStep()) r.level_thresholds.push_back(t);
     for (double p : algo.getProbabilityEstimatePerStep()) r.level_probabilities.push_back(p);
     for (double gm : algo.getGammaPerStep()) r.level_gamma.push_back(gm);
-    // ESS: the plain-MC sample size with the estimator's variance.
+    // OpenTURNS' CoV is Au and Beck's with the levels taken as uncorrelated: sqrt(sum of d_k²),
+    // d_k² = (1 + γ_k)(1 - p_k)/(p_k N), p_k the conditional probability of level k. The levels
+    // are correlated (each level's seeds come from the one before), and that CoV runs low: on a
+    // linear limit state at 1e-4 in 10 dimensions 87 of 100 intervals covered the truth. The
+    // interval uses Au and Beck's other bound, fully correlated levels: sum of d_k.
+    double upper = 0.0, previous = 1.0;
+    for (std::size_t k = 0; k < r.level_probabilities.size(); ++k) {
+      const double pk = r.level_probabilities[k] / previous;
+      previous = r.level_probabilities[k];
+      const double gk = k < r.level_gamma.size() ? r.level_gamma[k] : 0.0;
+      if (pk > 0.0) upper += std::sqrt(std::max(0.0, (1.0 + gk) * (1.0 - pk) / (pk * static_cast<double>(s.per_level))));
+    }
+    r.cov_upper = upper;
   } else {
+    if (n > 10)
+      r.note = "NAIS in OpenTURNS 1.20 is unreliable beyond about 10 dimensions (measured on a linear limit state at "
+               "p = 1e-5 in 30 dimensions: 60 % too low, 3 of 20 intervals covering); prefer subset here";
     OT::NAIS algo(event, s.p0);
     algo.setMaximumOuterSampling(1);
     algo.setBlockSize(static_cast<OT::UnsignedInteger>(s.per_level));
@@ -238,18 +271,27 @@ RareEventEstimate EstimateInStandardSpace(std::size_t n, const RareEventSettings
     r.evaluations = ledger->evaluations;
     r.failures = ledger->failures;
     if (!r.converged) {
-      r.note = "the budget (or a stop) ended the iterations before the failure domain was reached: no estimate";
+      r.note = "the budget (or a stop) ended the iterations before the failure domain was reached: no estimate" +
+               (r.note.empty() ? std::string() : "; " + r.note);
       r.probability = std::numeric_limits<double>::quiet_NaN();
       return r;
     }
     const OT::NAISResult res = algo.getResult();
     r.probability = res.getProbabilityEstimate();
     r.cov = res.getCoefficientOfVariation();
-    const OT::Point w = res.getWeights();
+    // NAISResult::getWeights() holds the weights of the adaptation step before the last in
+    // 1.20, so the final sample's importance weights are recomputed: w = 1{g < 0} f(u) / h(u),
+    // f the standard normal input, h the last auxiliary density.
+    const OT::Sample xs = res.getAuxiliaryInputSample();
+    const OT::Sample ys = res.getAuxiliaryOutputSample();
+    const OT::Sample lf = input.computeLogPDF(xs);
+    const OT::Sample lh = res.getAuxiliaryDistribution().computeLogPDF(xs);
     double sw = 0.0, sw2 = 0.0;
-    for (double wi : w) {
-      sw += wi;
-      sw2 += wi * wi;
+    for (OT::UnsignedInteger i = 0; i < xs.getSize(); ++i) {
+      if (!(ys(i, 0) < 0.0)) continue;
+      const double w = std::exp(lf(i, 0) - lh(i, 0));
+      sw += w;
+      sw2 += w * w;
     }
     r.ess = sw2 > 0.0 ? sw * sw / sw2 : 0.0;
   }
@@ -257,10 +299,10 @@ RareEventEstimate EstimateInStandardSpace(std::size_t n, const RareEventSettings
     r.mc_equivalent = (1.0 - r.probability) / (r.probability * r.cov * r.cov);
     if (s.method == "subset") r.ess = r.mc_equivalent;
   }
-  std::tie(r.lo, r.hi) = LogNormalInterval(r.probability, r.cov, s.confidence);
+  std::tie(r.lo, r.hi) = LogNormalInterval(r.probability, s.method == "subset" ? r.cov_upper : r.cov, s.confidence);
   r.interval = s.method == "subset"
-                   ? "log-normal interval p·exp(±z·sqrt(ln(1+CoV²))) from OpenTURNS' coefficient of variation "
-                     "(Au-Beck, chain correlation included)"
+                   ? "log-normal interval p·exp(±z·sqrt(ln(1+CoV²))) with Au and Beck's CoV for fully correlated "
+                     "levels (the sum of the levels' CoVs, chain correlation included)"
                    : "log-normal interval p·exp(±z·sqrt(ln(1+CoV²))) from OpenTURNS' importance-sampling "
                      "coefficient of variation";
   return r;

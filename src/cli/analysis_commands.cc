@@ -347,6 +347,7 @@ int CmdEstimate(const EstimateArgs& a) {
                   e.lo, e.hi, e.interval.c_str());
       std::printf("plain Monte Carlo would need %.4g episodes for the same CoV; this is an estimate, not a certificate\n",
                   e.mc_equivalent);
+      if (!e.note.empty()) std::printf("WARNING: %s\n", e.note.c_str());
     } else {
       std::printf("no estimate: %s\n", e.note.c_str());
     }

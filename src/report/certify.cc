@@ -1,11 +1,14 @@
 #include "report/certify.h"
 
 #include <algorithm>
+#include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <vector>
 
 #include "core/error.h"
 #include "core/requirements.h"
+#include "report/estimate_report.h"
 #include "report/io.h"
 #include "report/summary.h"
 
@@ -117,7 +120,70 @@ nlohmann::json CertifyJson(const CampaignAnalysis& a) {
   return j;
 }
 
+EstimateRecord LoadEstimateRecord(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw InputError(path + ": no such estimate file (expected DIR/estimate.json written by gaitproof estimate)");
+  nlohmann::json j;
+  try {
+    std::ifstream f(path);
+    j = nlohmann::json::parse(f);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path + ": not JSON (" + e.what() + ")");
+  }
+  auto need = [&](const nlohmann::json& o, const char* key, const std::string& where) -> const nlohmann::json& {
+    if (!o.is_object() || !o.contains(key)) throw InputError(path + ": '" + where + key + "': missing (not an estimate.json)");
+    return o[key];
+  };
+  EstimateRecord r;
+  r.path = path;
+  try {
+    r.requirement = need(j, "requirement", "").get<std::string>();
+    r.campaign = need(j, "campaign", "").get<std::string>();
+    const nlohmann::json& e = need(j, "estimate", "");
+    r.method = need(e, "method", "estimate.").get<std::string>();
+    r.converged = need(e, "converged", "estimate.").get<bool>();
+    r.episodes = need(e, "episodes", "estimate.").get<std::int64_t>();
+    if (r.converged) {
+      r.probability = need(e, "probability", "estimate.").get<double>();
+      const nlohmann::json& iv = need(e, "interval", "estimate.");
+      r.lo = need(iv, "lo", "estimate.interval.").get<double>();
+      r.hi = need(iv, "hi", "estimate.interval.").get<double>();
+      r.confidence = need(iv, "confidence", "estimate.interval.").get<double>();
+      r.interval = need(iv, "definition", "estimate.interval.").get<std::string>();
+    }
+  } catch (const nlohmann::json::type_error& e) {
+    throw InputError(path + ": a value has the wrong type (" + e.what() + ")");
+  }
+  return r;
+}
+
+namespace {
+
+std::string EstimatesText(const std::vector<EstimateRecord>& es, const std::string& campaign) {
+  if (es.empty()) return {};
+  std::ostringstream os;
+  os << "\nEstimates beside the verdict (evidence, not certificates):\n";
+  std::vector<std::vector<std::string>> rows;
+  rows.push_back({"requirement", "method", "estimate", "interval", "episodes", "campaign"});
+  for (const auto& e : es)
+    rows.push_back({e.requirement, e.method, e.converged ? FormatProbability(e.probability) : "none",
+                    e.converged ? FormatG(100.0 * e.confidence, 3) + " % [" + FormatProbability(e.lo) + ", " +
+                                      FormatProbability(e.hi) + "]"
+                                : "-",
+                    std::to_string(e.episodes), e.campaign == campaign ? e.campaign : e.campaign + " (another campaign)"});
+  os << Columns(rows);
+  for (const auto& e : es)
+    if (e.converged) os << e.requirement << " " << e.method << ": " << e.interval << "\n";
+  os << kEstimateIsNotACertificate << "\n";
+  return os.str();
+}
+
+}  // namespace
+
 int RunCertify(const CertifyOptions& options, std::ostream& out) {
+  std::vector<EstimateRecord> estimates;
+  for (const std::string& p : options.estimates) estimates.push_back(LoadEstimateRecord(p));
   std::optional<RequirementTargets> targets;
   if (!options.spec_file.empty()) targets = LoadSpecTargets(options.spec_file);
   const CampaignAnalysis a = AnalyzeDatabase(options.db_path, targets);
@@ -127,10 +193,22 @@ int RunCertify(const CertifyOptions& options, std::ostream& out) {
                        "' has no max_failure_probability to certify against; pass --spec FILE");
   if (a.requirements.empty())
     throw InputError(options.db_path + ": no requirements to certify (no verdicts and no requirement set)");
-  if (options.json)
-    out << CertifyJson(a).dump(2) << "\n";
-  else
-    out << CertifyTable(a);
+  if (options.json) {
+    nlohmann::json j = CertifyJson(a);
+    if (!estimates.empty()) {
+      nlohmann::json ej = nlohmann::json::array();
+      for (const auto& e : estimates)
+        ej.push_back({{"file", e.path}, {"requirement", e.requirement}, {"campaign", e.campaign}, {"method", e.method},
+                      {"converged", e.converged}, {"probability", e.probability}, {"lo", e.lo}, {"hi", e.hi},
+                      {"confidence", e.confidence}, {"interval", e.interval}, {"episodes", e.episodes},
+                      {"is_certificate", false}});
+      j["estimates"] = std::move(ej);
+      j["estimates_note"] = kEstimateIsNotACertificate;
+    }
+    out << j.dump(2) << "\n";
+  } else {
+    out << CertifyTable(a) << EstimatesText(estimates, a.manifest.campaign_name);
+  }
   return Certified(a) ? 0 : 1;
 }
 

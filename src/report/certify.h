@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <string>
+#include <vector>
 
 #include "report/analysis.h"
 
@@ -17,7 +18,20 @@ struct CertifyOptions {
   /// spec/requirements/*.yaml overriding the manifest's requirement set; empty = the manifest's.
   std::string spec_file;
   bool json{false};  ///< JSON on the output instead of the table
+  /// estimate.json files (`gaitproof estimate`) shown beside the verdict, labelled as estimates;
+  /// they never change it or the exit code.
+  std::vector<std::string> estimates;
 };
+
+/// An estimate read back for display: its requirement, method, campaign and figures.
+struct EstimateRecord {
+  std::string path, requirement, campaign, method, interval;
+  bool converged{false};
+  double probability{0.0}, lo{0.0}, hi{1.0}, confidence{0.95};
+  std::int64_t episodes{0};
+};
+/// Reads DIR/estimate.json (InputError naming the file and the key when it is not one).
+EstimateRecord LoadEstimateRecord(const std::string& path);
 
 /// Loads the targets of `spec_file` (LoadRequirementSet; bad files are InputErrors).
 RequirementTargets LoadSpecTargets(const std::string& spec_file);

@@ -39,6 +39,9 @@ void RegisterReportCommands(CLI::App& app, const ReportHooks& hooks, int& exit_c
   cer->add_option("--spec", certify->spec_file,
                   "requirement set (spec/requirements/*.yaml) instead of the one stored in the run");
   cer->add_flag("--json", certify->json, "print JSON instead of the table");
+  cer->add_option("--estimate", certify->estimates,
+                  "an estimate.json of `gaitproof estimate` to show beside the verdict, labelled as an estimate "
+                  "(repeatable; never changes the verdict)");
   cer->callback([certify, &exit_code] { exit_code = RunCertify(*certify, std::cout); });
 
   auto compare = std::make_shared<CompareOptions>();

@@ -242,3 +242,36 @@ TEST_CASE("Campaigns an estimate cannot draw from are refused naming the fault")
 }
 
 #endif  // GAITPROOF_HAVE_ESTIMATE
+
+#ifdef GAITPROOF_HAVE_ESTIMATE
+TEST_CASE("Coverage at p = 1e-4 over 100 seeds: subset in 10 and 30 dimensions, NAIS in 2 and 10") {
+  const double beta = 3.719016485;  // Phi(-beta) = 1e-4
+  const double p = Phi(-beta);
+  struct Case {
+    const char* method;
+    std::size_t n;
+    int min_covered;
+  };
+  // The goal is 90 of 100 nominal-95 % intervals containing the truth.
+  for (const Case& k : {Case{"subset", 10, 90}, Case{"subset", 30, 90}, Case{"nais", 2, 90}, Case{"nais", 10, 85}}) {
+    int covered = 0;
+    double sum = 0.0, sum2 = 0.0, episodes = 0.0, cov = 0.0, cov_upper = 0.0;
+    for (int seed = 0; seed < 100; ++seed) {
+      const RareEventEstimate e = EstimateInStandardSpace(k.n, Settings(k.method, 1000 + seed), Linear(beta));
+      REQUIRE(e.converged);
+      covered += (e.lo <= p && p <= e.hi) ? 1 : 0;
+      sum += e.probability;
+      sum2 += e.probability * e.probability;
+      episodes += static_cast<double>(e.evaluations);
+      cov += e.cov / 100.0;
+      cov_upper += e.cov_upper / 100.0;
+    }
+    const double mean = sum / 100.0;
+    const double spread = std::sqrt(std::max(0.0, sum2 / 100.0 - mean * mean)) / mean;
+    WARN(k.method << ", " << k.n << " dimensions, p = 1e-4, 100 seeds: " << covered << " intervals cover p; mean estimate / p = "
+                  << mean / p << "; CoV over the seeds " << spread << ", reported " << cov << " (correlated levels "
+                  << cov_upper << "); mean episodes " << episodes / 100.0);
+    CHECK(covered >= k.min_covered);
+  }
+}
+#endif

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Searches under MPI: `mpirun -np NP gaitproof envelope|falsify` on the smoke campaign must write
+# Searches under MPI: `mpirun -np NP gaitproof envelope|falsify|estimate` on the smoke campaign must write
 # what one process with one thread writes (the same cells, the same falsify.json but for its wall
 # time and paths, an identical export of the results database), and a resumed MPI search too.
 #
@@ -47,4 +47,13 @@ test ! -e "$work/falR/falsify.json" || fail "an interrupted search wrote falsify
 grep -q "resumed:" "$work/falR.out" || fail "the resumed search read nothing back: $(cat "$work/falR.out")"
 cmp -s <(stable "$work/fal1/falsify.json") <(stable "$work/falR/falsify.json") || fail "the resumed falsify.json differs"
 cmp -s "$work/fal1.jsonl" <("$exe" export "$work/falR/results.db") || fail "the resumed export differs"
-echo "mpirun_search_test: envelope and falsify under -np $np equal one process ($(wc -l <"$work/env1.jsonl") and $(wc -l <"$work/fal1.jsonl") episodes)"
+# A rare-event estimate (subset simulation, 3 levels of 40) under MPI: the same estimate and rows.
+est_args=(--requirement CP-01 --method subset --per-level 40 --budget 200 --seed 5 --quiet)
+"$exe" estimate "$campaign" --out "$work/est1" --threads 1 "${est_args[@]}" >/dev/null || [ $? -eq 3 ]
+"${mpi[@]}" "$exe" estimate "$campaign" --out "$work/estN" --threads 1 "${est_args[@]}" >/dev/null || [ $? -eq 3 ]
+cmp -s <(stable "$work/est1/estimate.json") <(stable "$work/estN/estimate.json") || fail "estimate.json differs under -np $np"
+"$exe" export "$work/est1/results.db" >"$work/est1.jsonl"
+test -s "$work/est1.jsonl"
+cmp -s "$work/est1.jsonl" <("$exe" export "$work/estN/results.db") || fail "the estimate's export differs under -np $np"
+
+echo "mpirun_search_test: envelope, falsify and estimate under -np $np equal one process ($(wc -l <"$work/env1.jsonl") and $(wc -l <"$work/fal1.jsonl") episodes)"
