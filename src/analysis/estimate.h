@@ -42,6 +42,9 @@ struct RareEventSettings {
   std::int64_t per_level{1000};   ///< subset: samples per level; nais: per iteration; mc: batch size
   double p0{0.1};                 ///< subset: conditional probability per level; nais: quantile level
   double confidence{0.95};        ///< two-sided level of the interval
+  /// subset, for tests of the OpenTURNS defect worked around (rare_event.cc): points per block;
+  /// 0 = p0·N, one step of every chain (the only correct value).
+  std::int64_t subset_block{0};
 };
 
 struct RareEventEstimate {

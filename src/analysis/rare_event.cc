@@ -208,7 +208,8 @@ RareEventEstimate EstimateInStandardSpace(std::size_t n, const RareEventSettings
     // moves back only after the block holding them is evaluated, so a block larger than the
     // number of seeds would restart each chain from its seed at every step: the level would be
     // one-step children of the seeds, not chains (tests/analysis/estimate_test.cc measures it).
-    const auto seeds = static_cast<OT::UnsignedInteger>(std::llround(s.p0 * static_cast<double>(s.per_level)));
+    const auto seeds = static_cast<OT::UnsignedInteger>(
+        s.subset_block > 0 ? s.subset_block : std::llround(s.p0 * static_cast<double>(s.per_level)));
     algo.setMaximumOuterSampling(static_cast<OT::UnsignedInteger>(s.per_level) / seeds);
     algo.setBlockSize(seeds);
     algo.setKeepEventSample(false);

@@ -274,4 +274,29 @@ TEST_CASE("Coverage at p = 1e-4 over 100 seeds: subset in 10 and 30 dimensions, 
     CHECK(covered >= k.min_covered);
   }
 }
+
+TEST_CASE("OpenTURNS 1.20's SubsetSampling with one block per level: the defect the block of p0 N avoids") {
+  // With a block larger than the p0 N seeds, every point of a level is a one-step move from its
+  // seed (the chains do not advance within a block): the estimates scatter far more than the
+  // method's CoV says. Measured here as the spread of 40 estimates at p = 1e-4 in 2 dimensions.
+  const double beta = 3.719016485;
+  const double p = Phi(-beta);
+  auto spread = [&](std::int64_t block) {
+    double sum = 0.0, sum2 = 0.0;
+    for (int seed = 0; seed < 40; ++seed) {
+      RareEventSettings s = Settings("subset", 500 + seed, 1000);
+      s.subset_block = block;
+      const RareEventEstimate e = EstimateInStandardSpace(2, s, Linear(beta));
+      REQUIRE(e.converged);
+      sum += e.probability / p;
+      sum2 += (e.probability / p) * (e.probability / p);
+    }
+    const double mean = sum / 40.0;
+    return std::sqrt(std::max(0.0, sum2 / 40.0 - mean * mean)) / mean;
+  };
+  const double chains = spread(0), one_block = spread(1000);
+  WARN("subset at p = 1e-4, 2 dimensions, 40 seeds: CoV of the estimates " << chains << " with blocks of p0 N, "
+                                                                            << one_block << " with one block per level");
+  CHECK(one_block > 1.5 * chains);
+}
 #endif
