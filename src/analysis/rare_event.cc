@@ -200,6 +200,16 @@ RareEventEstimate EstimateInStandardSpace(std::size_t n, const RareEventSettings
     return r;
   }
 
+  // Runs an algorithm; the budget or a stop ends it early (BudgetSpent, from the limit state).
+  auto RunGuarded = [&](OT::EventSimulation& algo) {
+    try {
+      algo.run();
+    } catch (const BudgetSpent&) {
+      r.converged = false;
+    }
+    r.evaluations = ledger->evaluations;
+    r.failures = ledger->failures;
+  };
   if (s.method == "subset") {
     OT::SubsetSampling algo(event);
     algo.setConditionalProbability(s.p0);
@@ -213,13 +223,7 @@ RareEventEstimate EstimateInStandardSpace(std::size_t n, const RareEventSettings
     algo.setMaximumOuterSampling(static_cast<OT::UnsignedInteger>(s.per_level) / seeds);
     algo.setBlockSize(seeds);
     algo.setKeepEventSample(false);
-    try {
-      algo.run();
-    } catch (const BudgetSpent&) {
-      r.converged = false;
-    }
-    r.evaluations = ledger->evaluations;
-    r.failures = ledger->failures;
+    RunGuarded(algo);
     if (!r.converged) {
       for (double t : algo.getThresholdPerStep()) r.level_thresholds.push_back(t);
       r.note = "the budget (or a stop) ended the levels before the failure domain was reached: no estimate";
@@ -264,13 +268,7 @@ RareEventEstimate EstimateInStandardSpace(std::size_t n, const RareEventSettings
     OT::NAIS algo(event, s.p0);
     algo.setMaximumOuterSampling(1);
     algo.setBlockSize(static_cast<OT::UnsignedInteger>(s.per_level));
-    try {
-      algo.run();
-    } catch (const BudgetSpent&) {
-      r.converged = false;
-    }
-    r.evaluations = ledger->evaluations;
-    r.failures = ledger->failures;
+    RunGuarded(algo);
     if (!r.converged) {
       r.note = "the budget (or a stop) ended the iterations before the failure domain was reached: no estimate" +
                (r.note.empty() ? std::string() : "; " + r.note);
