@@ -97,6 +97,11 @@ EstimateResult RunEstimate(const Campaign& c, const EstimateOptions& options) {
   const std::vector<std::int64_t> occurrences = PushOccurrencesUnpushed(c);
   res.dims = SearchDimensions(c, occurrences, false, true, "estimate");
   const std::size_t n = res.dims.size();
+  if (options.settings.method == "nais" && n > 10)
+    Bad("--method", "nais: campaign '" + c.name + "' has " + std::to_string(n) +
+                        " random dimensions; OpenTURNS 1.20's NAIS is unreliable beyond about 10 (measured on "
+                        "paper_lipm_7.9N.yaml, 30 dimensions: 10 estimates from 2.9e-6 to 1.1e-2 around 2.5e-3, 2 of "
+                        "10 intervals covering it): use --method subset");
   OT::Collection<OT::Distribution> marginals;
   for (const SearchDimension& d : res.dims) marginals.add(Marginal(d));
   const OT::ComposedDistribution joint(marginals);

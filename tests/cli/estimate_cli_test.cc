@@ -47,6 +47,7 @@ TEST_CASE("gaitproof estimate refuses bad options and campaigns with exit 2 nami
                         Case{smoke, "--requirement FALL-01 --per-level 500 --budget 100", "--per-level"},
                         Case{smoke, "--requirement FALL-01 --p0 0.3", "--p0"},
                         Case{smoke, "--requirement FALL-01 --p0 0.6 --method nais", "--p0"},
+                        Case{kRoot + "/campaigns/paper_lipm.yaml", "--requirement CP-01 --method nais", "30 random dimensions"},
                         Case{choice, "--requirement FALL-01", "faults[0].pushes[k].force_N.x"},
                         Case{optional, "--requirement FALL-01", "faults[0]"}}) {
     const auto out = dir / "out";
