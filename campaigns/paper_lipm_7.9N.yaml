@@ -1,10 +1,12 @@
 # The paper's push protocol (Gan et al. 2025, Section 4) on the exact LIPM, with each force
 # component narrowed from [-10, 10] N to [-7.9, 7.9] N: falls become rare (about 2e-3 per
 # episode), the reference against which the rare-event estimates are checked
-# (reports/baselines/rare_events.md, docs/estimate.md).
+# (reports/baselines/rare_events.md, docs/estimate.md). The closed-form integrator keeps a
+# million-episode reference to minutes.
 name: paper-lipm-7.9N
 description: the paper's push protocol on the exact LIPM with each force component narrowed to ±7.9 N (a rare-event reference)
 plant: lipm
+lipm: {integrator: closed_form}   # exact between ticks, 1.8 ms an episode: references of 1e6 episodes
 robot: ../spec/robots/gtx3.yaml
 controller: {kind: capture_step, period_s: 0.008}
 gait:
