@@ -41,6 +41,8 @@ export LSAN_OPTIONS="suppressions=$PWD/scripts/lsan.supp:print_suppressions=0"
 # Open MPI's shared-memory transport and ASan's shadow memory disagree on some machines;
 # the TCP/self transports keep the MPI test meaningful under the sanitizers.
 export OMPI_MCA_btl="self,tcp"
-(cd build-fuzz && ctest --output-on-failure -j"$(nproc)" -L fuzz)
-cd build-asan
-ctest --output-on-failure -j"$(nproc)" "$@"
+# Both runs always run; the script fails if either does.
+status=0
+(cd build-fuzz && ctest --output-on-failure -j"$(nproc)" -L fuzz) || status=1
+(cd build-asan && ctest --output-on-failure -j"$(nproc)" "$@") || status=1
+exit "$status"

@@ -207,6 +207,11 @@ ResultStore::ResultStore(sqlite3* db, std::string path, bool writable)
     has_scenarios_ = t.Step(path_);
   } catch (const RuntimeFailure&) {
     has_scenarios_ = false;
+  } catch (...) {
+    // A damaged file (InputError): the destructor does not run for a constructor that throws,
+    // so the connection is closed here (fuzz/corpus/results_db/damaged_schema.db).
+    sqlite3_close(db_);
+    throw;
   }
 }
 
