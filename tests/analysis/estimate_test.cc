@@ -299,4 +299,23 @@ TEST_CASE("OpenTURNS 1.20's SubsetSampling with one block per level: the defect 
                                                                             << one_block << " with one block per level");
   CHECK(one_block > 1.5 * chains);
 }
+
+TEST_CASE("The 1e-5 goal on the linear limit state: subset, 30 dimensions, 2000 per level, 20 seeds") {
+  const double beta = 4.264890794;  // Phi(-beta) = 1e-5
+  const double p = Phi(-beta);
+  double abs_err = 0.0, episodes = 0.0;
+  int covered = 0;
+  for (int seed = 0; seed < 20; ++seed) {
+    const RareEventEstimate e = EstimateInStandardSpace(30, Settings("subset", 3000 + seed, 2000, 20000), Linear(beta));
+    REQUIRE(e.converged);
+    abs_err += std::abs(e.probability / p - 1.0) / 20.0;
+    episodes += static_cast<double>(e.evaluations) / 20.0;
+    covered += (e.lo <= p && p <= e.hi) ? 1 : 0;
+  }
+  WARN("subset, p = 1e-5, 30 dimensions, N = 2000, 20 seeds: mean absolute relative error " << abs_err << ", mean episodes "
+                                                                                           << episodes << ", " << covered
+                                                                                           << " of 20 intervals covering");
+  CHECK(abs_err < 0.3);
+  CHECK(episodes < 12000);
+}
 #endif
