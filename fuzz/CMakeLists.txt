@@ -14,10 +14,11 @@ function(gaitproof_fuzz_target name)
     target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
     add_test(NAME "fuzz: ${name} replays its corpus"
              COMMAND fuzz_${name} -runs=0 ${GP_FUZZ_CORPUS}/${name})
-    add_test(NAME "fuzz: ${name} for 10 s from its corpus without a finding"
+    # A fixed seed and count: the same 5000 inputs on every run of the suite (at most 60 s).
+    add_test(NAME "fuzz: ${name}, 5000 inputs from its corpus (seed 1) without a finding"
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_for.sh $<TARGET_FILE:fuzz_${name}>
-                     ${GP_FUZZ_CORPUS}/${name} 10)
-    set_tests_properties("fuzz: ${name} replays its corpus" "fuzz: ${name} for 10 s from its corpus without a finding"
+                     ${GP_FUZZ_CORPUS}/${name} 60 5000 1)
+    set_tests_properties("fuzz: ${name} replays its corpus" "fuzz: ${name}, 5000 inputs from its corpus (seed 1) without a finding"
                          PROPERTIES LABELS "fuzz" TIMEOUT 120)
   else()
     target_sources(fuzz_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/corpus_driver.cc)

@@ -13,7 +13,11 @@ cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 # The suite: gcc (the compiler of the default build), -O1 with AddressSanitizer and
 # UndefinedBehaviorSanitizer, in build-asan/.
-SAN="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
+# EIGEN_MALLOC_ALREADY_ALIGNED=1: under __SANITIZE_ADDRESS__ Eigen stops trusting glibc's
+# 16-byte malloc alignment and offsets its blocks by hand, while prebuilt libraries built without
+# the sanitizer (pagmo's CMA-ES) free the same Eigen objects with plain free: ASan reports a bad
+# free. Eigen's plain malloc/free on both sides matches the Release build.
+SAN="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -DEIGEN_MALLOC_ALREADY_ALIGNED=1"
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
   -DCMAKE_C_FLAGS="$SAN" -DCMAKE_CXX_FLAGS="$SAN" \

@@ -143,7 +143,12 @@ class Stmt {
       if (primary == SQLITE_CORRUPT || primary == SQLITE_NOTADB)
         throw InputError(path + ": the results database is damaged (" + sqlite3_errmsg(db) +
                          "); restore it, or re-run the campaign into a new folder");
-      throw RuntimeFailure(path + ": SQLite prepare failed: " + sqlite3_errmsg(db));
+      // A table or column of the format missing: a damaged or foreign file, not a failure of
+      // the machine (fuzz/corpus/results_db/renamed_column.db).
+      const std::string msg = sqlite3_errmsg(db);
+      if (primary == SQLITE_ERROR && msg.rfind("no such ", 0) == 0)
+        throw InputError(path + ": not a gaitproof results database of this format, or damaged (" + msg + ")");
+      throw RuntimeFailure(path + ": SQLite prepare failed: " + msg);
     }
   }
   ~Stmt() { sqlite3_finalize(s_); }

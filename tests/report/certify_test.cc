@@ -30,7 +30,7 @@ TEST_CASE("certify passes with 0 failures in 3000 episodes against 1e-3 and fail
   const std::string db_ok =
       BuildDb(dir_ok, 3000, 5, Never, Never, SyntheticConfig(3000, 5, 1e-3, 1e-3));
   std::ostringstream out_ok;
-  CHECK(RunCertify({db_ok, "", false}, out_ok) == 0);
+  CHECK(RunCertify({db_ok, "", false, {}}, out_ok) == 0);
   CHECK(out_ok.str().find("CERTIFIED") != std::string::npos);
   CHECK(out_ok.str().find("9.98e-04") != std::string::npos);  // 0 in 3000 at 95 %
 
@@ -39,13 +39,13 @@ TEST_CASE("certify passes with 0 failures in 3000 episodes against 1e-3 and fail
       dir_bad, 3000, 5, [](std::int64_t i) { return i == 1234; }, Never,
       SyntheticConfig(3000, 5, 1e-3, 1e-3));
   std::ostringstream table;
-  CHECK(RunCertify({db_bad, "", false}, table) == 1);
+  CHECK(RunCertify({db_bad, "", false, {}}, table) == 1);
   CHECK(table.str().find("NOT CERTIFIED") != std::string::npos);
   CHECK(table.str().find("FAILS") != std::string::npos);
   CHECK(table.str().find(">= 1742") != std::string::npos);
 
   std::ostringstream js;
-  CHECK(RunCertify({db_bad, "", true}, js) == 1);
+  CHECK(RunCertify({db_bad, "", true, {}}, js) == 1);
   const auto j = nlohmann::json::parse(js.str());
   CHECK(j["passed"] == false);
   CHECK(j["confidence"] == 0.95);
@@ -71,7 +71,7 @@ TEST_CASE("certify --spec overrides the stored requirement set") {
                                       "confidence: 0.95\nrequirements:\n"
                                       "  - {id: FALL-01, monitor: fall, max_failure_probability: 0.01}\n");
   std::ostringstream out;
-  CHECK(RunCertify({db, loose, true}, out) == 0);
+  CHECK(RunCertify({db, loose, true, {}}, out) == 0);
   const auto j = nlohmann::json::parse(out.str());
   CHECK(j["requirements"].size() == 1);
   CHECK(j["requirements_origin"] == loose);
@@ -80,7 +80,7 @@ TEST_CASE("certify --spec overrides the stored requirement set") {
                                        "confidence: 0.999\nrequirements:\n"
                                        "  - {id: FALL-01, monitor: fall, max_failure_probability: 0.002}\n");
   std::ostringstream out2;
-  CHECK(RunCertify({db, strict, false}, out2) == 1);
+  CHECK(RunCertify({db, strict, false, {}}, out2) == 1);
 }
 
 TEST_CASE("certify refuses bad input with an InputError naming the file") {
@@ -96,17 +96,17 @@ TEST_CASE("certify refuses bad input with an InputError naming the file") {
     return std::string("no InputError");
   };
   const std::string missing = (fs::path(dir) / "missing.db").string();
-  CHECK(message_of({missing, "", false}).find("missing.db") != std::string::npos);
+  CHECK(message_of({missing, "", false, {}}).find("missing.db") != std::string::npos);
   const std::string not_db = WriteText(dir, "not_a.db", "this is not SQLite");
-  CHECK(message_of({not_db, "", false}).find("not_a.db") != std::string::npos);
+  CHECK(message_of({not_db, "", false, {}}).find("not_a.db") != std::string::npos);
   const std::string bad_yaml = WriteText(dir, "bad.yaml", "confidence: [unclosed\n");
-  CHECK(message_of({db, bad_yaml, false}).find("bad.yaml") != std::string::npos);
+  CHECK(message_of({db, bad_yaml, false, {}}).find("bad.yaml") != std::string::npos);
   const std::string unknown_key = WriteText(
       dir, "typo.yaml", "confidence: 0.95\nrequirements:\n  - {id: FALL-01, monitor: fall, max_failure_probabilty: 0.01}\n");
-  CHECK(message_of({db, unknown_key, false}).find("typo.yaml") != std::string::npos);
+  CHECK(message_of({db, unknown_key, false, {}}).find("typo.yaml") != std::string::npos);
   const std::string other = WriteText(
       dir, "other.yaml", "requirements:\n  - {id: CP-01, monitor: capture_point_bounded}\n");
-  CHECK(message_of({db, other, false}).find("CP-01") != std::string::npos);
-  CHECK(message_of({db, (fs::path(dir) / "nope.yaml").string(), false}).find("nope.yaml") !=
+  CHECK(message_of({db, other, false, {}}).find("CP-01") != std::string::npos);
+  CHECK(message_of({db, (fs::path(dir) / "nope.yaml").string(), false, {}}).find("nope.yaml") !=
         std::string::npos);
 }
