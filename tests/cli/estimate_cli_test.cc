@@ -59,7 +59,7 @@ TEST_CASE("gaitproof estimate refuses bad options and campaigns with exit 2 nami
   }
 }
 
-TEST_CASE("gaitproof estimate writes the estimate, its page and every episode; certify shows it beside the verdict") {
+TEST_CASE("gaitproof estimate writes the estimate, its page and every episode, and certify shows it beside the verdict") {
   if (Run("estimate --help").exit_code != 0) return;
   const auto dir = Scratch("gaitproof_cli_estimate", "run");
   const auto out = dir / "est";
