@@ -48,5 +48,9 @@ export OMPI_MCA_btl="self,tcp"
 # Both runs always run; the script fails if either does.
 status=0
 (cd build-fuzz && ctest --output-on-failure -j"$(nproc)" -L fuzz) || status=1
-(cd build-asan && ctest --output-on-failure -j"$(nproc)" "$@") || status=1
+(cd build-asan && ctest --output-on-failure -j"$(nproc)" -LE mpi "$@") || status=1
+# The MPI tests without leak detection: Open MPI unloads its plugins at MPI_Finalize, so the
+# leak checker sees their allocations as "<unknown module>", which no suppression can name.
+# Memory errors are still reported.
+(cd build-asan && ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0" ctest --output-on-failure -j"$(nproc)" -L mpi "$@") || status=1
 exit "$status"

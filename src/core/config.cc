@@ -138,11 +138,16 @@ std::string ConfigNode::AsString() const {
   return node_.Scalar();
 }
 
+std::string MapKey(const ConfigNode& map, const YAML::Node& key) {
+  if (!key.IsScalar()) map.Fail(std::string("a key must be a plain name, got a ") + (key.IsMap() ? "map" : "list") + " as a key");
+  return key.Scalar();
+}
+
 void ConfigNode::ExpectMapWithKeys(const std::set<std::string>& allowed) const {
   if (!node_.IsMap()) Fail("expected a map of keys, got " + ScalarText(node_));
   std::set<std::string> keys;
   for (const auto& kv : node_) {
-    const std::string key = kv.first.as<std::string>();
+    const std::string key = MapKey(*this, kv.first);
     if (!keys.insert(key).second) Child(key).Fail("duplicate key '" + key + "'");
     if (!allowed.count(key)) {
       std::string list;
@@ -177,7 +182,7 @@ void YamlLoader::Choice(const char* key, std::string& value, const std::vector<s
 void YamlLoader::CheckNoUnknownKeys() const {
   std::set<std::string> keys;
   for (const auto& kv : node_.node()) {
-    const std::string key = kv.first.as<std::string>();
+    const std::string key = MapKey(node_, kv.first);
     if (!keys.insert(key).second) node_.Child(key).Fail("duplicate key '" + key + "'");
     if (!seen_.count(key)) {
       std::string list;
@@ -213,7 +218,7 @@ nlohmann::json YamlToJson(const YAML::Node& n) {
   if (!n.IsDefined() || n.IsNull()) return nullptr;
   if (n.IsMap()) {
     nlohmann::json j = nlohmann::json::object();
-    for (const auto& kv : n) j[kv.first.as<std::string>()] = YamlToJson(kv.second);
+    for (const auto& kv : n) j[kv.first.IsScalar() ? kv.first.Scalar() : YAML::Dump(kv.first)] = YamlToJson(kv.second);
     return j;
   }
   if (n.IsSequence()) {

@@ -81,6 +81,10 @@ class ConfigNode {
   std::string path_;
 };
 
+/// The text of a key of the map `map`; a key that is itself a map or a list (`{a: 1}: 2`) is
+/// refused at the map (InputError naming the file and the map's key path).
+std::string MapKey(const ConfigNode& map, const YAML::Node& key);
+
 namespace config_internal {
 template <class T, class = void>
 struct HasCustomLoad : std::false_type {};

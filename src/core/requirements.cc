@@ -9,7 +9,7 @@ void NamedConstants::Load(const ConfigNode& n) {
   if (!n.IsMap()) n.Fail("expected a map of names to numbers");
   values.clear();
   for (const auto& kv : n.node()) {
-    const std::string name = kv.first.as<std::string>();
+    const std::string name = MapKey(n, kv.first);
     bool ok = !name.empty() && (std::isalpha(static_cast<unsigned char>(name[0])) || name[0] == '_');
     for (char c : name) ok = ok && (std::isalnum(static_cast<unsigned char>(c)) || c == '_');
     const ConfigNode v = n.Child(name);

@@ -26,7 +26,7 @@ void RobotSpec::Load(const ConfigNode& n) {
   Visit(loader);
   plant_sections.sections.clear();
   for (const auto& kv : n.node()) {
-    const std::string key = kv.first.as<std::string>();
+    const std::string key = MapKey(n, kv.first);
     if (loader.Seen(key) || !kv.second.IsMap()) continue;
     plant_sections.sections.emplace(key, n.Child(key));
     loader.MarkSeen(key);

@@ -50,10 +50,12 @@ for i in $(seq 1 "$pairs"); do
 done
 runs_ok=$one
 
-# Two --resume at once into a folder holding an interrupted run. The run is long enough
-# (RESUME_EPISODES, about a second on one core) that the interrupt lands before it finishes and
-# the two resumes overlap; an interrupted run that nevertheless completed is detected and
-# interrupted again sooner, so the pair always tests a resume with work left.
+# Two --resume at once into a folder holding an interrupted run. The run (RESUME_EPISODES, about
+# a second on one core in a Release build) is stopped with SIGTERM once it has committed its first
+# batch, so the interrupt always lands before it finishes (a background job of a script ignores
+# SIGINT until the program installs its handler, and a sanitizer build starts slowly); an
+# interrupted run that nevertheless completed is tried again, so the pair always tests a resume
+# with work left.
 one=0
 resume_pairs="${4:-5}"
 resume_episodes=120
@@ -64,17 +66,19 @@ if ! head -n 24 "$work/expected.jsonl" | cmp -s - "$root/tests/engine/data/smoke
 fi
 for i in $(seq 1 "$resume_pairs"); do
   d="$work/resume$i"
-  delay=0.3
   for attempt in 1 2 3 4 5; do
     rm -rf "$d"
     "$exe" run "$campaign" --out "$d" --episodes "$resume_episodes" --threads 1 --quiet > /dev/null 2>&1 &
     pk=$!
-    sleep "$delay"
-    kill -INT "$pk" 2>/dev/null  # the episodes in flight finish and are committed, the rest is absent
+    for _ in $(seq 1 600); do  # up to 30 s for the first committed batch
+      [ -f "$d/results.db" ] && [ "$("$exe" export "$d/results.db" 2>/dev/null | wc -l)" -gt 0 ] && break
+      kill -0 "$pk" 2>/dev/null || break
+      sleep 0.05
+    done
+    kill -TERM "$pk" 2>/dev/null  # the episodes in flight finish and are committed, the rest is absent
     wait "$pk"
     kept=$("$exe" export "$d/results.db" 2>/dev/null | wc -l)
     (( kept < resume_episodes )) && break
-    delay=$(awk -v d="$delay" 'BEGIN { print d / 3 }')
   done
   if (( kept >= resume_episodes )); then
     echo "pair $i (resume): five interrupted runs all completed; nothing was left to resume"; fail=1; continue

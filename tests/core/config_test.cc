@@ -33,6 +33,7 @@ TEST_CASE("Unknown keys, wrong types, out-of-range values and NaN are named erro
   CHECK_THROWS_WITH(load("mass_kg: -1\n"), Catch::Contains("key 'mass_kg'"));
   CHECK_THROWS_WITH(load("mass_kg: .nan\n"), Catch::Contains("key 'mass_kg'"));
   CHECK_THROWS_WITH(load("foot: {length_m: [1]}\n"), Catch::Contains("key 'foot.length_m'"));
+  CHECK_THROWS_WITH(load("{mass_kg: 1}: 4.8\n"), Catch::Contains("robot.yaml") && Catch::Contains("a key must be a plain name"));
   CHECK_THROWS_WITH(load("limits: {zmp_x_m: [0.1, -0.1]}\n"), Catch::Contains("limits.zmp_x_m"));
   CHECK_THROWS_WITH(load("gait: {delta_m: 0.01}\n"), Catch::Contains("gait.delta_m"));
   CHECK_NOTHROW(load("mass_kg: 5.0\n"));

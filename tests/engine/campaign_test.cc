@@ -55,6 +55,10 @@ TEST_CASE("Campaign errors name the file, the key and what was expected") {
                "faults[0].force_N.x.uniform", "lo <= hi");
   expect_error(std::string(kBase) + "faults:\n  - {channel: push.com, trigger: {at_s: 1.0}, force_N: {x: {gauss: 1}}}\n",
                "faults[0].force_N.x", "unknown key 'gauss'");
+  // A key that is itself a map (fuzz/corpus/campaign/map_as_key.yaml): named at its map.
+  expect_error(std::string(kBase) + "faults:\n  - {channel: push.com, trigger: {at_s: 1.0}, force_N: {x: 1.0, {y: 2}: 3}}\n",
+               "faults[0].force_N", "a key must be a plain name, got a map");
+  expect_error(std::string(kBase) + "[a, b]: 3\n", "", "a key must be a plain name, got a list");
   expect_error("name: unit\nplant: lipm\ngait:\n  - {until_s: 4.0, vx_mps: 0.5}\n", "gait[0].vx_mps", "vx_max");
   expect_error("name: unit\nplant: mujoco\ngait:\n  - {until_s: 4.0}\n", "plant", "lipm");
   expect_error("name: unit\nplant: lipm\n", "", "missing required key 'gait'");
