@@ -195,8 +195,18 @@ std::string EnvelopeResumeCommand(const EnvelopeArgs& a) {
   return cmd + " --resume";
 }
 
+/// The campaign a search or an estimate explores: one fault distribution, so not a sweep.
+Campaign LoadSearchCampaign(const std::string& file, const char* command) {
+  Campaign c = LoadCampaign(file);
+  if (!c.sweep.empty())
+    throw InputError(file + ": key 'sweep': " + command +
+                     " explores one campaign's fault box; a sweep is run with 'gaitproof run' (drop the sweep, or "
+                     "set the parameter to the point to explore)");
+  return c;
+}
+
 int CmdEnvelope(const EnvelopeArgs& a) {
-  const Campaign c = LoadCampaign(a.campaign);
+  const Campaign c = LoadSearchCampaign(a.campaign, "envelope");
   EnvelopeOptions o = a.options;
   if (a.out.empty()) throw InputError("envelope: --out: expected an output folder");
   if (a.max_impulse->count() > 0 && !(o.max_impulse_Ns > 0.0))
@@ -269,7 +279,7 @@ std::string FalsifyResumeCommand(const FalsifyArgs& a) {
 }
 
 int CmdFalsify(const FalsifyArgs& a) {
-  const Campaign c = LoadCampaign(a.campaign);
+  const Campaign c = LoadSearchCampaign(a.campaign, "falsify");
   FalsifyOptions o = a.options;
   if (a.out.empty()) throw InputError("falsify: --out: expected an output folder");
   o.out_dir = a.out;
@@ -320,7 +330,7 @@ struct EstimateArgs {
 };
 
 int CmdEstimate(const EstimateArgs& a) {
-  const Campaign c = LoadCampaign(a.campaign);
+  const Campaign c = LoadSearchCampaign(a.campaign, "estimate");
   EstimateOptions o = a.options;
   if (a.out.empty()) throw InputError("estimate: --out: expected an output folder");
   o.out_dir = a.out;

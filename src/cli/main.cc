@@ -27,6 +27,7 @@
 #include "engine/episode.h"
 #include "engine/faults.h"
 #include "engine/runner.h"
+#include "engine/sweep.h"
 #include "cli/stl_command.h"
 #include "store/folder_lock.h"
 #include "store/store.h"
@@ -65,10 +66,21 @@ gp::EpisodeResult ReplayEpisode(const std::string& db_path, std::int64_t index, 
   gp::EpisodeRequest request;
   request.index = index;
   if (kind == "sampled") {
-    if (index < 0 || index >= c.episodes)
+    const std::int64_t rows = gp::TotalEpisodes(c);
+    if (index < 0 || index >= rows)
       throw gp::InputError(db_path + ": --episode " + std::to_string(index) + " is outside [0, " +
-                           std::to_string(c.episodes) + ")");
+                           std::to_string(rows) + ")");
     if (stored) *stored = store->Read(index);
+    if (!c.sweep.empty()) {
+      // Row p·E + i of a sweep: episode i of point p (engine/sweep.h).
+      const std::vector<gp::SweepPoint> points = gp::SweepPoints(c, db_path + " (manifest)");
+      const gp::SweepPoint& point = points[static_cast<std::size_t>(index / c.episodes)];
+      request.index = index % c.episodes;
+      gp::EpisodeRunner runner(point.campaign);
+      gp::EpisodeResult r = runner.Run(request, trace);
+      gp::MarkSweepRow(c, point, request.index, &r);
+      return r;
+    }
   } else {
     const gp::EpisodeResult row = store->Read(index);  // InputError naming the index if absent
     if (row.scenario.is_null())

@@ -1,4 +1,5 @@
 #include "engine/campaign.h"
+#include "engine/sweep.h"
 
 #include <algorithm>
 #include <cctype>
@@ -266,6 +267,8 @@ void ValidateCampaign(const Campaign& c, const std::string& origin) {
     if (what.rfind(origin, 0) == 0) throw;
     throw InputError(origin + ": key 'robot': " + what);
   }
+  // Every point of a sweep is a campaign of its own, validated as one.
+  if (!c.sweep.empty()) (void)SweepPoints(c, origin);
 }
 
 }  // namespace

@@ -245,6 +245,43 @@ struct RequirementsRef {
 /// beyond it is refused at load (see ValidateCampaign in campaign.cc for why 1e7).
 constexpr double kMaxEpisodeTicks = 1e7;
 
+/// One axis of a sweep (`sweep:` in a campaign): one or more parameters of the resolved
+/// campaign, named by their paths (`robot.limits.zmp_y_m[1]`, `gtx3.servo.latency_s`,
+/// `faults[0].pulse_s`, `faults[0].force_N.y.uniform[1]`), set to each of the axis's values; a
+/// path written `-path` gets the value negated (`paths: [robot.limits.zmp_y_m[1],
+/// -robot.limits.zmp_y_m[0]]` sweeps a symmetric limit ±v). `path: P` is `paths: [P]`. Values:
+/// `values: [v1, v2, ...]` or `range: [lo, hi]` with `count: n` (n evenly spaced values, both ends
+/// included). `name` labels the axis (default: its first path). The resolved form has name,
+/// paths and values. engine/sweep.h runs the points.
+struct SweepAxis {
+  std::string name;
+  std::vector<std::string> paths;
+  std::vector<double> values;
+
+  template <class A>
+  void Visit(A& a) {
+    if constexpr (A::kLoading) {
+      std::string path;
+      std::vector<double> range;
+      std::int64_t count = 0;
+      a.Field("name", name);
+      a.Field("path", path);
+      a.Field("paths", paths);
+      a.Field("values", values);
+      a.Field("range", range);
+      a.Field("count", count, Range::Closed(0.0, 1e6));
+      LoadSweepAxis(a.node(), path, range, count);
+    } else {
+      a.Field("name", name);
+      a.Field("paths", paths);
+      a.Field("values", values);
+    }
+  }
+  /// Checks and completes what was read (one of path / paths; values, or range and count).
+  void LoadSweepAxis(const ConfigNode& n, const std::string& path, const std::vector<double>& range,
+                     std::int64_t count);
+};
+
 /// The plant option sections (plant_options, one per registered plant that has one, e.g.
 /// `lipm:`) come from CampaignPlantOptions (engine/plants.h); each is a top-level key.
 struct Campaign : CampaignPlantOptions {
@@ -262,6 +299,9 @@ struct Campaign : CampaignPlantOptions {
   /// Wall-clock budget of one episode [s]; 0 = none. An episode over budget is recorded with
   /// status "timeout" (the watchdog is the engine's only use of the wall clock).
   double episode_timeout_s{0.0};
+  /// Sweep axes (engine/sweep.h): every point of their grid runs the campaign's episodes
+  /// 0..episodes-1 with the same random streams (common random numbers).
+  std::vector<SweepAxis> sweep;
 
   template <class A>
   void Visit(A& a) {
@@ -282,6 +322,7 @@ struct Campaign : CampaignPlantOptions {
     a.Required("requirements", requirements);
     a.Field("faults", faults);
     FieldUnlessDefault(a, "episode_timeout_s", episode_timeout_s, 0.0, Range::NonNegative());
+    FieldUnlessDefault(a, "sweep", sweep, std::vector<SweepAxis>{});
   }
 
   /// The velocity command at time t (the first segment whose until_s exceeds t; the last one

@@ -18,6 +18,7 @@
 #include "engine/pool.h"
 #include "engine/faults.h"
 #include "engine/plants.h"
+#include "engine/sweep.h"
 #include "store/store.h"
 
 
@@ -91,7 +92,7 @@ std::unique_ptr<ResultStore> OpenRunStore(const Campaign& campaign, const RunOpt
   m.code_version = CodeVersion();
   m.provenance = BuildProvenance();
   m.provenance.update(options.extra_provenance);
-  m.episodes = campaign.episodes;
+  m.episodes = TotalEpisodes(campaign);
   m.seed = campaign.seed;
   m.created_utc = UtcNow();
   nlohmann::json info = nlohmann::json::object();
@@ -124,29 +125,22 @@ std::unique_ptr<ResultStore> OpenRunStore(const Campaign& campaign, const RunOpt
 RunSummary RunCampaign(const Campaign& campaign, const RunOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   auto store = OpenRunStore(campaign, options);
+  auto stop_requested = [&] { return options.stop && options.stop->load(); };
 
-  // The shard's indices not stored yet, ascending, handed out one at a time (a campaign of any
+  // A sweep runs its points one after the other, each the campaign's episodes 0..E-1 as rows
+  // p·E + i of the one database (engine/sweep.h); a campaign without a sweep is one point.
+  const std::int64_t total = TotalEpisodes(campaign);
+  std::vector<SweepPoint> points;
+  if (!campaign.sweep.empty()) points = SweepPoints(campaign, campaign.name);
+
+  // The shard's rows not stored yet, ascending, handed out one at a time (a campaign of any
   // size needs no list of them).
   const std::vector<std::int64_t> have = store->Indices();
-  const std::int64_t expected = options.shard.Size(campaign.episodes);
+  const std::int64_t expected = options.shard.Size(total);
   std::int64_t have_in_shard = 0;
   for (std::int64_t i : have)
-    if (i >= 0 && i < campaign.episodes && options.shard.Contains(i)) ++have_in_shard;
+    if (i >= 0 && i < total && options.shard.Contains(i)) ++have_in_shard;
   const std::int64_t n_pending = expected - have_in_shard;
-  std::int64_t cursor = options.shard.k;
-  std::size_t h = 0;
-  const EpisodePool::Generator next = [&](EpisodeRequest* r) {
-    for (; cursor < campaign.episodes; cursor += options.shard.n) {
-      while (h < have.size() && have[h] < cursor) ++h;
-      if (h < have.size() && have[h] == cursor) continue;
-      r->index = cursor;
-      r->scenario.reset();
-      r->origin = nullptr;
-      cursor += options.shard.n;
-      return true;
-    }
-    return false;
-  };
 
   int threads = options.threads > 0 ? options.threads
                                     : static_cast<int>(std::thread::hardware_concurrency());
@@ -158,16 +152,42 @@ RunSummary RunCampaign(const Campaign& campaign, const RunOptions& options) {
   StoreTotals totals = store->Totals();
   Progress progress(expected, totals.episodes, options.progress, stderr, isatty(STDERR_FILENO) != 0,
                     options.progress_label);
-  if (n_pending > 0) {
+  const std::int64_t n_points = points.empty() ? 1 : static_cast<std::int64_t>(points.size());
+  std::size_t h = 0;
+  for (std::int64_t p = 0; p < n_points && n_pending > 0 && !stop_requested(); ++p) {
+    const std::int64_t lo = p * campaign.episodes, hi = lo + campaign.episodes;
+    std::int64_t cursor = lo + ((options.shard.k - lo % options.shard.n) % options.shard.n + options.shard.n) % options.shard.n;
+    std::int64_t pending_here = 0;
+    for (std::int64_t g = cursor; g < hi; g += options.shard.n) {
+      while (h < have.size() && have[h] < g) ++h;
+      if (!(h < have.size() && have[h] == g)) ++pending_here;
+    }
+    if (pending_here == 0) continue;
+    std::size_t hp = 0;
+    const EpisodePool::Generator next = [&](EpisodeRequest* r) {
+      for (; cursor < hi; cursor += options.shard.n) {
+        while (hp < have.size() && have[hp] < cursor) ++hp;
+        if (hp < have.size() && have[hp] == cursor) continue;
+        r->index = cursor - lo;  // the episode within the point: its random streams
+        r->scenario.reset();
+        r->origin = nullptr;
+        cursor += options.shard.n;
+        return true;
+      }
+      return false;
+    };
+    const Campaign& point_campaign = points.empty() ? campaign : points[static_cast<std::size_t>(p)].campaign;
     IsolationOptions isolation;
     isolation.enabled = options.isolate;
-    isolation.hard_timeout_s = HardTimeout(campaign);
-    EpisodePool pool(campaign, threads, isolation);
+    isolation.hard_timeout_s = HardTimeout(point_campaign);
+    EpisodePool pool(point_campaign, threads, isolation);
     EpisodePool::Options po;
     po.batch_size = options.batch_size;
     po.stop = options.stop;
     pool.Run(next,
              [&](std::vector<EpisodeResult>& batch, const std::vector<std::int64_t>&) {
+               if (!points.empty())
+                 for (auto& r : batch) MarkSweepRow(campaign, points[static_cast<std::size_t>(p)], r.index, &r);
                store->Write(batch);
                for (const auto& r : batch) {
                  ++summary.ran;
@@ -178,7 +198,7 @@ RunSummary RunCampaign(const Campaign& campaign, const RunOptions& options) {
              },
              po);
   }
-  auto stop_requested = [&] { return options.stop && options.stop->load(); };
+
 
   totals = store->Totals();
   summary.episodes = totals.episodes;

@@ -1,0 +1,239 @@
+#include "engine/sweep.h"
+
+#include <cmath>
+#include <limits>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "core/error.h"
+#include "engine/episode.h"
+
+namespace gaitproof {
+
+namespace {
+
+/// The most points a sweep may have: a grid past it is a typo in a count, not a study.
+constexpr std::int64_t kMaxSweepPoints = 100000;
+
+std::string Number(double v) {
+  std::ostringstream os;
+  os.precision(10);
+  os << v;
+  return os.str();
+}
+
+/// `path` without a leading '-' (the negation mark) and whether it had one.
+std::string StripSign(const std::string& path, bool* negate) {
+  *negate = !path.empty() && path[0] == '-';
+  return *negate ? path.substr(1) : path;
+}
+
+}  // namespace
+
+void SweepAxis::LoadSweepAxis(const ConfigNode& n, const std::string& path, const std::vector<double>& range,
+                              std::int64_t count) {
+  const bool has_path = static_cast<bool>(n.node()["path"]);
+  const bool has_paths = static_cast<bool>(n.node()["paths"]);
+  if (has_path == has_paths)
+    n.Fail(has_path ? "expected one of 'path' and 'paths', not both"
+                    : "missing 'path' (the parameter the axis sets) or 'paths' (several set to the same value)");
+  if (has_path) paths = {path};
+  if (paths.empty()) n.Child("paths").Fail("expected at least one path");
+  for (std::size_t j = 0; j < paths.size(); ++j) {
+    bool negate = false;
+    const std::string p = StripSign(paths[j], &negate);
+    if (p.empty())
+      (has_path ? n.Child("path") : n.Child("paths").Element(j)).Fail("expected a parameter path such as 'faults[0].pulse_s'");
+  }
+  const bool has_values = static_cast<bool>(n.node()["values"]);
+  const bool has_range = static_cast<bool>(n.node()["range"]);
+  if (has_values == has_range)
+    n.Fail(has_values ? "expected one of 'values' and 'range', not both"
+                      : "missing 'values' (a list) or 'range' [lo, hi] with 'count'");
+  if (has_range) {
+    if (range.size() != 2) n.Child("range").Fail("expected [lo, hi]");
+    if (!(range[0] < range[1])) n.Child("range").Fail("expected lo < hi");
+    if (!n.node()["count"]) n.Fail("missing 'count' (the number of values in 'range', at least 2)");
+    if (count < 2) n.Child("count").Fail("expected at least 2 values (one value is not a sweep: set the parameter in the campaign)");
+    values.clear();
+    for (std::int64_t k = 0; k < count; ++k)
+      values.push_back(k == count - 1 ? range[1]
+                                      : range[0] + (range[1] - range[0]) * static_cast<double>(k) /
+                                                       static_cast<double>(count - 1));
+  } else {
+    if (n.node()["count"]) n.Child("count").Fail("'count' goes with 'range', not with 'values'");
+    if (values.size() < 2)
+      n.Child("values").Fail("expected at least 2 values (one value is not a sweep: set the parameter in the campaign)");
+  }
+  std::set<double> seen;
+  for (std::size_t k = 0; k < values.size(); ++k) {
+    if (!std::isfinite(values[k])) n.Child(has_range ? "range" : "values").Fail("expected finite values");
+    if (!seen.insert(values[k]).second)
+      n.Child("values").Element(k).Fail("the value " + Number(values[k]) + " appears twice");
+  }
+  if (name.empty()) {
+    bool negate = false;
+    name = StripSign(paths[0], &negate);
+  }
+}
+
+void SetJsonPath(nlohmann::json* doc, const std::string& path, double value) {
+  // Steps: keys separated by '.', each followed by any number of [index].
+  struct Step {
+    bool is_index;
+    std::string key;
+    std::size_t index;
+  };
+  std::vector<Step> steps;
+  std::size_t i = 0;
+  while (i < path.size()) {
+    std::size_t j = i;
+    while (j < path.size() && path[j] != '.' && path[j] != '[') ++j;
+    if (j == i) throw std::invalid_argument("expected a key at character " + std::to_string(i + 1));
+    steps.push_back({false, path.substr(i, j - i), 0});
+    while (j < path.size() && path[j] == '[') {
+      const std::size_t close = path.find(']', j);
+      if (close == std::string::npos) throw std::invalid_argument("an unclosed '[' at character " + std::to_string(j + 1));
+      const std::string digits = path.substr(j + 1, close - j - 1);
+      if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos || digits.size() > 9)
+        throw std::invalid_argument("expected a list index in [..] at character " + std::to_string(j + 1));
+      steps.push_back({true, "", static_cast<std::size_t>(std::stoul(digits))});
+      j = close + 1;
+    }
+    if (j < path.size()) {
+      if (path[j] != '.') throw std::invalid_argument("expected '.' or '[' at character " + std::to_string(j + 1));
+      ++j;
+      if (j == path.size()) throw std::invalid_argument("the path ends with '.'");
+    }
+    i = j;
+  }
+  if (steps.empty()) throw std::invalid_argument("an empty path");
+
+  nlohmann::json* at = doc;
+  std::string where;
+  for (std::size_t s = 0; s < steps.size(); ++s) {
+    const Step& st = steps[s];
+    const bool last = s + 1 == steps.size();
+    if (st.is_index) {
+      if (!at->is_array())
+        throw std::invalid_argument("'" + where + "' is not a list");
+      if (st.index >= at->size())
+        throw std::invalid_argument("'" + where + "' has " + std::to_string(at->size()) + " elements, no [" +
+                                    std::to_string(st.index) + "]");
+      where += "[" + std::to_string(st.index) + "]";
+      at = &(*at)[st.index];
+    } else {
+      if (!at->is_object())
+        throw std::invalid_argument((where.empty() ? std::string("the campaign") : "'" + where + "'") + " is not a map of keys");
+      if (!at->contains(st.key) && !last) {
+        std::string keys;
+        for (auto it = at->begin(); it != at->end(); ++it) keys += (keys.empty() ? "" : ", ") + it.key();
+        throw std::invalid_argument((where.empty() ? std::string("the campaign") : "'" + where + "'") +
+                                    " has no key '" + st.key + "' (its keys: " + keys + ")");
+      }
+      where += (where.empty() ? "" : ".") + st.key;
+      at = &(*at)[st.key];
+    }
+    if (last) {
+      if (!(at->is_null() || at->is_number() || at->is_object()))
+        throw std::invalid_argument("'" + where + "' is " + (at->is_array() ? "a list" : "not a number") +
+                                    ": name one of its elements or a numeric parameter");
+      // A distribution ({uniform: ...}) set to a number becomes that fixed value.
+      *at = value;
+    }
+  }
+}
+
+std::int64_t SweepPointCount(const Campaign& c) {
+  std::int64_t n = 1;
+  for (const auto& a : c.sweep) n *= static_cast<std::int64_t>(a.values.size());
+  return n;
+}
+
+std::int64_t TotalEpisodes(const Campaign& c) { return c.episodes * SweepPointCount(c); }
+
+nlohmann::json SweepValuesJson(const Campaign& c, const std::vector<double>& values) {
+  nlohmann::json j = nlohmann::json::object();
+  for (std::size_t k = 0; k < c.sweep.size() && k < values.size(); ++k) j[c.sweep[k].name] = values[k];
+  return j;
+}
+
+std::vector<SweepPoint> SweepPoints(const Campaign& c, const std::string& origin) {
+  auto fail = [&](const std::string& key, const std::string& what) -> void {
+    throw InputError(origin + ": key '" + key + "': " + what);
+  };
+  std::set<std::string> names, paths;
+  double points = 1.0;
+  for (std::size_t k = 0; k < c.sweep.size(); ++k) {
+    const SweepAxis& a = c.sweep[k];
+    const std::string key = "sweep[" + std::to_string(k) + "]";
+    if (!names.insert(a.name).second) fail(key + ".name", "the axis name '" + a.name + "' is used twice");
+    for (std::size_t j = 0; j < a.paths.size(); ++j) {
+      bool negate = false;
+      const std::string p = StripSign(a.paths[j], &negate);
+      const std::string pkey = key + ".paths[" + std::to_string(j) + "]";
+      if (!paths.insert(p).second) fail(pkey, "'" + p + "' is set by two axes or twice by one");
+      const std::string root = p.substr(0, p.find_first_of(".["));
+      for (const char* forbidden : {"name", "description", "plant", "episodes", "seed", "sweep"})
+        if (root == forbidden)
+          fail(pkey, "'" + root + "' cannot be swept (" +
+                         (root == "seed" || root == "episodes"
+                              ? std::string("every point runs the same episodes with the same seed: that is what pairs them")
+                              : std::string("it names or shapes the run, not the robot or its faults")) + ")");
+    }
+    points *= static_cast<double>(a.values.size());
+  }
+  if (points > static_cast<double>(kMaxSweepPoints))
+    fail("sweep", "the grid has " + Number(points) + " points; at most " + std::to_string(kMaxSweepPoints) + " are allowed");
+  if (points * static_cast<double>(c.episodes) > 1e12)
+    fail("sweep", "points x episodes = " + Number(points * static_cast<double>(c.episodes)) + " exceeds 1e12 rows");
+
+  nlohmann::json base = ResolvedJson(c);
+  base.erase("sweep");
+  std::vector<SweepPoint> out;
+  const std::int64_t n = SweepPointCount(c);
+  out.reserve(static_cast<std::size_t>(n));
+  for (std::int64_t p = 0; p < n; ++p) {
+    SweepPoint point;
+    point.index = p;
+    // Row-major: the last axis varies fastest.
+    std::int64_t rest = p;
+    point.values.assign(c.sweep.size(), 0.0);
+    for (std::size_t k = c.sweep.size(); k-- > 0;) {
+      const auto m = static_cast<std::int64_t>(c.sweep[k].values.size());
+      point.values[k] = c.sweep[k].values[static_cast<std::size_t>(rest % m)];
+      rest /= m;
+    }
+    nlohmann::json doc = base;
+    std::string where;
+    for (std::size_t k = 0; k < c.sweep.size(); ++k) {
+      where += (where.empty() ? "" : ", ") + c.sweep[k].name + " = " + Number(point.values[k]);
+      for (std::size_t j = 0; j < c.sweep[k].paths.size(); ++j) {
+        bool negate = false;
+        const std::string path = StripSign(c.sweep[k].paths[j], &negate);
+        try {
+          SetJsonPath(&doc, path, negate ? -point.values[k] : point.values[k]);
+        } catch (const std::invalid_argument& e) {
+          fail("sweep[" + std::to_string(k) + "].paths[" + std::to_string(j) + "]",
+               "'" + path + "' is not a parameter of the campaign: " + e.what());
+        }
+      }
+    }
+    try {
+      point.campaign = LoadResolvedCampaign(doc, "sweep point " + std::to_string(p) + " (" + where + ")");
+    } catch (const InputError& e) {
+      fail("sweep", std::string("the campaign refuses ") + e.what());
+    }
+    out.push_back(std::move(point));
+  }
+  return out;
+}
+
+void MarkSweepRow(const Campaign& c, const SweepPoint& p, std::int64_t episode, EpisodeResult* r) {
+  r->index = p.index * c.episodes + episode;
+  r->origin = SampledOrigin(r->index);
+  r->params["sweep"] = {{"point", p.index}, {"episode", episode}, {"values", SweepValuesJson(c, p.values)}};
+}
+
+}  // namespace gaitproof
