@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 
 namespace gaitproof {
 
@@ -298,6 +299,76 @@ std::string ResolveRelative(const std::string& base_file, const std::string& rel
   fs::path rel(relative);
   if (rel.is_absolute()) return relative;
   return (fs::path(base_file).parent_path() / rel).lexically_normal().string();
+}
+
+namespace {
+
+struct PathStep {
+  bool is_index;
+  std::string key;
+  std::size_t index;
+};
+
+std::vector<PathStep> ParseJsonPath(const std::string& path) {
+  std::vector<PathStep> steps;
+  std::size_t i = 0;
+  while (i < path.size()) {
+    std::size_t j = i;
+    while (j < path.size() && path[j] != '.' && path[j] != '[') ++j;
+    if (j == i) throw std::invalid_argument("expected a key at character " + std::to_string(i + 1));
+    steps.push_back({false, path.substr(i, j - i), 0});
+    while (j < path.size() && path[j] == '[') {
+      const std::size_t close = path.find(']', j);
+      if (close == std::string::npos) throw std::invalid_argument("an unclosed '[' at character " + std::to_string(j + 1));
+      const std::string digits = path.substr(j + 1, close - j - 1);
+      if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos || digits.size() > 9)
+        throw std::invalid_argument("expected a list index in [..] at character " + std::to_string(j + 1));
+      steps.push_back({true, "", static_cast<std::size_t>(std::stoul(digits))});
+      j = close + 1;
+    }
+    if (j < path.size()) {
+      if (path[j] != '.') throw std::invalid_argument("expected '.' or '[' at character " + std::to_string(j + 1));
+      ++j;
+      if (j == path.size()) throw std::invalid_argument("the path ends with '.'");
+    }
+    i = j;
+  }
+  if (steps.empty()) throw std::invalid_argument("an empty path");
+  return steps;
+}
+
+}  // namespace
+
+nlohmann::json& JsonAtPath(nlohmann::json& doc, const std::string& path, bool create_last) {
+  const std::vector<PathStep> steps = ParseJsonPath(path);
+  nlohmann::json* at = &doc;
+  std::string where;
+  auto named = [&] { return where.empty() ? std::string("the document") : "'" + where + "'"; };
+  for (std::size_t s = 0; s < steps.size(); ++s) {
+    const PathStep& st = steps[s];
+    if (st.is_index) {
+      if (!at->is_array()) throw std::invalid_argument(named() + " is not a list");
+      if (st.index >= at->size())
+        throw std::invalid_argument(named() + " has " + std::to_string(at->size()) + " elements, no [" +
+                                    std::to_string(st.index) + "]");
+      where += "[" + std::to_string(st.index) + "]";
+      at = &(*at)[st.index];
+    } else {
+      if (!at->is_object()) throw std::invalid_argument(named() + " is not a map of keys");
+      if (!at->contains(st.key) && !(create_last && s + 1 == steps.size())) {
+        std::string keys;
+        for (auto it = at->begin(); it != at->end(); ++it) keys += (keys.empty() ? "" : ", ") + it.key();
+        throw std::invalid_argument(named() + " has no key '" + st.key + "' (its keys: " + keys + ")");
+      }
+      where += (where.empty() ? "" : ".") + st.key;
+      at = &(*at)[st.key];
+    }
+  }
+  return *at;
+}
+
+const nlohmann::json& JsonAtPath(const nlohmann::json& doc, const std::string& path) {
+  return JsonAtPath(const_cast<nlohmann::json&>(doc), path, false);  // never creates: no write
 }
 
 }  // namespace gaitproof

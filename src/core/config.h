@@ -254,6 +254,13 @@ nlohmann::json YamlToJson(const YAML::Node& n);
 std::string CanonicalJson(const nlohmann::json& j);
 std::string Sha256Hex(const std::string& data);
 
+/// The element at a dotted path (`a.b[2].c`: keys separated by '.', list elements by [index])
+/// of a JSON document. Every step must exist, except that with `create_last` the last key of a
+/// map may be absent (it is then created as null). Throws std::invalid_argument describing the
+/// first step that does not exist (with the keys that do) or a malformed path.
+nlohmann::json& JsonAtPath(nlohmann::json& doc, const std::string& path, bool create_last = false);
+const nlohmann::json& JsonAtPath(const nlohmann::json& doc, const std::string& path);
+
 /// Path `relative` resolved against the folder of `base_file` (absolute paths unchanged).
 std::string ResolveRelative(const std::string& base_file, const std::string& relative);
 

@@ -251,17 +251,22 @@ constexpr double kMaxEpisodeTicks = 1e7;
 /// path written `-path` gets the value negated (`paths: [robot.limits.zmp_y_m[1],
 /// -robot.limits.zmp_y_m[0]]` sweeps a symmetric limit ±v). `path: P` is `paths: [P]`. Values:
 /// `values: [v1, v2, ...]` or `range: [lo, hi]` with `count: n` (n evenly spaced values, both ends
-/// included). `name` labels the axis (default: its first path). The resolved form has name,
-/// paths and values. engine/sweep.h runs the points.
+/// included). `scale: true` makes the values factors of the campaign's own value at each path, a
+/// number or a distribution (every number of it: the random variable scaled); `values: [0.5, 1,
+/// 2]` halves and doubles an IMU's two noise densities together, or a push's force range. `name`
+/// labels the axis (default: its first path). The resolved form has name, paths, values and
+/// scale (when true). engine/sweep.h runs the points.
 struct SweepAxis {
   std::string name;
   std::vector<std::string> paths;
   std::vector<double> values;
+  bool scale{false};
 
   template <class A>
   void Visit(A& a) {
     if constexpr (A::kLoading) {
       std::string path;
+      a.Field("scale", scale);
       std::vector<double> range;
       std::int64_t count = 0;
       a.Field("name", name);
@@ -275,6 +280,7 @@ struct SweepAxis {
       a.Field("name", name);
       a.Field("paths", paths);
       a.Field("values", values);
+      if (scale) a.Field("scale", scale);
     }
   }
   /// Checks and completes what was read (one of path / paths; values, or range and count).

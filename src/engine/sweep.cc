@@ -1,6 +1,7 @@
 #include "engine/sweep.h"
 
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <set>
 #include <sstream>
@@ -78,71 +79,31 @@ void SweepAxis::LoadSweepAxis(const ConfigNode& n, const std::string& path, cons
   }
 }
 
-void SetJsonPath(nlohmann::json* doc, const std::string& path, double value) {
-  // Steps: keys separated by '.', each followed by any number of [index].
-  struct Step {
-    bool is_index;
-    std::string key;
-    std::size_t index;
-  };
-  std::vector<Step> steps;
-  std::size_t i = 0;
-  while (i < path.size()) {
-    std::size_t j = i;
-    while (j < path.size() && path[j] != '.' && path[j] != '[') ++j;
-    if (j == i) throw std::invalid_argument("expected a key at character " + std::to_string(i + 1));
-    steps.push_back({false, path.substr(i, j - i), 0});
-    while (j < path.size() && path[j] == '[') {
-      const std::size_t close = path.find(']', j);
-      if (close == std::string::npos) throw std::invalid_argument("an unclosed '[' at character " + std::to_string(j + 1));
-      const std::string digits = path.substr(j + 1, close - j - 1);
-      if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos || digits.size() > 9)
-        throw std::invalid_argument("expected a list index in [..] at character " + std::to_string(j + 1));
-      steps.push_back({true, "", static_cast<std::size_t>(std::stoul(digits))});
-      j = close + 1;
-    }
-    if (j < path.size()) {
-      if (path[j] != '.') throw std::invalid_argument("expected '.' or '[' at character " + std::to_string(j + 1));
-      ++j;
-      if (j == path.size()) throw std::invalid_argument("the path ends with '.'");
-    }
-    i = j;
-  }
-  if (steps.empty()) throw std::invalid_argument("an empty path");
-
-  nlohmann::json* at = doc;
-  std::string where;
-  for (std::size_t s = 0; s < steps.size(); ++s) {
-    const Step& st = steps[s];
-    const bool last = s + 1 == steps.size();
-    if (st.is_index) {
-      if (!at->is_array())
-        throw std::invalid_argument("'" + where + "' is not a list");
-      if (st.index >= at->size())
-        throw std::invalid_argument("'" + where + "' has " + std::to_string(at->size()) + " elements, no [" +
-                                    std::to_string(st.index) + "]");
-      where += "[" + std::to_string(st.index) + "]";
-      at = &(*at)[st.index];
-    } else {
-      if (!at->is_object())
-        throw std::invalid_argument((where.empty() ? std::string("the campaign") : "'" + where + "'") + " is not a map of keys");
-      if (!at->contains(st.key) && !last) {
-        std::string keys;
-        for (auto it = at->begin(); it != at->end(); ++it) keys += (keys.empty() ? "" : ", ") + it.key();
-        throw std::invalid_argument((where.empty() ? std::string("the campaign") : "'" + where + "'") +
-                                    " has no key '" + st.key + "' (its keys: " + keys + ")");
+void SetJsonPath(nlohmann::json* doc, const std::string& path, double value, bool scale) {
+  nlohmann::json& at = JsonAtPath(*doc, path, true);
+  if (scale) {
+    // A number, or a distribution ({fixed: v}, {uniform: [a, b]}, {normal: {mean, std, min,
+    // max}}, {choice: [...]}): every number in it scaled, i.e. the random variable scaled.
+    const bool distribution = at.is_object() && at.size() == 1 &&
+                              (at.contains("fixed") || at.contains("uniform") || at.contains("normal") || at.contains("choice"));
+    if (!at.is_number() && !distribution)
+      throw std::invalid_argument("'" + path + "' is " + (at.is_null() ? "not set" : "neither a number nor a distribution") +
+                                  ": a scaled axis multiplies the campaign's own value there");
+    std::function<void(nlohmann::json&)> mul = [&](nlohmann::json& j) {
+      if (j.is_number()) {
+        j = j.get<double>() * value;
+      } else if (j.is_structured()) {
+        for (auto& e : j) mul(e);
       }
-      where += (where.empty() ? "" : ".") + st.key;
-      at = &(*at)[st.key];
-    }
-    if (last) {
-      if (!(at->is_null() || at->is_number() || at->is_object()))
-        throw std::invalid_argument("'" + where + "' is " + (at->is_array() ? "a list" : "not a number") +
-                                    ": name one of its elements or a numeric parameter");
-      // A distribution ({uniform: ...}) set to a number becomes that fixed value.
-      *at = value;
-    }
+    };
+    mul(at);
+    return;
   }
+  if (!(at.is_null() || at.is_number() || at.is_object()))
+    throw std::invalid_argument("'" + path + "' is " + (at.is_array() ? "a list" : "not a number") +
+                                ": name one of its elements or a numeric parameter");
+  // A distribution ({uniform: ...}) set to a number becomes that fixed value.
+  at = value;
 }
 
 std::int64_t SweepPointCount(const Campaign& c) {
@@ -189,10 +150,8 @@ std::vector<SweepPoint> SweepPoints(const Campaign& c, const std::string& origin
   if (points * static_cast<double>(c.episodes) > 1e12)
     fail("sweep", "points x episodes = " + Number(points * static_cast<double>(c.episodes)) + " exceeds 1e12 rows");
 
-  nlohmann::json base = ResolvedJson(c);
-  base.erase("sweep");
-  std::vector<SweepPoint> out;
   const std::int64_t n = SweepPointCount(c);
+  std::vector<SweepPoint> out;
   out.reserve(static_cast<std::size_t>(n));
   for (std::int64_t p = 0; p < n; ++p) {
     SweepPoint point;
@@ -205,29 +164,54 @@ std::vector<SweepPoint> SweepPoints(const Campaign& c, const std::string& origin
       point.values[k] = c.sweep[k].values[static_cast<std::size_t>(rest % m)];
       rest /= m;
     }
-    nlohmann::json doc = base;
-    std::string where;
-    for (std::size_t k = 0; k < c.sweep.size(); ++k) {
-      where += (where.empty() ? "" : ", ") + c.sweep[k].name + " = " + Number(point.values[k]);
-      for (std::size_t j = 0; j < c.sweep[k].paths.size(); ++j) {
-        bool negate = false;
-        const std::string path = StripSign(c.sweep[k].paths[j], &negate);
-        try {
-          SetJsonPath(&doc, path, negate ? -point.values[k] : point.values[k]);
-        } catch (const std::invalid_argument& e) {
-          fail("sweep[" + std::to_string(k) + "].paths[" + std::to_string(j) + "]",
-               "'" + path + "' is not a parameter of the campaign: " + e.what());
-        }
-      }
-    }
-    try {
-      point.campaign = LoadResolvedCampaign(doc, "sweep point " + std::to_string(p) + " (" + where + ")");
-    } catch (const InputError& e) {
-      fail("sweep", std::string("the campaign refuses ") + e.what());
-    }
+    point.campaign = CampaignAt(c, point.values, origin, "sweep point " + std::to_string(p));
     out.push_back(std::move(point));
   }
   return out;
+}
+
+Campaign CampaignAt(const Campaign& c, const std::vector<double>& values, const std::string& origin,
+                    const std::string& label) {
+  auto fail = [&](const std::string& key, const std::string& what) -> void {
+    throw InputError(origin + ": key '" + key + "': " + what);
+  };
+  if (values.size() != c.sweep.size())
+    throw std::invalid_argument("CampaignAt: " + std::to_string(values.size()) + " values for " +
+                                std::to_string(c.sweep.size()) + " axes");
+  nlohmann::json base = ResolvedJson(c);
+  base.erase("sweep");
+  nlohmann::json doc = base;
+  std::string where;
+  std::string absent_key;  // the first path whose last key the resolved campaign does not have
+  for (std::size_t k = 0; k < c.sweep.size(); ++k) {
+    where += (where.empty() ? "" : ", ") + c.sweep[k].name + " = " + Number(values[k]);
+    for (std::size_t j = 0; j < c.sweep[k].paths.size(); ++j) {
+      bool negate = false;
+      const std::string path = StripSign(c.sweep[k].paths[j], &negate);
+      const std::string key = "sweep[" + std::to_string(k) + "].paths[" + std::to_string(j) + "]";
+      if (absent_key.empty()) {
+        try {
+          (void)JsonAtPath(static_cast<const nlohmann::json&>(base), path);
+        } catch (const std::invalid_argument&) {
+          absent_key = key + "' ('" + path;
+        }
+      }
+      try {
+        SetJsonPath(&doc, path, negate ? -values[k] : values[k], c.sweep[k].scale);
+      } catch (const std::invalid_argument& e) {
+        fail(key, "'" + path + "' is not a parameter of the campaign: " + e.what());
+      }
+    }
+  }
+  try {
+    return LoadResolvedCampaign(doc, label + " (" + where + ")");
+  } catch (const InputError& e) {
+    // A key the resolved campaign lacks is a default the loader knows, or not a parameter.
+    if (!absent_key.empty())
+      fail(absent_key + "')", std::string("not a parameter of the campaign, or a value it refuses: ") + e.what());
+    fail("sweep", std::string("the campaign refuses ") + e.what());
+  }
+  throw std::logic_error("unreachable");
 }
 
 void MarkSweepRow(const Campaign& c, const SweepPoint& p, std::int64_t episode, EpisodeResult* r) {

@@ -35,6 +35,11 @@ std::int64_t TotalEpisodes(const Campaign& c);
 /// the campaign, or a value the campaign refuses at a point, is an InputError naming `origin`
 /// and the axis's key (`sweep[k].paths[j]`).
 std::vector<SweepPoint> SweepPoints(const Campaign& c, const std::string& origin);
+/// The campaign with each axis's paths set to `values` (one per axis, any value, not only the
+/// grid's: what a sensitivity study samples), validated. Errors as SweepPoints; `label` names
+/// the point in them.
+Campaign CampaignAt(const Campaign& c, const std::vector<double>& values, const std::string& origin,
+                    const std::string& label);
 /// The point's values by axis name: {"robot.limits.zmp_y_m[1]": 0.02, ...}.
 nlohmann::json SweepValuesJson(const Campaign& c, const std::vector<double>& values);
 /// Makes `r` (episode i of point p, as the point's campaign ran it) row g = p·E + i of the
@@ -42,8 +47,10 @@ nlohmann::json SweepValuesJson(const Campaign& c, const std::vector<double>& val
 void MarkSweepRow(const Campaign& c, const SweepPoint& p, std::int64_t episode, EpisodeResult* r);
 
 /// Sets `value` at a dotted path (`a.b[2].c`) of a JSON document. Every step but the last must
-/// exist; the last may be a key the document omits (a default the loader then checks). Throws
+/// exist; the last may be a key the document omits (a default the loader then checks). With
+/// `scale`, the value there (a number, or every number of a distribution) is multiplied by
+/// `value` instead. Throws
 /// std::invalid_argument describing the first step that does not exist.
-void SetJsonPath(nlohmann::json* doc, const std::string& path, double value);
+void SetJsonPath(nlohmann::json* doc, const std::string& path, double value, bool scale = false);
 
 }  // namespace gaitproof

@@ -9,6 +9,7 @@
 #include "core/error.h"
 #include "core/requirements.h"
 #include "report/estimate_report.h"
+#include "report/sweep_report.h"
 #include "report/io.h"
 #include "report/summary.h"
 
@@ -187,6 +188,7 @@ int RunCertify(const CertifyOptions& options, std::ostream& out) {
   std::optional<RequirementTargets> targets;
   if (!options.spec_file.empty()) targets = LoadSpecTargets(options.spec_file);
   const CampaignAnalysis a = AnalyzeDatabase(options.db_path, targets);
+  RefuseSweep(a, "certify");
   for (const auto& r : a.requirements)
     if (!r.target.max_failure_probability)
       throw InputError(a.requirements_origin + ": requirement '" + r.target.id +

@@ -1,6 +1,7 @@
 #include "report/compare.h"
 
 #include "report/completeness.h"
+#include "report/sweep_report.h"
 
 #include <algorithm>
 #include <cmath>
@@ -104,7 +105,11 @@ void CheckSameProtocol(const RunSide& baseline, const RunSide& tonight) {
 }
 
 RunSide LoadBaseline(const std::string& file) {
-  if (IsSqliteFile(file)) return SideFromAnalysis(AnalyzeDatabase(file));
+  if (IsSqliteFile(file)) {
+    const CampaignAnalysis a = AnalyzeDatabase(file);
+    RefuseSweep(a, "compare");
+    return SideFromAnalysis(a);
+  }
   return LoadBaselineJson(file);
 }
 
@@ -363,6 +368,7 @@ int RunCompare(const CompareOptions& options, std::ostream& out) {
   CheckCompleteness(options.results_db, policy, out);
   const RunSide baseline = LoadBaseline(options.baseline);
   const CampaignAnalysis tonight = AnalyzeDatabase(options.results_db);
+  RefuseSweep(tonight, "compare");
   const Comparison c = Compare(baseline, tonight, options.alpha);
   std::string dir = options.out_dir;
   if (dir.empty()) {

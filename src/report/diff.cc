@@ -14,6 +14,7 @@
 #include "core/plant_registry.h"
 #include "plants/registry.h"
 #include "report/completeness.h"
+#include "report/sweep_report.h"
 #include "report/io.h"
 #include "report/svg.h"
 
@@ -660,7 +661,10 @@ int RunDiff(const DiffOptions& options, const DiffTraceProvider& provider, std::
   const CompletenessPolicy policy{true, options.allow_incomplete, "diff"};
   CheckCompleteness(options.a_db, policy, out);
   CheckCompleteness(options.b_db, policy, out);
-  Diff d = MakeDiff(AnalyzeDatabase(options.a_db), AnalyzeDatabase(options.b_db));
+  const CampaignAnalysis a = AnalyzeDatabase(options.a_db), b = AnalyzeDatabase(options.b_db);
+  RefuseSweep(a, "diff");
+  RefuseSweep(b, "diff");
+  Diff d = MakeDiff(a, b);
   d.thresholds = options.thresholds;
   d.triage_limit = options.triage_limit;
 

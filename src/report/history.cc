@@ -11,6 +11,7 @@
 
 #include "core/error.h"
 #include "report/completeness.h"
+#include "report/sweep_report.h"
 #include "report/io.h"
 #include "report/svg.h"
 
@@ -511,6 +512,7 @@ int RunHistoryAppend(const HistoryAppendOptions& options, std::ostream& out) {
   for (const auto& db : options.results) {
     CheckCompleteness(db, {true, options.allow_incomplete, "history append"}, out);
     const CampaignAnalysis a = AnalyzeDatabase(db);
+    RefuseSweep(a, "history append");
     double episode_time = 0.0;
     ResultStore::Open(db, true)->ForEach([&](const EpisodeResult& r) { episode_time += r.wall_time_s; });
     HistoryEntry e;

@@ -19,6 +19,7 @@
 #include "report/envelope_report.h"
 #include "report/falsify_report.h"
 #include "report/svg.h"
+#include "report/sweep_report.h"
 
 namespace gaitproof {
 
@@ -584,6 +585,7 @@ void RunReport(const ReportOptions& options, const TraceProvider& trace_provider
                      options.baseline_file.empty() ? "report" : "report --baseline"},
                     out);
   const CampaignAnalysis a = AnalyzeDatabase(options.db_path);
+  if (!options.baseline_file.empty()) RefuseSweep(a, "report --baseline");
   std::string dir = options.out_dir;
   if (dir.empty()) {
     const fs::path parent = fs::path(options.db_path).parent_path();
@@ -634,6 +636,9 @@ void RunReport(const ReportOptions& options, const TraceProvider& trace_provider
   if (!envelope.empty()) out << "wrote " << envelope << "\n";
   const std::string falsify = WriteFalsifyReport(*ResultStore::Open(options.db_path, true), dir);
   if (!falsify.empty()) out << "wrote " << falsify << "\n";
+  // A sweep's database also gets its page (survival against each axis, paired points).
+  const std::string sweep = WriteSweepReport(a, dir);
+  if (!sweep.empty()) out << "wrote " << sweep << " and sweep.json\n";
 }
 
 }  // namespace gaitproof

@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "report/io.h"
+#include "report/sweep_report.h"
 
 namespace gaitproof {
 
@@ -296,6 +297,7 @@ void WriteSummaryFiles(const CampaignAnalysis& a, const std::string& out_dir) {
   const std::filesystem::path dir(out_dir);
   WriteFileAtomically((dir / "summary.json").string(), SummaryJson(a).dump(2) + "\n");
   WriteFileAtomically((dir / "summary.md").string(), SummaryMarkdown(a));
+  (void)WriteSweepReport(a, out_dir);
 }
 
 void WriteSummaryFiles(const ResultStore& store, const std::string& out_dir) {
