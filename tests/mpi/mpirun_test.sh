@@ -42,6 +42,17 @@ cmp -s "$work/one.jsonl" <("$exe" export "$work/mpi/results.db")
 lines=$(wc -l <"$work/one.jsonl")
 echo "mpirun_test: -np $np export identical to the 1-thread export ($lines episodes)"
 
+# A sweep under mpirun: the ranks split its rows (points x episodes) like a campaign's.
+sed -e 's/^name: .*/name: smoke-sweep/' -e "s#^robot: ../#robot: $root/#" -e "s#^requirements: ../#requirements: $root/#" \
+  "$campaign" >"$work/sweep.yaml"
+printf 'sweep:\n  - name: zmp_y\n    paths:\n      - robot.limits.zmp_y_m[1]\n      - -robot.limits.zmp_y_m[0]\n    values: [0.015, 0.02, 0.025]\n' >>"$work/sweep.yaml"
+"$exe" run "$work/sweep.yaml" --out "$work/sweep1" --threads 1 --quiet >/dev/null
+mpirun --allow-run-as-root --oversubscribe -np "$np" "$exe" run "$work/sweep.yaml" --out "$work/sweepN" --threads 1 --quiet >/dev/null
+cmp -s <("$exe" export "$work/sweep1/results.db") <("$exe" export "$work/sweepN/results.db") ||
+  { echo "mpirun_test: the -np $np sweep export differs from the 1-thread export" >&2; exit 1; }
+test -f "$work/sweepN/sweep.html" || { echo "mpirun_test: the MPI sweep wrote no sweep.html" >&2; exit 1; }
+echo "mpirun_test: -np $np sweep export identical to the 1-thread export ($("$exe" export "$work/sweep1/results.db" | wc -l) rows)"
+
 # One writer per folder under mpirun too: two jobs started together into one folder, exactly
 # one proceeds and the other exits 2 (the lock, or the database the winner left); the winner's
 # export is the 1-thread export.
