@@ -244,6 +244,7 @@ std::string SweepHtml(const SweepAnalysis& s) {
         plot.Line(x, y, color, l);
         plot.Points(x, y, color);
       }
+      if (s.reference_is_campaign) plot.VLine(ref.values[k], "#777", "the campaign's value");
       h << plot.Render() << "\n";
     }
     {
