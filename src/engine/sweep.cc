@@ -14,8 +14,10 @@ namespace gaitproof {
 
 namespace {
 
-/// The most points a sweep may have: a grid past it is a typo in a count, not a study.
-constexpr std::int64_t kMaxSweepPoints = 100000;
+/// The most points a sweep may have. Every point is loaded and validated as a campaign when the
+/// sweep is loaded (about 2 ms each for the LIPM, a plant build each for a multibody plant); a
+/// grid past this is a typo in a count, or a sensitivity study rather than a sweep.
+constexpr std::int64_t kMaxSweepPoints = 1000;
 
 std::string Number(double v) {
   std::ostringstream os;
@@ -29,6 +31,10 @@ std::string StripSign(const std::string& path, bool* negate) {
   *negate = !path.empty() && path[0] == '-';
   return *negate ? path.substr(1) : path;
 }
+
+/// The campaign at `values` from its resolved JSON without the sweep (computed once per grid).
+Campaign CampaignAtBase(const Campaign& c, const nlohmann::json& base, const std::vector<double>& values,
+                        const std::string& origin, const std::string& label);
 
 }  // namespace
 
@@ -151,6 +157,8 @@ std::vector<SweepPoint> SweepPoints(const Campaign& c, const std::string& origin
     fail("sweep", "points x episodes = " + Number(points * static_cast<double>(c.episodes)) + " exceeds 1e12 rows");
 
   const std::int64_t n = SweepPointCount(c);
+  nlohmann::json base = ResolvedJson(c);
+  base.erase("sweep");
   std::vector<SweepPoint> out;
   out.reserve(static_cast<std::size_t>(n));
   for (std::int64_t p = 0; p < n; ++p) {
@@ -164,7 +172,7 @@ std::vector<SweepPoint> SweepPoints(const Campaign& c, const std::string& origin
       point.values[k] = c.sweep[k].values[static_cast<std::size_t>(rest % m)];
       rest /= m;
     }
-    point.campaign = CampaignAt(c, point.values, origin, "sweep point " + std::to_string(p));
+    point.campaign = CampaignAtBase(c, base, point.values, origin, "sweep point " + std::to_string(p));
     out.push_back(std::move(point));
   }
   return out;
@@ -172,14 +180,21 @@ std::vector<SweepPoint> SweepPoints(const Campaign& c, const std::string& origin
 
 Campaign CampaignAt(const Campaign& c, const std::vector<double>& values, const std::string& origin,
                     const std::string& label) {
+  nlohmann::json base = ResolvedJson(c);
+  base.erase("sweep");
+  return CampaignAtBase(c, base, values, origin, label);
+}
+
+namespace {
+
+Campaign CampaignAtBase(const Campaign& c, const nlohmann::json& base, const std::vector<double>& values,
+                        const std::string& origin, const std::string& label) {
   auto fail = [&](const std::string& key, const std::string& what) -> void {
     throw InputError(origin + ": key '" + key + "': " + what);
   };
   if (values.size() != c.sweep.size())
     throw std::invalid_argument("CampaignAt: " + std::to_string(values.size()) + " values for " +
                                 std::to_string(c.sweep.size()) + " axes");
-  nlohmann::json base = ResolvedJson(c);
-  base.erase("sweep");
   nlohmann::json doc = base;
   std::string where;
   std::string absent_key;  // the first path whose last key the resolved campaign does not have
@@ -213,6 +228,8 @@ Campaign CampaignAt(const Campaign& c, const std::vector<double>& values, const 
   }
   throw std::logic_error("unreachable");
 }
+
+}  // namespace
 
 void MarkSweepRow(const Campaign& c, const SweepPoint& p, std::int64_t episode, EpisodeResult* r) {
   r->index = p.index * c.episodes + episode;
