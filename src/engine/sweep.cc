@@ -15,9 +15,10 @@ namespace gaitproof {
 namespace {
 
 /// The most points a sweep may have. Every point is loaded and validated as a campaign when the
-/// sweep is loaded (about 2 ms each for the LIPM, a plant build each for a multibody plant); a
-/// grid past this is a typo in a count, or a sensitivity study rather than a sweep.
-constexpr std::int64_t kMaxSweepPoints = 1000;
+/// sweep is loaded (2-3 ms each in a Release build, 20-40 ms under the sanitizers, a plant
+/// build each); a grid past this is a typo in a count, or a sensitivity study rather than a
+/// sweep. To be raised when a point's validation no longer re-reads the whole campaign.
+constexpr std::int64_t kMaxSweepPoints = 100;
 
 std::string Number(double v) {
   std::ostringstream os;

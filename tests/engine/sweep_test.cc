@@ -187,6 +187,8 @@ TEST_CASE("Bad sweep axes are refused naming the key") {
       {"sweep:\n  - {path: robot.limits.zmp_y_m, values: [0.01, 0.02]}\n", "sweep[0].paths[0]", "a list"},
       {"sweep:\n  - {path: robot.mass_kg, values: [4, -1]}\n", "sweep", "sweep point 1"},
       {"sweep:\n  - {path: robot.mass_kg, values: [4, 5], colour: red}\n", "colour", "unknown"},
+      {"sweep:\n  - {path: robot.mass_kg, range: [4, 5], count: 11}\n  - {path: robot.com_height_m, range: [0.2, 0.3], count: 10}\n",
+       "sweep", "110 points; at most 100"},
   };
   for (const auto& k : cases) {
     const std::string e = LoadError(dir, k.extra);
