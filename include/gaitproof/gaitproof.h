@@ -13,6 +13,10 @@
 /// support of the campaign's distributions, the ranges a scenario's values must lie in. A
 /// scenario outside them is refused (InputError naming the field) before any episode runs.
 ///
+/// A campaign with sweep axes is refused (InputError): a session runs one campaign. Run a sweep
+/// with `RunCampaign` (engine/runner.h), or open a session on one of its points
+/// (`CampaignAt`, engine/sweep.h).
+///
 /// Threading: a Session owns a pool of worker threads (one plant each); call it from one
 /// thread at a time. Results are a pure function of the scenarios: the same for any thread
 /// count.
@@ -25,6 +29,7 @@
 #include "engine/campaign.h"
 #include "engine/episode.h"
 #include "engine/scenario.h"
+#include "engine/sweep.h"
 #include "store/result.h"
 
 namespace gaitproof {

@@ -52,6 +52,11 @@ bool ScenarioServedFrom(const nlohmann::json& asked, const nlohmann::json& serve
 
 Session::Session(Campaign campaign, const SessionOptions& options)
     : campaign_(std::make_unique<Campaign>(std::move(campaign))), options_(options) {
+  // A session runs one campaign's scenarios; a sweep is a family of campaigns (RunCampaign
+  // runs it, or CampaignAt gives one point to a session).
+  if (!campaign_->sweep.empty())
+    throw InputError(campaign_->name + ": key 'sweep': a session explores one campaign; run a sweep with "
+                     "RunCampaign (gaitproof run), or open a session on one point (CampaignAt, engine/sweep.h)");
   if (!options_.db_path.empty()) {
     if (options_.resume && std::filesystem::exists(options_.db_path)) {
       store_ = ResultStore::Open(options_.db_path, false);

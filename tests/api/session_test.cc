@@ -65,3 +65,20 @@ TEST_CASE("Session runs sampled episodes exactly as the campaign runner does") {
   CHECK(s.store() == nullptr);
   CHECK_THROWS_AS(Session::Load(Smoke() + ".missing"), InputError);
 }
+
+TEST_CASE("A session refuses a sweep campaign and runs one of its points") {
+  Campaign c = LoadCampaign(Smoke());
+  SweepAxis axis;
+  axis.name = "mass";
+  axis.paths = {"robot.mass_kg"};
+  axis.values = {4.3, 5.3};
+  c.sweep = {axis};
+  CHECK_THROWS_WITH(Session(c), Catch::Contains("key 'sweep'"));
+  const Campaign point = CampaignAt(c, {5.3}, "test", "point");
+  CHECK(point.sweep.empty());
+  CHECK(point.robot.spec.mass_kg == 5.3);
+  Session s(point);
+  const std::vector<EpisodeResult> r = s.RunSampled({0});
+  REQUIRE(r.size() == 1);
+  CHECK(r[0].status == "ok");
+}
