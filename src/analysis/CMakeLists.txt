@@ -13,9 +13,9 @@ if(NOT TARGET Pagmo::pagmo)
 endif()
 find_package(OpenTURNS QUIET CONFIG)
 if(NOT TARGET OT)
-  # Rare-event estimation needs OpenTURNS (Debian libopenturns-dev, installed by scripts/setup.sh).
-  list(FILTER GP_ANALYSIS_SOURCES EXCLUDE REGEX "(estimate|rare_event)\\.cc$")
-  message(STATUS "gaitproof: OpenTURNS not found: estimate is not built")
+  # Rare-event estimation and sensitivity analysis need OpenTURNS (Debian libopenturns-dev, installed by scripts/setup.sh).
+  list(FILTER GP_ANALYSIS_SOURCES EXCLUDE REGEX "(estimate|rare_event|sensitivity)\\.cc$")
+  message(STATUS "gaitproof: OpenTURNS not found: estimate and sensitivity are not built")
 endif()
 add_library(gaitproof_analysis STATIC ${GP_ANALYSIS_SOURCES})
 target_link_libraries(gaitproof_analysis PUBLIC gaitproof_api gaitproof_monitors PRIVATE gaitproof_warnings)

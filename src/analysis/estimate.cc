@@ -41,7 +41,9 @@ OT::Distribution Marginal(const SearchDimension& d) {
                    "' distribution is not estimated over (uniform and normal ones are)");
 }
 
-double Robustness(const EpisodeResult& r, const std::string& id) {
+}  // namespace
+
+double RequirementRobustness(const EpisodeResult& r, const std::string& id) {
   const Verdict* v = FindVerdict(r, id);
   if (!v) return std::numeric_limits<double>::quiet_NaN();  // no verdict: counted as failed
   double rob = std::isfinite(v->worst_margin) ? v->worst_margin / v->char_scale : (v->passed ? 1e300 : -1e300);
@@ -49,8 +51,6 @@ double Robustness(const EpisodeResult& r, const std::string& id) {
   if (v->passed) rob = std::max(rob, 0.0);
   return rob;
 }
-
-}  // namespace
 
 void CheckEstimateOptions(const Campaign& c, const EstimateOptions& o) {
   bool known = o.requirement == "any";
@@ -150,7 +150,7 @@ EstimateResult RunEstimate(const Campaign& c, const EstimateOptions& options) {
     std::vector<double> out(rs.size());
     for (std::size_t k = 0; k < rs.size(); ++k) {
       double gmin = std::numeric_limits<double>::infinity();
-      for (const std::string& id : ids) gmin = std::min(gmin, Robustness(rs[k], id));
+      for (const std::string& id : ids) gmin = std::min(gmin, RequirementRobustness(rs[k], id));
       out[k] = gmin;
       if (!(gmin >= 0.0)) {
         res.failure_rows.push_back(rs[k].index);

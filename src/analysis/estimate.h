@@ -83,6 +83,12 @@ using BatchLimitState = std::function<std::vector<double>(const std::vector<std:
 RareEventEstimate EstimateInStandardSpace(std::size_t n, const RareEventSettings& s, const BatchLimitState& g,
                                           const std::function<bool()>& stop = {});
 
+/// A requirement's robustness in one episode, the limit state above: the verdict's worst margin
+/// over its characteristic scale, at most -1e-12 when the verdict failed and at least 0 when it
+/// passed (±1e300 for a verdict without a finite margin), NaN when the episode has no verdict for
+/// `id`. The union "any" is the minimum over the requirements.
+double RequirementRobustness(const EpisodeResult& r, const std::string& id);
+
 /// Clopper-Pearson interval of k successes in n trials at two-sided `confidence`.
 std::pair<double, double> ClopperPearson(std::int64_t k, std::int64_t n, double confidence);
 

@@ -15,7 +15,9 @@
 #endif
 #ifdef GAITPROOF_HAVE_ESTIMATE
 #include "analysis/estimate.h"
+#include "analysis/sensitivity.h"
 #include "report/estimate_report.h"
+#include "report/sensitivity_report.h"
 #endif
 #include "cli/process.h"
 #include "core/files.h"
@@ -366,6 +368,57 @@ int CmdEstimate(const EstimateArgs& a) {
     return e.converged ? 0 : kExitRuntime;
   });
 }
+
+struct SensitivityArgs {
+  std::string campaign;
+  std::string out;
+  SensitivityOptions options;
+  bool quiet{false};
+};
+
+int CmdSensitivity(const SensitivityArgs& a) {
+  const Campaign c = LoadCampaign(a.campaign);
+  SensitivityOptions o = a.options;
+  if (a.out.empty()) throw InputError("sensitivity: --out: expected an output folder");
+  const int world = cli::MpiWorldSizeFromEnv();
+  if (world > 1)
+    throw InputError("sensitivity: launched as one of " + std::to_string(world) +
+                     " MPI processes: a sensitivity analysis runs in one process (on all its cores, --threads)");
+  o.out_dir = a.out;
+  o.progress = !a.quiet;
+  o.stop = &cli::StopFlag();
+  CheckSensitivityOptions(c, o);
+  SearchFolder folder(a.out, false);
+  cli::InstallStopHandlers();
+  const SensitivityResult r = InFolder(folder, [&] { return RunSensitivity(c, o); });
+  if (r.interrupted) {
+    std::fprintf(stderr, "interrupted: %lld episodes stored in %s; a sensitivity analysis does not resume: start it again\n",
+                 static_cast<long long>(r.episodes), r.db_path.c_str());
+    return kExitInterrupted;
+  }
+  std::printf("%s: Sobol' indices (%s, N = %lld, seed %llu) of %s over %zu inputs: %lld episodes, %lld failed, %.1f s wall\n",
+              c.name.c_str(), o.settings.estimator.c_str(), static_cast<long long>(o.settings.size),
+              static_cast<unsigned long long>(o.settings.seed),
+              o.requirement == "any" ? "any requirement" : o.requirement.c_str(), r.inputs.size(),
+              static_cast<long long>(r.episodes), static_cast<long long>(r.failures), r.wall_time_s);
+  for (const SobolOutput& out : r.outputs) {
+    if (!out.defined) {
+      std::printf("%s: no indices: %s\n", out.name.c_str(), out.note.c_str());
+      continue;
+    }
+    std::printf("%s (mean %.4g, variance %.4g): first-order and total index, %.0f %% bootstrap intervals\n", out.name.c_str(),
+                out.mean, out.variance, 100.0 * o.settings.confidence);
+    for (std::size_t k = 0; k < out.inputs.size(); ++k) {
+      const SobolIndex& x = out.inputs[k];
+      std::printf("  %-28s S %7.3f [%7.3f, %7.3f]   ST %7.3f [%7.3f, %7.3f]\n", r.inputs[k].c_str(), x.first, x.first_lo,
+                  x.first_hi, x.total, x.total_lo, x.total_hi);
+    }
+    if (!out.note.empty()) std::printf("  note: %s\n", out.note.c_str());
+  }
+  const std::string html = WriteSensitivityReport(*ResultStore::Open(r.db_path, true), a.out);
+  std::printf("wrote %s\nwrote %s\nresults: %s\n", r.json_path.c_str(), html.c_str(), r.db_path.c_str());
+  return 0;
+}
 #endif
 
 struct CompareArgs {
@@ -481,6 +534,27 @@ void RegisterAnalysisCommands(CLI::App& app, int& exit_code) {
   est->add_option("--threads", ea->options.threads, "worker threads (default: all cores)");
   est->add_flag("--quiet", ea->quiet, "no progress on stderr");
   est->callback([ea, &exit_code] { exit_code = CmdEstimate(*ea); });
+  auto sa = std::make_shared<SensitivityArgs>();
+  auto* sen = app.add_subcommand("sensitivity", "Sobol' indices of the outcome with respect to the campaign's sweep axes and the episode's own draws");
+  sen->footer(
+      "Inputs: each sweep axis as a uniform range [min(values), max(values)], and the episode's own draws\n"
+      "(an episode index whose random streams give its pushes). Outputs: the failure indicator and the worst\n"
+      "margin (robustness) of --requirement. Design: OpenTURNS' pick-freeze SobolIndicesExperiment, N x (d + 3)\n"
+      "episodes for d axes, every one stored in DIR/results.db and replayable (gaitproof replay DIR/results.db\n"
+      "--episode K). Exit codes: 0 done, 2 bad input (nothing written), 3 runtime failure, 130 interrupted.\n"
+      "docs/sensitivity.md says how to read the indices.");
+  sen->add_option("campaign", sa->campaign, "campaign file with sweep: axes")->required();
+  sen->add_option("--out", sa->out, "output folder (results.db, sensitivity.json, sensitivity.html)")->required();
+  sen->add_option("--size", sa->options.settings.size, "base sample size N of the pick-freeze design (default 1000)");
+  sen->add_option("--seed", sa->options.settings.seed, "seed of the design and the bootstrap (default 0)");
+  sen->add_option("--requirement", sa->options.requirement,
+                  "requirement id, or 'any' (the failure of any requirement; default)");
+  sen->add_option("--estimator", sa->options.settings.estimator, "saltelli, jansen, martinez or mauntz (default saltelli)");
+  sen->add_option("--bootstrap", sa->options.settings.bootstrap, "bootstrap resamples of the intervals (default 200)");
+  sen->add_option("--confidence", sa->options.settings.confidence, "two-sided level of each interval (default 0.95)");
+  sen->add_option("--threads", sa->options.threads, "worker threads (default: all cores)");
+  sen->add_flag("--quiet", sa->quiet, "no progress on stderr");
+  sen->callback([sa, &exit_code] { exit_code = CmdSensitivity(*sa); });
 #endif
 }
 

@@ -87,9 +87,26 @@ gp::EpisodeResult ReplayEpisode(const std::string& db_path, std::int64_t index, 
       throw gp::InputError(db_path + ": episode " + std::to_string(index) + " has no stored scenario to replay");
     const std::string origin = db_path + ": episode " + std::to_string(index);
     request.scenario = gp::ScenarioFromJson(row.scenario, origin);
-    gp::ValidateScenario(c, *request.scenario, origin);
     request.origin = row.origin;
     if (stored) *stored = row;
+    if (!c.sweep.empty() && row.origin.is_object() && row.origin.contains("axis_values")) {
+      // A row run at its own values of the sweep's axes (a sensitivity design row): its campaign
+      // is the stored one with each axis set to them (engine/sweep.h CampaignAt).
+      std::vector<double> values;
+      try {
+        values = row.origin.at("axis_values").get<std::vector<double>>();
+      } catch (const nlohmann::json::exception&) {
+        throw gp::InputError(origin + ": origin.axis_values: expected a list of numbers");
+      }
+      if (values.size() != c.sweep.size())
+        throw gp::InputError(origin + ": origin.axis_values: " + std::to_string(values.size()) + " values for " +
+                             std::to_string(c.sweep.size()) + " sweep axes");
+      const gp::Campaign at = gp::CampaignAt(c, values, db_path + " (manifest)", "episode " + std::to_string(index));
+      gp::ValidateScenario(at, *request.scenario, origin);
+      gp::EpisodeRunner runner(at);
+      return runner.Run(request, trace);
+    }
+    gp::ValidateScenario(c, *request.scenario, origin);
   }
   gp::EpisodeRunner runner(c);
   return runner.Run(request, trace);
