@@ -18,6 +18,7 @@
 #include <openturns/MauntzKucherenkoSensitivityAlgorithm.hxx>
 #include <openturns/RandomGenerator.hxx>
 #include <openturns/SaltelliSensitivityAlgorithm.hxx>
+#include <openturns/SobolIndicesAlgorithm.hxx>
 #include <openturns/SobolIndicesExperiment.hxx>
 #include <openturns/Uniform.hxx>
 

@@ -17,7 +17,7 @@ namespace {
 
 const double kPi = 3.14159265358979323846;
 
-struct Truth {
+struct KnownIndices {
   std::vector<double> first, total;
 };
 
@@ -27,7 +27,7 @@ double Ishigami(const std::vector<double>& u) {
   return std::sin(x1) + 7.0 * std::pow(std::sin(x2), 2) + 0.1 * std::pow(x3, 4) * std::sin(x1);
 }
 
-Truth IshigamiTruth() {
+KnownIndices IshigamiTruth() {
   const double a = 7.0, b = 0.1, p4 = std::pow(kPi, 4), p8 = std::pow(kPi, 8);
   const double v1 = 0.5 * std::pow(1.0 + b * p4 / 5.0, 2), v2 = a * a / 8.0, v13 = 8.0 * b * b * p8 / 225.0;
   const double v = v1 + v2 + v13;
@@ -38,7 +38,7 @@ Truth IshigamiTruth() {
 /// V = p(1 - p), V1 = p2² p1(1 - p1), V2 = p1² p2(1 - p2), S_Ti = 1 - V_j / V.
 double Product(const std::vector<double>& u) { return (u[0] < 0.5 ? 1.0 : 0.0) * (u[1] < 0.3 ? 1.0 : 0.0); }
 
-Truth ProductTruth() {
+KnownIndices ProductTruth() {
   const double p1 = 0.5, p2 = 0.3, p = p1 * p2, v = p * (1 - p);
   const double v1 = p2 * p2 * p1 * (1 - p1), v2 = p1 * p1 * p2 * (1 - p2);
   return {{v1 / v, v2 / v, 0.0}, {1 - v2 / v, 1 - v1 / v, 0.0}};
@@ -63,7 +63,7 @@ SobolOutput Indices(F f, std::size_t n, const SobolSettings& s) {
 }
 
 /// Each index within `tol` of the truth; returns how many of the 2n intervals cover the truth.
-int Check(const SobolOutput& o, const Truth& t, double tol) {
+int Check(const SobolOutput& o, const KnownIndices& t, double tol) {
   REQUIRE(o.defined);
   int covered = 0;
   for (std::size_t k = 0; k < t.first.size(); ++k) {
@@ -83,7 +83,7 @@ int Check(const SobolOutput& o, const Truth& t, double tol) {
 }  // namespace
 
 TEST_CASE("Sobol' indices of the Ishigami function meet the analytic ones with each OpenTURNS estimator") {
-  const Truth t = IshigamiTruth();
+  const KnownIndices t = IshigamiTruth();
   CHECK(t.first[0] == Approx(0.3139).margin(1e-4));
   CHECK(t.total[2] == Approx(0.2437).margin(1e-4));
   for (const char* est : {"saltelli", "jansen", "martinez", "mauntz"}) {
@@ -102,7 +102,7 @@ TEST_CASE("Sobol' indices of the Ishigami function meet the analytic ones with e
 }
 
 TEST_CASE("Sobol' indices of an intersection's failure indicator meet the analytic ones") {
-  const Truth t = ProductTruth();
+  const KnownIndices t = ProductTruth();
   for (const char* est : {"saltelli", "jansen", "martinez", "mauntz"}) {
     INFO("estimator " << est);
     SobolSettings s;
@@ -130,7 +130,7 @@ TEST_CASE("An episode-index input floor(u·2^31) carries the variance of the dra
         return u[0] + Draw(e);
       },
       2, s);
-  Check(o, Truth{{0.5, 0.5}, {0.5, 0.5}}, 0.05);
+  Check(o, KnownIndices{{0.5, 0.5}, {0.5, 0.5}}, 0.05);
 }
 
 TEST_CASE("Sobol' indices: the design has (n + 2)·N rows, repeats for a seed, and a constant output has none") {
