@@ -28,7 +28,7 @@ std::filesystem::path SweptSmoke(const std::filesystem::path& dir, const std::st
 
 const char* kTwoAxes =
     "sweep:\n"
-    "  - name: zmp_y_limit_m\n    paths: [robot.limits.zmp_y_m[1], -robot.limits.zmp_y_m[0]]\n    values: [0.01, 0.02]\n"
+    "  - name: zmp_y_limit_m\n    paths:\n      - robot.limits.zmp_y_m[1]\n      - -robot.limits.zmp_y_m[0]\n    values: [0.01, 0.02]\n"
     "  - name: force_scale\n    paths:\n      - faults[0].force_N.x\n      - faults[0].force_N.y\n    scale: true\n    values: [0.5, 2.0]\n";
 
 }  // namespace
