@@ -52,6 +52,12 @@ double RequirementRobustness(const EpisodeResult& r, const std::string& id) {
   return rob;
 }
 
+double UnionRobustness(double a, double b) {
+  // std::min would drop a NaN (a missing verdict) and so count the episode as passing it.
+  if (std::isnan(a) || std::isnan(b)) return std::numeric_limits<double>::quiet_NaN();
+  return std::min(a, b);
+}
+
 void CheckEstimateOptions(const Campaign& c, const EstimateOptions& o) {
   bool known = o.requirement == "any";
   std::string ids;
@@ -150,7 +156,7 @@ EstimateResult RunEstimate(const Campaign& c, const EstimateOptions& options) {
     std::vector<double> out(rs.size());
     for (std::size_t k = 0; k < rs.size(); ++k) {
       double gmin = std::numeric_limits<double>::infinity();
-      for (const std::string& id : ids) gmin = std::min(gmin, RequirementRobustness(rs[k], id));
+      for (const std::string& id : ids) gmin = UnionRobustness(gmin, RequirementRobustness(rs[k], id));
       out[k] = gmin;
       if (!(gmin >= 0.0)) {
         res.failure_rows.push_back(rs[k].index);

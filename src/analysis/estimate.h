@@ -88,6 +88,9 @@ RareEventEstimate EstimateInStandardSpace(std::size_t n, const RareEventSettings
 /// passed (±1e300 for a verdict without a finite margin), NaN when the episode has no verdict for
 /// `id`. The union "any" is the minimum over the requirements.
 double RequirementRobustness(const EpisodeResult& r, const std::string& id);
+/// The union's robustness so far `a` with one more requirement's `b`: the minimum, NaN (failed)
+/// when either is NaN (a missing verdict fails the union too).
+double UnionRobustness(double a, double b);
 
 /// Clopper-Pearson interval of k successes in n trials at two-sided `confidence`.
 std::pair<double, double> ClopperPearson(std::int64_t k, std::int64_t n, double confidence);

@@ -128,6 +128,7 @@ CampaignAnalysis Analyze(const ResultStore& store,
   CampaignAnalysis a;
   a.db_path = store.path();
   a.manifest = store.ReadManifest();
+  a.kind = store.Kind();
   for (const char* s : {"ok", "solver_failure", "timeout"}) a.status_counts[s] = 0;
 
   std::vector<RawEpisode> raw;

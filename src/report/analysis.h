@@ -115,6 +115,7 @@ struct RequirementSummary {
 struct CampaignAnalysis {
   std::string db_path;
   Manifest manifest;
+  std::string kind{"sampled"};  ///< the store's kind (store/store.h): sampled, or what chose the episodes
   double confidence{0.95};
   std::string requirements_origin;
   std::int64_t n{0};           ///< episodes in the database

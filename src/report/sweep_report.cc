@@ -59,6 +59,8 @@ std::optional<SweepAnalysis> AnalyzeSweep(const CampaignAnalysis& a) {
   const nlohmann::json& config = a.manifest.config;
   if (!config.is_object() || !config.contains("sweep") || !config["sweep"].is_array() || config["sweep"].empty())
     return std::nullopt;
+  // Chosen episodes over a sweep's axes (a sensitivity study) are not its grid.
+  if (a.kind != "sampled") return std::nullopt;
   const std::string origin = a.db_path + " (manifest)";
   SweepAnalysis s;
   s.campaign = a.manifest.campaign_name;
@@ -309,6 +311,9 @@ void RefuseSweep(const CampaignAnalysis& a, const std::string& command) {
   std::int64_t points = 1;
   for (const auto& axis : config["sweep"])
     if (axis.contains("values") && axis["values"].is_array()) points *= static_cast<std::int64_t>(axis["values"].size());
+  if (a.kind != "sampled")
+    throw InputError(a.db_path + ": episodes of '" + a.kind + "' at parameter values varied over the campaign's sweep axes (campaign '" +
+                     a.manifest.campaign_name + "'); " + command + " judges one campaign at fixed parameters");
   throw InputError(a.db_path + ": a sweep of " + std::to_string(points) + " points (campaign '" + a.manifest.campaign_name +
                    "'); " + command +
                    " judges one campaign, and the points pooled are none of them. `gaitproof report` compares the points "

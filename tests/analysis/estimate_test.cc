@@ -319,3 +319,18 @@ TEST_CASE("The 1e-5 goal on the linear limit state: subset, 30 dimensions, 2000 
   CHECK(episodes < 12000);
 }
 #endif
+
+TEST_CASE("The union's robustness: the minimum, and a missing verdict fails it") {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  CHECK(UnionRobustness(inf, 0.3) == 0.3);
+  CHECK(UnionRobustness(0.3, -0.1) == -0.1);
+  CHECK(std::isnan(UnionRobustness(0.3, nan)));
+  CHECK(std::isnan(UnionRobustness(nan, 0.3)));
+  CHECK(std::isnan(UnionRobustness(inf, nan)));
+  EpisodeResult r;  // an episode with no verdicts (a timeout before the monitors ran)
+  CHECK(std::isnan(RequirementRobustness(r, "FALL-01")));
+  double u = inf;
+  for (const char* id : {"FALL-01", "CP-01"}) u = UnionRobustness(u, RequirementRobustness(r, id));
+  CHECK_FALSE(u >= 0.0);  // counted as failed, as for one requirement
+}
