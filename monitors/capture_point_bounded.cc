@@ -19,11 +19,10 @@ CapturePointBoundedMonitor::CapturePointBoundedMonitor(const Requirement& requir
                                            spec.limits.step_length_max_m, limits_.min_step_time_s,
                                            limits_.min_step_time_s, DeriveGait(spec).C)) {}
 
-double CapturePointBoundedMonitor::Margin(const Truth& truth) const {
+double CapturePointBoundedMonitor::BoxMargin(const Truth& truth) const {
   const Vec2 xi_A = CapturePointInStanceFrame(truth);
   if (!AllFinite(xi_A) || !std::isfinite(truth.t_since_exchange_s)) return std::numeric_limits<double>::quiet_NaN();
-  return BoxCaptureMargin(limits_, truth.support, n_steps_, truth.t_since_exchange_s, xi_A, truth.omega0_radps) -
-         safety_margin_m_;
+  return BoxCaptureMargin(limits_, truth.support, n_steps_, truth.t_since_exchange_s, xi_A, truth.omega0_radps);
 }
 
 double CapturePointBoundedMonitor::IsotropicMargin(const Truth& truth) const {
@@ -41,7 +40,8 @@ double CapturePointBoundedMonitor::ZeroStepMargin(const Truth& truth) const {
 }
 
 void CapturePointBoundedMonitor::Observe(const Truth& truth, const StepCommand&, double dt_s) {
-  tracker_.Observe(truth.t_s, Margin(truth), dt_s);
+  last_box_margin_ = BoxMargin(truth);
+  tracker_.Observe(truth.t_s, last_box_margin_ - safety_margin_m_, dt_s);
   iso_tracker_.Observe(truth.t_s, IsotropicMargin(truth), dt_s);
   zero_step_tracker_.Observe(truth.t_s, ZeroStepMargin(truth), dt_s);
 }

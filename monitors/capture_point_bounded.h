@@ -16,6 +16,8 @@
 /// and the worst 0-step margin sd(ξ, support polygon) of §2.4.
 /// Verdict: unit "m", char_scale = isotropic d_∞ at Δt_1 = T_min (§4); params r, l, Δt_s, T_min,
 /// N and safety_margin_m are in the reason text.
+#include <limits>
+
 #include "core/monitor.h"
 #include "core/requirements.h"
 #include "core/robot_spec.h"
@@ -29,9 +31,14 @@ class CapturePointBoundedMonitor final : public Monitor {
   void Observe(const Truth& truth, const StepCommand& command, double dt_s) override;
   Verdict GetVerdict() const override;
   double LastMargin() const override { return tracker_.last(); }
+  /// The box margin of the last sample without the safety margin: cp_margin, the formula signal
+  /// (for the default N).
+  double LastUnshiftedMargin() const override { return last_box_margin_; }
 
   /// The requirement margin (box model, minus safety_margin_m) of one sample; NaN if undefined.
-  double Margin(const Truth& truth) const;
+  double Margin(const Truth& truth) const { return BoxMargin(truth) - safety_margin_m_; }
+  /// The box margin of one sample without the safety margin; NaN if undefined.
+  double BoxMargin(const Truth& truth) const;
   /// The isotropic diagnostic margin d_N(Δt_1) − |ξ_A| of one sample; NaN if undefined.
   double IsotropicMargin(const Truth& truth) const;
   /// The 0-step diagnostic margin sd(ξ_W, support polygon) of one sample; NaN if undefined.
@@ -49,6 +56,7 @@ class CapturePointBoundedMonitor final : public Monitor {
   MarginTracker tracker_;
   MarginTracker iso_tracker_;
   MarginTracker zero_step_tracker_;
+  double last_box_margin_{std::numeric_limits<double>::quiet_NaN()};
 };
 
 }  // namespace gaitproof

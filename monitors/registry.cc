@@ -34,43 +34,57 @@ std::unique_ptr<Monitor> MakeMonitor(const Requirement& requirement, const Robot
                    requirement.monitor + "', expected one of: " + KindList());
 }
 
-std::vector<std::unique_ptr<Monitor>> MakeMonitors(const RequirementSet& set, const RobotSpec& spec,
-                                                   double period_s) {
-  std::vector<std::unique_ptr<Monitor>> monitors(set.requirements.size());
-  std::vector<int> used;
+CompiledRequirementSet CompileRequirementSet(const RequirementSet& set, double period_s) {
+  CompiledRequirementSet out;
+  out.formulas.resize(set.requirements.size());
   for (std::size_t i = 0; i < set.requirements.size(); ++i) {
     const Requirement& r = set.requirements[i];
-    if (r.stl.empty()) {
-      monitors[i] = MakeMonitor(r, spec);
-      continue;
-    }
+    if (r.stl.empty()) continue;
     if (!(period_s > 0.0)) throw InputError("requirement '" + r.id + "': a formula requirement needs the control period");
-    for (int s : CompileRequirementFormula(r, set.constants.values, period_s).signals_used)
-      if (std::find(used.begin(), used.end(), s) == used.end()) used.push_back(s);
+    out.formulas[i] = CompileRequirementFormula(r, set.constants.values, period_s);
+    for (int s : out.formulas[i].signals_used)
+      if (std::find(out.used.begin(), out.used.end(), s) == out.used.end()) out.used.push_back(s);
   }
-  if (used.empty()) return monitors;
-  // A monitor of the set with its kind's default parameters already computes that kind's margin
-  // signal: the formulas read it instead of computing it again.
-  std::vector<std::pair<int, const Monitor*>> provided;
+  if (out.used.empty()) return out;
+  // A monitor of the set with its kind's default parameters, but for any safety margin, already
+  // computes that kind's margin signal (its LastUnshiftedMargin()): the formulas read it instead
+  // of computing it again.
   for (std::size_t i = 0; i < set.requirements.size(); ++i) {
     const Requirement& r = set.requirements[i];
     if (!r.stl.empty()) continue;
     const int s = MarginSignalIndex(r.monitor);
-    if (s < 0 || std::find(used.begin(), used.end(), s) == used.end()) continue;
+    if (s < 0 || std::find(out.used.begin(), out.used.end(), s) == out.used.end()) continue;
     bool taken = false;
-    for (const auto& p : provided) taken = taken || p.first == s;
+    for (const auto& p : out.provided) taken = taken || p.first == s;
     Requirement defaults;
     defaults.id = r.id;
     defaults.monitor = r.monitor;
     defaults.max_failure_probability = r.max_failure_probability;
     defaults.description = r.description;
-    if (!taken && ToJson(defaults) == ToJson(r)) provided.emplace_back(s, monitors[i].get());
+    defaults.safety_margin_m = r.safety_margin_m;
+    if (!taken && ToJson(defaults) == ToJson(r)) out.provided.emplace_back(s, i);
   }
-  auto hub = std::make_shared<StlSignalHub>(spec, used, provided);
+  return out;
+}
+
+std::vector<std::unique_ptr<Monitor>> MakeMonitors(const RequirementSet& set, const RobotSpec& spec,
+                                                   double period_s) {
+  return MakeMonitors(set, spec, CompileRequirementSet(set, period_s));
+}
+
+std::vector<std::unique_ptr<Monitor>> MakeMonitors(const RequirementSet& set, const RobotSpec& spec,
+                                                   const CompiledRequirementSet& compiled) {
+  GP_CHECK(compiled.formulas.size() == set.requirements.size(), "MakeMonitors: compiled for another set");
+  std::vector<std::unique_ptr<Monitor>> monitors(set.requirements.size());
+  for (std::size_t i = 0; i < set.requirements.size(); ++i)
+    if (set.requirements[i].stl.empty()) monitors[i] = MakeMonitor(set.requirements[i], spec);
+  if (compiled.used.empty()) return monitors;
+  std::vector<std::pair<int, const Monitor*>> provided;
+  for (const auto& [s, i] : compiled.provided) provided.emplace_back(s, monitors[i].get());
+  auto hub = std::make_shared<StlSignalHub>(spec, compiled.used, provided);
   for (std::size_t i = 0; i < set.requirements.size(); ++i) {
     const Requirement& r = set.requirements[i];
-    if (!r.stl.empty())
-      monitors[i] = std::make_unique<StlRequirementMonitor>(r, set.constants.values, spec, period_s, hub);
+    if (!r.stl.empty()) monitors[i] = std::make_unique<StlRequirementMonitor>(r, compiled.formulas[i], hub);
   }
   return monitors;
 }

@@ -8,12 +8,14 @@
 /// spec the foot, z0 and the step limits.
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/config.h"
 #include "core/monitor.h"
 #include "core/requirements.h"
 #include "core/robot_spec.h"
+#include "core/stl.h"
 
 namespace gaitproof {
 
@@ -55,10 +57,26 @@ void RegisterMonitorKinds(MonitorRegistry& registry);
 /// monitor kind, and for a formula (which needs MakeMonitors with the control period).
 std::unique_ptr<Monitor> MakeMonitor(const Requirement& requirement, const RobotSpec& spec);
 
+/// What MakeMonitors derives from a requirement set and the control period alone, once for
+/// many episodes: every formula compiled, the signals they use, and which monitor of the set
+/// provides a margin signal.
+struct CompiledRequirementSet {
+  std::vector<stl::Formula> formulas;  ///< one per requirement; empty (root −1) for a monitor kind
+  std::vector<int> used;               ///< signals the formulas use, in order of first use
+  std::vector<std::pair<int, std::size_t>> provided;  ///< (signal, index of the requirement giving it)
+};
+
+/// Compiles the formulas of `set` for `period_s`, the control period; 0 refuses a formula.
+/// Throws InputError naming the requirement.
+CompiledRequirementSet CompileRequirementSet(const RequirementSet& set, double period_s);
+
 /// One monitor per requirement of `set`, in the set's order. A formula requirement
 /// (monitors/stl_requirement.h) is compiled for `period_s`, the control period; 0 refuses one.
 std::vector<std::unique_ptr<Monitor>> MakeMonitors(const RequirementSet& set, const RobotSpec& spec,
                                                    double period_s = 0.0);
+/// The same, with the formulas compiled beforehand (CompileRequirementSet of the same set).
+std::vector<std::unique_ptr<Monitor>> MakeMonitors(const RequirementSet& set, const RobotSpec& spec,
+                                                   const CompiledRequirementSet& compiled);
 
 /// The registered monitor kinds, in registration order.
 std::vector<std::string> MonitorKinds();

@@ -50,12 +50,19 @@ StlRequirementMonitor::StlRequirementMonitor(const Requirement& requirement,
                                              const std::map<std::string, double>& constants,
                                              const RobotSpec& spec, double period_s,
                                              std::shared_ptr<StlSignalHub> hub)
+    : StlRequirementMonitor(requirement, CompileRequirementFormula(requirement, constants, period_s),
+                            std::move(hub)) {
+  if (!hub_) hub_ = std::make_shared<StlSignalHub>(spec, formula_.signals_used);
+}
+
+StlRequirementMonitor::StlRequirementMonitor(const Requirement& requirement, const stl::Formula& formula,
+                                             std::shared_ptr<StlSignalHub> hub)
     : id_(requirement.id),
       text_(requirement.stl),
       char_scale_(requirement.char_scale),
-      formula_(CompileRequirementFormula(requirement, constants, period_s)),
+      formula_(formula),
       eval_(std::make_unique<stl::OnlineEvaluator>(formula_)),
-      hub_(hub ? std::move(hub) : std::make_shared<StlSignalHub>(spec, formula_.signals_used)),
+      hub_(std::move(hub)),
       over_body_(formula_.VerdictBody() >= 0),
       times_(static_cast<std::size_t>(eval_->Delay() + 1), 0.0),
       last_(std::numeric_limits<double>::quiet_NaN()) {
@@ -68,7 +75,8 @@ void StlRequirementMonitor::OnMargin(void* self, std::int64_t index, double valu
   auto* m = static_cast<StlRequirementMonitor*>(self);
   // Without an outermost always the requirement is the robustness at the first sample only.
   if (!m->over_body_ && index > 0) return;
-  const double t = m->times_[static_cast<std::size_t>(index) % m->times_.size()];
+  // While observing, the output is the oldest sample in the ring, in the slot written next.
+  const double t = m->times_[m->finished_ ? static_cast<std::size_t>(index) % m->times_.size() : m->next_time_];
   m->tracker_.Observe(t, value, m->dt_s_);
   m->last_ = value;
   if (m->finish_sink_) m->finish_sink_(m->finish_context_, index, value);
@@ -77,7 +85,8 @@ void StlRequirementMonitor::OnMargin(void* self, std::int64_t index, double valu
 void StlRequirementMonitor::Observe(const Truth& truth, const StepCommand& command, double dt_s) {
   if (finished_) return;
   dt_s_ = dt_s;
-  times_[static_cast<std::size_t>(eval_->Samples()) % times_.size()] = truth.t_s;
+  times_[next_time_] = truth.t_s;  // slot Samples() mod (Delay() + 1)
+  if (++next_time_ == times_.size()) next_time_ = 0;
   const double* values = hub_->Sample(truth, command, dt_s);
   last_ = std::numeric_limits<double>::quiet_NaN();
   eval_->Push(values, &OnMargin, this);

@@ -42,6 +42,10 @@ class StlRequirementMonitor final : public Monitor {
   /// `hub`: the episode's shared signals (MakeMonitors makes one per set); null: its own.
   StlRequirementMonitor(const Requirement& requirement, const std::map<std::string, double>& constants,
                         const RobotSpec& spec, double period_s, std::shared_ptr<StlSignalHub> hub = nullptr);
+  /// With `formula` = CompileRequirementFormula(requirement, ...) done beforehand and the
+  /// episode's shared signals `hub` (not null).
+  StlRequirementMonitor(const Requirement& requirement, const stl::Formula& formula,
+                        std::shared_ptr<StlSignalHub> hub);
   ~StlRequirementMonitor() override;
   void Observe(const Truth& truth, const StepCommand& command, double dt_s) override;
   Verdict GetVerdict() const override;
@@ -61,6 +65,7 @@ class StlRequirementMonitor final : public Monitor {
   std::shared_ptr<StlSignalHub> hub_;
   bool over_body_;             // the margin signal is the body of an outermost always
   std::vector<double> times_;  // ring of the last Delay() + 1 sample times
+  std::size_t next_time_{0};   // the slot of the next sample
   double dt_s_{0.0};
   MarginTracker tracker_;
   double last_;

@@ -14,6 +14,26 @@ enum Quantity : int {
   kSupport, kPushActive, kSteps, kQuantities
 };
 
+double QuantityOf(int q, const Truth& truth) {
+  switch (q) {
+    case kTime: return truth.t_s;
+    case kComX: return truth.com_W.x();
+    case kComY: return truth.com_W.y();
+    case kComVx: return truth.com_vel_W.x();
+    case kComVy: return truth.com_vel_W.y();
+    case kComHeight: return truth.com_height_m;
+    case kCpX: return truth.CapturePointW().x();
+    case kCpY: return truth.CapturePointW().y();
+    case kZmpX: return truth.zmp_valid ? truth.zmp_W.x() : std::numeric_limits<double>::quiet_NaN();
+    case kZmpY: return truth.zmp_valid ? truth.zmp_W.y() : std::numeric_limits<double>::quiet_NaN();
+    case kTilt: return truth.tilt_rad;
+    case kSinceExchange: return truth.t_since_exchange_s;
+    case kSupport: return Lambda(truth.support);
+    case kPushActive: return truth.push_active ? 1.0 : 0.0;
+    default: return static_cast<double>(truth.step_count);  // kSteps
+  }
+}
+
 }  // namespace
 
 const std::vector<stl::Signal>& StlSignals() {
@@ -43,6 +63,8 @@ int MarginSignalIndex(const std::string& kind) {
 StlSignalSampler::StlSignalSampler(const RobotSpec& spec, const std::vector<int>& used,
                                    const std::vector<std::pair<int, const Monitor*>>& provided)
     : values_(StlSignals().size(), std::numeric_limits<double>::quiet_NaN()), provided_(provided) {
+  for (int q = 0; q < kQuantities; ++q)
+    if (used.empty() || std::find(used.begin(), used.end(), q) != used.end()) quantities_.push_back(q);
   int index = kQuantities;
   for (const auto& e : MonitorEntries()) {
     if (e.signal.empty()) continue;
@@ -62,27 +84,12 @@ StlSignalSampler::~StlSignalSampler() = default;
 
 void StlSignalSampler::Observe(const Truth& truth, const StepCommand& command, double dt_s) {
   double* v = values_.data();
-  const Vec2 cp = truth.CapturePointW();
-  v[kTime] = truth.t_s;
-  v[kComX] = truth.com_W.x();
-  v[kComY] = truth.com_W.y();
-  v[kComVx] = truth.com_vel_W.x();
-  v[kComVy] = truth.com_vel_W.y();
-  v[kComHeight] = truth.com_height_m;
-  v[kCpX] = cp.x();
-  v[kCpY] = cp.y();
-  v[kZmpX] = truth.zmp_valid ? truth.zmp_W.x() : std::numeric_limits<double>::quiet_NaN();
-  v[kZmpY] = truth.zmp_valid ? truth.zmp_W.y() : std::numeric_limits<double>::quiet_NaN();
-  v[kTilt] = truth.tilt_rad;
-  v[kSinceExchange] = truth.t_since_exchange_s;
-  v[kSupport] = Lambda(truth.support);
-  v[kPushActive] = truth.push_active ? 1.0 : 0.0;
-  v[kSteps] = static_cast<double>(truth.step_count);
+  for (int q : quantities_) v[q] = QuantityOf(q, truth);
   for (auto& [index, monitor] : margins_) {
     monitor->Observe(truth, command, dt_s);
     v[index] = monitor->LastMargin();
   }
-  for (const auto& [index, monitor] : provided_) v[index] = monitor->LastMargin();
+  for (const auto& [index, monitor] : provided_) v[index] = monitor->LastUnshiftedMargin();
 }
 
 }  // namespace gaitproof

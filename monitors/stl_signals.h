@@ -38,8 +38,8 @@ int MarginSignalIndex(const std::string& kind);
 class StlSignalSampler {
  public:
   /// Samples the signals whose indices are in `used` (all of them when empty), except the
-  /// margins in `provided`: pairs (signal index, a monitor whose LastMargin() is that signal,
-  /// observed before Observe is called).
+  /// margins in `provided`: pairs (signal index, a monitor whose LastUnshiftedMargin() is that
+  /// signal, observed before Observe is called).
   StlSignalSampler(const RobotSpec& spec, const std::vector<int>& used,
                    const std::vector<std::pair<int, const Monitor*>>& provided = {});
   ~StlSignalSampler();
@@ -50,6 +50,7 @@ class StlSignalSampler {
 
  private:
   std::vector<double> values_;
+  std::vector<int> quantities_;  // the Truth quantities sampled (all, or the used ones)
   std::vector<std::pair<int, std::unique_ptr<Monitor>>> margins_;
   std::vector<std::pair<int, const Monitor*>> provided_;
 };

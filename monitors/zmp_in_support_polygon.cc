@@ -15,16 +15,17 @@ ZmpInSupportPolygonMonitor::ZmpInSupportPolygonMonitor(const Requirement& requir
       foot_(spec.foot),
       char_scale_m_(std::min({-spec.foot.x_back(), spec.foot.x_front(), -spec.foot.y_right(), spec.foot.y_left()})) {}
 
-double ZmpInSupportPolygonMonitor::Margin(const Truth& truth) const {
+double ZmpInSupportPolygonMonitor::Distance(const Truth& truth) const {
   // No ZMP exists without support: flight (g_eff ≤ 0) is the fall monitor's "support lost" (§1.3).
   if (!truth.zmp_valid || !(truth.g_eff_mps2 > 0.0)) return std::numeric_limits<double>::quiet_NaN();
   // SignedDistance is NaN for an empty polygon (no foot in contact) or a non-finite point.
-  return SignedDistance(TruthSupportPolygon(foot_, truth), truth.zmp_W) - safety_margin_m_;
+  return SignedDistance(TruthSupportPolygon(foot_, truth), truth.zmp_W);
 }
 
 void ZmpInSupportPolygonMonitor::Observe(const Truth& truth, const StepCommand&, double dt_s) {
   if (truth.zmp_saturated) ++saturated_samples_;
-  tracker_.Observe(truth.t_s, Margin(truth), dt_s);
+  last_distance_ = Distance(truth);
+  tracker_.Observe(truth.t_s, last_distance_ - safety_margin_m_, dt_s);
 }
 
 Verdict ZmpInSupportPolygonMonitor::GetVerdict() const {

@@ -10,6 +10,8 @@
 /// a non-finite ZMP is undefined: it adds to undefined_duration_s and is never a pass or a 0 (§1.3).
 /// Verdict: unit "m", char_scale = r_in, the inscribed radius of the sole about the ankle (§4);
 /// the reason text records safety_margin_m and how many samples the plant flagged zmp_saturated.
+#include <limits>
+
 #include "core/monitor.h"
 #include "core/requirements.h"
 #include "core/robot_spec.h"
@@ -22,9 +24,13 @@ class ZmpInSupportPolygonMonitor final : public Monitor {
   void Observe(const Truth& truth, const StepCommand& command, double dt_s) override;
   Verdict GetVerdict() const override;
   double LastMargin() const override { return tracker_.last(); }
+  /// sd(p_W, P_W) of the last sample (NaN when undefined): zmp_margin, the formula signal.
+  double LastUnshiftedMargin() const override { return last_distance_; }
 
   /// The requirement margin of one Truth sample (NaN when undefined). Stateless.
-  double Margin(const Truth& truth) const;
+  double Margin(const Truth& truth) const { return Distance(truth) - safety_margin_m_; }
+  /// sd(p_W, P_W) of one Truth sample, without the safety margin (NaN when undefined). Stateless.
+  double Distance(const Truth& truth) const;
 
  private:
   std::string requirement_id_;
@@ -33,6 +39,7 @@ class ZmpInSupportPolygonMonitor final : public Monitor {
   double char_scale_m_;
   MarginTracker tracker_;
   long saturated_samples_{0};
+  double last_distance_{std::numeric_limits<double>::quiet_NaN()};
 };
 
 }  // namespace gaitproof

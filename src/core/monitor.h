@@ -71,6 +71,11 @@ class Monitor {
   /// The requirement margin of the last observed sample, in the verdict's unit (NaN when the
   /// sample had none). Its minimum over an episode is the verdict's worst_margin.
   virtual double LastMargin() const = 0;
+  /// The margin of the last observed sample before the requirement's safety margin is
+  /// subtracted, as computed (LastMargin() is this minus safety_margin_m; never reconstructed by
+  /// adding it back): bit for bit the margin a monitor of the same kind and parameters with no
+  /// safety margin gives. LastMargin() for a monitor without a safety margin.
+  virtual double LastUnshiftedMargin() const { return LastMargin(); }
   /// How many ticks before the last observed one LastMargin() belongs to: 0 for a margin of
   /// the last tick; a formula with future windows emits each tick's margin a fixed number of
   /// ticks later (docs/requirements.md §3). Before that many ticks, LastMargin() is NaN.

@@ -30,6 +30,90 @@ struct OnlineEvaluator::Stream {
     ++out_first;
     return v;
   }
+  // One input of a future window operator (always, eventually [a, b]): true, with the output in
+  // *result, once the window of the sample consumed − b is complete.
+  bool FutureInput(std::int64_t a, std::int64_t b, double v, double* result) {
+    const std::int64_t j = consumed++;
+    if (j >= a) window.Push(j, v);
+    if (j < b) return false;
+    const std::int64_t lo = j - b + a;
+    window.Expire(lo);
+    *result = window.Query(lo);
+    return true;
+  }
+  // One input of a past operator (historically, once [a, b]); its output for the same sample.
+  double PastInput(bool is_min, std::int64_t a, std::int64_t b, double v) {
+    const std::int64_t j = consumed++;
+    double ve = v;  // the operand a samples ago, when j >= a
+    if (a > 0) {
+      delayed.push_back(v);
+      if (j < a) return is_min ? kInf : -kInf;
+      ve = delayed.front();
+      delayed.pop_front();
+    }
+    if (b < 0) {
+      running = has_running ? (is_min ? Min(running, ve) : Max(running, ve)) : ve;
+      has_running = true;
+      return running;
+    }
+    if (a == b) return ve;  // a single instant: the window holds ve alone
+    window.Push(j - a, ve);
+    const std::int64_t lo = std::max<std::int64_t>(0, j - b);
+    window.Expire(lo);
+    return window.Query(lo);
+  }
+  // One (φ, ψ) input of until[a, b]: true, with the output in *result, once the window of the
+  // sample consumed − b is complete.
+  bool UntilInput(std::int64_t a, std::int64_t b, double phi, double psi, double* result) {
+    const std::int64_t j = consumed++;
+    if (a > 0) {
+      window.Push(j, phi);
+      if (j >= a - 1) {
+        const std::int64_t lo = j - a + 1;
+        window.Expire(lo);
+        delayed.push_back(window.Query(lo));  // Φ[lo, lo + a)
+      }
+    }
+    if (j >= a) until_far.Push(j, {phi, psi});
+    if (j < b) return false;
+    const std::int64_t i = j - b;
+    until_far.Expire(i + a);
+    const double u = until_far.Query().u;
+    if (a > 0) {
+      const double near = delayed.front();
+      delayed.pop_front();
+      *result = Min(near, u);
+    } else {
+      *result = u;
+    }
+    return true;
+  }
+  // One (φ, ψ) input of since[a, b]; its output for the same sample.
+  double SinceInput(std::int64_t a, std::int64_t b, double phi, double psi) {
+    const std::int64_t j = consumed++;
+    double v;
+    if (b < 0) {
+      v = j == 0 ? psi : Max(psi, Min(phi, running));
+      running = v;
+    } else {
+      since_far.Push(j, {phi, psi});
+      since_far.Expire(j - (b - a));
+      v = since_far.Query().u;
+    }
+    double near = kInf;
+    if (a > 0) {
+      window.Push(j, phi);
+      const std::int64_t lo = std::max<std::int64_t>(0, j - a + 1);
+      window.Expire(lo);
+      near = window.Query(lo);
+    }
+    delayed.push_back(v);
+    if (j - a < 0) return -kInf;
+    const double far = delayed.front();  // V(j − a)
+    delayed.pop_front();
+    return a > 0 ? Min(near, far) : far;
+  }
+
   void Clear() {
     out.Clear();
     out_first = produced = consumed = 0;
@@ -40,6 +124,24 @@ struct OnlineEvaluator::Stream {
     running = 0.0;
     has_running = false;
   }
+};
+
+// One node of the evaluated subtree, flattened for Push: its operands are steps before it.
+struct OnlineEvaluator::Step {
+  Op op{Op::kAtom};
+  bool greater{true};      // atoms
+  bool is_min{true};       // windows: always, historically
+  bool lhs_queued{false};  // the operand's outputs wait in its stream's queue for the other operand
+  bool rhs_queued{false};
+  int signal{-1};
+  int lhs{-1};             // step of the operand (φ of until/since, the left of and/or/implies)
+  int rhs{-1};
+  double constant{0.0};
+  std::int64_t a{0};
+  std::int64_t b{-1};
+  Stream* s{nullptr};
+  Stream* c{nullptr};      // the operands' streams
+  Stream* d{nullptr};
 };
 
 namespace {
@@ -107,6 +209,44 @@ OnlineEvaluator::OnlineEvaluator(const Formula& f) : f_(f) {
     }
     streams_[static_cast<std::size_t>(k)] = std::make_unique<Stream>(queue, is_min, window_len, far_len, delayed_len);
   }
+  // Node k emits its output for sample i at the push of sample i + lag(k), one per push from
+  // then on; an operand with the shorter lag of the two waits in its queue.
+  std::vector<std::int64_t> lag(f_.nodes.size(), 0);
+  std::vector<int> step_of(f_.nodes.size(), -1);
+  program_.reserve(order_.size());
+  for (int k : order_) {
+    const Node& n = f_.node(k);
+    Step st;
+    st.op = n.op;
+    st.greater = n.greater;
+    st.is_min = n.op == Op::kAlways || n.op == Op::kHistorically;
+    st.signal = n.signal;
+    st.constant = n.constant;
+    st.a = n.a;
+    st.b = n.b;
+    st.s = streams_[static_cast<std::size_t>(k)].get();
+    std::int64_t l = 0;
+    if (n.lhs >= 0) {
+      st.lhs = step_of[static_cast<std::size_t>(n.lhs)];
+      st.c = streams_[static_cast<std::size_t>(n.lhs)].get();
+      l = lag[static_cast<std::size_t>(n.lhs)];
+    }
+    if (n.rhs >= 0) {
+      st.rhs = step_of[static_cast<std::size_t>(n.rhs)];
+      st.d = streams_[static_cast<std::size_t>(n.rhs)].get();
+      const std::int64_t r = lag[static_cast<std::size_t>(n.rhs)];
+      st.lhs_queued = l < r;
+      st.rhs_queued = r < l;
+      l = std::max(l, r);
+    }
+    if (n.op == Op::kAlways || n.op == Op::kEventually || n.op == Op::kUntil) l += n.b;
+    lag[static_cast<std::size_t>(k)] = l;
+    step_of[static_cast<std::size_t>(k)] = static_cast<int>(program_.size());
+    program_.push_back(st);
+  }
+  GP_CHECK(lag[static_cast<std::size_t>(top_)] == delay_, "online evaluator: output lag differs from the horizon");
+  value_.assign(program_.size(), 0.0);
+  has_.assign(program_.size(), 0);
 }
 
 OnlineEvaluator::~OnlineEvaluator() = default;
@@ -117,14 +257,61 @@ void OnlineEvaluator::Reset() {
 }
 
 void OnlineEvaluator::Push(const double* values, Sink sink, void* context) {
-  for (int k : order_) {
-    const Node& n = f_.node(k);
-    if (n.op != Op::kAtom) continue;
-    const double x = values[n.signal];
-    streams_[static_cast<std::size_t>(k)]->Emit(n.greater ? x - n.constant : n.constant - x);
-  }
+  // The same operations in the same order as Run(false) after emitting the atoms, without the
+  // queues that Run empties again within the push: every stream ends in the state Run leaves.
   ++n_;
-  Run(false, sink, context);
+  double* val = value_.data();
+  char* has = has_.data();
+  const std::size_t count = program_.size();
+  for (std::size_t k = 0; k < count; ++k) {
+    const Step& st = program_[k];
+    Stream& s = *st.s;
+    double out = 0.0;
+    bool emit = false;
+    switch (st.op) {
+      case Op::kAtom: {
+        const double x = values[st.signal];
+        out = st.greater ? x - st.constant : st.constant - x;
+        emit = true;
+        break;
+      }
+      case Op::kNot:
+        if ((emit = has[st.lhs])) out = -val[st.lhs];
+        break;
+      case Op::kAlways: case Op::kEventually:
+        if (has[st.lhs]) emit = s.FutureInput(st.a, st.b, val[st.lhs], &out);
+        break;
+      case Op::kHistorically: case Op::kOnce:
+        if ((emit = has[st.lhs])) out = s.PastInput(st.is_min, st.a, st.b, val[st.lhs]);
+        break;
+      default: {
+        if (st.lhs_queued && has[st.lhs]) st.c->out.push_back(val[st.lhs]);
+        if (st.rhs_queued && has[st.rhs]) st.d->out.push_back(val[st.rhs]);
+        if (!(st.lhs_queued ? st.c->Has() : has[st.lhs]) || !(st.rhs_queued ? st.d->Has() : has[st.rhs])) break;
+        const double p = st.lhs_queued ? st.c->Pop() : val[st.lhs];
+        const double q = st.rhs_queued ? st.d->Pop() : val[st.rhs];
+        emit = true;
+        switch (st.op) {
+          case Op::kAnd: out = Min(p, q); break;
+          case Op::kOr: out = Max(p, q); break;
+          case Op::kImplies: out = Max(-p, q); break;
+          case Op::kUntil: emit = s.UntilInput(st.a, st.b, p, q, &out); break;
+          default: out = s.SinceInput(st.a, st.b, p, q); break;
+        }
+      }
+    }
+    has[k] = emit;
+    if (emit) {
+      val[k] = out;
+      ++s.produced;
+    }
+  }
+  // The last step is the evaluated node: its output goes straight to the sink.
+  if (has[count - 1]) {
+    Stream& top = *program_[count - 1].s;
+    const std::int64_t i = top.out_first++;
+    sink(context, i, val[count - 1]);
+  }
 }
 
 void OnlineEvaluator::Close(Sink sink, void* context) { Run(true, sink, context); }
@@ -150,16 +337,9 @@ void OnlineEvaluator::Run(bool closing, Sink sink, void* context) {
         break;
       case Op::kAlways: case Op::kEventually: {
         const bool is_min = n.op == Op::kAlways;
-        while (c->Has()) {
-          const std::int64_t j = s.consumed++;
-          const double v = c->Pop();
-          if (j >= n.a) s.window.Push(j, v);
-          if (j >= n.b) {
-            const std::int64_t lo = j - n.b + n.a;
-            s.window.Expire(lo);
-            s.Emit(s.window.Query(lo));
-          }
-        }
+        double o;
+        while (c->Has())
+          if (s.FutureInput(n.a, n.b, c->Pop(), &o)) s.Emit(o);
         if (closing) {
           for (std::int64_t i = s.produced; i < N; ++i) {
             const std::int64_t lo = i + n.a;
@@ -175,57 +355,14 @@ void OnlineEvaluator::Run(bool closing, Sink sink, void* context) {
       }
       case Op::kHistorically: case Op::kOnce: {
         const bool is_min = n.op == Op::kHistorically;
-        const double identity = is_min ? kInf : -kInf;
-        while (c->Has()) {
-          const std::int64_t j = s.consumed++;
-          s.delayed.push_back(c->Pop());
-          if (static_cast<std::int64_t>(s.delayed.size()) > n.a) {
-            const double ve = s.delayed.front();
-            s.delayed.pop_front();
-            if (n.b < 0) {
-              s.running = s.has_running ? (is_min ? Min(s.running, ve) : Max(s.running, ve)) : ve;
-              s.has_running = true;
-            } else {
-              s.window.Push(j - n.a, ve);
-            }
-          }
-          if (j - n.a < 0) {
-            s.Emit(identity);
-          } else if (n.b < 0) {
-            s.Emit(s.running);
-          } else {
-            const std::int64_t lo = std::max<std::int64_t>(0, j - n.b);
-            s.window.Expire(lo);
-            s.Emit(s.window.Query(lo));
-          }
-        }
+        while (c->Has()) s.Emit(s.PastInput(is_min, n.a, n.b, c->Pop()));
         break;
       }
       case Op::kUntil: {
         while (c->Has() && d->Has()) {
-          const std::int64_t j = s.consumed++;
           const double phi = c->Pop(), psi = d->Pop();
-          if (n.a > 0) {
-            s.window.Push(j, phi);
-            if (j >= n.a - 1) {
-              const std::int64_t lo = j - n.a + 1;
-              s.window.Expire(lo);
-              s.delayed.push_back(s.window.Query(lo));  // Φ[lo, lo + a)
-            }
-          }
-          if (j >= n.a) s.until_far.Push(j, {phi, psi});
-          if (j >= n.b) {
-            const std::int64_t i = j - n.b;
-            s.until_far.Expire(i + n.a);
-            const double u = s.until_far.Query().u;
-            if (n.a > 0) {
-              const double near = s.delayed.front();
-              s.delayed.pop_front();
-              s.Emit(Min(near, u));
-            } else {
-              s.Emit(u);
-            }
-          }
+          double o;
+          if (s.UntilInput(n.a, n.b, phi, psi, &o)) s.Emit(o);
         }
         if (closing) {
           for (std::int64_t i = s.produced; i < N; ++i) {
@@ -247,32 +384,8 @@ void OnlineEvaluator::Run(bool closing, Sink sink, void* context) {
       }
       case Op::kSince: {
         while (c->Has() && d->Has()) {
-          const std::int64_t j = s.consumed++;
           const double phi = c->Pop(), psi = d->Pop();
-          double v;
-          if (n.b < 0) {
-            v = j == 0 ? psi : Max(psi, Min(phi, s.running));
-            s.running = v;
-          } else {
-            s.since_far.Push(j, {phi, psi});
-            s.since_far.Expire(j - (n.b - n.a));
-            v = s.since_far.Query().u;
-          }
-          double near = kInf;
-          if (n.a > 0) {
-            s.window.Push(j, phi);
-            const std::int64_t lo = std::max<std::int64_t>(0, j - n.a + 1);
-            s.window.Expire(lo);
-            near = s.window.Query(lo);
-          }
-          s.delayed.push_back(v);
-          if (j - n.a < 0) {
-            s.Emit(-kInf);
-            continue;
-          }
-          const double far = s.delayed.front();  // V(j − a)
-          s.delayed.pop_front();
-          s.Emit(n.a > 0 ? Min(near, far) : far);
+          s.Emit(s.SinceInput(n.a, n.b, phi, psi));
         }
         break;
       }

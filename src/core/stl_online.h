@@ -50,6 +50,7 @@ class OnlineEvaluator {
 
  private:
   struct Stream;
+  struct Step;
   void Run(bool closing, Sink sink, void* context);
   Formula f_;
   int top_;
@@ -57,6 +58,12 @@ class OnlineEvaluator {
   std::int64_t n_{0};
   std::vector<std::unique_ptr<Stream>> streams_;  // one per node, children first
   std::vector<int> order_;                        // nodes of the evaluated subtree, children first
+  // Push runs `program_`, the nodes of order_ flattened, each emitting at most one output per
+  // sample into its register; only an operand that waits for the other operand of a binary
+  // operator (a shorter horizon) goes through its stream's queue. Close runs the general Run.
+  std::vector<Step> program_;
+  std::vector<double> value_;  // per step: the output of this sample
+  std::vector<char> has_;      // per step: whether it emitted one
 };
 
 }  // namespace gaitproof::stl

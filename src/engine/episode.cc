@@ -144,7 +144,8 @@ EpisodeResult EpisodeRunner::Run(const EpisodeRequest& request, Trace* trace) {
   realised.noise = noise;
 
   std::unique_ptr<Controller> controller = MakeController(c.controller, spec);
-  std::vector<std::unique_ptr<Monitor>> monitors = MakeMonitors(c.requirements.set, spec, dt);
+  if (!compiled_) compiled_ = std::make_unique<CompiledRequirementSet>(CompileRequirementSet(c.requirements.set, dt));
+  std::vector<std::unique_ptr<Monitor>> monitors = MakeMonitors(c.requirements.set, spec, *compiled_);
 
   const VelocityCommand v0 = c.CommandAt(0.0);
   const InitialState init = controller->NominalStart(v0);
@@ -231,8 +232,12 @@ EpisodeResult EpisodeRunner::Run(const EpisodeRequest& request, Trace* trace) {
     trace_signals = std::make_unique<StlSignalSampler>(spec, std::vector<int>{});
   }
   Truth observed;  // the plant's truth after the tick, with the engine's push flag
-  bool any_formula = false;
-  for (const auto& m : monitors) any_formula = any_formula || m->ReadsOtherMonitors();
+  // Formulas read the other monitors' margins of the same tick: they observe last.
+  std::vector<Monitor*> observe_order;
+  observe_order.reserve(monitors.size());
+  for (int pass = 0; pass < 2; ++pass)
+    for (const auto& m : monitors)
+      if (m->ReadsOtherMonitors() == (pass == 1)) observe_order.push_back(m.get());
 
   // When the step the controller is in began: the plant's exchange time while the plant agrees
   // with the controller on the step count (the LIPM, exactly); the tick at which the controller
@@ -425,14 +430,10 @@ EpisodeResult EpisodeRunner::Run(const EpisodeRequest& request, Trace* trace) {
       observed.push_active = false;
       for (const auto& a : active) observed.push_active = observed.push_active || (a.t0 < t + dt && a.t1 > t);
       bool terminal = false;
-      // Formulas read the other monitors' margins of this tick: they observe last.
-      for (int pass = 0; pass < (any_formula ? 2 : 1); ++pass)
-        for (std::size_t mi = 0; mi < monitors.size(); ++mi) {
-          Monitor& m = *monitors[mi];
-          if (any_formula && m.ReadsOtherMonitors() != (pass == 1)) continue;
-          m.Observe(observed, cmd, dt);
-          terminal = terminal || m.Terminal();
-        }
+      for (Monitor* m : observe_order) {
+        m->Observe(observed, cmd, dt);
+        terminal = terminal || m->Terminal();
+      }
       if (trace) {
         for (std::size_t mi = 0; mi < monitors.size(); ++mi) {
           const Monitor& m = *monitors[mi];

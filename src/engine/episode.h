@@ -27,6 +27,8 @@
 
 namespace gaitproof {
 
+struct CompiledRequirementSet;  // monitors/registry.h
+
 /// One episode to run: a sampled index of the campaign, or an explicit scenario.
 struct EpisodeRequest {
   /// Sampled: the campaign's episode index (its draws come from (seed, index)). Explicit: the
@@ -62,6 +64,7 @@ class EpisodeRunner {
  private:
   const Campaign& campaign_;
   std::unique_ptr<Plant> plant_;
+  std::unique_ptr<CompiledRequirementSet> compiled_;  // the set's formulas, at the first Run
 };
 
 /// The trace column names, in order. A trace then has one column per requirement of the

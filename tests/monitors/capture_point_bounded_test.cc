@@ -165,6 +165,31 @@ TEST_CASE("capture_point_bounded subtracts the safety margin") {
   CHECK(monitor.Margin(NominalTruth(0.0)) == Approx(0.015702 - 0.002).margin(1e-6));
 }
 
+TEST_CASE("capture_point_bounded with a safety margin gives the default monitor's margin, cp_margin, bit for bit") {
+  Requirement r = CaptureRequirement();
+  r.safety_margin_m = 0.002;
+  CapturePointBoundedMonitor shifted(r, RobotSpec{});
+  CapturePointBoundedMonitor plain(CaptureRequirement(), RobotSpec{});
+  int defined = 0;
+  for (int k = 0; k <= 200; ++k) {
+    Truth tr = NominalTruth(k * 0.004);
+    if (k % 37 == 0) tr.omega0_radps = 0.0;
+    shifted.Observe(tr, StepCommand{}, 0.004);
+    plain.Observe(tr, StepCommand{}, 0.004);
+    INFO("k = " << k);
+    if (std::isnan(plain.LastMargin())) {
+      CHECK(std::isnan(shifted.LastUnshiftedMargin()));
+      continue;
+    }
+    ++defined;
+    CHECK(shifted.LastUnshiftedMargin() == plain.LastMargin());
+    CHECK(plain.LastUnshiftedMargin() == plain.LastMargin());
+    CHECK(shifted.LastMargin() == shifted.LastUnshiftedMargin() - 0.002);
+    CHECK(shifted.LastMargin() == shifted.Margin(tr));
+  }
+  CHECK(defined > 190);
+}
+
 TEST_CASE("The monitor's isotropic diagnostic is the trace's iso d_1 column when N = 1") {
   Requirement r = CaptureRequirement();
   r.capture_steps = 1;

@@ -111,3 +111,42 @@ TEST_CASE("Saturated-ZMP samples are counted in the reason text") {
   m.Observe(tr, StepCommand{}, 0.01);
   CHECK(m.GetVerdict().reason.find("zmp_saturated_samples=2") != std::string::npos);
 }
+
+TEST_CASE("A ZMP monitor with a safety margin gives the default monitor's margin, zmp_margin, bit for bit") {
+  // The formula signal zmp_margin is read from ZMP-01 (safety margin 0.005) instead of being
+  // computed by a second monitor with no safety margin (monitors/registry.cc MakeMonitors).
+  ZmpInSupportPolygonMonitor shifted(ZmpRequirement(0.005), RobotSpec{});
+  ZmpInSupportPolygonMonitor plain(ZmpRequirement(0.0), RobotSpec{});
+  CHECK(std::isnan(shifted.LastUnshiftedMargin()));
+  const double dt = 0.008;
+  int inside = 0, outside = 0, undefined = 0;
+  for (int k = 0; k < 2000; ++k) {
+    Truth tr = NominalTruth(k * dt);
+    // ZMP on a grid around and beyond the sole, double support every third sample, the pose rotated.
+    tr.feet[0].pose = Pose2{Vec2(0.01 * std::sin(0.3 * k), -0.02), 0.001 * k};
+    tr.feet[1].in_contact = k % 3 == 0;
+    tr.zmp_W = Vec2(-0.15 + 0.0003 * (k % 1000), 0.12 * std::cos(0.17 * k));
+    if (k % 97 == 0) tr.zmp_valid = false;
+    if (k % 89 == 0) tr.zmp_W = Vec2(0.0, 0.0);  // an exact vertex-free inside point
+    shifted.Observe(tr, StepCommand{}, dt);
+    plain.Observe(tr, StepCommand{}, dt);
+    const double d = shifted.LastUnshiftedMargin();
+    INFO("k = " << k);
+    if (std::isnan(plain.LastMargin())) {
+      CHECK(std::isnan(d));
+      CHECK(std::isnan(shifted.LastMargin()));
+      ++undefined;
+      continue;
+    }
+    (d > 0.0 ? inside : outside) += 1;
+    CHECK(std::signbit(d) == std::signbit(plain.LastMargin()));
+    CHECK(d == plain.LastMargin());
+    CHECK(plain.LastUnshiftedMargin() == plain.LastMargin());
+    CHECK(shifted.LastMargin() == d - 0.005);
+    CHECK(shifted.LastMargin() == shifted.Margin(tr));
+    CHECK(d == shifted.Distance(tr));
+  }
+  CHECK(inside > 100);
+  CHECK(outside > 100);
+  CHECK(undefined > 10);
+}
