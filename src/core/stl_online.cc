@@ -213,9 +213,17 @@ OnlineEvaluator::OnlineEvaluator(const Formula& f) : f_(f) {
   // then on; an operand with the shorter lag of the two waits in its queue.
   std::vector<std::int64_t> lag(f_.nodes.size(), 0);
   std::vector<int> step_of(f_.nodes.size(), -1);
+  for (int k : order_) {
+    const Node& n = f_.node(k);
+    if (n.op != Op::kAtom) continue;
+    step_of[static_cast<std::size_t>(k)] = static_cast<int>(atoms_.size());
+    atoms_.push_back({n.signal, n.greater, n.constant, streams_[static_cast<std::size_t>(k)].get()});
+  }
+  const int first_step = static_cast<int>(atoms_.size());
   program_.reserve(order_.size());
   for (int k : order_) {
     const Node& n = f_.node(k);
+    if (n.op == Op::kAtom) continue;
     Step st;
     st.op = n.op;
     st.greater = n.greater;
@@ -241,12 +249,13 @@ OnlineEvaluator::OnlineEvaluator(const Formula& f) : f_(f) {
     }
     if (n.op == Op::kAlways || n.op == Op::kEventually || n.op == Op::kUntil) l += n.b;
     lag[static_cast<std::size_t>(k)] = l;
-    step_of[static_cast<std::size_t>(k)] = static_cast<int>(program_.size());
+    step_of[static_cast<std::size_t>(k)] = first_step + static_cast<int>(program_.size());
     program_.push_back(st);
   }
   GP_CHECK(lag[static_cast<std::size_t>(top_)] == delay_, "online evaluator: output lag differs from the horizon");
-  value_.assign(program_.size(), 0.0);
-  has_.assign(program_.size(), 0);
+  value_.assign(atoms_.size() + program_.size(), 0.0);
+  has_.assign(atoms_.size() + program_.size(), 0);
+  for (std::size_t k = 0; k < atoms_.size(); ++k) has_[k] = 1;
 }
 
 OnlineEvaluator::~OnlineEvaluator() = default;
@@ -262,19 +271,27 @@ void OnlineEvaluator::Push(const double* values, Sink sink, void* context) {
   ++n_;
   double* val = value_.data();
   char* has = has_.data();
-  const std::size_t count = program_.size();
-  for (std::size_t k = 0; k < count; ++k) {
-    const Step& st = program_[k];
+  const std::size_t n_atoms = atoms_.size();
+  for (std::size_t k = 0; k < n_atoms; ++k) {
+    const Atom& at = atoms_[k];
+    const double x = values[at.signal];
+    val[k] = at.greater ? x - at.constant : at.constant - x;
+    ++at.s->produced;
+  }
+  // A formula that is one atom: its output goes straight to the sink.
+  if (program_.empty()) {
+    Stream& top = *atoms_[0].s;
+    const std::int64_t i = top.out_first++;
+    sink(context, i, val[0]);
+    return;
+  }
+  const std::size_t count = n_atoms + program_.size();
+  for (std::size_t k = n_atoms; k < count; ++k) {
+    const Step& st = program_[k - n_atoms];
     Stream& s = *st.s;
     double out = 0.0;
     bool emit = false;
     switch (st.op) {
-      case Op::kAtom: {
-        const double x = values[st.signal];
-        out = st.greater ? x - st.constant : st.constant - x;
-        emit = true;
-        break;
-      }
       case Op::kNot:
         if ((emit = has[st.lhs])) out = -val[st.lhs];
         break;
@@ -308,7 +325,7 @@ void OnlineEvaluator::Push(const double* values, Sink sink, void* context) {
   }
   // The last step is the evaluated node: its output goes straight to the sink.
   if (has[count - 1]) {
-    Stream& top = *program_[count - 1].s;
+    Stream& top = *program_.back().s;
     const std::int64_t i = top.out_first++;
     sink(context, i, val[count - 1]);
   }

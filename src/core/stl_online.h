@@ -61,9 +61,18 @@ class OnlineEvaluator {
   // Push runs `program_`, the nodes of order_ flattened, each emitting at most one output per
   // sample into its register; only an operand that waits for the other operand of a binary
   // operator (a shorter horizon) goes through its stream's queue. Close runs the general Run.
+  // The atoms come first in value_ and has_, computed by a loop of their own; program_ holds the
+  // other nodes.
+  struct Atom {
+    int signal;
+    bool greater;
+    double constant;
+    Stream* s;
+  };
+  std::vector<Atom> atoms_;
   std::vector<Step> program_;
-  std::vector<double> value_;  // per step: the output of this sample
-  std::vector<char> has_;      // per step: whether it emitted one
+  std::vector<double> value_;  // per atom, then per step: the output of this sample
+  std::vector<char> has_;      // per atom (always 1), then per step: whether it emitted one
 };
 
 }  // namespace gaitproof::stl
