@@ -88,8 +88,19 @@ void StlRequirementMonitor::Observe(const Truth& truth, const StepCommand& comma
   times_[next_time_] = truth.t_s;  // slot Samples() mod (Delay() + 1)
   if (++next_time_ == times_.size()) next_time_ = 0;
   const double* values = hub_->Sample(truth, command, dt_s);
-  last_ = std::numeric_limits<double>::quiet_NaN();
-  eval_->Push(values, &OnMargin, this);
+  // OnMargin's work for an output of this tick, without the call through the sink.
+  double value;
+  if (!eval_->Push(values, &value)) {
+    last_ = std::numeric_limits<double>::quiet_NaN();
+    return;
+  }
+  if (!over_body_ && eval_->Samples() - 1 - eval_->Delay() > 0) {
+    last_ = std::numeric_limits<double>::quiet_NaN();
+    return;
+  }
+  // The output is the oldest sample in the ring, in the slot written next.
+  tracker_.Observe(times_[next_time_], value, dt_s_);
+  last_ = value;
 }
 
 void StlRequirementMonitor::Finish(MarginSink sink, void* context) {

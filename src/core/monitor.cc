@@ -4,23 +4,6 @@
 
 namespace gaitproof {
 
-void MarginTracker::Observe(double t_s, double margin, double dt_s) {
-  last_ = margin;
-  if (std::isnan(margin)) {
-    undefined_s_ += dt_s;
-    return;
-  }
-  ++n_;
-  if (margin < worst_) {
-    worst_ = margin;
-    t_worst_ = t_s;
-  }
-  if (margin < 0.0) {
-    violation_s_ += dt_s;
-    if (!first_violation_) first_violation_ = t_s;
-  }
-}
-
 void MarginTracker::FillVerdict(Verdict* v) const {
   v->worst_margin = worst_;
   v->t_worst_s = t_worst_;

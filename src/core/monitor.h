@@ -3,6 +3,7 @@
 /// Truth once per control period, never changes what it watches, and latches a verdict: its worst
 /// quantitative margin (signed, in its own unit; positive = satisfied, 0 passes), the time the
 /// worst margin was first attained, and the time of the first violation.
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <optional>
@@ -32,7 +33,22 @@ struct Verdict {
 class MarginTracker {
  public:
   /// Records one sample at time t covering a period dt. A NaN margin is an undefined sample.
-  void Observe(double t_s, double margin, double dt_s);
+  void Observe(double t_s, double margin, double dt_s) {
+    last_ = margin;
+    if (std::isnan(margin)) {
+      undefined_s_ += dt_s;
+      return;
+    }
+    ++n_;
+    if (margin < worst_) {
+      worst_ = margin;
+      t_worst_ = t_s;
+    }
+    if (margin < 0.0) {
+      violation_s_ += dt_s;
+      if (!first_violation_) first_violation_ = t_s;
+    }
+  }
   /// Records a sample with no defined margin (e.g. no support).
   void ObserveUndefined(double dt_s) {
     undefined_s_ += dt_s;

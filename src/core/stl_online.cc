@@ -144,6 +144,25 @@ struct OnlineEvaluator::Step {
   Stream* d{nullptr};
 };
 
+// One step of program_ in the steady state, its kind chosen at construction.
+enum class FastKind : std::uint8_t {
+  kNot, kAnd, kOr, kImplies, kFutureMin, kFutureMax, kPastCopy, kPastDelay, kPastWinMin, kPastWinMax,
+  kPastRunMin, kPastRunMax
+};
+struct OnlineEvaluator::Fast {
+  FastKind kind{FastKind::kNot};
+  bool lq{false};  // the operand's outputs wait in the operand stream's queue (Step::lhs_queued)
+  bool rq{false};
+  int lhs{-1};
+  int rhs{-1};
+  std::int64_t off{0};  // the operands' lag: the input of this push is for sample n_ − off
+  std::int64_t a{0};
+  std::int64_t b{-1};
+  Stream* s{nullptr};
+  Stream* c{nullptr};
+  Stream* d{nullptr};
+};
+
 namespace {
 const char* Name(Op op) {
   switch (op) {
@@ -221,6 +240,9 @@ OnlineEvaluator::OnlineEvaluator(const Formula& f) : f_(f) {
   }
   const int first_step = static_cast<int>(atoms_.size());
   program_.reserve(order_.size());
+  steady_program_.reserve(order_.size());
+  bool steady_ok = true;
+  std::int64_t warm = 0;
   for (int k : order_) {
     const Node& n = f_.node(k);
     if (n.op == Op::kAtom) continue;
@@ -247,12 +269,64 @@ OnlineEvaluator::OnlineEvaluator(const Formula& f) : f_(f) {
       st.rhs_queued = r < l;
       l = std::max(l, r);
     }
+    // The steady state of this step: its input for sample j = n_ − l arrives at every push,
+    // and j is past the step's start-up (the windows full, the delay lines primed).
+    Fast fs;
+    fs.lq = st.lhs_queued;
+    fs.rq = st.rhs_queued;
+    fs.lhs = st.lhs;
+    fs.rhs = st.rhs;
+    fs.off = l;
+    fs.a = n.a;
+    fs.b = n.b;
+    fs.s = st.s;
+    fs.c = st.c;
+    fs.d = st.d;
+    std::int64_t start = 0;  // smallest j with the steady behaviour
+    bool steady = true;
+    switch (n.op) {
+      case Op::kNot: fs.kind = FastKind::kNot; break;
+      case Op::kAnd: fs.kind = FastKind::kAnd; break;
+      case Op::kOr: fs.kind = FastKind::kOr; break;
+      case Op::kImplies: fs.kind = FastKind::kImplies; break;
+      case Op::kAlways: case Op::kEventually:
+        fs.kind = n.op == Op::kAlways ? FastKind::kFutureMin : FastKind::kFutureMax;
+        start = n.b;
+        break;
+      case Op::kHistorically: case Op::kOnce: {
+        const bool mn = n.op == Op::kHistorically;
+        if (n.b < 0) {
+          fs.kind = mn ? FastKind::kPastRunMin : FastKind::kPastRunMax;
+          start = n.a + 1;
+        } else if (n.a == n.b) {
+          fs.kind = n.a > 0 ? FastKind::kPastDelay : FastKind::kPastCopy;
+          start = n.a;
+        } else {
+          fs.kind = mn ? FastKind::kPastWinMin : FastKind::kPastWinMax;
+          start = n.b;
+        }
+        break;
+      }
+      default: steady = false; break;  // until, since: always the general steps
+    }
+    if (!steady) {
+      steady_ok = false;
+    } else {
+      warm = std::max(warm, l + start);
+      steady_program_.push_back(fs);
+    }
     if (n.op == Op::kAlways || n.op == Op::kEventually || n.op == Op::kUntil) l += n.b;
     lag[static_cast<std::size_t>(k)] = l;
     step_of[static_cast<std::size_t>(k)] = first_step + static_cast<int>(program_.size());
     program_.push_back(st);
   }
   GP_CHECK(lag[static_cast<std::size_t>(top_)] == delay_, "online evaluator: output lag differs from the horizon");
+  // A formula that is one atom keeps the general Push (it has no steps).
+  if (steady_ok && !program_.empty()) {
+    warm_ = warm;
+  } else {
+    steady_program_.clear();
+  }
   value_.assign(atoms_.size() + program_.size(), 0.0);
   has_.assign(atoms_.size() + program_.size(), 0);
   for (std::size_t k = 0; k < atoms_.size(); ++k) has_[k] = 1;
@@ -262,10 +336,11 @@ OnlineEvaluator::~OnlineEvaluator() = default;
 
 void OnlineEvaluator::Reset() {
   n_ = 0;
+  steady_ = 0;
   for (int k : order_) streams_[static_cast<std::size_t>(k)]->Clear();
 }
 
-void OnlineEvaluator::Push(const double* values, Sink sink, void* context) {
+bool OnlineEvaluator::PushGeneral(const double* values, double* result) {
   // The same operations in the same order as Run(false) after emitting the atoms, without the
   // queues that Run empties again within the push: every stream ends in the state Run leaves.
   ++n_;
@@ -280,10 +355,9 @@ void OnlineEvaluator::Push(const double* values, Sink sink, void* context) {
   }
   // A formula that is one atom: its output goes straight to the sink.
   if (program_.empty()) {
-    Stream& top = *atoms_[0].s;
-    const std::int64_t i = top.out_first++;
-    sink(context, i, val[0]);
-    return;
+    ++atoms_[0].s->out_first;
+    *result = val[0];
+    return true;
   }
   const std::size_t count = n_atoms + program_.size();
   for (std::size_t k = n_atoms; k < count; ++k) {
@@ -325,13 +399,120 @@ void OnlineEvaluator::Push(const double* values, Sink sink, void* context) {
   }
   // The last step is the evaluated node: its output goes straight to the sink.
   if (has[count - 1]) {
-    Stream& top = *program_.back().s;
-    const std::int64_t i = top.out_first++;
-    sink(context, i, val[count - 1]);
+    ++program_.back().s->out_first;
+    *result = val[count - 1];
+    return true;
   }
+  return false;
 }
 
-void OnlineEvaluator::Close(Sink sink, void* context) { Run(true, sink, context); }
+bool OnlineEvaluator::PushSteady(const double* values, double* result) {
+  // The operations of PushGeneral for a push at which every step emits, in the same order on
+  // the same values: the outputs are the same bit for bit (tests/core/stl_random_test.cc).
+  const std::int64_t n = n_++;
+  ++steady_;
+  double* val = value_.data();
+  const std::size_t n_atoms = atoms_.size();
+  for (std::size_t k = 0; k < n_atoms; ++k) {
+    const Atom& at = atoms_[k];
+    const double x = values[at.signal];
+    val[k] = at.greater ? x - at.constant : at.constant - x;
+  }
+  double* out = val + n_atoms;
+  for (const Fast& f : steady_program_) {
+    const double x = val[f.lhs];
+    double v;
+    switch (f.kind) {
+      case FastKind::kNot:
+        v = -x;
+        break;
+      case FastKind::kAnd: case FastKind::kOr: case FastKind::kImplies: {
+        double p = x, q = val[f.rhs];
+        if (f.lq) f.c->out.push_back(p);
+        if (f.rq) f.d->out.push_back(q);
+        if (f.lq) p = f.c->Pop();
+        if (f.rq) q = f.d->Pop();
+        v = f.kind == FastKind::kAnd ? Min(p, q) : f.kind == FastKind::kOr ? Max(p, q) : Max(-p, q);
+        break;
+      }
+      case FastKind::kFutureMin: {
+        const std::int64_t j = n - f.off;
+        f.s->window.PushAs<true>(j, x);
+        v = f.s->window.ExpireQueryAs<true>(j - f.b + f.a);
+        break;
+      }
+      case FastKind::kFutureMax: {
+        const std::int64_t j = n - f.off;
+        f.s->window.PushAs<false>(j, x);
+        v = f.s->window.ExpireQueryAs<false>(j - f.b + f.a);
+        break;
+      }
+      case FastKind::kPastCopy:
+        v = x;
+        break;
+      case FastKind::kPastDelay: {
+        IndexedRing<double>& dl = f.s->delayed;
+        dl.push_back(x);
+        v = dl.front();
+        dl.pop_front();
+        break;
+      }
+      case FastKind::kPastWinMin: case FastKind::kPastWinMax: {
+        const std::int64_t j = n - f.off;
+        double ve = x;
+        if (f.a > 0) {
+          IndexedRing<double>& dl = f.s->delayed;
+          dl.push_back(x);
+          ve = dl.front();
+          dl.pop_front();
+        }
+        MonotoneWindow& w = f.s->window;
+        if (f.kind == FastKind::kPastWinMin) {
+          w.PushAs<true>(j - f.a, ve);
+          v = w.ExpireQueryAs<true>(j - f.b);
+        } else {
+          w.PushAs<false>(j - f.a, ve);
+          v = w.ExpireQueryAs<false>(j - f.b);
+        }
+        break;
+      }
+      default: {  // kPastRunMin, kPastRunMax
+        double ve = x;
+        if (f.a > 0) {
+          IndexedRing<double>& dl = f.s->delayed;
+          dl.push_back(x);
+          ve = dl.front();
+          dl.pop_front();
+        }
+        v = f.s->running = f.kind == FastKind::kPastRunMin ? Min(f.s->running, ve) : Max(f.s->running, ve);
+        break;
+      }
+    }
+    *out++ = v;
+  }
+  *result = out[-1];
+  return true;
+}
+
+void OnlineEvaluator::CatchUp() {
+  // Every stream of the evaluated subtree emitted (and every step consumed) once per steady
+  // push; the evaluated node's outputs went out without its queue.
+  if (steady_ == 0) return;
+  for (int k : order_) {
+    Stream& s = *streams_[static_cast<std::size_t>(k)];
+    s.produced += steady_;
+    if (f_.node(k).op != Op::kAtom && f_.node(k).op != Op::kNot && f_.node(k).op != Op::kAnd &&
+        f_.node(k).op != Op::kOr && f_.node(k).op != Op::kImplies)
+      s.consumed += steady_;
+  }
+  streams_[static_cast<std::size_t>(top_)]->out_first += steady_;
+  steady_ = 0;
+}
+
+void OnlineEvaluator::Close(Sink sink, void* context) {
+  CatchUp();
+  Run(true, sink, context);
+}
 
 void OnlineEvaluator::Run(bool closing, Sink sink, void* context) {
   const std::int64_t N = n_;

@@ -37,7 +37,13 @@ class OnlineEvaluator {
   void Reset();
   /// Appends sample n (the next index): `values[s]` is signal s (indexed as in the signal list
   /// the formula was parsed against; only the used signals are read). Emits at most one output.
-  void Push(const double* values, Sink sink, void* context);
+  void Push(const double* values, Sink sink, void* context) {
+    double v;
+    if (Push(values, &v)) sink(context, n_ - 1 - delay_, v);
+  }
+  /// The same, returning the output instead: true when this sample completes one, the
+  /// robustness of the evaluated node at sample Samples() − 1 − Delay(), in *out.
+  bool Push(const double* values, double* out) { return n_ >= warm_ ? PushSteady(values, out) : PushGeneral(values, out); }
   /// Ends the trace: emits every output not yet emitted, in index order.
   void Close(Sink sink, void* context);
 
@@ -51,7 +57,14 @@ class OnlineEvaluator {
  private:
   struct Stream;
   struct Step;
+  struct Fast;
   void Run(bool closing, Sink sink, void* context);
+  bool PushGeneral(const double* values, double* out);
+  // Once every node is past its start-up (n_ >= warm_): each node emits one output per sample,
+  // so the steps run without the tests of has_ and without the per-stream counters, which
+  // Close brings up to date (steady_ pushes).
+  bool PushSteady(const double* values, double* out);
+  void CatchUp();
   Formula f_;
   int top_;
   std::int64_t delay_;
@@ -73,6 +86,9 @@ class OnlineEvaluator {
   std::vector<Step> program_;
   std::vector<double> value_;  // per atom, then per step: the output of this sample
   std::vector<char> has_;      // per atom (always 1), then per step: whether it emitted one
+  std::vector<Fast> steady_program_;  // program_ specialised for the steady state
+  std::int64_t warm_{INT64_MAX};      // pushes after which every node emits once per push
+  std::int64_t steady_{0};            // pushes by PushSteady not yet counted in the streams
 };
 
 }  // namespace gaitproof::stl

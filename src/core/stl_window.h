@@ -52,6 +52,31 @@ class IndexedRing {
     --size_;
   }
   void pop_back() { --size_; }
+  /// Drops elements from the back while pred(back()) (the counters kept in registers).
+  template <class Pred>
+  void pop_back_while(Pred pred) {
+    std::size_t n = size_;
+    std::size_t i = head_ + n;  // one past the back, below 2·capacity
+    const T* d = data_.data();
+    while (n > 0) {
+      --i;
+      if (!pred(d[Wrap(i)])) break;
+      --n;
+    }
+    size_ = n;
+  }
+  /// Drops elements from the front while pred(front()).
+  template <class Pred>
+  void pop_front_while(Pred pred) {
+    std::size_t n = size_, h = head_;
+    const T* d = data_.data();
+    while (n > 0 && pred(d[h])) {
+      h = Wrap(h + 1);
+      --n;
+    }
+    head_ = h;
+    size_ = n;
+  }
 
  private:
   // Indices stay below 2·capacity, so one subtraction wraps them (no division per access).
@@ -80,9 +105,28 @@ class MonotoneWindow {
     while (!ring_.empty() && (is_min_ ? ring_.back().v >= v : ring_.back().v <= v)) ring_.pop_back();
     ring_.push_back({index, v});
   }
+  /// Push for a window known to be a min (kMin) or a max window: the same operations without
+  /// the test of is_min.
+  template <bool kMin>
+  void PushAs(std::int64_t index, double v) {
+    if (std::isnan(v)) {
+      last_nan_ = index;
+      return;
+    }
+    ring_.pop_back_while([v](const Entry& e) { return kMin ? e.v >= v : e.v <= v; });
+    ring_.push_back({index, v});
+  }
   /// Drops the samples with index < lo.
   void Expire(std::int64_t lo) {
     while (!ring_.empty() && ring_.front().i < lo) ring_.pop_front();
+  }
+  /// Expire(lo) then Query(lo), for a window known to be a min (kMin) or a max window.
+  template <bool kMin>
+  double ExpireQueryAs(std::int64_t lo) {
+    ring_.pop_front_while([lo](const Entry& e) { return e.i < lo; });
+    if (last_nan_ >= lo) return kNaN;
+    if (ring_.empty()) return kMin ? kInf : -kInf;
+    return ring_.front().v;
   }
   /// The aggregate over the pushed samples with index >= lo (after Expire(lo)); +inf (min) or
   /// -inf (max) when none was pushed, NaN when one of them was undefined.
