@@ -323,7 +323,7 @@ OnlineEvaluator::OnlineEvaluator(const Formula& f) : f_(f) {
   GP_CHECK(lag[static_cast<std::size_t>(top_)] == delay_, "online evaluator: output lag differs from the horizon");
   // A formula that is one atom keeps the general Push (it has no steps).
   if (steady_ok && !program_.empty()) {
-    warm_ = warm;
+    warm_ = steady_warm_ = warm;
   } else {
     steady_program_.clear();
   }

@@ -53,6 +53,10 @@ class OnlineEvaluator {
   int Evaluated() const { return top_; }
   /// Samples pushed since Reset.
   std::int64_t Samples() const { return n_; }
+  /// True once the pushes run the steady-state steps (every node past its start-up).
+  bool Steady() const { return n_ >= warm_; }
+  /// For tests: false makes every push run the general steps (the same outputs, bit for bit).
+  void UseSteadyState(bool on) { warm_ = on ? steady_warm_ : INT64_MAX; }
 
  private:
   struct Stream;
@@ -88,6 +92,7 @@ class OnlineEvaluator {
   std::vector<char> has_;      // per atom (always 1), then per step: whether it emitted one
   std::vector<Fast> steady_program_;  // program_ specialised for the steady state
   std::int64_t warm_{INT64_MAX};      // pushes after which every node emits once per push
+  std::int64_t steady_warm_{INT64_MAX};  // warm_ when the steady state is in use
   std::int64_t steady_{0};            // pushes by PushSteady not yet counted in the streams
 };
 
