@@ -33,7 +33,7 @@ inline double Max(double a, double b) {
 template <class T>
 class IndexedRing {
  public:
-  explicit IndexedRing(std::size_t capacity = 1) : data_(capacity ? capacity : 1), cap_(data_.size()) {}
+  explicit IndexedRing(std::size_t capacity = 1) : data_(RoundUp(capacity)), cap_(capacity ? capacity : 1), mask_(data_.size() - 1) {}
   void Clear() { head_ = size_ = 0; }
   std::size_t size() const { return size_; }
   bool empty() const { return size_ == 0; }
@@ -79,10 +79,16 @@ class IndexedRing {
   }
 
  private:
-  // Indices stay below 2·capacity, so one subtraction wraps them (no division per access).
-  std::size_t Wrap(std::size_t i) const { return i >= cap_ ? i - cap_ : i; }
+  // The storage is a power of two of elements at least the capacity: a mask wraps an index.
+  static std::size_t RoundUp(std::size_t n) {
+    std::size_t p = 1;
+    while (p < n) p <<= 1;
+    return p;
+  }
+  std::size_t Wrap(std::size_t i) const { return i & mask_; }
   std::vector<T> data_;
   std::size_t cap_;
+  std::size_t mask_;
   std::size_t head_{0};
   std::size_t size_{0};
 };
