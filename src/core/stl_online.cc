@@ -153,8 +153,18 @@ struct OnlineEvaluator::Fast {
   FastKind kind{FastKind::kNot};
   bool lq{false};  // the operand's outputs wait in the operand stream's queue (Step::lhs_queued)
   bool rq{false};
+  bool la{false};   // the operand is an atom, computed here from the signal (ls, lc, lg)
+  bool ra{false};
+  bool lg{true};
+  bool rg{true};
+  bool neg{false};  // the output negated: the step of a `not` over this one, folded in
+  int ls{-1};
+  int rs{-1};
+  double lc{0.0};
+  double rc{0.0};
   int lhs{-1};
   int rhs{-1};
+  int dst{-1};      // the register of the output
   std::int64_t off{0};  // the operands' lag: the input of this push is for sample n_ − off
   std::int64_t a{0};
   std::int64_t b{-1};
@@ -241,7 +251,15 @@ OnlineEvaluator::OnlineEvaluator(const Formula& f) : f_(f) {
   const int first_step = static_cast<int>(atoms_.size());
   program_.reserve(order_.size());
   steady_program_.reserve(order_.size());
+  std::vector<int> uses(f_.nodes.size(), 0);  // parents of each node (one in a formula tree)
+  for (int k : order_) {
+    const Node& n = f_.node(k);
+    if (n.lhs >= 0) ++uses[static_cast<std::size_t>(n.lhs)];
+    if (n.rhs >= 0) ++uses[static_cast<std::size_t>(n.rhs)];
+  }
   bool steady_ok = true;
+  for (int k : order_)
+    if (k != top_ && uses[static_cast<std::size_t>(k)] != 1) steady_ok = false;  // not a tree: general steps
   std::int64_t warm = 0;
   for (int k : order_) {
     const Node& n = f_.node(k);
@@ -276,6 +294,22 @@ OnlineEvaluator::OnlineEvaluator(const Formula& f) : f_(f) {
     fs.rq = st.rhs_queued;
     fs.lhs = st.lhs;
     fs.rhs = st.rhs;
+    fs.dst = first_step + static_cast<int>(program_.size());
+    // An atom operand (used by this step alone) is computed in the step.
+    if (n.lhs >= 0 && f_.node(n.lhs).op == Op::kAtom && uses[static_cast<std::size_t>(n.lhs)] == 1) {
+      const Node& at = f_.node(n.lhs);
+      fs.la = true;
+      fs.ls = at.signal;
+      fs.lc = at.constant;
+      fs.lg = at.greater;
+    }
+    if (n.rhs >= 0 && f_.node(n.rhs).op == Op::kAtom && uses[static_cast<std::size_t>(n.rhs)] == 1) {
+      const Node& at = f_.node(n.rhs);
+      fs.ra = true;
+      fs.rs = at.signal;
+      fs.rc = at.constant;
+      fs.rg = at.greater;
+    }
     fs.off = l;
     fs.a = n.a;
     fs.b = n.b;
@@ -313,7 +347,17 @@ OnlineEvaluator::OnlineEvaluator(const Formula& f) : f_(f) {
       steady_ok = false;
     } else {
       warm = std::max(warm, l + start);
-      steady_program_.push_back(fs);
+      // A `not` over a step used by it alone: that step negates its output into this register.
+      Fast* child = nullptr;
+      if (n.op == Op::kNot && !fs.la && uses[static_cast<std::size_t>(n.lhs)] == 1 && !steady_program_.empty() &&
+          steady_program_.back().dst == fs.lhs && !steady_program_.back().neg)
+        child = &steady_program_.back();
+      if (child) {
+        child->neg = true;
+        child->dst = fs.dst;
+      } else {
+        steady_program_.push_back(fs);
+      }
     }
     if (n.op == Op::kAlways || n.op == Op::kEventually || n.op == Op::kUntil) l += n.b;
     lag[static_cast<std::size_t>(k)] = l;
@@ -412,22 +456,28 @@ bool OnlineEvaluator::PushSteady(const double* values, double* result) {
   const std::int64_t n = n_++;
   ++steady_;
   double* val = value_.data();
-  const std::size_t n_atoms = atoms_.size();
-  for (std::size_t k = 0; k < n_atoms; ++k) {
-    const Atom& at = atoms_[k];
-    const double x = values[at.signal];
-    val[k] = at.greater ? x - at.constant : at.constant - x;
-  }
-  double* out = val + n_atoms;
+  // The atoms are computed in the steps that read them, and the `not` over a step by that step.
   for (const Fast& f : steady_program_) {
-    const double x = val[f.lhs];
+    double x;
+    if (f.la) {
+      const double sx = values[f.ls];
+      x = f.lg ? sx - f.lc : f.lc - sx;
+    } else {
+      x = val[f.lhs];
+    }
     double v;
     switch (f.kind) {
       case FastKind::kNot:
         v = -x;
         break;
       case FastKind::kAnd: case FastKind::kOr: case FastKind::kImplies: {
-        double p = x, q = val[f.rhs];
+        double p = x, q;
+        if (f.ra) {
+          const double sx = values[f.rs];
+          q = f.rg ? sx - f.rc : f.rc - sx;
+        } else {
+          q = val[f.rhs];
+        }
         if (f.lq) f.c->out.push_back(p);
         if (f.rq) f.d->out.push_back(q);
         if (f.lq) p = f.c->Pop();
@@ -488,9 +538,9 @@ bool OnlineEvaluator::PushSteady(const double* values, double* result) {
         break;
       }
     }
-    *out++ = v;
+    val[f.dst] = f.neg ? -v : v;
   }
-  *result = out[-1];
+  *result = val[value_.size() - 1];
   return true;
 }
 
