@@ -165,6 +165,18 @@ struct OnlineEvaluator::Fast {
   int lhs{-1};
   int rhs{-1};
   int dst{-1};      // the register of the output
+  // A binary operator over this step's output (after neg) and another operand, folded in: the
+  // other operand is an atom (pa: ps, pc, pg) or register po, through the queue of stream pqs
+  // when it waits for this step (pq).
+  FastKind post{FastKind::kNot};  // kNot: none; else kAnd, kOr, kImplies
+  bool post_left{false};          // this step's output is the left operand
+  bool pa{false};
+  bool pg{true};
+  bool pq{false};
+  int ps{-1};
+  int po{-1};
+  double pc{0.0};
+  Stream* pqs{nullptr};
   std::int64_t off{0};  // the operands' lag: the input of this push is for sample n_ − off
   std::int64_t a{0};
   std::int64_t b{-1};
@@ -349,13 +361,34 @@ OnlineEvaluator::OnlineEvaluator(const Formula& f) : f_(f) {
       warm = std::max(warm, l + start);
       // A `not` over a step used by it alone: that step negates its output into this register.
       Fast* child = nullptr;
-      if (n.op == Op::kNot && !fs.la && uses[static_cast<std::size_t>(n.lhs)] == 1 && !steady_program_.empty() &&
-          steady_program_.back().dst == fs.lhs && !steady_program_.back().neg)
-        child = &steady_program_.back();
+      Fast* last = steady_program_.empty() ? nullptr : &steady_program_.back();
+      const bool binary = n.op == Op::kAnd || n.op == Op::kOr || n.op == Op::kImplies;
+      if (n.op == Op::kNot && !fs.la && uses[static_cast<std::size_t>(n.lhs)] == 1 && last &&
+          last->dst == fs.lhs && !last->neg && last->post == FastKind::kNot)
+        child = last;
+      // A binary operator whose operand is the last step (not queued): folded into that step.
+      bool fused = false;
+      if (binary && last && last->post == FastKind::kNot) {
+        const bool self_left = !fs.la && !fs.lq && last->dst == fs.lhs;
+        const bool self_right = !self_left && !fs.ra && !fs.rq && last->dst == fs.rhs;
+        if (self_left || self_right) {
+          last->post = fs.kind;
+          last->post_left = self_left;
+          last->pa = self_left ? fs.ra : fs.la;
+          last->ps = self_left ? fs.rs : fs.ls;
+          last->pc = self_left ? fs.rc : fs.lc;
+          last->pg = self_left ? fs.rg : fs.lg;
+          last->po = self_left ? fs.rhs : fs.lhs;
+          last->pq = self_left ? fs.rq : fs.lq;
+          last->pqs = self_left ? fs.d : fs.c;
+          last->dst = fs.dst;
+          fused = true;
+        }
+      }
       if (child) {
         child->neg = true;
         child->dst = fs.dst;
-      } else {
+      } else if (!fused) {
         steady_program_.push_back(fs);
       }
     }
@@ -538,7 +571,23 @@ bool OnlineEvaluator::PushSteady(const double* values, double* result) {
         break;
       }
     }
-    val[f.dst] = f.neg ? -v : v;
+    if (f.neg) v = -v;
+    if (f.post != FastKind::kNot) {
+      double o;
+      if (f.pa) {
+        const double sx = values[f.ps];
+        o = f.pg ? sx - f.pc : f.pc - sx;
+      } else {
+        o = val[f.po];
+      }
+      if (f.pq) {
+        f.pqs->out.push_back(o);
+        o = f.pqs->Pop();
+      }
+      const double p = f.post_left ? v : o, q = f.post_left ? o : v;
+      v = f.post == FastKind::kAnd ? Min(p, q) : f.post == FastKind::kOr ? Max(p, q) : Max(-p, q);
+    }
+    val[f.dst] = v;
   }
   *result = val[value_.size() - 1];
   return true;
