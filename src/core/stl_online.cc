@@ -401,12 +401,16 @@ OnlineEvaluator::OnlineEvaluator(const Formula& f) : f_(f) {
   // A formula that is one atom keeps the general Push (it has no steps).
   if (steady_ok && !program_.empty()) {
     warm_ = steady_warm_ = warm;
+    runner_ = ChooseRunner(steady_program_);
   } else {
     steady_program_.clear();
   }
   value_.assign(atoms_.size() + program_.size(), 0.0);
   has_.assign(atoms_.size() + program_.size(), 0);
   for (std::size_t k = 0; k < atoms_.size(); ++k) has_[k] = 1;
+  steady_data_ = steady_program_.data();
+  steady_count_ = steady_program_.size();
+  registers_ = value_.data();
 }
 
 OnlineEvaluator::~OnlineEvaluator() = default;
@@ -483,114 +487,219 @@ bool OnlineEvaluator::PushGeneral(const double* values, double* result) {
   return false;
 }
 
-bool OnlineEvaluator::PushSteady(const double* values, double* result) {
-  // The operations of PushGeneral for a push at which every step emits, in the same order on
-  // the same values: the outputs are the same bit for bit (tests/core/stl_random_test.cc).
-  const std::int64_t n = n_++;
-  ++steady_;
-  double* val = value_.data();
-  // The atoms are computed in the steps that read them, and the `not` over a step by that step.
-  for (const Fast& f : steady_program_) {
-    double x;
-    if (f.la) {
-      const double sx = values[f.ls];
-      x = f.lg ? sx - f.lc : f.lc - sx;
-    } else {
-      x = val[f.lhs];
+namespace {
+
+using Fast = OnlineEvaluator::Fast;
+
+// A steady step's kind and flags: read from the step (Dyn), or fixed at compile time (Fix) for
+// the kernels of common formula shapes, where the tests of the flags disappear.
+struct Dyn {
+  explicit Dyn(const Fast& step) : f(step) {}
+  const Fast& f;
+  FastKind kind() const { return f.kind; }
+  bool la() const { return f.la; }
+  bool dl() const { return f.a > 0; }
+  bool neg() const { return f.neg; }
+  FastKind post() const { return f.post; }
+  bool pl() const { return f.post_left; }
+  bool pa() const { return f.pa; }
+  bool pq() const { return f.pq; }
+};
+template <FastKind K, bool LA, bool DL, bool NEG, FastKind POST, bool PL, bool PA, bool PQ>
+struct Fix {
+  explicit Fix(const Fast&) {}
+  static constexpr FastKind kind() { return K; }
+  static constexpr bool la() { return LA; }
+  static constexpr bool dl() { return DL; }
+  static constexpr bool neg() { return NEG; }
+  static constexpr FastKind post() { return POST; }
+  static constexpr bool pl() { return PL; }
+  static constexpr bool pa() { return PA; }
+  static constexpr bool pq() { return PQ; }
+};
+
+inline double AtomValue(const double* values, int signal, bool greater, double constant) {
+  const double x = values[signal];
+  return greater ? x - constant : constant - x;
+}
+
+// One steady step: the operations of PushGeneral for a push at which the step emits, in the
+// same order on the same values (the outputs are the same bit for bit,
+// tests/core/stl_steady_test.cc). `n`: the index of the sample pushed.
+template <class T>
+inline __attribute__((always_inline)) void SteadyStep(const Fast& f, std::int64_t n, const double* values,
+                                                      double* val) {
+  const T t(f);
+  const double x = t.la() ? AtomValue(values, f.ls, f.lg, f.lc) : val[f.lhs];
+  double v;
+  switch (t.kind()) {
+    case FastKind::kNot:
+      v = -x;
+      break;
+    case FastKind::kAnd: case FastKind::kOr: case FastKind::kImplies: {
+      double p = x;
+      double q = f.ra ? AtomValue(values, f.rs, f.rg, f.rc) : val[f.rhs];
+      if (f.lq) f.c->out.push_back(p);
+      if (f.rq) f.d->out.push_back(q);
+      if (f.lq) p = f.c->Pop();
+      if (f.rq) q = f.d->Pop();
+      v = t.kind() == FastKind::kAnd ? Min(p, q) : t.kind() == FastKind::kOr ? Max(p, q) : Max(-p, q);
+      break;
     }
-    double v;
-    switch (f.kind) {
-      case FastKind::kNot:
-        v = -x;
-        break;
-      case FastKind::kAnd: case FastKind::kOr: case FastKind::kImplies: {
-        double p = x, q;
-        if (f.ra) {
-          const double sx = values[f.rs];
-          q = f.rg ? sx - f.rc : f.rc - sx;
-        } else {
-          q = val[f.rhs];
-        }
-        if (f.lq) f.c->out.push_back(p);
-        if (f.rq) f.d->out.push_back(q);
-        if (f.lq) p = f.c->Pop();
-        if (f.rq) q = f.d->Pop();
-        v = f.kind == FastKind::kAnd ? Min(p, q) : f.kind == FastKind::kOr ? Max(p, q) : Max(-p, q);
-        break;
-      }
-      case FastKind::kFutureMin: {
-        const std::int64_t j = n - f.off;
-        f.s->window.PushAs<true>(j, x);
-        v = f.s->window.ExpireQueryAs<true>(j - f.b + f.a);
-        break;
-      }
-      case FastKind::kFutureMax: {
-        const std::int64_t j = n - f.off;
-        f.s->window.PushAs<false>(j, x);
-        v = f.s->window.ExpireQueryAs<false>(j - f.b + f.a);
-        break;
-      }
-      case FastKind::kPastCopy:
-        v = x;
-        break;
-      case FastKind::kPastDelay: {
+    case FastKind::kFutureMin: {
+      const std::int64_t j = n - f.off;
+      f.s->window.PushAs<true>(j, x);
+      v = f.s->window.ExpireQueryAs<true>(j - f.b + f.a);
+      break;
+    }
+    case FastKind::kFutureMax: {
+      const std::int64_t j = n - f.off;
+      f.s->window.PushAs<false>(j, x);
+      v = f.s->window.ExpireQueryAs<false>(j - f.b + f.a);
+      break;
+    }
+    case FastKind::kPastCopy:
+      v = x;
+      break;
+    case FastKind::kPastDelay: {
+      IndexedRing<double>& dl = f.s->delayed;
+      dl.push_back(x);
+      v = dl.front();
+      dl.pop_front();
+      break;
+    }
+    case FastKind::kPastWinMin: case FastKind::kPastWinMax: {
+      const std::int64_t j = n - f.off;
+      double ve = x;
+      if (t.dl()) {
         IndexedRing<double>& dl = f.s->delayed;
         dl.push_back(x);
-        v = dl.front();
+        ve = dl.front();
         dl.pop_front();
-        break;
       }
-      case FastKind::kPastWinMin: case FastKind::kPastWinMax: {
-        const std::int64_t j = n - f.off;
-        double ve = x;
-        if (f.a > 0) {
-          IndexedRing<double>& dl = f.s->delayed;
-          dl.push_back(x);
-          ve = dl.front();
-          dl.pop_front();
-        }
-        MonotoneWindow& w = f.s->window;
-        if (f.kind == FastKind::kPastWinMin) {
-          w.PushAs<true>(j - f.a, ve);
-          v = w.ExpireQueryAs<true>(j - f.b);
-        } else {
-          w.PushAs<false>(j - f.a, ve);
-          v = w.ExpireQueryAs<false>(j - f.b);
-        }
-        break;
-      }
-      default: {  // kPastRunMin, kPastRunMax
-        double ve = x;
-        if (f.a > 0) {
-          IndexedRing<double>& dl = f.s->delayed;
-          dl.push_back(x);
-          ve = dl.front();
-          dl.pop_front();
-        }
-        v = f.s->running = f.kind == FastKind::kPastRunMin ? Min(f.s->running, ve) : Max(f.s->running, ve);
-        break;
-      }
-    }
-    if (f.neg) v = -v;
-    if (f.post != FastKind::kNot) {
-      double o;
-      if (f.pa) {
-        const double sx = values[f.ps];
-        o = f.pg ? sx - f.pc : f.pc - sx;
+      MonotoneWindow& w = f.s->window;
+      if (t.kind() == FastKind::kPastWinMin) {
+        w.PushAs<true>(j - f.a, ve);
+        v = w.ExpireQueryAs<true>(j - f.b);
       } else {
-        o = val[f.po];
+        w.PushAs<false>(j - f.a, ve);
+        v = w.ExpireQueryAs<false>(j - f.b);
       }
-      if (f.pq) {
-        f.pqs->out.push_back(o);
-        o = f.pqs->Pop();
-      }
-      const double p = f.post_left ? v : o, q = f.post_left ? o : v;
-      v = f.post == FastKind::kAnd ? Min(p, q) : f.post == FastKind::kOr ? Max(p, q) : Max(-p, q);
+      break;
     }
-    val[f.dst] = v;
+    default: {  // kPastRunMin, kPastRunMax
+      double ve = x;
+      if (t.dl()) {
+        IndexedRing<double>& dl = f.s->delayed;
+        dl.push_back(x);
+        ve = dl.front();
+        dl.pop_front();
+      }
+      v = f.s->running = t.kind() == FastKind::kPastRunMin ? Min(f.s->running, ve) : Max(f.s->running, ve);
+      break;
+    }
   }
-  *result = val[value_.size() - 1];
+  if (t.neg()) v = -v;
+  if (t.post() != FastKind::kNot) {
+    double o = t.pa() ? AtomValue(values, f.ps, f.pg, f.pc) : val[f.po];
+    if (t.pq()) {
+      f.pqs->out.push_back(o);
+      o = f.pqs->Pop();
+    }
+    const double p = t.pl() ? v : o, q = t.pl() ? o : v;
+    v = t.post() == FastKind::kAnd ? Min(p, q) : t.post() == FastKind::kOr ? Max(p, q) : Max(-p, q);
+  }
+  val[f.dst] = v;
+}
+
+double RunAny(const Fast* prog, std::size_t count, std::int64_t n, const double* values, double* val) {
+  for (std::size_t k = 0; k < count; ++k) SteadyStep<Dyn>(prog[k], n, values, val);
+  return val[prog[count - 1].dst];
+}
+template <class S1>
+double Run1(const Fast* prog, std::size_t, std::int64_t n, const double* values, double* val) {
+  SteadyStep<S1>(prog[0], n, values, val);
+  return val[prog[0].dst];
+}
+template <class S1, class S2>
+double Run2(const Fast* prog, std::size_t, std::int64_t n, const double* values, double* val) {
+  SteadyStep<S1>(prog[0], n, values, val);
+  SteadyStep<S2>(prog[1], n, values, val);
+  return val[prog[1].dst];
+}
+
+// The kernels: a step signature, or two, and the runner compiled for it.
+struct Sig {
+  FastKind kind;
+  bool la, dl, neg;
+  FastKind post;
+  bool pl, pa, pq;
+};
+template <FastKind K, bool LA, bool DL, bool NEG, FastKind POST, bool PL, bool PA, bool PQ>
+constexpr Sig SigOf(Fix<K, LA, DL, NEG, POST, PL, PA, PQ>*) {
+  return {K, LA, DL, NEG, POST, PL, PA, PQ};
+}
+bool Matches(const Fast& f, const Sig& s) {
+  const bool windowed = s.kind == FastKind::kPastWinMin || s.kind == FastKind::kPastWinMax ||
+                        s.kind == FastKind::kPastRunMin || s.kind == FastKind::kPastRunMax;
+  if (f.kind != s.kind || f.la != s.la || f.neg != s.neg || f.post != s.post) return false;
+  if (windowed && (f.a > 0) != s.dl) return false;
+  if (s.post != FastKind::kNot && (f.post_left != s.pl || f.pa != s.pa || f.pq != s.pq)) return false;
   return true;
+}
+struct Kernel {
+  int steps;
+  Sig a, b;
+  OnlineEvaluator::Runner run;
+};
+template <class S1>
+Kernel K1() {
+  return {1, SigOf(static_cast<S1*>(nullptr)), {}, &Run1<S1>};
+}
+template <class S1, class S2>
+Kernel K2() {
+  return {2, SigOf(static_cast<S1*>(nullptr)), SigOf(static_cast<S2*>(nullptr)), &Run2<S1, S2>};
+}
+constexpr FastKind kNone = FastKind::kNot;
+// One windowed step over an atom, its output negated or not, and-ed or or-ed with an atom or not:
+// `not historically[0,w] (x < c)`, `(not historically[0,w] (x < c)) and x >= d`, ...
+template <FastKind K, bool NEG>
+void AddWindowKernels(std::vector<Kernel>* k) {
+  k->push_back(K1<Fix<K, true, false, NEG, kNone, false, false, false>>());
+  k->push_back(K1<Fix<K, true, false, NEG, FastKind::kAnd, true, true, false>>());
+  k->push_back(K1<Fix<K, true, false, NEG, FastKind::kOr, true, true, false>>());
+}
+const std::vector<Kernel>& Kernels() {
+  static const std::vector<Kernel> kernels = [] {
+    std::vector<Kernel> k;
+    AddWindowKernels<FastKind::kPastWinMin, false>(&k);
+    AddWindowKernels<FastKind::kPastWinMin, true>(&k);
+    AddWindowKernels<FastKind::kPastWinMax, false>(&k);
+    AddWindowKernels<FastKind::kPastWinMax, true>(&k);
+    AddWindowKernels<FastKind::kFutureMin, false>(&k);
+    AddWindowKernels<FastKind::kFutureMin, true>(&k);
+    AddWindowKernels<FastKind::kFutureMax, false>(&k);
+    AddWindowKernels<FastKind::kFutureMax, true>(&k);
+    // A trigger and its response: `(x < c and once[d,d] x > e) implies eventually[0,w] y >= f`.
+    k.push_back(K2<Fix<FastKind::kPastDelay, true, false, false, FastKind::kAnd, false, true, false>,
+                   Fix<FastKind::kFutureMax, true, false, false, FastKind::kImplies, false, false, true>>());
+    k.push_back(K2<Fix<FastKind::kPastDelay, true, false, false, FastKind::kAnd, true, true, false>,
+                   Fix<FastKind::kFutureMax, true, false, false, FastKind::kImplies, false, false, true>>());
+    return k;
+  }();
+  return kernels;
+}
+
+}  // namespace
+
+OnlineEvaluator::Runner OnlineEvaluator::ChooseRunner(const std::vector<Fast>& program) {
+  for (const Kernel& k : Kernels()) {
+    if (static_cast<std::size_t>(k.steps) != program.size()) continue;
+    if (!Matches(program[0], k.a)) continue;
+    if (k.steps == 2 && !Matches(program[1], k.b)) continue;
+    return k.run;
+  }
+  return &RunAny;
 }
 
 void OnlineEvaluator::CatchUp() {

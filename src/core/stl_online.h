@@ -43,7 +43,12 @@ class OnlineEvaluator {
   }
   /// The same, returning the output instead: true when this sample completes one, the
   /// robustness of the evaluated node at sample Samples() − 1 − Delay(), in *out.
-  bool Push(const double* values, double* out) { return n_ >= warm_ ? PushSteady(values, out) : PushGeneral(values, out); }
+  bool Push(const double* values, double* out) {
+    if (n_ < warm_) return PushGeneral(values, out);
+    ++steady_;
+    *out = runner_(steady_data_, steady_count_, n_++, values, registers_);
+    return true;
+  }
   /// Ends the trace: emits every output not yet emitted, in index order.
   void Close(Sink sink, void* context);
 
@@ -61,14 +66,25 @@ class OnlineEvaluator {
  private:
   struct Stream;
   struct Step;
-  struct Fast;
   void Run(bool closing, Sink sink, void* context);
   bool PushGeneral(const double* values, double* out);
-  // Once every node is past its start-up (n_ >= warm_): each node emits one output per sample,
-  // so the steps run without the tests of has_ and without the per-stream counters, which
-  // Close brings up to date (steady_ pushes).
-  bool PushSteady(const double* values, double* out);
   void CatchUp();
+
+ public:
+  // Implementation (stl_online.cc). Once every node is past its start-up (n_ >= warm_), each
+  // node emits one output per sample: the steps run without the tests of has_ and without the
+  // per-stream counters, which Close brings up to date (steady_ pushes), by a kernel chosen at
+  // construction for the formula's shape (runner_).
+  struct Fast;
+  using Runner = double (*)(const Fast* program, std::size_t count, std::int64_t n, const double* values,
+                            double* registers);
+
+ private:
+  static Runner ChooseRunner(const std::vector<Fast>& program);
+  Runner runner_{nullptr};
+  const Fast* steady_data_{nullptr};  // steady_program_.data(), .size(); value_.data()
+  std::size_t steady_count_{0};
+  double* registers_{nullptr};
   Formula f_;
   int top_;
   std::int64_t delay_;

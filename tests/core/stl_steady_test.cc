@@ -120,6 +120,17 @@ TEST_CASE("stl: the steady-state steps give the general steps' outputs bit for b
       "always (not historically[0,12] (x < 0))",
       "always ((not historically[0,100] (y < 0)) and y >= -1)",
       "always ((z < 0.5 and once[2,2] z > 0.5) implies eventually[0,200] y >= 0)",
+      // The kernels of those shapes, with short windows (more ties and signed zeros reach the
+      // output) and their variants.
+      "always (not historically[0,3] (x < 0))",
+      "always ((not historically[0,4] (y < 0)) and y >= -1)",
+      "always ((not once[0,4] (y <= 0)) or y > 0)",
+      "always (historically[0,2] (x >= 0) and x < 1)",
+      "always (not eventually[0,3] (x > 0))",
+      "always (always[0,2] (y <= 0) or x >= 0)",
+      "always ((z < 0.5 and once[2,2] z > 0.5) implies eventually[0,3] y >= 0)",
+      "always ((x < 0 and once[1,1] y > 0) implies eventually[0,2] x >= 0)",
+      "always ((once[3,3] x > 0 and y <= 0) implies eventually[0,4] y > 0)",
   };
   for (int i = 0; i < 3000; ++i) {
     const std::string body = g.Formula(g.Uniform(1, 4));
@@ -137,9 +148,9 @@ TEST_CASE("stl: the steady-state steps give the general steps' outputs bit for b
     }
     ++formulas;
     general->UseSteadyState(false);
-    const int reps = formulas <= 3 ? 40 : 2;
+    const int reps = formulas <= 12 ? 40 : 2;
     for (int rep = 0; rep < reps; ++rep) {
-      const auto t = g.Trace(g.Uniform(1, formulas <= 3 ? 2000 : 120));
+      const auto t = g.Trace(g.Uniform(1, formulas <= 12 ? 2000 : 120));
       samples += static_cast<long>(t.size() / 3);
       long unused = 0;
       const Out a = Run(*fast, t, &steady);
