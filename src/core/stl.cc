@@ -447,22 +447,25 @@ void Discretise(Formula& f, double period_s) {
   f.period_s = period_s;
   for (Node& n : f.nodes) {
     if (!IsTemporal(n.op)) continue;
-    const std::string where = std::string(OpName(n.op)) + "[" + FormatNumber(n.a_s) + ", " +
-                              (std::isinf(n.b_s) ? std::string("inf") : FormatNumber(n.b_s)) + "]";
+    // The operator and its bound as written, for the messages (formatted only when one is thrown).
+    auto where = [&n] {
+      return std::string(OpName(n.op)) + "[" + FormatNumber(n.a_s) + ", " +
+             (std::isinf(n.b_s) ? std::string("inf") : FormatNumber(n.b_s)) + "]";
+    };
     const double a = n.a_s / period_s, b = n.b_s / period_s;
     n.a = static_cast<std::int64_t>(std::ceil(a - 1e-9));
     if (std::isinf(n.b_s)) {
       n.b = -1;
       continue;
     }
-    if (b > 1e9) throw SyntaxError(n.column, "expected a bound of at most 1e9 control periods in " + where);
+    if (b > 1e9) throw SyntaxError(n.column, "expected a bound of at most 1e9 control periods in " + where());
     n.b = static_cast<std::int64_t>(std::floor(b + 1e-9));
     const double width = n.b_s - n.a_s;
     if (width > 0.0 && width < period_s * (1.0 - 1e-9))
-      throw SyntaxError(n.column, "the bound of " + where + " is finer than the control period " +
+      throw SyntaxError(n.column, "the bound of " + where() + " is finer than the control period " +
                                       FormatNumber(period_s) + " s: expected b − a = 0 or >= the period");
     if (n.b < n.a)
-      throw SyntaxError(n.column, "the bound of " + where + " holds no control tick (period " +
+      throw SyntaxError(n.column, "the bound of " + where() + " holds no control tick (period " +
                                       FormatNumber(period_s) + " s): expected a window containing a multiple of the period");
   }
 }

@@ -224,7 +224,7 @@ OnlineEvaluator::OnlineEvaluator(const Formula& f) : f_(f) {
     const Node& n = f_.node(k);
     const std::size_t a = static_cast<std::size_t>(n.a);
     const std::size_t width = n.b >= 0 ? static_cast<std::size_t>(n.b - n.a + 1) : 1;
-    std::size_t window_len = 1, far_len = 1, delayed_len = 1;
+    std::size_t window_len = 0, far_len = 0, delayed_len = 0;  // 0: not used by this operator
     bool is_min = true;
     switch (n.op) {
       case Op::kAlways: case Op::kEventually:

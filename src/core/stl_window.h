@@ -33,7 +33,9 @@ inline double Max(double a, double b) {
 template <class T>
 class IndexedRing {
  public:
-  explicit IndexedRing(std::size_t capacity = 1) : data_(RoundUp(capacity)), cap_(capacity ? capacity : 1), mask_(data_.size() - 1) {}
+  /// Capacity 0: a ring that is never pushed to (no storage).
+  explicit IndexedRing(std::size_t capacity = 1)
+      : data_(RoundUp(capacity)), cap_(capacity), mask_(data_.empty() ? 0 : data_.size() - 1) {}
   void Clear() { head_ = size_ = 0; }
   std::size_t size() const { return size_; }
   bool empty() const { return size_ == 0; }
@@ -81,6 +83,7 @@ class IndexedRing {
  private:
   // The storage is a power of two of elements at least the capacity: a mask wraps an index.
   static std::size_t RoundUp(std::size_t n) {
+    if (n == 0) return 0;  // a ring its owner never uses: no storage
     std::size_t p = 1;
     while (p < n) p <<= 1;
     return p;
@@ -96,7 +99,8 @@ class IndexedRing {
 /// Min (is_min) or max over the samples pushed with index >= lo, with NaN absorbing.
 class MonotoneWindow {
  public:
-  MonotoneWindow(bool is_min = true, std::size_t window = 1) : is_min_(is_min), ring_(window + 1) {}
+  /// window 0: a window that is never pushed to (no storage).
+  MonotoneWindow(bool is_min = true, std::size_t window = 1) : is_min_(is_min), ring_(window ? window + 1 : 0) {}
   void Reset() {
     ring_.Clear();
     last_nan_ = -1;
@@ -157,7 +161,9 @@ class MonotoneWindow {
 template <class Seg, class Op>
 class TwoStackWindow {
  public:
-  explicit TwoStackWindow(std::size_t window = 1) : items_(window + 1), suffix_(window + 1) {}
+  /// window 0: a window that is never pushed to (no storage).
+  explicit TwoStackWindow(std::size_t window = 1)
+      : items_(window ? window + 1 : 0), suffix_(window ? window + 1 : 0) {}
   void Reset() {
     items_.Clear();
     suffix_.Clear();
