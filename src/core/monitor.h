@@ -3,6 +3,7 @@
 /// Truth once per control period, never changes what it watches, and latches a verdict: its worst
 /// quantitative margin (signed, in its own unit; positive = satisfied, 0 passes), the time the
 /// worst margin was first attained, and the time of the first violation.
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <optional>
@@ -32,7 +33,22 @@ struct Verdict {
 class MarginTracker {
  public:
   /// Records one sample at time t covering a period dt. A NaN margin is an undefined sample.
-  void Observe(double t_s, double margin, double dt_s);
+  void Observe(double t_s, double margin, double dt_s) {
+    last_ = margin;
+    if (std::isnan(margin)) {
+      undefined_s_ += dt_s;
+      return;
+    }
+    ++n_;
+    if (margin < worst_) {
+      worst_ = margin;
+      t_worst_ = t_s;
+    }
+    if (margin < 0.0) {
+      violation_s_ += dt_s;
+      if (!first_violation_) first_violation_ = t_s;
+    }
+  }
   /// Records a sample with no defined margin (e.g. no support).
   void ObserveUndefined(double dt_s) {
     undefined_s_ += dt_s;
@@ -71,6 +87,11 @@ class Monitor {
   /// The requirement margin of the last observed sample, in the verdict's unit (NaN when the
   /// sample had none). Its minimum over an episode is the verdict's worst_margin.
   virtual double LastMargin() const = 0;
+  /// The margin of the last observed sample before the requirement's safety margin is
+  /// subtracted, as computed (LastMargin() is this minus safety_margin_m; never reconstructed by
+  /// adding it back): bit for bit the margin a monitor of the same kind and parameters with no
+  /// safety margin gives. LastMargin() for a monitor without a safety margin.
+  virtual double LastUnshiftedMargin() const { return LastMargin(); }
   /// How many ticks before the last observed one LastMargin() belongs to: 0 for a margin of
   /// the last tick; a formula with future windows emits each tick's margin a fixed number of
   /// ticks later (docs/requirements.md §3). Before that many ticks, LastMargin() is NaN.

@@ -33,7 +33,9 @@ inline double Max(double a, double b) {
 template <class T>
 class IndexedRing {
  public:
-  explicit IndexedRing(std::size_t capacity = 1) : data_(capacity ? capacity : 1), cap_(data_.size()) {}
+  /// Capacity 0: a ring that is never pushed to (no storage).
+  explicit IndexedRing(std::size_t capacity = 1)
+      : data_(RoundUp(capacity)), cap_(capacity), mask_(data_.empty() ? 0 : data_.size() - 1) {}
   void Clear() { head_ = size_ = 0; }
   std::size_t size() const { return size_; }
   bool empty() const { return size_ == 0; }
@@ -52,12 +54,44 @@ class IndexedRing {
     --size_;
   }
   void pop_back() { --size_; }
+  /// Drops elements from the back while pred(back()) (the counters kept in registers).
+  template <class Pred>
+  void pop_back_while(Pred pred) {
+    std::size_t n = size_;
+    std::size_t i = head_ + n;  // one past the back, below 2·capacity
+    const T* d = data_.data();
+    while (n > 0) {
+      --i;
+      if (!pred(d[Wrap(i)])) break;
+      --n;
+    }
+    size_ = n;
+  }
+  /// Drops elements from the front while pred(front()).
+  template <class Pred>
+  void pop_front_while(Pred pred) {
+    std::size_t n = size_, h = head_;
+    const T* d = data_.data();
+    while (n > 0 && pred(d[h])) {
+      h = Wrap(h + 1);
+      --n;
+    }
+    head_ = h;
+    size_ = n;
+  }
 
  private:
-  // Indices stay below 2·capacity, so one subtraction wraps them (no division per access).
-  std::size_t Wrap(std::size_t i) const { return i >= cap_ ? i - cap_ : i; }
+  // The storage is a power of two of elements at least the capacity: a mask wraps an index.
+  static std::size_t RoundUp(std::size_t n) {
+    if (n == 0) return 0;  // a ring its owner never uses: no storage
+    std::size_t p = 1;
+    while (p < n) p <<= 1;
+    return p;
+  }
+  std::size_t Wrap(std::size_t i) const { return i & mask_; }
   std::vector<T> data_;
   std::size_t cap_;
+  std::size_t mask_;
   std::size_t head_{0};
   std::size_t size_{0};
 };
@@ -65,7 +99,8 @@ class IndexedRing {
 /// Min (is_min) or max over the samples pushed with index >= lo, with NaN absorbing.
 class MonotoneWindow {
  public:
-  MonotoneWindow(bool is_min = true, std::size_t window = 1) : is_min_(is_min), ring_(window + 1) {}
+  /// window 0: a window that is never pushed to (no storage).
+  MonotoneWindow(bool is_min = true, std::size_t window = 1) : is_min_(is_min), ring_(window ? window + 1 : 0) {}
   void Reset() {
     ring_.Clear();
     last_nan_ = -1;
@@ -80,9 +115,28 @@ class MonotoneWindow {
     while (!ring_.empty() && (is_min_ ? ring_.back().v >= v : ring_.back().v <= v)) ring_.pop_back();
     ring_.push_back({index, v});
   }
+  /// Push for a window known to be a min (kMin) or a max window: the same operations without
+  /// the test of is_min.
+  template <bool kMin>
+  void PushAs(std::int64_t index, double v) {
+    if (std::isnan(v)) {
+      last_nan_ = index;
+      return;
+    }
+    ring_.pop_back_while([v](const Entry& e) { return kMin ? e.v >= v : e.v <= v; });
+    ring_.push_back({index, v});
+  }
   /// Drops the samples with index < lo.
   void Expire(std::int64_t lo) {
     while (!ring_.empty() && ring_.front().i < lo) ring_.pop_front();
+  }
+  /// Expire(lo) then Query(lo), for a window known to be a min (kMin) or a max window.
+  template <bool kMin>
+  double ExpireQueryAs(std::int64_t lo) {
+    ring_.pop_front_while([lo](const Entry& e) { return e.i < lo; });
+    if (last_nan_ >= lo) return kNaN;
+    if (ring_.empty()) return kMin ? kInf : -kInf;
+    return ring_.front().v;
   }
   /// The aggregate over the pushed samples with index >= lo (after Expire(lo)); +inf (min) or
   /// -inf (max) when none was pushed, NaN when one of them was undefined.
@@ -107,7 +161,9 @@ class MonotoneWindow {
 template <class Seg, class Op>
 class TwoStackWindow {
  public:
-  explicit TwoStackWindow(std::size_t window = 1) : items_(window + 1), suffix_(window + 1) {}
+  /// window 0: a window that is never pushed to (no storage).
+  explicit TwoStackWindow(std::size_t window = 1)
+      : items_(window ? window + 1 : 0), suffix_(window ? window + 1 : 0) {}
   void Reset() {
     items_.Clear();
     suffix_.Clear();
