@@ -61,6 +61,9 @@ struct RareEventEstimate {
   std::int64_t failures{0};       ///< evaluated points in the failure domain
   /// Plain-MC episodes with the same coefficient of variation: (1 - p) / (p cov²).
   double mc_equivalent{std::numeric_limits<double>::quiet_NaN()};
+  /// Subset simulation: plain MC's episodes for the interval's CoV (fully correlated levels),
+  /// the conservative end of what the estimate is worth; NaN for the other methods.
+  double mc_equivalent_correlated{std::numeric_limits<double>::quiet_NaN()};
   bool converged{true};           ///< false: the budget ran out first (the estimate is then not one)
   std::string note;               ///< what happened when not converged, or a workaround applied
   std::vector<double> level_thresholds;     ///< subset / nais: the intermediate thresholds

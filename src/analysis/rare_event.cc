@@ -126,6 +126,7 @@ nlohmann::json RareEventEstimate::ToJson() const {
                       {"episodes", evaluations},
                       {"failures", failures},
                       {"plain_mc_episodes_for_same_cov", fin(mc_equivalent)},
+                      {"plain_mc_episodes_for_same_cov_correlated_levels", fin(mc_equivalent_correlated)},
                       {"converged", converged}};
   if (!note.empty()) j["note"] = note;
   if (!level_thresholds.empty()) j["level_thresholds"] = level_thresholds;
@@ -298,6 +299,8 @@ RareEventEstimate EstimateInStandardSpace(std::size_t n, const RareEventSettings
     r.mc_equivalent = (1.0 - r.probability) / (r.probability * r.cov * r.cov);
     if (s.method == "subset") r.ess = r.mc_equivalent;
   }
+  if (s.method == "subset" && r.probability > 0.0 && std::isfinite(r.cov_upper) && r.cov_upper > 0.0)
+    r.mc_equivalent_correlated = (1.0 - r.probability) / (r.probability * r.cov_upper * r.cov_upper);
   std::tie(r.lo, r.hi) = LogNormalInterval(r.probability, s.method == "subset" ? r.cov_upper : r.cov, s.confidence);
   r.interval = s.method == "subset"
                    ? "log-normal interval p·exp(±z·sqrt(ln(1+CoV²))) with Au and Beck's CoV for fully correlated "

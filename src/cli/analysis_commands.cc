@@ -357,8 +357,13 @@ int CmdEstimate(const EstimateArgs& a) {
     if (e.converged) {
       std::printf("p = %.4g, CoV %.3g, %.0f %% interval [%.4g, %.4g] (%s)\n", e.probability, e.cov, 100.0 * e.confidence,
                   e.lo, e.hi, e.interval.c_str());
-      std::printf("plain Monte Carlo would need %.4g episodes for the same CoV; this is an estimate, not a certificate\n",
-                  e.mc_equivalent);
+      if (std::isfinite(e.mc_equivalent_correlated))
+        std::printf("plain Monte Carlo would need %.4g episodes for the same CoV (%.4g for the interval's CoV, levels "
+                    "fully correlated); this is an estimate, not a certificate\n",
+                    e.mc_equivalent, e.mc_equivalent_correlated);
+      else
+        std::printf("plain Monte Carlo would need %.4g episodes for the same CoV; this is an estimate, not a certificate\n",
+                    e.mc_equivalent);
       if (!e.note.empty()) std::printf("WARNING: %s\n", e.note.c_str());
     } else {
       std::printf("no estimate: %s\n", e.note.c_str());

@@ -48,7 +48,13 @@ std::string WriteEstimateReport(const ResultStore& store, const std::string& dir
   }
   h << "<tr><th>episodes run</th><td>" << e["episodes"].dump() << " (" << e["failures"].dump()
     << " in the failure domain)</td></tr>\n<tr><th>plain Monte Carlo for the same CoV</th><td>"
-    << Num(e["plain_mc_episodes_for_same_cov"], 3) << " episodes</td></tr>\n<tr><th>dimensions</th><td>"
+    << Num(e["plain_mc_episodes_for_same_cov"], 3) << " episodes"
+    << (e.contains("plain_mc_episodes_for_same_cov_correlated_levels") &&
+                e["plain_mc_episodes_for_same_cov_correlated_levels"].is_number()
+            ? " (" + Num(e["plain_mc_episodes_for_same_cov_correlated_levels"], 3) +
+                  " for the interval's CoV, levels fully correlated)"
+            : std::string())
+    << "</td></tr>\n<tr><th>dimensions</th><td>"
     << j["dimensions"].size() << " (" << XmlEscape(j["noise"].get<std::string>()) << ")</td></tr>\n</table>\n";
   h << "<p><b>An estimate, not a certificate.</b> " << XmlEscape(kEstimateIsNotACertificate) << "</p>\n";
   if (e.contains("level_thresholds") && !e["level_thresholds"].empty()) {

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "cli/cli_util.h"
@@ -70,6 +71,19 @@ TEST_CASE("gaitproof estimate writes the estimate, its page and every episode, a
   CHECK(r.output.find("not a certificate") != std::string::npos);
   CHECK(std::filesystem::exists(out / "estimate.json"));
   CHECK(std::filesystem::exists(out / "estimate.html"));
+  {
+    // Subset simulation gives plain MC's episodes for both CoVs; the interval's (fully
+    // correlated levels) is the larger CoV, so it needs fewer plain episodes.
+    nlohmann::json j;
+    std::ifstream(out / "estimate.json") >> j;
+    const nlohmann::json& e = j["estimate"];
+    if (e["converged"].get<bool>()) {
+      REQUIRE(e["plain_mc_episodes_for_same_cov_correlated_levels"].is_number());
+      CHECK(e["plain_mc_episodes_for_same_cov_correlated_levels"].get<double>() <=
+            e["plain_mc_episodes_for_same_cov"].get<double>());
+      CHECK(r.output.find("for the interval's CoV") != std::string::npos);
+    }
+  }
   const auto exported = Run("export " + (out / "results.db").string());
   REQUIRE(exported.exit_code == 0);
   CHECK(exported.output.find("\"kind\":\"estimate\"") != std::string::npos);
