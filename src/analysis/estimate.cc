@@ -58,16 +58,20 @@ double UnionRobustness(double a, double b) {
   return std::min(a, b);
 }
 
-void CheckEstimateOptions(const Campaign& c, const EstimateOptions& o) {
-  bool known = o.requirement == "any";
+void CheckRequirementOrAny(const Campaign& c, const std::string& requirement, const std::string& command) {
+  bool known = requirement == "any";
   std::string ids;
   for (const Requirement& r : c.requirements.set.requirements) {
-    known = known || r.id == o.requirement;
+    known = known || r.id == requirement;
     ids += (ids.empty() ? "" : ", ") + r.id;
   }
   if (!known)
-    Bad("--requirement", "campaign '" + c.name + "' has no requirement '" + o.requirement + "' (it has: " + ids +
-                             "; or 'any' for the failure of any of them)");
+    throw InputError(command + ": --requirement: campaign '" + c.name + "' has no requirement '" + requirement +
+                     "' (it has: " + ids + "; or 'any' for the failure of any of them)");
+}
+
+void CheckEstimateOptions(const Campaign& c, const EstimateOptions& o) {
+  CheckRequirementOrAny(c, o.requirement, "estimate");
   CheckRareEventSettings(o.settings);
   for (std::size_t i = 0; i < c.faults.size(); ++i) {
     const FaultSpec& f = c.faults[i];

@@ -91,6 +91,9 @@ RareEventEstimate EstimateInStandardSpace(std::size_t n, const RareEventSettings
 /// passed (±1e300 for a verdict without a finite margin), NaN when the episode has no verdict for
 /// `id`. The union "any" is the minimum over the requirements.
 double RequirementRobustness(const EpisodeResult& r, const std::string& id);
+/// Refuses (InputError "COMMAND: --requirement: ...", listing the ids) a requirement the
+/// campaign does not have; "any" is the union of all.
+void CheckRequirementOrAny(const Campaign& c, const std::string& requirement, const std::string& command);
 /// The union's robustness so far `a` with one more requirement's `b`: the minimum, NaN (failed)
 /// when either is NaN (a missing verdict fails the union too).
 double UnionRobustness(double a, double b);

@@ -197,15 +197,7 @@ void CheckSensitivityOptions(const Campaign& c, const SensitivityOptions& o) {
     if (!(ranges[k].first < ranges[k].second))
       throw InputError("sensitivity: campaign '" + c.name + "': key 'sweep[" + std::to_string(k) +
                        "].values': expected at least 2 distinct values (the axis's range is [min, max])");
-  bool known = o.requirement == "any";
-  std::string ids;
-  for (const Requirement& r : c.requirements.set.requirements) {
-    known = known || r.id == o.requirement;
-    ids += (ids.empty() ? "" : ", ") + r.id;
-  }
-  if (!known)
-    Bad("--requirement", "campaign '" + c.name + "' has no requirement '" + o.requirement + "' (it has: " + ids +
-                             "; or 'any' for the failure of any of them)");
+  CheckRequirementOrAny(c, o.requirement, "sensitivity");
   CheckSobolSettings(o.settings);
   if (o.threads < 0) Bad("--threads", "expected 0 (all cores) or more");
   // Every corner of the box (at most 2^12 of them checked) and its centre must be a campaign.
