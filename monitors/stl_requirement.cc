@@ -1,5 +1,6 @@
 #include "monitors/stl_requirement.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -67,6 +68,9 @@ StlRequirementMonitor::StlRequirementMonitor(const Requirement& requirement, con
       times_(static_cast<std::size_t>(eval_->Delay() + 1), 0.0),
       last_(std::numeric_limits<double>::quiet_NaN()) {
   unit_ = stl::UnitOf(formula_, StlSignals());
+  std::ostringstream os;
+  os << "stl{" << text_ << "} delay_ticks=" << eval_->Delay();
+  reason_ = os.str();
 }
 
 StlRequirementMonitor::~StlRequirementMonitor() = default;
@@ -84,23 +88,19 @@ void StlRequirementMonitor::OnMargin(void* self, std::int64_t index, double valu
 
 void StlRequirementMonitor::Observe(const Truth& truth, const StepCommand& command, double dt_s) {
   if (finished_) return;
-  dt_s_ = dt_s;
-  times_[next_time_] = truth.t_s;  // slot Samples() mod (Delay() + 1)
-  if (++next_time_ == times_.size()) next_time_ = 0;
-  const double* values = hub_->Sample(truth, command, dt_s);
-  // OnMargin's work for an output of this tick, without the call through the sink.
-  double value;
-  if (!eval_->Push(values, &value)) {
-    last_ = std::numeric_limits<double>::quiet_NaN();
-    return;
-  }
-  if (!over_body_ && eval_->Samples() - 1 - eval_->Delay() > 0) {
-    last_ = std::numeric_limits<double>::quiet_NaN();
-    return;
-  }
-  // The output is the oldest sample in the ring, in the slot written next.
-  tracker_.Observe(times_[next_time_], value, dt_s_);
-  last_ = value;
+  ObserveValues(hub_->Sample(truth, command, dt_s), truth.t_s, dt_s);
+}
+
+void StlRequirementMonitor::Reset() {
+  eval_->Reset();
+  std::fill(times_.begin(), times_.end(), 0.0);
+  next_time_ = 0;
+  dt_s_ = 0.0;
+  tracker_ = MarginTracker();
+  last_ = std::numeric_limits<double>::quiet_NaN();
+  finished_ = false;
+  finish_sink_ = nullptr;
+  finish_context_ = nullptr;
 }
 
 void StlRequirementMonitor::Finish(MarginSink sink, void* context) {
@@ -119,13 +119,40 @@ Verdict StlRequirementMonitor::GetVerdict() const {
   v.monitor = "stl";
   v.unit = unit_;
   v.char_scale = char_scale_;
-  std::ostringstream os;
-  os << "stl{" << text_ << "} delay_ticks=" << eval_->Delay();
-  if (!finished_) os << " (not finished)";
-  if (tracker_.samples() == 0) os << "; no defined samples";
-  v.reason = os.str();
+  v.reason = reason_;
+  if (!finished_) v.reason += " (not finished)";
+  if (tracker_.samples() == 0) v.reason += "; no defined samples";
   tracker_.FillVerdict(&v);
   return v;
+}
+
+StlRequirementGroup::StlRequirementGroup(const RequirementSet& set, const RobotSpec& spec,
+                                         const std::vector<stl::Formula>& formulas, const std::vector<int>& used,
+                                         const std::vector<std::pair<int, std::size_t>>& provided)
+    : monitors_(set.requirements.size()),
+      provided_index_(provided),
+      provided_(provided.size(), {-1, nullptr}),
+      sampler_(spec, used, [&] {
+        // Placeholders until Start names the episode's monitors.
+        std::vector<std::pair<int, const Monitor*>> p;
+        for (const auto& [s, i] : provided) p.emplace_back(s, nullptr);
+        return p;
+      }()) {
+  for (std::size_t i = 0; i < set.requirements.size(); ++i) {
+    const Requirement& r = set.requirements[i];
+    if (r.stl.empty()) continue;
+    monitors_[i] = std::make_unique<StlRequirementMonitor>(r, formulas[i], nullptr);
+    active_.push_back(monitors_[i].get());
+  }
+}
+
+StlRequirementGroup::~StlRequirementGroup() = default;
+
+void StlRequirementGroup::Start(const std::vector<std::unique_ptr<Monitor>>& monitors) {
+  for (std::size_t k = 0; k < provided_index_.size(); ++k)
+    provided_[k] = {provided_index_[k].first, monitors[provided_index_[k].second].get()};
+  sampler_.Restart(provided_);
+  for (StlRequirementMonitor* m : active_) m->Reset();
 }
 
 }  // namespace gaitproof

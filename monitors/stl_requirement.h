@@ -10,6 +10,7 @@
 /// last ones with the windows cut at the end of the episode, so the verdict equals the offline
 /// robustness over the replayed trace (`gaitproof stl check`). Unit: the atoms' common unit or
 /// "mixed"; char_scale: Requirement::char_scale.
+#include <limits>
 #include <map>
 #include <memory>
 #include <string>
@@ -48,6 +49,24 @@ class StlRequirementMonitor final : public Monitor {
                         std::shared_ptr<StlSignalHub> hub);
   ~StlRequirementMonitor() override;
   void Observe(const Truth& truth, const StepCommand& command, double dt_s) override;
+  /// Observe's work on the tick's signals `values` (StlSignals() order) sampled at `t_s`.
+  void ObserveValues(const double* values, double t_s, double dt_s) {
+    if (finished_) return;
+    dt_s_ = dt_s;
+    times_[next_time_] = t_s;  // slot Samples() mod (Delay() + 1)
+    if (++next_time_ == times_.size()) next_time_ = 0;
+    // OnMargin's work for an output of this tick, without the call through the sink.
+    double value;
+    if (!eval_->Push(values, &value) || (!over_body_ && eval_->Samples() - 1 - eval_->Delay() > 0)) {
+      last_ = std::numeric_limits<double>::quiet_NaN();
+      return;
+    }
+    // The output is the oldest sample in the ring, in the slot written next.
+    tracker_.Observe(times_[next_time_], value, dt_s_);
+    last_ = value;
+  }
+  /// Back to the state of a new monitor (before the first Observe), keeping every buffer.
+  void Reset();
   Verdict GetVerdict() const override;
   double LastMargin() const override { return last_; }
   std::int64_t MarginDelayTicks() const override { return eval_->Delay(); }
@@ -58,6 +77,7 @@ class StlRequirementMonitor final : public Monitor {
   static void OnMargin(void* self, std::int64_t index, double value);
   std::string id_;
   std::string text_;
+  std::string reason_;  // "stl{<text>} delay_ticks=<d>"
   std::string unit_;
   double char_scale_;
   stl::Formula formula_;
@@ -72,6 +92,37 @@ class StlRequirementMonitor final : public Monitor {
   bool finished_{false};
   MarginSink finish_sink_{nullptr};
   void* finish_context_{nullptr};
+};
+
+/// Every formula of a requirement set, for the episodes of one runner: made once, reset at the
+/// start of each episode (no state of an earlier episode is left), observed by one call per
+/// tick that samples the signals once and runs each formula's monitor without a virtual call.
+class StlRequirementGroup {
+ public:
+  /// `formulas[i]`: requirement i's compiled formula (root −1 for a monitor kind); `used`: the
+  /// signals the formulas read; `provided`: (signal, requirement index) of the set's monitors
+  /// whose LastUnshiftedMargin() is that signal (CompiledRequirementSet).
+  StlRequirementGroup(const RequirementSet& set, const RobotSpec& spec, const std::vector<stl::Formula>& formulas,
+                      const std::vector<int>& used, const std::vector<std::pair<int, std::size_t>>& provided);
+  ~StlRequirementGroup();
+  /// Starts an episode: `monitors[i]` is requirement i's monitor of this episode for every
+  /// requirement that is not a formula (null for a formula).
+  void Start(const std::vector<std::unique_ptr<Monitor>>& monitors);
+  /// After every other monitor of the set has observed the tick.
+  void Observe(const Truth& truth, const StepCommand& command, double dt_s) {
+    sampler_.Observe(truth, command, dt_s);
+    const double* values = sampler_.values();
+    for (StlRequirementMonitor* m : active_) m->ObserveValues(values, truth.t_s, dt_s);
+  }
+  /// Requirement i's formula monitor (null for a monitor kind).
+  StlRequirementMonitor* monitor(std::size_t i) const { return monitors_[i].get(); }
+
+ private:
+  std::vector<std::unique_ptr<StlRequirementMonitor>> monitors_;  // per requirement
+  std::vector<StlRequirementMonitor*> active_;                    // the formulas, in the set's order
+  std::vector<std::pair<int, std::size_t>> provided_index_;
+  std::vector<std::pair<int, const Monitor*>> provided_;
+  StlSignalSampler sampler_;
 };
 
 }  // namespace gaitproof

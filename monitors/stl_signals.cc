@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <limits>
 
+#include "core/error.h"
 #include "monitors/registry.h"
 
 namespace gaitproof {
@@ -62,22 +63,39 @@ int MarginSignalIndex(const std::string& kind) {
 
 StlSignalSampler::StlSignalSampler(const RobotSpec& spec, const std::vector<int>& used,
                                    const std::vector<std::pair<int, const Monitor*>>& provided)
-    : values_(StlSignals().size(), std::numeric_limits<double>::quiet_NaN()), provided_(provided) {
+    : spec_(&spec), used_(used), values_(StlSignals().size(), std::numeric_limits<double>::quiet_NaN()),
+      provided_(provided) {
   for (int q = 0; q < kQuantities; ++q)
     if (used.empty() || std::find(used.begin(), used.end(), q) != used.end()) quantities_.push_back(q);
+  MakeMargins();
+}
+
+void StlSignalSampler::MakeMargins() {
+  margins_.clear();
   int index = kQuantities;
   for (const auto& e : MonitorEntries()) {
     if (e.signal.empty()) continue;
     bool given = false;
-    for (const auto& p : provided) given = given || p.first == index;
-    if (!given && (used.empty() || std::find(used.begin(), used.end(), index) != used.end())) {
+    for (const auto& p : provided_) given = given || p.first == index;
+    if (!given && (used_.empty() || std::find(used_.begin(), used_.end(), index) != used_.end())) {
       Requirement r;  // the kind's defaults, no safety margin
       r.id = e.signal;
       r.monitor = e.kind;
-      margins_.emplace_back(index, e.make(r, spec));
+      margins_.emplace_back(index, e.make(r, *spec_));
     }
     ++index;
   }
+}
+
+void StlSignalSampler::Restart(const std::vector<std::pair<int, const Monitor*>>& provided) {
+  GP_CHECK(provided.size() == provided_.size(), "StlSignalSampler::Restart: other provided signals");
+  for (std::size_t k = 0; k < provided.size(); ++k) {
+    GP_CHECK(provided[k].first == provided_[k].first, "StlSignalSampler::Restart: other provided signals");
+    provided_[k].second = provided[k].second;
+  }
+  std::fill(values_.begin(), values_.end(), std::numeric_limits<double>::quiet_NaN());
+  // The margins' own monitors start afresh (a monitor kind has no reset).
+  if (!margins_.empty()) MakeMargins();
 }
 
 StlSignalSampler::~StlSignalSampler() = default;

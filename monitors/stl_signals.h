@@ -44,11 +44,17 @@ class StlSignalSampler {
                    const std::vector<std::pair<int, const Monitor*>>& provided = {});
   ~StlSignalSampler();
   void Observe(const Truth& truth, const StepCommand& command, double dt_s);
+  /// Back to the state of a new sampler with the same signals and `provided` (the same
+  /// signals, in the same order, as given at construction; other monitors).
+  void Restart(const std::vector<std::pair<int, const Monitor*>>& provided);
   /// One value per signal of StlSignals() (NaN for those not sampled).
   const double* values() const { return values_.data(); }
   std::size_t size() const { return values_.size(); }
 
  private:
+  void MakeMargins();
+  const RobotSpec* spec_;
+  std::vector<int> used_;
   std::vector<double> values_;
   std::vector<int> quantities_;  // the Truth quantities sampled (all, or the used ones)
   std::vector<std::pair<int, std::unique_ptr<Monitor>>> margins_;

@@ -12,6 +12,7 @@
 #include "engine/scenario.h"
 #include "engine/plants.h"
 #include "monitors/registry.h"
+#include "monitors/stl_requirement.h"
 #include "monitors/stl_signals.h"
 
 namespace gaitproof {
@@ -145,7 +146,22 @@ EpisodeResult EpisodeRunner::Run(const EpisodeRequest& request, Trace* trace) {
 
   std::unique_ptr<Controller> controller = MakeController(c.controller, spec);
   if (!compiled_) compiled_ = std::make_unique<CompiledRequirementSet>(CompileRequirementSet(c.requirements.set, dt));
-  std::vector<std::unique_ptr<Monitor>> monitors = MakeMonitors(c.requirements.set, spec, *compiled_);
+  // The monitor kinds are made for each episode; the formulas' monitors are the runner's, made
+  // at its first Run and reset here.
+  std::vector<std::unique_ptr<Monitor>> owned(c.requirements.set.requirements.size());
+  for (std::size_t i = 0; i < owned.size(); ++i)
+    if (c.requirements.set.requirements[i].stl.empty()) owned[i] = MakeMonitor(c.requirements.set.requirements[i], spec);
+  bool any_formula = false;
+  for (const Requirement& r : c.requirements.set.requirements) any_formula = any_formula || !r.stl.empty();
+  if (any_formula) {
+    if (!formulas_)
+      formulas_ = std::make_unique<StlRequirementGroup>(c.requirements.set, spec, compiled_->formulas, compiled_->used,
+                                                        compiled_->provided);
+    formulas_->Start(owned);
+  }
+  StlRequirementGroup* const formulas = any_formula ? formulas_.get() : nullptr;
+  std::vector<Monitor*> monitors(owned.size());
+  for (std::size_t i = 0; i < owned.size(); ++i) monitors[i] = owned[i] ? owned[i].get() : formulas->monitor(i);
 
   const VelocityCommand v0 = c.CommandAt(0.0);
   const InitialState init = controller->NominalStart(v0);
@@ -235,9 +251,8 @@ EpisodeResult EpisodeRunner::Run(const EpisodeRequest& request, Trace* trace) {
   // Formulas read the other monitors' margins of the same tick: they observe last.
   std::vector<Monitor*> observe_order;
   observe_order.reserve(monitors.size());
-  for (int pass = 0; pass < 2; ++pass)
-    for (const auto& m : monitors)
-      if (m->ReadsOtherMonitors() == (pass == 1)) observe_order.push_back(m.get());
+  for (const auto& m : owned)
+    if (m) observe_order.push_back(m.get());
 
   // When the step the controller is in began: the plant's exchange time while the plant agrees
   // with the controller on the step count (the LIPM, exactly); the tick at which the controller
@@ -434,6 +449,7 @@ EpisodeResult EpisodeRunner::Run(const EpisodeRequest& request, Trace* trace) {
         m->Observe(observed, cmd, dt);
         terminal = terminal || m->Terminal();
       }
+      if (formulas) formulas->Observe(observed, cmd, dt);  // never terminal
       if (trace) {
         for (std::size_t mi = 0; mi < monitors.size(); ++mi) {
           const Monitor& m = *monitors[mi];

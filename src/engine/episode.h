@@ -28,6 +28,7 @@
 namespace gaitproof {
 
 struct CompiledRequirementSet;  // monitors/registry.h
+class StlRequirementGroup;     // monitors/stl_requirement.h
 
 /// One episode to run: a sampled index of the campaign, or an explicit scenario.
 struct EpisodeRequest {
@@ -65,6 +66,7 @@ class EpisodeRunner {
   const Campaign& campaign_;
   std::unique_ptr<Plant> plant_;
   std::unique_ptr<CompiledRequirementSet> compiled_;  // the set's formulas, at the first Run
+  std::unique_ptr<StlRequirementGroup> formulas_;     // their monitors, reset at every Run
 };
 
 /// The trace column names, in order. A trace then has one column per requirement of the

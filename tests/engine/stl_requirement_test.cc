@@ -38,7 +38,7 @@ requirements:
   - {id: FIRST, stl: "eventually[0,0.1] zmp_margin > 0.0399"}
 )yaml";
 
-Campaign SmokeWithFormulas(const std::string& name) {
+Campaign SmokeWithFormulas(const std::string& name, double force_N = 10.0) {
   const auto dir = testing::ScratchDir(name);
   const std::string root = GAITPROOF_SOURCE_DIR;
   {
@@ -51,7 +51,8 @@ Campaign SmokeWithFormulas(const std::string& name) {
       << "gait:\n  - {until_s: 8.0, vx_mps: 0.0625}\nduration_s: 8.0\nepisodes: 24\nseed: 7\n"
       << "requirements: set.yaml\n"
       << "faults:\n  - channel: push.com\n    trigger: {every: gait_cycle, from_s: 1.6}\n"
-      << "    force_N: {x: {uniform: [-10, 10]}, y: {uniform: [-10, 10]}, z: {uniform: [-10, 10]}}\n"
+      << "    force_N: {x: {uniform: [" << -force_N << ", " << force_N << "]}, y: {uniform: [" << -force_N << ", "
+      << force_N << "]}, z: {uniform: [-10, 10]}}\n"
       << "    pulse_s: 0.05\n";
   out.close();
   return LoadCampaign((dir / "c.yaml").string());
@@ -62,6 +63,12 @@ const Verdict& Find(const EpisodeResult& r, const std::string& id) {
     if (v.requirement_id == id) return v;
   FAIL("no verdict " << id);
   return r.verdicts.front();
+}
+
+std::string Deterministic(const EpisodeResult& r) {
+  nlohmann::json j = ResultToJson(r);
+  j.erase("wall_time_s");
+  return j.dump();
 }
 
 bool Same(double a, double b) { return (std::isnan(a) && std::isnan(b)) || a == b; }
@@ -91,6 +98,45 @@ TEST_CASE("stl: always zmp_margin >= 0.005 gives the built-in ZMP-01 verdict exa
     }
   }
   CHECK(failing > 0);  // the comparison covers failing verdicts
+}
+
+TEST_CASE("stl: a runner's formula monitors keep no state from one episode to the next") {
+  // Episodes with different outcomes in a row (early falls among them), each run again after
+  // the others, equal a fresh runner's run of the same episode: every verdict, figure and trace
+  // value.
+  const Campaign c = SmokeWithFormulas("stl_reuse", 18.0);
+  std::vector<std::string> fresh;
+  std::vector<Trace> fresh_traces;
+  int fell = 0, stood = 0;
+  for (std::int64_t i = 0; i < 8; ++i) {
+    EpisodeRunner one(c);
+    Trace trace;
+    const EpisodeResult r = one.Run(i, &trace);
+    fresh.push_back(Deterministic(r));
+    fresh_traces.push_back(trace);
+    fell += r.fell && r.terminated_early;
+    stood += !r.fell;
+  }
+  INFO(fell << " early falls, " << stood << " standing");
+  CHECK(fell > 0);
+  CHECK(stood > 0);
+  EpisodeRunner runner(c);
+  const std::vector<std::int64_t> order = {0, 1, 2, 3, 4, 5, 6, 7, 7, 3, 0, 5, 1, 6, 2, 4};
+  for (std::size_t n = 0; n < order.size(); ++n) {
+    const std::int64_t i = order[n];
+    INFO("run " << n << ", episode " << i);
+    Trace trace;
+    const EpisodeResult r = n % 3 == 0 ? runner.Run(i, &trace) : runner.Run(i);
+    CHECK(Deterministic(r) == fresh[static_cast<std::size_t>(i)]);
+    if (n % 3 != 0) continue;
+    const Trace& want = fresh_traces[static_cast<std::size_t>(i)];
+    REQUIRE(trace.columns == want.columns);
+    REQUIRE(trace.rows.size() == want.rows.size());
+    bool same = true;
+    for (std::size_t k = 0; k < want.rows.size(); ++k)
+      for (std::size_t j = 0; j < want.rows[k].size(); ++j) same = same && Same(trace.rows[k][j], want.rows[k][j]);
+    CHECK(same);
+  }
 }
 
 TEST_CASE("stl: the replayed trace's signals give offline the online verdict of every formula") {
