@@ -5,12 +5,29 @@
 //
 //   ./bench_stl --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 //
-// Arg(0): the campaign's set; Arg(1): with the formulas added.
+// Arg(0): the campaign's set; Arg(1): with the formulas added. A runner runs one episode before
+// the timed ones: what is timed is the steady cost per episode of a runner that runs many (as a
+// campaign does); its first episode also compiles the formulas (BM_LipmOneEpisode/1/0).
+//
+// Instructions of one episode (BM_LipmOneEpisode/<formulas>/<warm>: episode 0, after one other
+// episode of the same runner when warm = 1), counted by callgrind between the toggles only:
+//
+//   valgrind --tool=callgrind --collect-atstart=no ./bench_stl --benchmark_filter='BM_LipmOneEpisode/1/1$'
+
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 #include <string>
 #include <vector>
+
+#if defined(__has_include)
+#if __has_include(<valgrind/callgrind.h>)
+#include <valgrind/callgrind.h>
+#endif
+#endif
+#ifndef CALLGRIND_TOGGLE_COLLECT
+#define CALLGRIND_TOGGLE_COLLECT
+#endif
 
 #include "core/stl.h"
 #include "core/stl_online.h"
@@ -36,6 +53,7 @@ gp::Campaign WithFormulas(gp::Campaign c, bool formulas) {
 
 void RunEpisodes(benchmark::State& state, const gp::Campaign& c) {
   gp::EpisodeRunner runner(c);
+  benchmark::DoNotOptimize(runner.Run(63).steps);  // the runner's first episode, not timed
   std::int64_t index = 0, ticks = 0;
   for (auto _ : state) {
     const gp::EpisodeResult r = runner.Run(index++ % 64);
@@ -54,6 +72,24 @@ void BM_LipmPaperEpisode(benchmark::State& state) {
   RunEpisodes(state, WithFormulas(c, state.range(0) != 0));
 }
 BENCHMARK(BM_LipmPaperEpisode)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+void BM_LipmOneEpisode(benchmark::State& state) {
+  gp::Campaign c = gp::LoadCampaign(kRoot + "/campaigns/paper_lipm.yaml");
+  c.plant_options.Get<gp::LipmOptions>("lipm").integrator = "closed_form";
+  const gp::Campaign cf = WithFormulas(c, state.range(0) != 0);
+  for (auto _ : state) {
+    gp::EpisodeRunner runner(cf);
+    if (state.range(1)) benchmark::DoNotOptimize(runner.Run(63).steps);
+    CALLGRIND_TOGGLE_COLLECT;
+    const gp::EpisodeResult r = runner.Run(0);
+    CALLGRIND_TOGGLE_COLLECT;
+    benchmark::DoNotOptimize(r.steps);
+  }
+  state.SetLabel(std::string(state.range(0) ? "with formulas" : "campaign set") +
+                 (state.range(1) ? ", a later episode" : ", the first episode"));
+}
+BENCHMARK(BM_LipmOneEpisode)->Args({0, 0})->Args({0, 1})->Args({1, 0})->Args({1, 1})->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
 
 void BM_Gtx3PaperEpisode(benchmark::State& state) {
   gp::Campaign c;
