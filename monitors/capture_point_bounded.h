@@ -34,6 +34,7 @@ class CapturePointBoundedMonitor final : public Monitor {
   /// The box margin of the last sample without the safety margin: cp_margin, the formula signal
   /// (for the default N).
   double LastUnshiftedMargin() const override { return last_box_margin_; }
+  const double* LastUnshiftedMarginSource() const override { return &last_box_margin_; }
 
   /// The requirement margin (box model, minus safety_margin_m) of one sample; NaN if undefined.
   double Margin(const Truth& truth) const { return BoxMargin(truth) - safety_margin_m_; }

@@ -47,6 +47,18 @@ void CheckFormulaBounds(const RequirementSet& set, double period_s, const std::s
   }
 }
 
+SampleTimes::SampleTimes(std::size_t keep) {
+  std::size_t size = 1;
+  while (size < keep) size <<= 1;
+  t_.assign(size, 0.0);
+  mask_ = size - 1;
+}
+
+void SampleTimes::Reset() {
+  std::fill(t_.begin(), t_.end(), 0.0);
+  n_ = 0;
+}
+
 StlRequirementMonitor::StlRequirementMonitor(const Requirement& requirement,
                                              const std::map<std::string, double>& constants,
                                              const RobotSpec& spec, double period_s,
@@ -65,8 +77,8 @@ StlRequirementMonitor::StlRequirementMonitor(const Requirement& requirement, con
       eval_(std::make_unique<stl::OnlineEvaluator>(formula_)),
       hub_(std::move(hub)),
       over_body_(formula_.VerdictBody() >= 0),
-      times_(static_cast<std::size_t>(eval_->Delay() + 1), 0.0),
-      last_(std::numeric_limits<double>::quiet_NaN()) {
+      own_times_(static_cast<std::size_t>(eval_->Delay() + 1)),
+      times_(&own_times_) {
   unit_ = stl::UnitOf(formula_, StlSignals());
   std::ostringstream os;
   os << "stl{" << text_ << "} delay_ticks=" << eval_->Delay();
@@ -80,24 +92,21 @@ void StlRequirementMonitor::OnMargin(void* self, std::int64_t index, double valu
   // Without an outermost always the requirement is the robustness at the first sample only.
   if (!m->over_body_ && index > 0) return;
   // While observing, the output is the oldest sample in the ring, in the slot written next.
-  const double t = m->times_[m->finished_ ? static_cast<std::size_t>(index) % m->times_.size() : m->next_time_];
-  m->tracker_.Observe(t, value, m->dt_s_);
-  m->last_ = value;
+  m->tracker_.Observe(m->times_->At(index), value, m->dt_s_);
   if (m->finish_sink_) m->finish_sink_(m->finish_context_, index, value);
 }
 
 void StlRequirementMonitor::Observe(const Truth& truth, const StepCommand& command, double dt_s) {
   if (finished_) return;
-  ObserveValues(hub_->Sample(truth, command, dt_s), truth.t_s, dt_s);
+  own_times_.Push(truth.t_s);
+  ObserveValues(hub_->Sample(truth, command, dt_s), dt_s);
 }
 
 void StlRequirementMonitor::Reset() {
   eval_->Reset();
-  std::fill(times_.begin(), times_.end(), 0.0);
-  next_time_ = 0;
+  own_times_.Reset();
   dt_s_ = 0.0;
   tracker_ = MarginTracker();
-  last_ = std::numeric_limits<double>::quiet_NaN();
   finished_ = false;
   finish_sink_ = nullptr;
   finish_context_ = nullptr;
@@ -138,11 +147,18 @@ StlRequirementGroup::StlRequirementGroup(const RequirementSet& set, const RobotS
         for (const auto& [s, i] : provided) p.emplace_back(s, nullptr);
         return p;
       }()) {
+  std::size_t keep = 1;
   for (std::size_t i = 0; i < set.requirements.size(); ++i) {
     const Requirement& r = set.requirements[i];
     if (r.stl.empty()) continue;
     monitors_[i] = std::make_unique<StlRequirementMonitor>(r, formulas[i], nullptr);
+    keep = std::max(keep, static_cast<std::size_t>(monitors_[i]->MarginDelayTicks() + 1));
     active_.push_back(monitors_[i].get());
+  }
+  times_ = SampleTimes(keep);
+  for (StlRequirementMonitor* m : active_) {
+    m->UseTimes(&times_);
+    steady_entries_.push_back({m->eval_.get(), &m->tracker_, m->eval_->Delay() + 1});
   }
 }
 
@@ -152,6 +168,8 @@ void StlRequirementGroup::Start(const std::vector<std::unique_ptr<Monitor>>& mon
   for (std::size_t k = 0; k < provided_index_.size(); ++k)
     provided_[k] = {provided_index_[k].first, monitors[provided_index_[k].second].get()};
   sampler_.Restart(provided_);
+  times_.Reset();
+  steady_ = false;
   for (StlRequirementMonitor* m : active_) m->Reset();
 }
 

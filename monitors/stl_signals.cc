@@ -65,13 +65,37 @@ StlSignalSampler::StlSignalSampler(const RobotSpec& spec, const std::vector<int>
                                    const std::vector<std::pair<int, const Monitor*>>& provided)
     : spec_(&spec), used_(used), values_(StlSignals().size(), std::numeric_limits<double>::quiet_NaN()),
       provided_(provided) {
-  for (int q = 0; q < kQuantities; ++q)
-    if (used.empty() || std::find(used.begin(), used.end(), q) != used.end()) quantities_.push_back(q);
+  for (int q = 0; q < kQuantities; ++q) {
+    if (!used.empty() && std::find(used.begin(), used.end(), q) == used.end()) continue;
+    switch (q) {
+      case kTime: doubles_.emplace_back(q, &Truth::t_s); break;
+      case kComHeight: doubles_.emplace_back(q, &Truth::com_height_m); break;
+      case kTilt: doubles_.emplace_back(q, &Truth::tilt_rad); break;
+      case kSinceExchange: doubles_.emplace_back(q, &Truth::t_since_exchange_s); break;
+      case kPushActive: flags_.emplace_back(q, &Truth::push_active); break;
+      default: quantities_.push_back(q);
+    }
+  }
   MakeMargins();
+  ResolveProvided();
+}
+
+void StlSignalSampler::ResolveProvided() {
+  provided_sources_.clear();
+  provided_calls_.clear();
+  for (const auto& [index, monitor] : provided_) {
+    if (!monitor) continue;  // a placeholder until Restart names the monitor
+    if (const double* source = monitor->LastUnshiftedMarginSource()) {
+      provided_sources_.emplace_back(index, source);
+    } else {
+      provided_calls_.emplace_back(index, monitor);
+    }
+  }
 }
 
 void StlSignalSampler::MakeMargins() {
   margins_.clear();
+  observe_rest_ = !quantities_.empty();
   int index = kQuantities;
   for (const auto& e : MonitorEntries()) {
     if (e.signal.empty()) continue;
@@ -82,6 +106,7 @@ void StlSignalSampler::MakeMargins() {
       r.id = e.signal;
       r.monitor = e.kind;
       margins_.emplace_back(index, e.make(r, *spec_));
+      observe_rest_ = true;
     }
     ++index;
   }
@@ -93,6 +118,7 @@ void StlSignalSampler::Restart(const std::vector<std::pair<int, const Monitor*>>
     GP_CHECK(provided[k].first == provided_[k].first, "StlSignalSampler::Restart: other provided signals");
     provided_[k].second = provided[k].second;
   }
+  ResolveProvided();
   std::fill(values_.begin(), values_.end(), std::numeric_limits<double>::quiet_NaN());
   // The margins' own monitors start afresh (a monitor kind has no reset).
   if (!margins_.empty()) MakeMargins();
@@ -100,14 +126,13 @@ void StlSignalSampler::Restart(const std::vector<std::pair<int, const Monitor*>>
 
 StlSignalSampler::~StlSignalSampler() = default;
 
-void StlSignalSampler::Observe(const Truth& truth, const StepCommand& command, double dt_s) {
+void StlSignalSampler::ObserveRest(const Truth& truth, const StepCommand& command, double dt_s) {
   double* v = values_.data();
   for (int q : quantities_) v[q] = QuantityOf(q, truth);
   for (auto& [index, monitor] : margins_) {
     monitor->Observe(truth, command, dt_s);
     v[index] = monitor->LastMargin();
   }
-  for (const auto& [index, monitor] : provided_) v[index] = monitor->LastUnshiftedMargin();
 }
 
 }  // namespace gaitproof

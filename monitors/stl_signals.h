@@ -43,7 +43,15 @@ class StlSignalSampler {
   StlSignalSampler(const RobotSpec& spec, const std::vector<int>& used,
                    const std::vector<std::pair<int, const Monitor*>>& provided = {});
   ~StlSignalSampler();
-  void Observe(const Truth& truth, const StepCommand& command, double dt_s);
+  void Observe(const Truth& truth, const StepCommand& command, double dt_s) {
+    double* v = values_.data();
+    // Quantities stored in Truth are read through member pointers, the others computed.
+    for (const auto& [index, field] : doubles_) v[index] = truth.*field;
+    for (const auto& [index, field] : flags_) v[index] = static_cast<double>(truth.*field);  // 1 or 0
+    if (observe_rest_) ObserveRest(truth, command, dt_s);
+    for (const auto& [index, source] : provided_sources_) v[index] = *source;
+    for (const auto& [index, monitor] : provided_calls_) v[index] = monitor->LastUnshiftedMargin();
+  }
   /// Back to the state of a new sampler with the same signals and `provided` (the same
   /// signals, in the same order, as given at construction; other monitors).
   void Restart(const std::vector<std::pair<int, const Monitor*>>& provided);
@@ -53,12 +61,21 @@ class StlSignalSampler {
 
  private:
   void MakeMargins();
+  void ResolveProvided();
+  void ObserveRest(const Truth& truth, const StepCommand& command, double dt_s);
   const RobotSpec* spec_;
   std::vector<int> used_;
   std::vector<double> values_;
-  std::vector<int> quantities_;  // the Truth quantities sampled (all, or the used ones)
+  std::vector<int> quantities_;  // the Truth quantities sampled (all, or the used ones) not below
+  std::vector<std::pair<int, const double Truth::*>> doubles_;  // those stored in Truth as a double
+  std::vector<std::pair<int, const bool Truth::*>> flags_;      // those stored as a flag (1 or 0)
+  bool observe_rest_{false};     // quantities_ or margins_ not empty
   std::vector<std::pair<int, std::unique_ptr<Monitor>>> margins_;
   std::vector<std::pair<int, const Monitor*>> provided_;
+  // provided_, split: the margins read through LastUnshiftedMarginSource() (no virtual call per
+  // tick) and those read by calling LastUnshiftedMargin().
+  std::vector<std::pair<int, const double*>> provided_sources_;
+  std::vector<std::pair<int, const Monitor*>> provided_calls_;
 };
 
 /// The signals of one episode for every formula of a requirement set, sampled once per tick

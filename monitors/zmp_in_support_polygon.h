@@ -26,6 +26,7 @@ class ZmpInSupportPolygonMonitor final : public Monitor {
   double LastMargin() const override { return tracker_.last(); }
   /// sd(p_W, P_W) of the last sample (NaN when undefined): zmp_margin, the formula signal.
   double LastUnshiftedMargin() const override { return last_distance_; }
+  const double* LastUnshiftedMarginSource() const override { return &last_distance_; }
 
   /// The requirement margin of one Truth sample (NaN when undefined). Stateless.
   double Margin(const Truth& truth) const { return Distance(truth) - safety_margin_m_; }

@@ -34,6 +34,12 @@ class MarginTracker {
  public:
   /// Records one sample at time t covering a period dt. A NaN margin is an undefined sample.
   void Observe(double t_s, double margin, double dt_s) {
+    ObserveAt([t_s] { return t_s; }, margin, dt_s);
+  }
+  /// Observe with the time read by `time()` only when the sample needs it (a new worst margin or
+  /// the first violation).
+  template <class Time>
+  void ObserveAt(Time time, double margin, double dt_s) {
     last_ = margin;
     if (std::isnan(margin)) {
       undefined_s_ += dt_s;
@@ -42,13 +48,15 @@ class MarginTracker {
     ++n_;
     if (margin < worst_) {
       worst_ = margin;
-      t_worst_ = t_s;
+      t_worst_ = time();
     }
     if (margin < 0.0) {
       violation_s_ += dt_s;
-      if (!first_violation_) first_violation_ = t_s;
+      if (!first_violation_) first_violation_ = time();
     }
   }
+  /// The last margin becomes NaN without recording a sample (a tick with no margin of its own).
+  void ClearLast() { last_ = std::numeric_limits<double>::quiet_NaN(); }
   /// Records a sample with no defined margin (e.g. no support).
   void ObserveUndefined(double dt_s) {
     undefined_s_ += dt_s;
@@ -92,6 +100,10 @@ class Monitor {
   /// adding it back): bit for bit the margin a monitor of the same kind and parameters with no
   /// safety margin gives. LastMargin() for a monitor without a safety margin.
   virtual double LastUnshiftedMargin() const { return LastMargin(); }
+  /// Where LastUnshiftedMargin() is kept, for a reader that samples it every tick without a
+  /// virtual call: the address of a value equal to LastUnshiftedMargin() after every Observe,
+  /// valid for the monitor's life; null when the value is computed on each call.
+  virtual const double* LastUnshiftedMarginSource() const { return nullptr; }
   /// How many ticks before the last observed one LastMargin() belongs to: 0 for a margin of
   /// the last tick; a formula with future windows emits each tick's margin a fixed number of
   /// ticks later (docs/requirements.md §3). Before that many ticks, LastMargin() is NaN.

@@ -30,6 +30,11 @@ struct OnlineEvaluator::Stream {
     ++out_first;
     return v;
   }
+  // Emit-less push of an operand's output followed by Pop (the queue's length unchanged).
+  double PushPop(double v) {
+    ++out_first;
+    return out.PushPop(v);
+  }
   // One input of a future window operator (always, eventually [a, b]): true, with the output in
   // *result, once the window of the sample consumed − b is complete.
   bool FutureInput(std::int64_t a, std::int64_t b, double v, double* result) {
@@ -417,7 +422,7 @@ OnlineEvaluator::~OnlineEvaluator() = default;
 
 void OnlineEvaluator::Reset() {
   n_ = 0;
-  steady_ = 0;
+  caught_ = 0;
   for (int k : order_) streams_[static_cast<std::size_t>(k)]->Clear();
 }
 
@@ -526,9 +531,9 @@ inline double AtomValue(const double* values, int signal, bool greater, double c
 // One steady step: the operations of PushGeneral for a push at which the step emits, in the
 // same order on the same values (the outputs are the same bit for bit,
 // tests/core/stl_steady_test.cc). `n`: the index of the sample pushed.
-template <class T>
-inline __attribute__((always_inline)) void SteadyStep(const Fast& f, std::int64_t n, const double* values,
-                                                      double* val) {
+template <class T, bool kStore = true>
+inline __attribute__((always_inline)) double SteadyStep(const Fast& f, std::int64_t n, const double* values,
+                                                        double* val) {
   const T t(f);
   const double x = t.la() ? AtomValue(values, f.ls, f.lg, f.lc) : val[f.lhs];
   double v;
@@ -539,10 +544,8 @@ inline __attribute__((always_inline)) void SteadyStep(const Fast& f, std::int64_
     case FastKind::kAnd: case FastKind::kOr: case FastKind::kImplies: {
       double p = x;
       double q = f.ra ? AtomValue(values, f.rs, f.rg, f.rc) : val[f.rhs];
-      if (f.lq) f.c->out.push_back(p);
-      if (f.rq) f.d->out.push_back(q);
-      if (f.lq) p = f.c->Pop();
-      if (f.rq) q = f.d->Pop();
+      if (f.lq) p = f.c->PushPop(p);
+      if (f.rq) q = f.d->PushPop(q);
       v = t.kind() == FastKind::kAnd ? Min(p, q) : t.kind() == FastKind::kOr ? Max(p, q) : Max(-p, q);
       break;
     }
@@ -563,9 +566,7 @@ inline __attribute__((always_inline)) void SteadyStep(const Fast& f, std::int64_
       break;
     case FastKind::kPastDelay: {
       IndexedRing<double>& dl = f.s->delayed;
-      dl.push_back(x);
-      v = dl.front();
-      dl.pop_front();
+      v = dl.PushPop(x);
       break;
     }
     case FastKind::kPastWinMin: case FastKind::kPastWinMax: {
@@ -573,9 +574,7 @@ inline __attribute__((always_inline)) void SteadyStep(const Fast& f, std::int64_
       double ve = x;
       if (t.dl()) {
         IndexedRing<double>& dl = f.s->delayed;
-        dl.push_back(x);
-        ve = dl.front();
-        dl.pop_front();
+        ve = dl.PushPop(x);
       }
       MonotoneWindow& w = f.s->window;
       if (t.kind() == FastKind::kPastWinMin) {
@@ -591,9 +590,7 @@ inline __attribute__((always_inline)) void SteadyStep(const Fast& f, std::int64_
       double ve = x;
       if (t.dl()) {
         IndexedRing<double>& dl = f.s->delayed;
-        dl.push_back(x);
-        ve = dl.front();
-        dl.pop_front();
+        ve = dl.PushPop(x);
       }
       v = f.s->running = t.kind() == FastKind::kPastRunMin ? Min(f.s->running, ve) : Max(f.s->running, ve);
       break;
@@ -603,13 +600,13 @@ inline __attribute__((always_inline)) void SteadyStep(const Fast& f, std::int64_
   if (t.post() != FastKind::kNot) {
     double o = t.pa() ? AtomValue(values, f.ps, f.pg, f.pc) : val[f.po];
     if (t.pq()) {
-      f.pqs->out.push_back(o);
-      o = f.pqs->Pop();
+      o = f.pqs->PushPop(o);
     }
     const double p = t.pl() ? v : o, q = t.pl() ? o : v;
     v = t.post() == FastKind::kAnd ? Min(p, q) : t.post() == FastKind::kOr ? Max(p, q) : Max(-p, q);
   }
-  val[f.dst] = v;
+  if (kStore) val[f.dst] = v;  // a kernel's last step returns its output instead
+  return v;
 }
 
 double RunAny(const Fast* prog, std::size_t count, std::int64_t n, const double* values, double* val) {
@@ -618,14 +615,12 @@ double RunAny(const Fast* prog, std::size_t count, std::int64_t n, const double*
 }
 template <class S1>
 double Run1(const Fast* prog, std::size_t, std::int64_t n, const double* values, double* val) {
-  SteadyStep<S1>(prog[0], n, values, val);
-  return val[prog[0].dst];
+  return SteadyStep<S1, false>(prog[0], n, values, val);
 }
 template <class S1, class S2>
 double Run2(const Fast* prog, std::size_t, std::int64_t n, const double* values, double* val) {
   SteadyStep<S1>(prog[0], n, values, val);
-  SteadyStep<S2>(prog[1], n, values, val);
-  return val[prog[1].dst];
+  return SteadyStep<S2, false>(prog[1], n, values, val);
 }
 
 // The kernels: a step signature, or two, and the runner compiled for it.
@@ -705,16 +700,17 @@ OnlineEvaluator::Runner OnlineEvaluator::ChooseRunner(const std::vector<Fast>& p
 void OnlineEvaluator::CatchUp() {
   // Every stream of the evaluated subtree emitted (and every step consumed) once per steady
   // push; the evaluated node's outputs went out without its queue.
-  if (steady_ == 0) return;
+  const std::int64_t steady = n_ - std::max(warm_, caught_);
+  caught_ = n_;
+  if (steady <= 0) return;
   for (int k : order_) {
     Stream& s = *streams_[static_cast<std::size_t>(k)];
-    s.produced += steady_;
+    s.produced += steady;
     if (f_.node(k).op != Op::kAtom && f_.node(k).op != Op::kNot && f_.node(k).op != Op::kAnd &&
         f_.node(k).op != Op::kOr && f_.node(k).op != Op::kImplies)
-      s.consumed += steady_;
+      s.consumed += steady;
   }
-  streams_[static_cast<std::size_t>(top_)]->out_first += steady_;
-  steady_ = 0;
+  streams_[static_cast<std::size_t>(top_)]->out_first += steady;
 }
 
 void OnlineEvaluator::Close(Sink sink, void* context) {

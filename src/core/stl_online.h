@@ -45,9 +45,12 @@ class OnlineEvaluator {
   /// robustness of the evaluated node at sample Samples() − 1 − Delay(), in *out.
   bool Push(const double* values, double* out) {
     if (n_ < warm_) return PushGeneral(values, out);
-    ++steady_;
-    *out = runner_(steady_data_, steady_count_, n_++, values, registers_);
+    *out = PushSteady(values);
     return true;
+  }
+  /// Push once Steady(): every push then completes one output, returned.
+  double PushSteady(const double* values) {
+    return runner_(steady_data_, steady_count_, n_++, values, registers_);
   }
   /// Ends the trace: emits every output not yet emitted, in index order.
   void Close(Sink sink, void* context);
@@ -61,7 +64,10 @@ class OnlineEvaluator {
   /// True once the pushes run the steady-state steps (every node past its start-up).
   bool Steady() const { return n_ >= warm_; }
   /// For tests: false makes every push run the general steps (the same outputs, bit for bit).
-  void UseSteadyState(bool on) { warm_ = on ? steady_warm_ : INT64_MAX; }
+  void UseSteadyState(bool on) {
+    CatchUp();  // the steady pushes so far counted before the rule changes
+    warm_ = on ? steady_warm_ : INT64_MAX;
+  }
 
  private:
   struct Stream;
@@ -73,7 +79,8 @@ class OnlineEvaluator {
  public:
   // Implementation (stl_online.cc). Once every node is past its start-up (n_ >= warm_), each
   // node emits one output per sample: the steps run without the tests of has_ and without the
-  // per-stream counters, which Close brings up to date (steady_ pushes), by a kernel chosen at
+  // per-stream counters, which Close brings up to date (every push at or past warm_ since
+  // caught_ was a steady push), by a kernel chosen at
   // construction for the formula's shape (runner_).
   struct Fast;
   using Runner = double (*)(const Fast* program, std::size_t count, std::int64_t n, const double* values,
@@ -109,7 +116,7 @@ class OnlineEvaluator {
   std::vector<Fast> steady_program_;  // program_ specialised for the steady state
   std::int64_t warm_{INT64_MAX};      // pushes after which every node emits once per push
   std::int64_t steady_warm_{INT64_MAX};  // warm_ when the steady state is in use
-  std::int64_t steady_{0};            // pushes by PushSteady not yet counted in the streams
+  std::int64_t caught_{0};            // Samples() when CatchUp last counted the steady pushes
 };
 
 }  // namespace gaitproof::stl

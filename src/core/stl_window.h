@@ -54,6 +54,13 @@ class IndexedRing {
     --size_;
   }
   void pop_back() { --size_; }
+  /// push_back(v), then pop_front(), returning the element popped (v itself when empty).
+  T PushPop(const T& v) {
+    data_[Wrap(head_ + size_)] = v;
+    const T r = data_[head_];
+    head_ = Wrap(head_ + 1);
+    return r;
+  }
   /// Drops elements from the back while pred(back()) (the counters kept in registers).
   template <class Pred>
   void pop_back_while(Pred pred) {
