@@ -142,7 +142,8 @@ class StlRequirementGroup {
   /// Starts an episode: `monitors[i]` is requirement i's monitor of this episode for every
   /// requirement that is not a formula (null for a formula).
   void Start(const std::vector<std::unique_ptr<Monitor>>& monitors);
-  /// After every other monitor of the set has observed the tick.
+  /// After every other monitor of the set has observed the tick, before any formula monitor's
+  /// Finish.
   void Observe(const Truth& truth, const StepCommand& command, double dt_s) {
     times_.Push(truth.t_s);
     sampler_.Observe(truth, command, dt_s);
@@ -167,6 +168,8 @@ class StlRequirementGroup {
   }
   /// Requirement i's formula monitor (null for a monitor kind).
   StlRequirementMonitor* monitor(std::size_t i) const { return monitors_[i].get(); }
+  /// For tests: true while Observe runs the formulas' steady form.
+  bool InSteadyForm() const { return steady_; }
 
  private:
   std::vector<std::unique_ptr<StlRequirementMonitor>> monitors_;  // per requirement

@@ -4,9 +4,11 @@
 // the online verdict, for formulas with future windows (delayed output) too.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -17,7 +19,9 @@
 #include "engine_test_util.h"
 #include "core/robot_spec.h"
 #include "monitors/registry.h"
+#include "monitors/stl_requirement.h"
 #include "monitors/stl_signals.h"
+#include "../monitors/truth_builders.h"
 
 using namespace gaitproof;
 
@@ -224,4 +228,105 @@ TEST_CASE("stl: the shipped GTX-III requirement set loads and compiles at the ca
   // The study set too.
   const RequirementSet study = LoadRequirementSet(std::string(GAITPROOF_SOURCE_DIR) + "/spec/requirements/gtx3_tolerance_study.yaml");
   CHECK(MakeMonitors(study, spec, 0.008).size() == study.requirements.size());
+}
+
+namespace {
+
+// A walk-like Truth sequence that crosses every formula's thresholds: the ZMP sweeps across the
+// sole's edge, the COM's velocity swings the capture point in and out of its region, pushes come
+// and go, and the sample period changes twice (to 4 ms at tick 700, back to 8 ms at tick 760).
+Truth SyntheticTruth(int k, double t) {
+  Truth tr = test::NominalTruth(std::fmod(t, 0.4));
+  tr.t_s = t;
+  tr.zmp_W = Vec2(0.01 * std::sin(0.05 * k), 0.045 * std::sin(0.013 * k) + 0.004 * std::sin(0.7 * k));
+  tr.com_vel_W = tr.com_vel_W + Vec3(0.25 * std::sin(0.021 * k), 0.3 * std::cos(0.017 * k), 0.0);
+  tr.push_active = (k % 157) >= 140;
+  if (k % 97 == 0) tr.zmp_valid = false;  // undefined samples
+  return tr;
+}
+
+}  // namespace
+
+TEST_CASE("stl: a set's formulas observed as one group give each formula's own monitor, tick by tick") {
+  const std::string root = GAITPROOF_SOURCE_DIR;
+  const RobotSpec spec = LoadRobotSpec(root + "/spec/robots/gtx3.yaml");
+  const double period = 0.008;
+  // The shipped GTX-III formulas (all of them reach the steady form) beside the built-ins that
+  // provide zmp_margin and cp_margin; then the test set above (an atom and a formula without
+  // an outermost always keep the general form).
+  RequirementSet shipped = LoadRequirementSet(root + "/spec/requirements/walking_gtx3.yaml");
+  {
+    const RequirementSet campaign_set = LoadRequirementSet(root + "/spec/requirements/walking.yaml");
+    std::vector<Requirement> all = campaign_set.requirements;
+    for (const Requirement& r : shipped.requirements)
+      if (!r.stl.empty()) all.push_back(r);
+    shipped.requirements = all;
+  }
+  const RequirementSet mixed = SmokeWithFormulas("stl_group").requirements.set;
+  for (const RequirementSet* set : std::vector<const RequirementSet*>{&shipped, &mixed}) {
+    const CompiledRequirementSet compiled = CompileRequirementSet(*set, period);
+    StlRequirementGroup group(*set, spec, compiled.formulas, compiled.used, compiled.provided);
+    for (int episode = 0; episode < 2; ++episode) {  // the second after a Start (reset)
+      std::vector<std::unique_ptr<Monitor>> owned(set->requirements.size());
+      std::vector<std::unique_ptr<StlRequirementMonitor>> own(set->requirements.size());
+      for (std::size_t i = 0; i < owned.size(); ++i) {
+        const Requirement& r = set->requirements[i];
+        if (r.stl.empty()) {
+          owned[i] = MakeMonitor(r, spec);
+        } else {
+          own[i] = std::make_unique<StlRequirementMonitor>(r, set->constants.values, spec, period);
+        }
+      }
+      group.Start(owned);
+      const int ticks = episode == 0 ? 1200 : 730;  // the second ends in the 4 ms stretch
+      int steady_ticks = 0, mismatches = 0;
+      double t = 0.0;
+      for (int k = 0; k < ticks; ++k) {
+        const double dt = k >= 700 && k < 760 ? 0.004 : period;
+        t += dt;
+        const Truth tr = SyntheticTruth(k + 31 * episode, t);
+        const StepCommand cmd;
+        for (const auto& m : owned)
+          if (m) m->Observe(tr, cmd, dt);
+        steady_ticks += group.InSteadyForm();
+        group.Observe(tr, cmd, dt);
+        for (std::size_t i = 0; i < own.size(); ++i) {
+          if (!own[i]) continue;
+          own[i]->Observe(tr, cmd, dt);
+          const double a = group.monitor(i)->LastMargin(), b = own[i]->LastMargin();
+          if (!Same(a, b) || std::signbit(a) != std::signbit(b)) ++mismatches;
+        }
+      }
+      CHECK(mismatches == 0);
+      if (set == &shipped) {
+        INFO("episode " << episode);
+        CHECK(steady_ticks > ticks / 2);  // the steady form was exercised
+      } else {
+        CHECK(steady_ticks == 0);
+      }
+      for (std::size_t i = 0; i < own.size(); ++i) {
+        if (!own[i]) continue;
+        std::vector<std::pair<std::int64_t, double>> ga, gb;
+        auto sink = [](void* c, std::int64_t tick, double m) {
+          static_cast<std::vector<std::pair<std::int64_t, double>>*>(c)->emplace_back(tick, m);
+        };
+        group.monitor(i)->Finish(sink, &ga);
+        own[i]->Finish(sink, &gb);
+        INFO(set->requirements[i].id << ", episode " << episode);
+        CHECK(ga.size() == gb.size());
+        for (std::size_t j = 0; j < std::min(ga.size(), gb.size()); ++j) {
+          CHECK(ga[j].first == gb[j].first);
+          CHECK(Same(ga[j].second, gb[j].second));
+        }
+        const Verdict a = group.monitor(i)->GetVerdict(), b = own[i]->GetVerdict();
+        CHECK(a.passed == b.passed);
+        CHECK(a.worst_margin == b.worst_margin);
+        CHECK(a.t_worst_s == b.t_worst_s);
+        CHECK(a.first_violation_s == b.first_violation_s);
+        CHECK(a.violation_duration_s == b.violation_duration_s);
+        CHECK(a.undefined_duration_s == b.undefined_duration_s);
+        CHECK(a.n_samples == b.n_samples);
+      }
+    }
+  }
 }
