@@ -118,14 +118,19 @@ class Session {
 /// The verdict for requirement `id` in `r`, or null.
 const Verdict* FindVerdict(const EpisodeResult& r, const std::string& id);
 
-/// The results database of chosen episodes: creates `path` (which must not exist) with the
-/// campaign's manifest and run_info kind. Used by Session and by the analysis commands.
 /// True when `served` (a row's realised scenario) is what running `asked` serves: the same
 /// noise key, presence and channel values, and push occurrences a prefix of those asked for (an
 /// episode that ends early, at a fall, never reaches its later triggers).
 bool ScenarioServedFrom(const nlohmann::json& asked, const nlohmann::json& served);
 
+/// The results database of chosen episodes: creates `path` (which must not exist) with the
+/// campaign's manifest and run_info kind. Used by Session and by the analysis commands.
 std::unique_ptr<ResultStore> CreateChosenStore(const Campaign& c, const std::string& path, const std::string& kind,
                                                const nlohmann::json& info = nlohmann::json::object());
+/// Opens the database of chosen episodes at `path` to continue it: it must hold campaign `c`
+/// (config hash), episodes of `kind`, every entry of `info` as given, and rows 0..n-1 all
+/// present; InputError "<path>: cannot resume: ..." naming what differs. *stored = n.
+std::unique_ptr<ResultStore> OpenChosenStoreToResume(const Campaign& c, const std::string& path, const std::string& kind,
+                                                     const nlohmann::json& info, std::int64_t* stored);
 
 }  // namespace gaitproof

@@ -101,8 +101,8 @@ EstimateResult RunEstimate(const Campaign& c, const EstimateOptions& options) {
   EstimateResult res;
   res.db_path = (std::filesystem::path(options.out_dir) / "results.db").string();
   res.json_path = (std::filesystem::path(options.out_dir) / "estimate.json").string();
-  if (std::filesystem::exists(res.db_path))
-    throw InputError(res.db_path + ": results database already exists; give a new --out folder");
+  if (!options.resume && std::filesystem::exists(res.db_path))
+    throw InputError(res.db_path + ": results database already exists; give a new --out folder, or continue it with --resume");
 
   const std::vector<std::int64_t> occurrences = PushOccurrencesUnpushed(c);
   res.dims = SearchDimensions(c, occurrences, false, true, "estimate");
@@ -122,6 +122,7 @@ EstimateResult RunEstimate(const Campaign& c, const EstimateOptions& options) {
   so.threads = options.threads;
   so.db_path = res.db_path;
   so.kind = "estimate";
+  so.resume = options.resume;
   so.info = {{"estimate_options",
               {{"requirement", options.requirement},
                {"method", options.settings.method},
@@ -176,12 +177,16 @@ EstimateResult RunEstimate(const Campaign& c, const EstimateOptions& options) {
     return out;
   };
   auto stop = [&] {
-    if (options.stop && options.stop->load()) res.interrupted = true;
+    if ((options.stop && options.stop->load()) ||
+        (options.stop_after_episodes > 0 && session.store()->Count() >= options.stop_after_episodes))
+      res.interrupted = true;
     return res.interrupted;
   };
   res.estimate = EstimateInStandardSpace(n, options.settings, g, stop);
   if (options.progress && tty) std::fputc('\n', stderr);
   res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  res.stored = session.store()->Count();
+  res.resumed_episodes = session.resumed_episodes();
   if (res.interrupted) return res;
 
   nlohmann::json dims = nlohmann::json::array();

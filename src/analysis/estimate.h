@@ -107,7 +107,17 @@ struct EstimateOptions {
   int threads{0};
   bool progress{true};
   std::string out_dir;
+  /// Continue the estimate stored in out_dir/results.db (start it when absent): the method runs
+  /// again from its seed and the stored rows are served instead of run, so the output equals an
+  /// uninterrupted estimate's and no row is written twice. The options must be those it was
+  /// started with (InputError otherwise; --threads may differ).
+  bool resume{false};
+  /// Checked after every batch: when set (e.g. by a signal handler), the estimate stops with
+  /// what it has stored and EstimateResult::interrupted set; nothing else is written.
   const std::atomic<bool>* stop{nullptr};
+  /// Stop the same way once at least this many episodes are stored (0: never): a cut at a
+  /// chosen point, for tests of resume.
+  std::int64_t stop_after_episodes{0};
   decltype(SessionOptions::executor) executor;
 };
 
@@ -117,6 +127,8 @@ struct EstimateResult {
   std::vector<std::int64_t> failure_rows;   ///< rows of episodes in the failure domain
   double wall_time_s{0.0};
   bool interrupted{false};
+  std::int64_t stored{0};            ///< rows in results.db at the end (also when interrupted)
+  std::int64_t resumed_episodes{0};  ///< served from the stored rows of a resumed estimate
   std::string db_path, json_path;
 };
 

@@ -219,8 +219,8 @@ SensitivityResult RunSensitivity(const Campaign& c, const SensitivityOptions& op
   SensitivityResult res;
   res.db_path = (std::filesystem::path(options.out_dir) / "results.db").string();
   res.json_path = (std::filesystem::path(options.out_dir) / "sensitivity.json").string();
-  if (std::filesystem::exists(res.db_path))
-    throw InputError(res.db_path + ": results database already exists; give a new --out folder");
+  if (!options.resume && std::filesystem::exists(res.db_path))
+    throw InputError(res.db_path + ": results database already exists; give a new --out folder, or continue it with --resume");
 
   const SobolSettings& s = options.settings;
   const std::size_t d = c.sweep.size(), n = d + 1;
@@ -241,15 +241,39 @@ SensitivityResult RunSensitivity(const Campaign& c, const SensitivityOptions& op
   const nlohmann::json run_options = {{"requirement", options.requirement}, {"estimator", s.estimator},
                                       {"size", s.size},                     {"seed", s.seed},
                                       {"bootstrap", s.bootstrap},           {"confidence", s.confidence}};
-  auto store = CreateChosenStore(c, res.db_path, "sensitivity", {{"sensitivity_options", run_options}});
+  const nlohmann::json info = {{"sensitivity_options", run_options}};
+  std::int64_t stored = 0;
+  auto store = options.resume && std::filesystem::exists(res.db_path)
+                   ? OpenChosenStoreToResume(c, res.db_path, "sensitivity", info, &stored)
+                   : CreateChosenStore(c, res.db_path, "sensitivity", info);
+  if (stored > static_cast<std::int64_t>(rows))
+    throw InputError(res.db_path + ": cannot resume: it holds " + std::to_string(stored) + " rows, the design has " +
+                     std::to_string(rows));
 
   int threads = options.threads > 0 ? options.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const bool tty = isatty(STDERR_FILENO) != 0;
   std::vector<double> failure(rows, 0.0), margin(rows, 0.0);
   const std::string origin = "sensitivity: campaign '" + c.name + "'";
   const std::size_t batch = 256;
+  // Row k of the design: its axis values, its episode and its origin.
+  auto row_values = [&](std::size_t k) {
+    std::vector<double> values(d);
+    for (std::size_t a = 0; a < d; ++a) values[a] = ranges[a].first + design[k][a] * (ranges[a].second - ranges[a].first);
+    return values;
+  };
+  auto row_origin = [&](std::size_t k, std::int64_t e, const std::vector<double>& values) {
+    return nlohmann::json{{"kind", "sensitivity"},
+                          {"row", k},
+                          {"episode", e},
+                          {"axis_values", values},
+                          {"values", SweepValuesJson(c, values)},
+                          {"estimator", s.estimator},
+                          {"size", s.size},
+                          {"seed", s.seed}};
+  };
   for (std::size_t lo = 0; lo < rows; lo += batch) {
-    if (options.stop && options.stop->load()) {
+    if ((options.stop && options.stop->load()) ||
+        (options.stop_after_episodes > 0 && store->Count() >= options.stop_after_episodes)) {
       res.interrupted = true;
       break;
     }
@@ -260,10 +284,9 @@ SensitivityResult RunSensitivity(const Campaign& c, const SensitivityOptions& op
     std::mutex mu;
     auto work = [&] {
       for (std::size_t k = next.fetch_add(1); k < hi; k = next.fetch_add(1)) {
+        if (static_cast<std::int64_t>(k) < stored) continue;  // served below
         try {
-          std::vector<double> values(d);
-          for (std::size_t a = 0; a < d; ++a)
-            values[a] = ranges[a].first + design[k][a] * (ranges[a].second - ranges[a].first);
+          const std::vector<double> values = row_values(k);
           const std::int64_t e = EpisodeIndex(design[k][d]);
           const Campaign at = CampaignAt(c, values, origin, "design row " + std::to_string(k));
           EpisodeRunner runner(at);
@@ -271,14 +294,7 @@ SensitivityResult RunSensitivity(const Campaign& c, const SensitivityOptions& op
           req.index = e;
           EpisodeResult r = runner.Run(req);
           r.index = static_cast<std::int64_t>(k);
-          r.origin = {{"kind", "sensitivity"},
-                      {"row", k},
-                      {"episode", e},
-                      {"axis_values", values},
-                      {"values", SweepValuesJson(c, values)},
-                      {"estimator", s.estimator},
-                      {"size", s.size},
-                      {"seed", s.seed}};
+          r.origin = row_origin(k, e, values);
           out[k - lo] = std::move(r);
         } catch (...) {
           std::lock_guard<std::mutex> lock(mu);
@@ -287,6 +303,17 @@ SensitivityResult RunSensitivity(const Campaign& c, const SensitivityOptions& op
         }
       }
     };
+    // A resumed study's stored rows: each must be the row the design asks for.
+    for (std::size_t k = lo; k < hi && static_cast<std::int64_t>(k) < stored; ++k) {
+      EpisodeResult row = store->Read(static_cast<std::int64_t>(k));
+      const std::vector<double> values = row_values(k);
+      const nlohmann::json want = row_origin(k, EpisodeIndex(design[k][d]), values);
+      if (row.origin != want)
+        throw InputError(res.db_path + ": cannot resume: row " + std::to_string(k) + " is not the episode the design asks for (origin " +
+                         row.origin.dump() + ", asked " + want.dump() + "); give a new --out");
+      out[k - lo] = std::move(row);
+      ++res.resumed_episodes;
+    }
     std::vector<std::thread> pool;
     const int t = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(threads), hi - lo));
     for (int i = 1; i < t; ++i) pool.emplace_back(work);
@@ -311,7 +338,13 @@ SensitivityResult RunSensitivity(const Campaign& c, const SensitivityOptions& op
       margin[k] = m;
       res.failures += failed ? 1 : 0;
     }
-    store->Write(out);
+    if (static_cast<std::int64_t>(hi) > stored) {
+      // Only the rows past the stored ones are written (a batch the cut split is completed).
+      const std::size_t first = static_cast<std::size_t>(std::max<std::int64_t>(stored, static_cast<std::int64_t>(lo)));
+      std::vector<EpisodeResult> fresh(std::make_move_iterator(out.begin() + static_cast<std::ptrdiff_t>(first - lo)),
+                                       std::make_move_iterator(out.end()));
+      store->Write(fresh);
+    }
     res.episodes = static_cast<std::int64_t>(hi);
     if (options.progress) {
       std::fprintf(stderr, tty ? "\rsensitivity: %lld of %zu episodes, %lld failed   " : "sensitivity: %lld of %zu episodes, %lld failed\n",

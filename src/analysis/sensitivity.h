@@ -78,13 +78,23 @@ struct SensitivityOptions {
   int threads{0};
   bool progress{true};
   std::string out_dir;
+  /// Continue the study stored in out_dir/results.db (start it when absent): its rows are the
+  /// design's first rows, served instead of run (each checked against the row the design asks
+  /// for), so the output equals an uninterrupted study's and no row is written twice. The
+  /// options must be those it was started with (InputError otherwise; --threads may differ).
+  bool resume{false};
+  /// Checked before every batch: when set, the study stops with what it has stored and
+  /// SensitivityResult::interrupted set; nothing else is written.
   const std::atomic<bool>* stop{nullptr};
+  /// Stop the same way once at least this many episodes are stored (0: never), for tests.
+  std::int64_t stop_after_episodes{0};
 };
 
 struct SensitivityResult {
   std::vector<std::string> inputs;  ///< axis names, then "episode draws"
   std::vector<SobolOutput> outputs;  ///< failure, worst margin
   std::int64_t episodes{0};
+  std::int64_t resumed_episodes{0};  ///< served from the stored rows of a resumed study
   std::int64_t failures{0};
   double wall_time_s{0.0};
   bool interrupted{false};

@@ -10,6 +10,31 @@
 
 namespace gaitproof {
 
+std::unique_ptr<ResultStore> OpenChosenStoreToResume(const Campaign& c, const std::string& db, const std::string& kind,
+                                                     const nlohmann::json& info, std::int64_t* stored) {
+  std::unique_ptr<ResultStore> store = ResultStore::Open(db, false);
+  const Manifest m = store->ReadManifest();
+  const std::string hash = ConfigHash(c);
+  if (m.config_hash != hash)
+    throw InputError(db + ": cannot resume: the database holds config hash " + m.config_hash +
+                     ", the campaign and options given now hash to " + hash);
+  if (store->Kind() != kind)
+    throw InputError(db + ": cannot resume: the database holds " + store->Kind() + " episodes, not " + kind);
+  if (info.is_object())
+    for (auto it = info.begin(); it != info.end(); ++it) {
+      const auto value = store->GetInfo(it.key());
+      if (!value || *value != it.value())
+        throw InputError(db + ": cannot resume: run_info '" + it.key() + "' is " +
+                         (value ? value->dump() : std::string("absent")) + " in the database, " + it.value().dump() +
+                         " now (continue it with the options it was started with, or give a new --out)");
+    }
+  *stored = store->NextIndex();
+  if (store->Count() != *stored)
+    throw InputError(db + ": cannot resume: rows 0.." + std::to_string(*stored - 1) + " are not all present (" +
+                     std::to_string(store->Count()) + " stored)");
+  return store;
+}
+
 std::unique_ptr<ResultStore> CreateChosenStore(const Campaign& c, const std::string& path, const std::string& kind,
                                                const nlohmann::json& info) {
   if (kind.empty() || kind == "sampled")
@@ -59,27 +84,7 @@ Session::Session(Campaign campaign, const SessionOptions& options)
                      "RunCampaign (gaitproof run), or open a session on one point (CampaignAt, engine/sweep.h)");
   if (!options_.db_path.empty()) {
     if (options_.resume && std::filesystem::exists(options_.db_path)) {
-      store_ = ResultStore::Open(options_.db_path, false);
-      const std::string& db = options_.db_path;
-      const Manifest m = store_->ReadManifest();
-      const std::string hash = ConfigHash(*campaign_);
-      if (m.config_hash != hash)
-        throw InputError(db + ": cannot resume: the database holds config hash " + m.config_hash +
-                         ", the campaign and options given now hash to " + hash);
-      if (store_->Kind() != options_.kind)
-        throw InputError(db + ": cannot resume: the database holds " + store_->Kind() + " episodes, not " + options_.kind);
-      if (options_.info.is_object())
-        for (auto it = options_.info.begin(); it != options_.info.end(); ++it) {
-          const auto stored = store_->GetInfo(it.key());
-          if (!stored || *stored != it.value())
-            throw InputError(db + ": cannot resume: run_info '" + it.key() + "' is " +
-                             (stored ? stored->dump() : std::string("absent")) + " in the database, " + it.value().dump() +
-                             " now (continue it with the options it was started with, or give a new --out)");
-        }
-      stored_ = store_->NextIndex();
-      if (store_->Count() != stored_)
-        throw InputError(db + ": cannot resume: rows 0.." + std::to_string(stored_ - 1) + " are not all present (" +
-                         std::to_string(store_->Count()) + " stored)");
+      store_ = OpenChosenStoreToResume(*campaign_, options_.db_path, options_.kind, options_.info, &stored_);
     } else {
       store_ = CreateChosenStore(*campaign_, options_.db_path, options_.kind, options_.info);
     }

@@ -329,7 +329,17 @@ struct EstimateArgs {
   std::string out;
   EstimateOptions options;
   bool quiet{false};
+  bool resume{false};
 };
+
+std::string EstimateResumeCommand(const EstimateArgs& a) {
+  const RareEventSettings& s = a.options.settings;
+  std::string cmd = "gaitproof estimate " + a.campaign + " --requirement " + a.options.requirement + " --method " +
+                    s.method + " --budget " + std::to_string(s.budget) + " --per-level " + std::to_string(s.per_level) +
+                    Arg("--p0", s.p0) + " --seed " + std::to_string(s.seed) + " --out " + a.out;
+  if (a.options.threads > 0) cmd += " --threads " + std::to_string(a.options.threads);
+  return cmd + " --resume";
+}
 
 int CmdEstimate(const EstimateArgs& a) {
   const Campaign c = LoadSearchCampaign(a.campaign, "estimate");
@@ -337,19 +347,22 @@ int CmdEstimate(const EstimateArgs& a) {
   if (a.out.empty()) throw InputError("estimate: --out: expected an output folder");
   o.out_dir = a.out;
   o.progress = !a.quiet;
+  o.resume = a.resume;
   o.stop = &cli::StopFlag();
   CheckEstimateOptions(c, o);
   return InSearchJob(o.threads, [&](const SearchContext& ctx) {
-    SearchFolder folder(a.out, false);
+    SearchFolder folder(a.out, a.resume);
     o.threads = ctx.threads;
     o.executor = ctx.executor;
     if (ctx.ranks == 1) cli::InstallStopHandlers();
     const EstimateResult r = InFolder(folder, [&] { return RunEstimate(c, o); });
     if (r.interrupted) {
-      std::fprintf(stderr, "interrupted: %lld episodes stored in %s; an estimate does not resume: start it again\n",
-                   static_cast<long long>(r.estimate.evaluations), r.db_path.c_str());
+      PrintInterrupted(r.db_path, r.stored, ctx.ranks, EstimateResumeCommand(a));
       return kExitInterrupted;
     }
+    if (r.resumed_episodes > 0 && !a.quiet)
+      std::fprintf(stderr, "resumed: %lld episodes served from %s\n", static_cast<long long>(r.resumed_episodes),
+                   r.db_path.c_str());
     const RareEventEstimate& e = r.estimate;
     std::printf("%s: estimate of P(%s fails) by %s (seed %llu), %zu dimensions: %lld episodes, %lld in the failure domain\n",
                 c.name.c_str(), o.requirement.c_str(), e.method.c_str(), static_cast<unsigned long long>(o.settings.seed),
@@ -379,7 +392,17 @@ struct SensitivityArgs {
   std::string out;
   SensitivityOptions options;
   bool quiet{false};
+  bool resume{false};
 };
+
+std::string SensitivityResumeCommand(const SensitivityArgs& a) {
+  const SobolSettings& s = a.options.settings;
+  std::string cmd = "gaitproof sensitivity " + a.campaign + " --out " + a.out + " --size " + std::to_string(s.size) +
+                    " --seed " + std::to_string(s.seed) + " --requirement " + a.options.requirement + " --estimator " +
+                    s.estimator + " --bootstrap " + std::to_string(s.bootstrap) + Arg("--confidence", s.confidence);
+  if (a.options.threads > 0) cmd += " --threads " + std::to_string(a.options.threads);
+  return cmd + " --resume";
+}
 
 int CmdSensitivity(const SensitivityArgs& a) {
   const Campaign c = LoadCampaign(a.campaign);
@@ -391,16 +414,19 @@ int CmdSensitivity(const SensitivityArgs& a) {
                      " MPI processes: a sensitivity analysis runs in one process (on all its cores, --threads)");
   o.out_dir = a.out;
   o.progress = !a.quiet;
+  o.resume = a.resume;
   o.stop = &cli::StopFlag();
   CheckSensitivityOptions(c, o);
-  SearchFolder folder(a.out, false);
+  SearchFolder folder(a.out, a.resume);
   cli::InstallStopHandlers();
   const SensitivityResult r = InFolder(folder, [&] { return RunSensitivity(c, o); });
   if (r.interrupted) {
-    std::fprintf(stderr, "interrupted: %lld episodes stored in %s; a sensitivity analysis does not resume: start it again\n",
-                 static_cast<long long>(r.episodes), r.db_path.c_str());
+    PrintInterrupted(r.db_path, r.episodes, 1, SensitivityResumeCommand(a));
     return kExitInterrupted;
   }
+  if (r.resumed_episodes > 0 && !a.quiet)
+    std::fprintf(stderr, "resumed: %lld episodes served from %s\n", static_cast<long long>(r.resumed_episodes),
+                 r.db_path.c_str());
   std::printf("%s: Sobol' indices (%s, N = %lld, seed %llu) of %s over %zu inputs: %lld episodes, %lld failed, %.1f s wall\n",
               c.name.c_str(), o.settings.estimator.c_str(), static_cast<long long>(o.settings.size),
               static_cast<unsigned long long>(o.settings.seed),
@@ -525,7 +551,8 @@ void RegisterAnalysisCommands(CLI::App& app, int& exit_code) {
       "sampling, OpenTURNS NAIS), mc (plain Monte Carlo through the same path). Every episode is stored in\n"
       "DIR/results.db and replays. The result is an estimate with its interval, never a certificate: certify\n"
       "bounds the probability from a plain run. Exit codes: 0 done, 2 bad input (nothing written), 3 runtime\n"
-      "failure or the budget ran out before an estimate, 130 interrupted. Under `mpirun -np R` rank 0 runs\n"
+      "failure or the budget ran out before an estimate, 130 interrupted (continue it with --resume and the\n"
+      "same options: the stored episodes are served, not run again). Under `mpirun -np R` rank 0 runs\n"
       "the method and each batch is spread over the R ranks.");
   est->add_option("campaign", ea->campaign, "campaign file")->required();
   est->add_option("--requirement", ea->options.requirement, "requirement id, or 'any' (the failure of any requirement)")->required();
@@ -537,6 +564,8 @@ void RegisterAnalysisCommands(CLI::App& app, int& exit_code) {
   est->add_option("--seed", ea->options.settings.seed, "seed of the method (default 0)");
   est->add_option("--out", ea->out, "output folder (results.db, estimate.json, estimate.html)")->required();
   est->add_option("--threads", ea->options.threads, "worker threads (default: all cores)");
+  est->add_flag("--resume", ea->resume, "continue the estimate stored in --out (start it if absent)");
+  est->add_option("--stop-after-episodes", ea->options.stop_after_episodes)->group("");
   est->add_flag("--quiet", ea->quiet, "no progress on stderr");
   est->callback([ea, &exit_code] { exit_code = CmdEstimate(*ea); });
   auto sa = std::make_shared<SensitivityArgs>();
@@ -546,7 +575,8 @@ void RegisterAnalysisCommands(CLI::App& app, int& exit_code) {
       "(an episode index whose random streams give its pushes). Outputs: the failure indicator and the worst\n"
       "margin (robustness) of --requirement. Design: OpenTURNS' pick-freeze SobolIndicesExperiment, N x (d + 3)\n"
       "episodes for d axes, every one stored in DIR/results.db and replayable (gaitproof replay DIR/results.db\n"
-      "--episode K). Exit codes: 0 done, 2 bad input (nothing written), 3 runtime failure, 130 interrupted.\n"
+      "--episode K). Exit codes: 0 done, 2 bad input (nothing written), 3 runtime failure, 130 interrupted\n"
+      "(continue it with --resume and the same options).\n"
       "docs/sensitivity.md says how to read the indices.");
   sen->add_option("campaign", sa->campaign, "campaign file with sweep: axes")->required();
   sen->add_option("--out", sa->out, "output folder (results.db, sensitivity.json, sensitivity.html)")->required();
@@ -558,6 +588,8 @@ void RegisterAnalysisCommands(CLI::App& app, int& exit_code) {
   sen->add_option("--bootstrap", sa->options.settings.bootstrap, "bootstrap resamples of the intervals (default 200)");
   sen->add_option("--confidence", sa->options.settings.confidence, "two-sided level of each interval (default 0.95)");
   sen->add_option("--threads", sa->options.threads, "worker threads (default: all cores)");
+  sen->add_flag("--resume", sa->resume, "continue the study stored in --out (start it if absent)");
+  sen->add_option("--stop-after-episodes", sa->options.stop_after_episodes)->group("");
   sen->add_flag("--quiet", sa->quiet, "no progress on stderr");
   sen->callback([sa, &exit_code] { exit_code = CmdSensitivity(*sa); });
 #endif

@@ -10,6 +10,9 @@
 #ifdef GAITPROOF_HAVE_FALSIFY
 #include "analysis/falsify.h"
 #endif
+#ifdef GAITPROOF_HAVE_ESTIMATE
+#include "analysis/estimate.h"
+#endif
 #include "store/store.h"
 
 using namespace gaitproof;
@@ -168,6 +171,77 @@ TEST_CASE("A falsification cut and resumed equals the uninterrupted one, for eac
     // Another seed is another search: refused.
     o.seed = 5;
     CHECK_THROWS_WITH(RunFalsify(c, o), Catch::Contains("cannot resume") && Catch::Contains("falsify_options"));
+  }
+}
+#endif
+
+#ifdef GAITPROOF_HAVE_ESTIMATE
+TEST_CASE("An estimate cut and resumed equals the uninterrupted one, for each method, no row twice") {
+  // The paper protocol at ±7.9 N (closed form; FALL-01 p ≈ 2e-3): subset simulation runs levels
+  // past the first. (NAIS is refused beyond 10 dimensions; the protocol has 30.)
+  const Campaign c = LoadCampaign(std::string(GAITPROOF_SOURCE_DIR) + "/campaigns/paper_lipm_7.9N.yaml");
+  for (const char* method : {"subset", "mc"}) {
+    INFO(method);
+    auto options = [&](const std::filesystem::path& dir, int threads) {
+      EstimateOptions o;
+      o.requirement = "FALL-01";
+      o.settings.method = method;
+      o.settings.seed = 3;
+      o.settings.per_level = 100;
+      o.settings.budget = 400;
+      o.threads = threads;
+      o.progress = false;
+      o.out_dir = dir.string();
+      return o;
+    };
+    const auto whole = gaitproof::testing::ScratchDir(std::string("estimate_resume_whole_") + method);
+    const EstimateResult a = RunEstimate(c, options(whole, 2));
+    REQUIRE_FALSE(a.interrupted);
+    REQUIRE(a.estimate.evaluations > 200);  // the cut below lands before the method ends
+    // The record without its wall time and the replay commands (they name the folder).
+    auto record = [](const std::string& path) {
+      nlohmann::json j = nlohmann::json::parse(Slurp(path));
+      j.erase("wall_time_s");
+      for (auto& f : j["failure_samples"]) f.erase("replay");
+      return j.dump();
+    };
+    const std::string rows = Rows(a.db_path), json = record(a.json_path);
+    INFO(a.estimate.failures << " failures in " << a.estimate.evaluations << " episodes");
+
+    // Cut after the first batch (2 threads), then continued to the end on 1 thread.
+    const auto cut = gaitproof::testing::ScratchDir(std::string("estimate_resume_cut_") + method);
+    EstimateOptions o = options(cut, 2);
+    o.stop_after_episodes = 100;
+    const EstimateResult r1 = RunEstimate(c, o);
+    CHECK(r1.interrupted);
+    CHECK(r1.stored == 100);
+    CHECK_FALSE(std::filesystem::exists(r1.json_path));
+    CHECK_FALSE(ResultStore::Open(r1.db_path, true)->IsComplete());
+    CHECK_THROWS_WITH(RunEstimate(c, options(cut, 2)), Catch::Contains("--resume"));
+
+    o = options(cut, 1);
+    o.resume = true;
+    const EstimateResult r2 = RunEstimate(c, o);
+    REQUIRE_FALSE(r2.interrupted);
+    CHECK(r2.resumed_episodes == 100);
+    CHECK(r2.estimate.evaluations == a.estimate.evaluations);
+    CHECK(r2.estimate.probability == a.estimate.probability);
+    CHECK(r2.failure_rows == a.failure_rows);
+    bool contiguous = false;
+    CHECK(Rows(r2.db_path, &contiguous) == rows);
+    CHECK(contiguous);
+    CHECK(record(r2.json_path) == json);
+    CHECK(ResultStore::Open(r2.db_path, true)->IsComplete());
+
+    // Options that change the estimate's path are refused, naming what differs.
+    EstimateOptions other = options(cut, 2);
+    other.resume = true;
+    other.settings.seed = 4;
+    CHECK_THROWS_WITH(RunEstimate(c, other), Catch::Contains("cannot resume") && Catch::Contains("estimate_options"));
+    other = options(cut, 2);
+    other.resume = true;
+    other.settings.per_level = 50;
+    CHECK_THROWS_WITH(RunEstimate(c, other), Catch::Contains("cannot resume"));
   }
 }
 #endif

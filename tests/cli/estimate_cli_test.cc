@@ -104,3 +104,28 @@ TEST_CASE("gaitproof estimate writes the estimate, its page and every episode, a
   CHECK(bad.exit_code == 2);
   CHECK(bad.output.find(Smoke()) != std::string::npos);
 }
+
+TEST_CASE("gaitproof estimate interrupted says how to continue, and --resume ends it as one run would") {
+  if (Run("estimate --help").exit_code != 0) return;
+  const auto dir = Scratch("gaitproof_cli_estimate", "resume");
+  const std::string campaign = std::string(GAITPROOF_SOURCE_DIR) + "/campaigns/paper_lipm_7.9N.yaml";
+  const std::string args = "estimate " + campaign + " --requirement FALL-01 --method subset --per-level 100 --budget 400 --seed 3 --quiet";
+  const auto whole = dir / "whole", cut = dir / "cut";
+  const auto a = Run(args + " --out " + whole.string());
+  INFO(a.output);
+  REQUIRE((a.exit_code == 0 || a.exit_code == 3));
+  const auto r1 = Run(args + " --stop-after-episodes 100 --out " + cut.string());
+  INFO(r1.output);
+  CHECK(r1.exit_code == 130);
+  CHECK(r1.output.find("interrupted: 100 episodes stored") != std::string::npos);
+  CHECK(r1.output.find("--per-level 100 --p0 0.1 --seed 3 --out " + cut.string() + " --resume") != std::string::npos);
+  CHECK(Run(args + " --out " + cut.string()).exit_code == 2);  // without --resume: refused
+  const auto r2 = Run(args + " --threads 1 --resume --out " + cut.string());
+  INFO(r2.output);
+  CHECK(r2.exit_code == a.exit_code);
+  const auto first_line = [](const std::string& s) { return s.substr(0, s.find('\n')); };
+  CHECK(first_line(r2.output) == first_line(a.output));  // the same estimate, episodes and failures
+  const auto ea = Run("export " + (whole / "results.db").string()), eb = Run("export " + (cut / "results.db").string());
+  REQUIRE(ea.exit_code == 0);
+  CHECK(ea.output == eb.output);
+}

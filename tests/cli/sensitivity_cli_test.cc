@@ -113,3 +113,42 @@ TEST_CASE("gaitproof sensitivity on the LIPM writes its indices, its page and ev
   CHECK(again.exit_code == 2);
   CHECK(std::filesystem::exists(out / "results.db"));
 }
+
+TEST_CASE("gaitproof sensitivity cut and resumed equals the uninterrupted study, no row twice") {
+  if (Run("sensitivity --help").exit_code != 0) return;
+  const auto dir = Scratch("gaitproof_cli_sensitivity", "resume");
+  const std::string swept = SweptSmoke(dir, "swept", kTwoAxes).string();
+  // N = 64: 320 rows, so the cut after the first batch of 256 lands inside the design.
+  const std::string args = "sensitivity " + swept + " --requirement CP-01 --size 64 --bootstrap 50 --seed 2 --quiet";
+  auto json = [](const std::filesystem::path& p) {
+    std::ifstream f(p);
+    nlohmann::json j = nlohmann::json::parse(f);
+    j.erase("wall_time_s");
+    j.erase("replay");  // names the folder
+    return j.dump();
+  };
+  const auto whole = dir / "whole";
+  REQUIRE(Run(args + " --out " + whole.string()).exit_code == 0);
+  const auto cut = dir / "cut";
+  const auto r1 = Run(args + " --threads 2 --stop-after-episodes 200 --out " + cut.string());
+  INFO(r1.output);
+  CHECK(r1.exit_code == 130);
+  CHECK(r1.output.find("interrupted: 256 episodes stored") != std::string::npos);
+  CHECK(r1.output.find("--resume") != std::string::npos);
+  CHECK_FALSE(std::filesystem::exists(cut / "sensitivity.json"));
+  // Without --resume the folder is refused; with other options the resume is refused.
+  CHECK(Run(args + " --out " + cut.string()).exit_code == 2);
+  const auto other = Run("sensitivity " + swept + " --requirement CP-01 --size 64 --bootstrap 50 --seed 3 --quiet --resume --out " +
+                         cut.string());
+  CHECK(other.exit_code == 2);
+  CHECK(other.output.find("cannot resume") != std::string::npos);
+  const auto r2 = Run("sensitivity " + swept + " --requirement CP-01 --size 64 --bootstrap 50 --seed 2 --threads 1 --resume --out " +
+                      cut.string());
+  INFO(r2.output);
+  REQUIRE(r2.exit_code == 0);
+  CHECK(r2.output.find("resumed: 256 episodes served") != std::string::npos);
+  CHECK(json(cut / "sensitivity.json") == json(whole / "sensitivity.json"));
+  const auto a = Run("export " + (whole / "results.db").string()), b = Run("export " + (cut / "results.db").string());
+  REQUIRE(a.exit_code == 0);
+  CHECK(a.output == b.output);
+}
