@@ -77,6 +77,17 @@ std::string Deterministic(const EpisodeResult& r) {
 
 bool Same(double a, double b) { return (std::isnan(a) && std::isnan(b)) || a == b; }
 
+/// The verdict's outcome and margin figures are equal, exactly.
+void CheckSameMargins(const Verdict& a, const Verdict& b) {
+  CHECK(a.passed == b.passed);
+  CHECK(a.worst_margin == b.worst_margin);
+  CHECK(a.t_worst_s == b.t_worst_s);
+  CHECK(a.first_violation_s == b.first_violation_s);
+  CHECK(a.violation_duration_s == b.violation_duration_s);
+  CHECK(a.undefined_duration_s == b.undefined_duration_s);
+  CHECK(a.n_samples == b.n_samples);
+}
+
 }  // namespace
 
 TEST_CASE("stl: always zmp_margin >= 0.005 gives the built-in ZMP-01 verdict exactly, and CP likewise") {
@@ -89,13 +100,7 @@ TEST_CASE("stl: always zmp_margin >= 0.005 gives the built-in ZMP-01 verdict exa
       const Verdict& a = Find(r, builtin);
       const Verdict& b = Find(r, formula);
       INFO("episode " << i << " " << builtin);
-      CHECK(a.passed == b.passed);
-      CHECK(a.worst_margin == b.worst_margin);
-      CHECK(a.t_worst_s == b.t_worst_s);
-      CHECK(a.first_violation_s == b.first_violation_s);
-      CHECK(a.violation_duration_s == b.violation_duration_s);
-      CHECK(a.undefined_duration_s == b.undefined_duration_s);
-      CHECK(a.n_samples == b.n_samples);
+      CheckSameMargins(a, b);
       CHECK(b.unit == "m");
       CHECK(b.monitor == "stl");
       failing += !a.passed;
@@ -182,12 +187,7 @@ TEST_CASE("stl: the replayed trace's signals give offline the online verdict of 
       Verdict expected;
       tracker.FillVerdict(&expected);
       const Verdict& v = Find(r, req.id);
-      CHECK(v.worst_margin == expected.worst_margin);
-      CHECK(v.t_worst_s == expected.t_worst_s);
-      CHECK(v.first_violation_s == expected.first_violation_s);
-      CHECK(v.violation_duration_s == expected.violation_duration_s);
-      CHECK(v.n_samples == expected.n_samples);
-      CHECK(v.passed == expected.passed);
+      CheckSameMargins(v, expected);
       negative += v.worst_margin < 0;
     }
   }
@@ -319,13 +319,7 @@ TEST_CASE("stl: a set's formulas observed as one group give each formula's own m
           CHECK(Same(ga[j].second, gb[j].second));
         }
         const Verdict a = group.monitor(i)->GetVerdict(), b = own[i]->GetVerdict();
-        CHECK(a.passed == b.passed);
-        CHECK(a.worst_margin == b.worst_margin);
-        CHECK(a.t_worst_s == b.t_worst_s);
-        CHECK(a.first_violation_s == b.first_violation_s);
-        CHECK(a.violation_duration_s == b.violation_duration_s);
-        CHECK(a.undefined_duration_s == b.undefined_duration_s);
-        CHECK(a.n_samples == b.n_samples);
+        CheckSameMargins(a, b);
       }
     }
   }
