@@ -173,7 +173,7 @@ RunSide LoadBaselineJson(const std::string& file) {
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, and out_of_range for a number too large
     throw InputError(file + ": not valid JSON (" + e.what() +
                      "); expected a baseline written by `gaitproof report --baseline`");
   }

@@ -210,6 +210,10 @@ TEST_CASE("compare refuses malformed baselines with an InputError naming the fil
   };
   const std::string not_json = write("not.json", "{ this is not json");
   CHECK(MessageOf([&] { RunCompare({not_json, db, 0.05, ""}, out); }).find("not.json") != std::string::npos);
+  // A number too large for a double is the JSON library's out_of_range, not its parse_error.
+  const std::string overflow = write("overflow.json", "{\"format\": \"gaitproof-baseline-1\", \"episodes\": 7e53381583}");
+  CHECK(MessageOf([&] { RunCompare({overflow, db, 0.05, ""}, out); }).find("overflow.json: not valid JSON") !=
+        std::string::npos);
   const std::string wrong = write("wrong.json", "{\"format\": \"something-else\"}");
   CHECK(MessageOf([&] { RunCompare({wrong, db, 0.05, ""}, out); }).find("format") != std::string::npos);
   // A genuine baseline with its protocol edited by hand no longer matches its hash.
