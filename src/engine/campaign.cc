@@ -142,6 +142,45 @@ nlohmann::json VectorDistribution::ToJson() const {
 // ---------------------------------------------------------------------------------------------
 // References to other files
 
+namespace {
+
+// A copy of `n` made of fresh nodes: no marks, so an error inside it names its key path and the
+// origin given, not a line of a file it did not come from. Scalars keep their text and tag.
+YAML::Node FreshCopy(const YAML::Node& n) {
+  if (n.IsMap()) {
+    YAML::Node m(YAML::NodeType::Map);
+    for (const auto& kv : n) m[kv.first.IsScalar() ? kv.first.Scalar() : YAML::Dump(kv.first)] = FreshCopy(kv.second);
+    return m;
+  }
+  if (n.IsSequence()) {
+    YAML::Node s(YAML::NodeType::Sequence);
+    for (const auto& e : n) s.push_back(FreshCopy(e));
+    return s;
+  }
+  if (n.IsScalar()) {
+    YAML::Node v(n.Scalar());
+    v.SetTag(n.Tag());
+    return v;
+  }
+  return YAML::Node(YAML::NodeType::Null);
+}
+
+// `over` merged into `base`: maps key by key, any other value replaces. Keys of a map that are
+// not scalars are refused by MapKey, naming `over_node`'s key.
+YAML::Node Merged(const YAML::Node& base, const ConfigNode& over) {
+  if (!over.IsMap() || !base.IsMap()) return FreshCopy(over.node());
+  YAML::Node m = FreshCopy(base);
+  std::set<std::string> seen;
+  for (const auto& kv : over.node()) {
+    const std::string key = MapKey(over, kv.first);
+    if (!seen.insert(key).second) over.Child(key).Fail("duplicate key '" + key + "'");
+    m[key] = base[key].IsDefined() ? Merged(base[key], over.Child(key)) : FreshCopy(kv.second);
+  }
+  return m;
+}
+
+}  // namespace
+
 void RobotRef::Load(const ConfigNode& n) {
   if (n.IsScalar()) {
     const std::string path = ResolveRelative(n.file(), n.AsString());
@@ -151,6 +190,30 @@ void RobotRef::Load(const ConfigNode& n) {
     } catch (const InputError& e) {
       n.Fail(std::string("in the file it names: ") + e.what());  // the campaign and the key, then the file's own error
     }
+    return;
+  }
+  if (n.IsMap() && n.node()["file"].IsDefined()) {
+    n.ExpectMapWithKeys({"file", "override"});
+    const ConfigNode file = n.Child("file");
+    if (!file.IsScalar()) file.Fail("expected the path of a robot spec file");
+    const std::string path = ResolveRelative(n.file(), file.AsString());
+    ConfigNode base = [&] {
+      try {
+        return LoadYamlNode(path);
+      } catch (const InputError& e) {
+        file.Fail(std::string("in the file it names: ") + e.what());
+      }
+    }();
+    const ConfigNode over = n.Child("override");
+    if (!over.IsNull() && !over.IsMap()) over.Fail("expected a map of the robot spec's keys to change");
+    // Errors in the merged spec name the file, the campaign's key and the spec's own key path.
+    const std::string origin = path + " with the override of " + n.file() + " (key '" + n.path() + ".override')";
+    const ConfigNode merged(over.IsNull() ? FreshCopy(base.node()) : Merged(base.node(), over), origin, "");
+    RobotSpec s;
+    LoadValue(merged, s, Range::Any());
+    s.Validate(origin);
+    ResolveRobotSpec(s, origin);
+    spec = s;
     return;
   }
   RobotSpec s;

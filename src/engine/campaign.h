@@ -225,8 +225,13 @@ struct GaitSegment {
   }
 };
 
-/// `robot:` a path to a robot spec file (relative to the campaign file) or the spec inline.
-/// Its plant sections are loaded and validated by the plants that own them (ResolveRobotSpec).
+/// `robot:` a path to a robot spec file (relative to the campaign file), the spec inline, or a
+/// file with changes: `{file: PATH, override: {limits: {zmp_y_m: [-0.015, 0.015]}}}`, the
+/// override merged into the file's spec key by key (maps merge, any other value replaces; a key
+/// the spec does not have is refused as in the file). The resolved campaign holds the spec that
+/// results, so a campaign that pins a value with an override resolves (and hashes) exactly as
+/// one naming a file with that value. Its plant sections are loaded and validated by the plants
+/// that own them (ResolveRobotSpec).
 struct RobotRef {
   RobotSpec spec;
   void Load(const ConfigNode& n);

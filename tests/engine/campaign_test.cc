@@ -1,5 +1,8 @@
 #include <catch2/catch.hpp>
 
+#include <fstream>
+#include <sstream>
+
 #include "engine/campaign.h"
 #include "engine/engine_test_util.h"
 
@@ -73,6 +76,79 @@ TEST_CASE("Campaign errors name the file, the key and what was expected") {
   CHECK_THROWS_WITH(LoadCampaign(path.string()), Catch::Contains("nowhere/robot.yaml") &&
                                                      Catch::Contains("cannot open"));
   CHECK_THROWS_AS(LoadCampaign((dir / "absent.yaml").string()), InputError);
+}
+
+TEST_CASE("A robot spec file with an override resolves as a file with those values") {
+  const auto dir = ScratchDir("campaign_robot_override");
+  const std::string root = GAITPROOF_SOURCE_DIR;
+  const std::string shipped = root + "/spec/robots/gtx3.yaml";
+  // The same spec with other lateral ZMP limits and servo latency, written out as a file.
+  std::string text;
+  {
+    std::ifstream in(shipped);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    text = ss.str();
+  }
+  const auto replace_line = [&](const std::string& key, const std::string& line) {
+    const auto at = text.find(key);
+    REQUIRE(at != std::string::npos);
+    const auto start = text.rfind('\n', at) + 1;
+    text.replace(start, text.find('\n', at) - start, line);
+  };
+  replace_line("zmp_y_m:", "  zmp_y_m: [-0.0125, 0.0175]");
+  replace_line("latency_s:", "    latency_s: 0.017");
+  const auto edited = dir / "edited.yaml";
+  std::ofstream(edited) << text;
+
+  const std::string body = std::string(kBase) + "requirements: " + root + "/spec/requirements/walking.yaml\n";
+  const auto write = [&](const std::string& file, const std::string& body_text) {
+    const auto path = dir / file;
+    std::ofstream(path) << body_text;
+    return path.string();
+  };
+  const Campaign by_file = LoadCampaign(write("file.yaml", body + "robot: " + edited.string() + "\n"));
+  const Campaign by_override = LoadCampaign(write(
+      "override.yaml",
+      body + "robot:\n  file: " + shipped +
+          "\n  override:\n    limits: {zmp_y_m: [-0.0125, 0.0175]}\n    multibody: {servo: {latency_s: 0.017}}\n"));
+  const Campaign plain = LoadCampaign(write("plain.yaml", body + "robot: " + shipped + "\n"));
+  CHECK(by_override.robot.spec.limits.zmp_y_m.lo == -0.0125);
+  CHECK(by_override.robot.spec.limits.zmp_y_m.hi == 0.0175);
+  CHECK(by_override.robot.spec.limits.zmp_x_m.hi == plain.robot.spec.limits.zmp_x_m.hi);  // the rest kept
+  CHECK(ResolvedJson(by_override) == ResolvedJson(by_file));
+  CHECK(ConfigHash(by_override) == ConfigHash(by_file));
+  CHECK(ConfigHash(by_override) != ConfigHash(plain));
+  // No override, or an empty one, is the file.
+  CHECK(ConfigHash(LoadCampaign(write("bare.yaml", body + "robot: {file: " + shipped + "}\n"))) ==
+        ConfigHash(plain));
+  CHECK(ConfigHash(LoadCampaign(write("empty.yaml", body + "robot: {file: " + shipped +
+                                                                     ", override: {}}\n"))) == ConfigHash(plain));
+
+  auto expect_error = [&](const std::string& robot, const std::vector<std::string>& parts) {
+    const std::string path = write("bad.yaml", body + "robot: " + robot + "\n");
+    INFO(robot);
+    try {
+      (void)LoadCampaign(path);
+      FAIL("loaded");
+    } catch (const InputError& e) {
+      const std::string what = e.what();
+      INFO(what);
+      CHECK(what.find(path) != std::string::npos);
+      for (const auto& p : parts) CHECK(what.find(p) != std::string::npos);
+    }
+  };
+  expect_error("{file: " + shipped + ", override: {limits: {zmp_y_mm: [-0.02, 0.02]}}}",
+               {shipped, "robot.override", "limits", "unknown key 'zmp_y_mm'"});
+  expect_error("{file: " + shipped + ", override: {limits: {zmp_y_m: [-0.05, 0.05]}}}",
+               {"limits.zmp_y_m", "must lie inside the foot sole"});
+  expect_error("{file: " + shipped + ", override: {limits: {zmp_y_m: wide}}}", {"limits.zmp_y_m", "expected"});
+  expect_error("{file: " + shipped + ", override: {multibody: {servo: {latency_s: -1}}}}",
+               {"multibody.servo.latency_s"});
+  expect_error("{file: " + shipped + ", override: [1, 2]}", {"robot.override", "expected a map"});
+  expect_error("{file: " + shipped + ", overide: {}}", {"robot", "unknown key 'overide'"});
+  expect_error("{file: nowhere/robot.yaml, override: {}}", {"robot.file", "nowhere/robot.yaml", "cannot open"});
+  expect_error("{file: [a], override: {}}", {"robot.file", "expected the path"});
 }
 
 TEST_CASE("Distributions sample inside their support and are reproducible") {
