@@ -5,6 +5,7 @@
 name: faults-catalogue-lipm
 description: each fault type once, on feedback.com, command.zmp, command.step and push.com
 plant: lipm
+lipm: {integrator: cvode}         # not the default ARKODE: its export is a test fixture made with CVODE
 robot: ../spec/robots/gtx3.yaml
 controller: {kind: capture_step, period_s: 0.008}
 gait:

@@ -2,6 +2,7 @@
 name: smoke-lipm
 description: short paper-protocol campaign on the LIPM (used by the tests)
 plant: lipm
+lipm: {integrator: cvode}         # not the default ARKODE: its exports and the smoke baseline are test fixtures made with CVODE
 robot: ../spec/robots/gtx3.yaml
 controller: {kind: capture_step, period_s: 0.008}
 gait:

@@ -28,10 +28,10 @@
 ///
 /// Integration. The interval handed to Advance is cut into segments of constant input at the
 /// exchange and at every push edge (start and end of each push, pushes may overlap). Each
-/// segment is integrated by SUNDIALS CVODE (stop time at the segment end, CVodeReInit at the
-/// segment start whenever its inputs differ in any bit from the previous segment's), by ARKODE's
-/// explicit Runge-Kutta in the same way, or by the closed form lipm::Propagate plus the
-/// constant-force term (the reference).
+/// segment is integrated by SUNDIALS ARKODE's explicit Runge-Kutta (the default) or CVODE (stop
+/// time at the segment end, a reinit at the segment start whenever its inputs differ in any bit
+/// from the previous segment's), or by the closed form lipm::Propagate plus the constant-force
+/// term (the reference).
 ///
 /// Failure. Numerical trouble never throws out of Advance: a non-finite command or state gives
 /// Truth::solver = kNonFinite, a solver error flag kFailure; the physics then stops (state,
@@ -65,11 +65,12 @@ namespace gaitproof {
 /// tests/bench/bench_lipm.cc): the cheapest variant that keeps the per-segment error against
 /// the closed form well below 1e-9 m for 8 ms segments at walking leans.
 struct LipmOptions {
-  /// "cvode": SUNDIALS CVODE (the design's integrator). "arkode_erk": SUNDIALS ARKODE explicit
-  /// Dormand–Prince 5(4), which restarts at full order and so usually takes one step per 8 ms
-  /// segment (about 5x cheaper than CVODE at the same tolerances, bench_lipm). "closed_form":
-  /// the exact per-segment solution (the reference, and the cheapest).
-  std::string integrator{"cvode"};
+  /// "arkode_erk" (the default): SUNDIALS ARKODE explicit Dormand–Prince 5(4), which restarts
+  /// at full order and so usually takes one step per 8 ms segment (about 4x cheaper than CVODE
+  /// at the same tolerances; chosen by measurement, README "Figures"). "cvode": SUNDIALS CVODE
+  /// (the design's first integrator; it restarts at order 1 at every segment and takes about 11
+  /// steps). "closed_form": the exact per-segment solution (the test oracle, and the cheapest).
+  std::string integrator{"arkode_erk"};
   /// CVODE linear multistep family: "adams" (non-stiff; the LIPM is not stiff) or "bdf".
   std::string cvode_method{"adams"};
   /// CVODE nonlinear solver: "fixed_point" (functional iteration, no Jacobian) or "newton"

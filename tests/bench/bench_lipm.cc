@@ -64,20 +64,27 @@ std::vector<Variant> Variants() {
     v.push_back({label, o});
   };
   add("closed_form", [](LipmOptions& o) { o.integrator = "closed_form"; });
-  add("cvode defaults (adams fixed-point rtol 1e-9 reuse nlscoef 0.5)", [](LipmOptions&) {});
-  add("adams fixed-point rtol 1e-8", [](LipmOptions& o) { o.rtol = 1e-8; o.atol = 1e-10; });
-  add("adams fixed-point rtol 1e-10", [](LipmOptions& o) { o.rtol = 1e-10; o.atol = 1e-12; });
-  add("adams fixed-point no step reuse", [](LipmOptions& o) { o.reuse_step_size = false; });
-  add("adams fixed-point nlscoef 0.1 (CVODE default)",
+  // The CVODE variants below edit CVODE's defaults; the plant's default integrator is ARKODE.
+  auto cvode = [&](const char* label, auto edit) {
+    add(label, [edit](LipmOptions& o) {
+      o.integrator = "cvode";
+      edit(o);
+    });
+  };
+  cvode("cvode defaults (adams fixed-point rtol 1e-9 reuse nlscoef 0.5)", [](LipmOptions&) {});
+  cvode("adams fixed-point rtol 1e-8", [](LipmOptions& o) { o.rtol = 1e-8; o.atol = 1e-10; });
+  cvode("adams fixed-point rtol 1e-10", [](LipmOptions& o) { o.rtol = 1e-10; o.atol = 1e-12; });
+  cvode("adams fixed-point no step reuse", [](LipmOptions& o) { o.reuse_step_size = false; });
+  cvode("adams fixed-point nlscoef 0.1 (CVODE default)",
       [](LipmOptions& o) { o.nonlinear_convergence_coef = 0.1; });
-  add("adams fixed-point max_order 3", [](LipmOptions& o) { o.max_order = 3; });
-  add("adams newton/dense", [](LipmOptions& o) { o.nonlinear_solver = "newton"; });
-  add("bdf newton/dense", [](LipmOptions& o) {
+  cvode("adams fixed-point max_order 3", [](LipmOptions& o) { o.max_order = 3; });
+  cvode("adams newton/dense", [](LipmOptions& o) { o.nonlinear_solver = "newton"; });
+  cvode("bdf newton/dense", [](LipmOptions& o) {
     o.cvode_method = "bdf";
     o.nonlinear_solver = "newton";
     o.max_order = 5;
   });
-  add("arkode_erk (dormand-prince 5(4), rtol 1e-9)", [](LipmOptions& o) { o.integrator = "arkode_erk"; });
+  add("arkode_erk defaults (dormand-prince 5(4), rtol 1e-9)", [](LipmOptions&) {});
   return v;
 }
 

@@ -93,21 +93,28 @@ Vec2 StandingZmp(const Feedback& fb, double omega, Lcg& rng) {
 
 }  // namespace
 
-TEST_CASE("CVODE matches the closed form restarted at every 8 ms segment to 1e-9 m") {
+TEST_CASE("ARKODE (the default) and CVODE match the closed form restarted at every 8 ms segment to 1e-9 m") {
   const RobotSpec spec = Spec();
   const double w = Omega(spec);
   LipmOptions opt;  // defaults
-  SECTION("defaults (adams, fixed point)") {}
-  SECTION("adams, newton") { opt.nonlinear_solver = "newton"; }
-  SECTION("bdf, newton, rtol 1e-9") {
+  SECTION("defaults (arkode_erk)") { REQUIRE(opt.integrator == "arkode_erk"); }
+  SECTION("cvode (adams, fixed point)") { opt.integrator = "cvode"; }
+  SECTION("cvode, adams, newton") {
+    opt.integrator = "cvode";
+    opt.nonlinear_solver = "newton";
+  }
+  SECTION("cvode, bdf, newton, rtol 1e-9") {
+    opt.integrator = "cvode";
     opt.cvode_method = "bdf";
     opt.nonlinear_solver = "newton";
     opt.max_order = 5;
     opt.rtol = 1e-9;
     opt.atol = 1e-11;
   }
-  SECTION("adams, no step reuse") { opt.reuse_step_size = false; }
-  SECTION("arkode_erk") { opt.integrator = "arkode_erk"; }
+  SECTION("cvode, adams, no step reuse") {
+    opt.integrator = "cvode";
+    opt.reuse_step_size = false;
+  }
   auto plant = MakeLipmPlant(spec, opt);
   plant->Reset(Start(Vec2(0.01, 0.02), Vec2(0.05, -0.1)), RandomStream());
   Lcg rng;
@@ -133,10 +140,13 @@ TEST_CASE("CVODE matches the closed form restarted at every 8 ms segment to 1e-9
 }
 
 TEST_CASE("A loose CVODE tolerance is caught by the per-segment comparison") {
-  // The comparison above can fail: with rtol 1e-4 the same run misses 1e-9 m.
+  // The comparison above can fail: with rtol 1e-4 the same run with CVODE misses 1e-9 m. ARKODE
+  // takes one Dormand-Prince step per 8 ms segment whatever the tolerance, and that step alone
+  // is within 7.4e-14 m here at rtol 1e-4, so a loose tolerance does not show on it.
   const RobotSpec spec = Spec();
   const double w = Omega(spec);
   LipmOptions opt;
+  opt.integrator = "cvode";
   opt.rtol = 1e-4;
   opt.atol = 1e-6;
   auto plant = MakeLipmPlant(spec, opt);
@@ -147,9 +157,11 @@ TEST_CASE("A loose CVODE tolerance is caught by the per-segment comparison") {
     const Planar before = StateW(plant->GetTruth());
     const Feedback fb = plant->GetFeedback();
     plant->Advance(Hold(fb.support, StandingZmp(fb, w, rng)), kDt);
+    REQUIRE(plant->GetTruth().solver == SolverStatus::kOk);
     const Planar ref = Reference(before, plant->GetTruth().zmp_W, Vec2(0, 0), w * w, kDt);
     worst_m = std::max(worst_m, MaxDiff(ref.c, StateW(plant->GetTruth()).c));
   }
+  INFO("worst per-segment error " << worst_m << " m");
   CHECK(worst_m > kSegmentTolM);
 }
 
@@ -669,12 +681,12 @@ TEST_CASE("LipmOptions load strictly from YAML and validate") {
   bad.divergence_guard_m = 0.0;
   CHECK_THROWS_AS(MakeLipmPlant(RobotSpec{}, bad), InputError);
   const nlohmann::json j = ToJson(LipmOptions{});
-  CHECK(j.at("integrator") == "cvode");
+  CHECK(j.at("integrator") == "arkode_erk");  // the default
   CHECK(j.contains("divergence_guard_m"));
 }
 
-TEST_CASE("CVODE matches the closed form per 8 ms tick while walking, exchanges included") {
-  // The oracle for each tick is a closed-form plant reset to the CVODE plant's feedback (in
+TEST_CASE("CVODE and ARKODE match the closed form per 8 ms tick while walking, exchanges included") {
+  // The oracle for each tick is a closed-form plant reset to the integrated plant's feedback (in
   // {A}, so frame-free) and given the same command; Feedback is compared in the current {A}.
   const RobotSpec spec = Spec();
   const double w = Omega(spec);
