@@ -1,8 +1,8 @@
 # The paper's push protocol (Gan et al. 2025, Section 4) on the exact LIPM, with each force
-# component narrowed from [-10, 10] N to [-7.775, 7.775] N: falls become rare (about 1e-5 per
-# episode), the reference against which the rare-event estimates are checked
-# (reports/baselines/rare_events.md, docs/estimate.md). The closed-form integrator keeps a
-# million-episode reference to minutes.
+# component narrowed from [-10, 10] N to [-7.775, 7.775] N: falls become rare (2.35e-5 per
+# episode in two million), the p ≈ 1e-5 reference against which the rare-event estimates are
+# checked (reports/baselines/rare_events.md, docs/estimate.md). The closed-form integrator keeps
+# a million-episode reference to minutes.
 name: paper-lipm-7.775N
 description: the paper's push protocol on the exact LIPM with each force component narrowed to ±7.775 N (a rare-event reference)
 plant: lipm
