@@ -44,6 +44,18 @@ void Estimator::Reset(const Mat3& R_WT, Side support, const JointVector& q_enc, 
   for (auto& P : P_) P = Eigen::Vector2d(e_.kf_position_sigma_m * e_.kf_position_sigma_m, 0.01).asDiagonal();
   swing_height_m_ = sh;
   lock_released_ = false;
+  heading_raw_ = SoleYawW(q_enc);
+  t_s_ = 0.0;
+  t_exchange_s_ = 0.0;
+  quiet_yaw_ = 0.0;
+  quiet_s_ = 0.0;
+}
+
+double Estimator::SoleYawW(const JointVector& q_enc) const {
+  Iso3 X = Iso3::Identity();
+  X.linear() = att_.toRotationMatrix();
+  const Mat3 R = kin_.FootPose(support_, X, q_enc).linear();
+  return std::atan2(R(1, 0), R(0, 0));
 }
 
 void Estimator::ImuUpdate(const ImuSample& s) {
@@ -104,6 +116,16 @@ void Estimator::Tick(const JointVector& q_enc, const Vec2& pivot_A, double dt_s)
   Vec2 sxy;
   Kinematic(q_enc, &c, &swing_height_m_, &syaw, &sxy);
   if (swing_height_m_ > e_.lock_separation_m) lock_released_ = true;
+  // Heading: the support sole's yaw in {W}, unwrapped tick to tick. While the swing foot is up
+  // and the exchange has settled, the loaded sole does not turn: its apparent turn is the
+  // filter's yaw drift (gyro bias about the vertical), averaged over all such windows.
+  t_s_ += dt_s;
+  const double d_yaw = std::remainder(SoleYawW(q_enc) - heading_raw_, 2.0 * M_PI);
+  heading_raw_ += d_yaw;
+  if (swing_height_m_ > e_.heading_swing_height_m && t_s_ - t_exchange_s_ > e_.heading_settle_s) {
+    quiet_yaw_ += d_yaw;
+    quiet_s_ += dt_s;
+  }
   const double r = e_.kf_position_sigma_m * e_.kf_position_sigma_m;
   for (int ax = 0; ax < 2; ++ax) {
     double xs = x_[ax], vs = v_[ax];
@@ -142,6 +164,9 @@ void Estimator::Exchange(const JointVector& q_enc) {
   }
   swing_height_m_ = sh;
   lock_released_ = false;
+  // The new support sole's yaw: the heading jumps by the feet's relative yaw, not by drift.
+  heading_raw_ += std::remainder(SoleYawW(q_enc) - heading_raw_, 2.0 * M_PI);
+  t_exchange_s_ = t_s_;
 }
 
 Feedback Estimator::MakeFeedback(double t_s, std::int64_t step_count, const Vec2& pivot_A) const {

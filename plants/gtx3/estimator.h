@@ -74,6 +74,12 @@ class Estimator {
   double tilt_rad() const;
   const V3& last_gyro() const { return last_gyro_; }
   double swing_height_m() const { return swing_height_m_; }
+  /// Yaw of the support sole in {W} (rad, continuous over exchanges), corrected by the drift
+  /// rate of the filter's yaw measured while the support sole is loaded alone.
+  double heading_rad() const { return heading_raw_ - (heading_ready() ? heading_drift_radps() : 0.0) * t_s_; }
+  /// The filter's yaw drift rate (rad/s) and whether enough quiet support time backs it.
+  double heading_drift_radps() const { return quiet_s_ > 0.0 ? quiet_yaw_ / quiet_s_ : 0.0; }
+  bool heading_ready() const { return quiet_s_ >= e_.heading_min_window_s; }
   /// Torso pose in {A} from the last kinematic solution.
   const Iso3& torso_A() const { return torso_A_; }
 
@@ -94,6 +100,12 @@ class Estimator {
   double swing_height_m_{0.0};
   bool lock_released_{false};
   Iso3 torso_A_{Iso3::Identity()};
+  double SoleYawW(const JointVector& q_enc) const;
+  double heading_raw_{0.0};     ///< support sole yaw in {W}, unwrapped, filter attitude as is
+  double t_s_{0.0};             ///< time since Reset
+  double t_exchange_s_{0.0};
+  double quiet_yaw_{0.0};       ///< yaw change of the support sole over the quiet windows
+  double quiet_s_{0.0};         ///< their total duration
 };
 
 }  // namespace gaitproof::gtx3

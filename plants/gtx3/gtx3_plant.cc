@@ -93,6 +93,7 @@ class Gtx3Plant final : public Plant {
     mb_.SetState(0.0, X0, V3::Zero(), v_T, q0, qdot);
     imu_.Reset(rng.Derive("imu"));
     est_.Reset(X0.linear(), sup, Encoders(q0), initial.com_vel_A);
+    heading_commanded_ = est_.heading_rad();
     t_ = 0.0;
     step_count_ = 0;
     delay_.clear();
@@ -192,7 +193,11 @@ class Gtx3Plant final : public Plant {
       return;
     }
     JointVector q_cmd = last_cmd_;
-    if (!fall_hold_) q_cmd = pg_.Tick(command, dt_s);
+    if (!fall_hold_) {
+      // Heading hold: the support sole's estimated yaw against the commanded step yaws' sum.
+      pg_.SetHeadingError(est_.heading_ready() ? std::remainder(est_.heading_rad() - heading_commanded_, kTwoPi) : 0.0);
+      q_cmd = pg_.Tick(command, dt_s);
+    }
     last_cmd_ = q_cmd;
     delay_.push_back({t_, q_cmd});
     SolverStatus st = SolverStatus::kOk;
@@ -214,6 +219,7 @@ class Gtx3Plant final : public Plant {
       const JointVector q_enc = Encoders(mb_.q());
       est_.Tick(q_enc, pg_.pivot_A(), dt_s);
       if (!fall_hold_ && (est_.TouchdownDetected(pg_.swing_phase()) || pg_.touchdown_time_reached())) {
+        heading_commanded_ += pg_.commanded_step_yaw_rad();
         pg_.Exchange();
         est_.Exchange(q_enc);
         ++step_count_;
@@ -253,6 +259,10 @@ class Gtx3Plant final : public Plant {
       out->foot_roll_pitch[FootIndex(s)] = roll_pitch(R);
       out->foot_yaw_W[FootIndex(s)] = std::atan2(R(1, 0), R(0, 0));
     }
+    out->heading_est_rad = est_.heading_rad();
+    out->heading_drift_radps = est_.heading_drift_radps();
+    out->heading_ready = est_.heading_ready();
+    out->heading_commanded_rad = heading_commanded_;
     static_assert(kNumServos == 12, "Gtx3Internals holds 12 servos");
     const JointVector q = mb_.q(), qdot = mb_.qdot();
     for (int i = 0; i < kNumServos; ++i) {
@@ -490,6 +500,7 @@ class Gtx3Plant final : public Plant {
   std::vector<ActiveFault> faults_;
   bool fall_hold_{false};
   int fall_ticks_{0};
+  double heading_commanded_{0.0};  ///< {W} yaw the support sole should have: the commanded step yaws summed
 
   Truth truth_;
   Side truth_support_{Side::kRight};

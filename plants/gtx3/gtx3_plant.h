@@ -37,6 +37,10 @@ struct Gtx3Internals {
   Vec2 torso_roll_pitch{0.0, 0.0};  ///< true torso roll and pitch (rad, ZYX Euler), diagnostics only
   std::array<Vec2, 2> foot_roll_pitch{};  ///< true roll and pitch of each sole ([0] right)
   std::array<double, 2> foot_yaw_W{};     ///< true yaw of each sole in {W} ([0] right, ZYX Euler)
+  double heading_est_rad{0.0};        ///< estimated yaw of the support sole in {W} (continuous)
+  double heading_drift_radps{0.0};    ///< the estimator's measured yaw drift rate of its attitude filter
+  bool heading_ready{false};          ///< enough loaded single-support time to trust that rate
+  double heading_commanded_rad{0.0};  ///< the commanded step yaws summed: the heading to hold
   // The servo inputs and the true multibody state, for replaying a run in another simulator
   // (tests/bench/bench_gtx3.cc). Joints in servo order: MultibodyNames right_leg_joints, then
   // left_leg_joints. World frame {W} (the Simbody ground, z up).

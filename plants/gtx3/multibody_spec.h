@@ -179,6 +179,11 @@ struct PatternGeneratorSpec {
   double torque_feedforward_gain{1.0};
   /// ... and by gain·(J_a·q̈ + Kd·q̇ + friction)/Kp along the planned joint motion.
   double dynamic_feedforward_gain{1.0};
+  /// Heading hold: each foothold's yaw is the commanded one less heading_gain × the estimated
+  /// heading error (support sole yaw against the sum of the commanded step yaws), the
+  /// correction bounded by heading_max_correction_rad; 0 turns it off.
+  double heading_gain{0.0};
+  double heading_max_correction_rad{0.05};
   int com_iterations{4};             ///< whole-body COM fixed-point iterations per tick
   double com_iteration_gain{1.25};
   double com_tolerance_m{1.0e-4};
@@ -203,6 +208,8 @@ struct PatternGeneratorSpec {
     a.Field("knee_min_rad", knee_min_rad, Range::Closed(0.0, 1.0));
     a.Field("torque_feedforward_gain", torque_feedforward_gain, Range::Closed(0.0, 1.5));
     a.Field("dynamic_feedforward_gain", dynamic_feedforward_gain, Range::Closed(0.0, 1.5));
+    a.Field("heading_gain", heading_gain, Range::Closed(0.0, 1.0));
+    a.Field("heading_max_correction_rad", heading_max_correction_rad, Range::Closed(0.0, 0.3));
     a.Field("com_iterations", com_iterations, Range::Closed(0, 20));
     a.Field("com_iteration_gain", com_iteration_gain, Range::Open(0.0, 2.0));
     a.Field("com_tolerance_m", com_tolerance_m, Range::Positive());
@@ -225,6 +232,13 @@ struct EstimatorSpec {
   /// preview_s) or "model_blend" (the pattern generator's model state after the adaptation
   /// blend towards the estimate, the state the joint commands realise; gtx3-software.md 3.4).
   std::string feedback{"model_blend"};
+  /// Heading: the support sole's yaw in {W} from the attitude filter and the encoders, less
+  /// the filter's yaw drift rate, measured while the support sole cannot turn (the swing ankle
+  /// above heading_swing_height_m and heading_settle_s past the exchange: the sole is loaded
+  /// alone there), once heading_min_window_s of such time is gathered.
+  double heading_swing_height_m{0.005};
+  double heading_settle_s{0.1};
+  double heading_min_window_s{0.5};
   double fall_tilt_rad{0.52};          ///< robot-side fall detector: tilt above this ...
   double fall_rate_radps{1.0};         ///< ... and |gyro| above this ...
   int fall_ticks{3};                   ///< ... for this many ticks ⇒ servos hold
@@ -241,6 +255,9 @@ struct EstimatorSpec {
     a.Field("lock_separation_m", lock_separation_m, Range::NonNegative());
     a.Field("preview_s", preview_s, Range::Closed(0.0, 0.2));
     a.Choice("feedback", feedback, {"estimate", "model_blend"});
+    a.Field("heading_swing_height_m", heading_swing_height_m, Range::NonNegative());
+    a.Field("heading_settle_s", heading_settle_s, Range::NonNegative());
+    a.Field("heading_min_window_s", heading_min_window_s, Range::Positive());
     a.Field("fall_tilt_rad", fall_tilt_rad, Range::Positive());
     a.Field("fall_rate_radps", fall_rate_radps, Range::NonNegative());
     a.Field("fall_ticks", fall_ticks, Range::Closed(1, 1000));

@@ -48,6 +48,8 @@ void PatternGenerator::Reset(Side support, const Vec2& com_A, const Vec2& com_ve
   syaw_.Hold(0.0);
   target_ = swing_start_A;
   target_yaw_ = 0.0;
+  cmd_yaw_ = 0.0;
+  heading_error_ = 0.0;
   z_ = 0.0;
   t_swing_s_ = 0.0;
   phase_ = 0.0;
@@ -122,7 +124,10 @@ JointVector PatternGenerator::Tick(const StepCommand& cmd, double dt_s) {
     const Vec2 d = cmd.step_A - target_;
     const double dn = d.norm();
     target_ += dn > p_.max_target_change_m ? Vec2(d * (p_.max_target_change_m / dn)) : d;
-    target_yaw_ += std::clamp(cmd.step_yaw_rad - target_yaw_, -p_.max_yaw_change_rad, p_.max_yaw_change_rad);
+    cmd_yaw_ = cmd.step_yaw_rad;
+    const double hc = p_.heading_max_correction_rad;
+    const double yaw = cmd.step_yaw_rad - std::clamp(p_.heading_gain * heading_error_, -hc, hc);
+    target_yaw_ += std::clamp(yaw - target_yaw_, -p_.max_yaw_change_rad, p_.max_yaw_change_rad);
   }
   const bool in_ds = t_swing_s_ <= p_.ds_time_s;
   auto advance = [&](Quintic& qn, double target) {
@@ -218,6 +223,7 @@ void PatternGenerator::Exchange() {
   syaw_.Hold(-psi);
   target_ = old_support;
   target_yaw_ = -psi;
+  cmd_yaw_ = -psi;
   support_ = Other(support_);
   z_ = 0.0;
   t_swing_s_ = 0.0;

@@ -44,6 +44,13 @@ class PatternGenerator {
   /// r ← r + k_c·(ĉ − r), ṙ ← ṙ + k_v·(ĉ̇ − ṙ), with k_c, k_v from the spec (per tick).
   void Correct(const Vec2& com_est_A, const Vec2& com_vel_est_A);
 
+  /// Heading hold (PatternGeneratorSpec::heading_gain): the estimated heading error of the
+  /// support sole (rad, + = turned left of the commanded heading), for the next foothold yaw.
+  void SetHeadingError(double e_rad) { heading_error_ = e_rad; }
+  /// The commanded yaw of the current foothold relative to the support sole (the controller's,
+  /// without the heading correction).
+  double commanded_step_yaw_rad() const { return cmd_yaw_; }
+
   /// The support exchange: the swing foot becomes the support; references re-expressed.
   void Exchange();
 
@@ -89,6 +96,8 @@ class PatternGenerator {
   bool zmp_saturated_{false};
   bool ik_saturated_{false};
   Vec2 pivot_A_{0, 0};
+  double heading_error_{0.0};
+  double cmd_yaw_{0.0};
   Iso3 torso_now_A_{Iso3::Identity()};
   Iso3 torso_guess_A_{Iso3::Identity()};
 };

@@ -74,6 +74,8 @@ multibody:                  # the Simbody plant (plants/gtx3); every key has a d
     command_preview_s: 0.0125           # bus latency 8.5 ms + half the 8 ms hold
     torque_feedforward_gain: 1.0        # inverse servo model: static torques / Kp
     dynamic_feedforward_gain: 1.0       # ... and (J_a q'' + Kd q' + friction) / Kp
+    heading_gain: 1.0                   # heading hold: footholds yawed against the estimated heading error (lateral walk, 100 eps: drift 0.37 -> 0.05 rad)
+    heading_max_correction_rad: 0.05    # per step (0.1: no better)
     touchdown_depth_m: 0.005         # the landing foot is commanded this far below the ground: it is loaded by the exchange (0.002: paper protocol 59-69 % survival, 0.004-0.006: 97-99 %, seed-7 sweep)
     touchdown_ramp_phase: 0.05
   estimator:

@@ -87,6 +87,46 @@ TEST_CASE("gtx3 estimator fed noise-free sensors matches truth while walking", "
   CHECK(max_err < 0.004);  // the 4 mm budget (docs/plants.md §2.7)
 }
 
+// The heading estimate (support sole yaw in {W}) against Truth with a gyro bias of 0.02 rad/s
+// about the vertical, more than twice the spec's 1-sigma per-episode bias: uncorrected, the
+// attitude filter's yaw drifts 0.2 rad in the 10 s walk; the drift rate measured over loaded
+// single support must take it out.
+TEST_CASE("gtx3 heading estimate takes the gyro's yaw drift out while walking", "[gtx3][plant]") {
+  Gtx3RobotSpec spec = gtx3_test::Spec();
+  spec.multibody.imu.gyro_bias_sigma_radps = 0.0;
+  auto plant = MakeGtx3Plant(spec, GAITPROOF_SOURCE_DIR);
+  ControllerOptions opt;
+  auto ctrl = MakeController(opt, spec);
+  VelocityCommand v;
+  v.vx_mps = 0.0625;
+  plant->Reset(ctrl->NominalStart(v), RandomStream(3, 0, "plant"));
+  const double bias = 0.02;
+  plant->AddChannelFault({"imu.gyro", "bias", {0.0, 0.0, bias}, 0.0, 100.0});
+  Feedback fb = plant->GetFeedback();
+  ctrl->Reset(fb, v);
+  Gtx3Internals in;
+  double max_err = 0.0, max_raw_err = 0.0;
+  for (int k = 0; k < 1250; ++k) {  // 10 s
+    plant->Advance(ctrl->Update(fb, v), opt.period_s);
+    fb = plant->GetFeedback();
+    const Truth& tr = plant->GetTruth();
+    REQUIRE(tr.solver == SolverStatus::kOk);
+    REQUIRE(tr.tilt_rad < 0.5);
+    REQUIRE(ReadGtx3Internals(*plant, &in));
+    if (!in.heading_ready) continue;
+    const double yaw_true = in.foot_yaw_W[static_cast<std::size_t>(FootIndex(fb.support))];
+    max_err = std::max(max_err, std::abs(std::remainder(in.heading_est_rad - yaw_true, 2.0 * M_PI)));
+    const double raw = in.heading_est_rad + in.heading_drift_radps * tr.t_s;
+    max_raw_err = std::max(max_raw_err, std::abs(std::remainder(raw - yaw_true, 2.0 * M_PI)));
+  }
+  INFO("drift rate " << in.heading_drift_radps << " rad/s; |heading error| max " << max_err
+                     << " rad corrected, " << max_raw_err << " rad uncorrected");
+  REQUIRE(in.heading_ready);
+  CHECK(in.heading_drift_radps == Approx(bias).margin(0.1 * bias));
+  CHECK(max_raw_err > 0.15);  // the drift is there ...
+  CHECK(max_err < 0.02);      // ... and taken out
+}
+
 TEST_CASE("gtx3 hard push ends in a detected fall on the floor, not through it", "[gtx3][plant]") {
   const Gtx3RobotSpec spec = gtx3_test::Spec();
   auto plant = MakeGtx3Plant(spec, GAITPROOF_SOURCE_DIR);
@@ -147,7 +187,8 @@ namespace {
 void CheckWalk(const VelocityCommand& v, double duration_s, double settle_s) {
   const Gtx3RobotSpec spec = gtx3_test::Spec();
   const gtx3_test::WalkResult r = gtx3_test::Walk(v, duration_s, settle_s);
-  INFO("fell " << r.fell << " at " << r.t_fall_s << " s; steps " << r.step_times_s.size() << " mean step "
+  INFO("fell " << r.fell << " at " << r.t_fall_s << " s; heading change " << r.yaw_end_rad - r.yaw_start_rad
+               << " rad; steps " << r.step_times_s.size() << " mean step "
                << r.mean_step_time_s << " s; min COP margin " << r.min_cop_margin_m << " m over " << r.cop_samples
                << " samples");
   REQUIRE_FALSE(r.fell);
@@ -161,6 +202,8 @@ void CheckWalk(const VelocityCommand& v, double duration_s, double settle_s) {
   if (v.vy_mps != 0.0) CHECK(std::abs(d.y() / T - v.vy_mps) < 0.25 * std::abs(v.vy_mps));
   if (v.vyaw_radps != 0.0)
     CHECK(std::abs((r.yaw_end_rad - r.yaw_start_rad) / T - v.vyaw_radps) < 0.25 * std::abs(v.vyaw_radps));
+  else
+    CHECK(std::abs(r.yaw_end_rad - r.yaw_start_rad) < 0.1);  // heading drift (the feet's mean yaw)
 }
 }  // namespace
 
@@ -175,12 +218,10 @@ TEST_CASE("gtx3 walks laterally for 20 s", "[gtx3][walk]") {
   v.vy_mps = 0.028;
   CheckWalk(v, 20.0, 1.6);
 }
-// Known miss, kept visible: the heading drifts (about 0.6 rad in 20 s, the feet yaw-slip
-// under the diagonal swing), so the world-frame speeds miss (here y 0.047 m/s for 0.02), and
-// the COP reaches 3.9 mm outside the sole rectangle (a contact sphere's bottom off a tilted
-// sole). The campaign also measures +36 % speed over ground; part of it is Eq. (2) itself: with
-// v_y != 0 the half step time tau(zeta) grows and s_x grows with sinh(C tau): on the exact LIPM
-// the same command walks 0.060 m/s forward (+20 %).
+// Known miss, kept visible: the world-frame speeds (here x +39 %, y -38 % of the command).
+// Part of it is Eq. (2) itself: with v_y != 0 the half step time tau(zeta) grows and s_x grows
+// with sinh(C tau): on the exact LIPM the same command walks 0.061 m/s forward (+21 %) and
+// 0.017 m/s sideways (-15 %). The heading holds (0.02 rad here).
 TEST_CASE("gtx3 walks diagonally for 20 s", "[gtx3][walk][!mayfail]") {
   VelocityCommand v;
   v.vx_mps = 0.05;
