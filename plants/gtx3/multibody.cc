@@ -262,6 +262,9 @@ struct Multibody::Impl {
   // and its own dynamics of the same tree (TreeDynamics, built from the bodies and mass
   // properties given to Simbody); Simbody's state is written from it only for the test oracles.
   double step_s{0.0};
+  double max_velocity_change{10.0};
+  static constexpr int kMaxStepSplits = 3;  ///< down to step_s / 64
+  std::int64_t split_steps{0};              ///< steps taken as quarter steps (diagnostics)
   double joint_armature{0.0};          // added to each servo joint's diagonal of M
   struct BodyRange {
     SimTK::MobilizedBody body;
@@ -444,8 +447,19 @@ struct Multibody::Impl {
     ++evaluations;
   }
 
-  void Step(double h) {
+  void Step(double h, int depth = 0) {
     Accelerations(h);
+    // A step whose velocity change no servo or contact can produce is the linearisation failing
+    // (seen at a hard landing): take it as quarter steps from the same state instead.
+    if ((h * udot).cwiseAbs().maxCoeff() > max_velocity_change) {
+      if (depth >= kMaxStepSplits) {
+        throw std::runtime_error("semi-implicit step: velocity change beyond integrator.max_velocity_change at t = " +
+                                 std::to_string(t_own) + " s even at step " + std::to_string(h) + " s");
+      }
+      ++split_steps;
+      for (int k = 0; k < 4; ++k) Step(0.25 * h, depth + 1);
+      return;
+    }
     u_next = u_own + h * udot;
     tree->Qdot(u_next, &qdot);
     q_next = q_own + h * qdot;
@@ -607,6 +621,7 @@ Multibody::Multibody(const Kinematics& kin, const MultibodySpec& spec, double gr
   }
   if (semi_implicit) {
     m.step_s = is.step_s;
+    m.max_velocity_change = is.max_velocity_change;
     m.joint_armature = sv.armature_model == "joint_space" ? sv.armature_kgm2 : 0.0;
     for (const SimTK::MobilizedBody& mb : m.link_mobods)
       m.ranges.push_back({mb, mb.getFirstQIndex(m.state), mb.getNumQ(m.state), mb.getFirstUIndex(m.state),

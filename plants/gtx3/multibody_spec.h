@@ -142,6 +142,11 @@ struct IntegratorSpec {
   std::string method{"cpodes"};
   double accuracy{1.0e-3};     ///< error-controlled integrators only
   double step_s{0.001};        ///< semi_implicit only: the fixed step
+  /// semi_implicit only: a step that would change any generalized velocity by more than this
+  /// (rad/s or m/s) is taken as four quarter steps instead, down to step_s/64; beyond that the
+  /// step is a solver failure. Far above what the servos and contacts can do in a step, so
+  /// normal steps are never split.
+  double max_velocity_change{10.0};
   double max_step_s{0.0};      ///< 0: no limit
   double constraint_tolerance{0.0};  ///< rotor coupler tolerance; 0: Simbody's default
 
@@ -150,6 +155,7 @@ struct IntegratorSpec {
     a.Choice("method", method, {"semi_implicit", "rkm", "rk3", "cpodes", "see2"});
     a.Field("accuracy", accuracy, Range::Open(0.0, 1.0));
     a.Field("step_s", step_s, Range::OpenClosed(0.0, 0.008));
+    a.Field("max_velocity_change", max_velocity_change, Range::Positive());
     a.Field("max_step_s", max_step_s, Range::NonNegative());
     a.Field("constraint_tolerance", constraint_tolerance, Range::Closed(0.0, 1.0));
   }

@@ -90,8 +90,13 @@ Diff MaxDiff(const std::vector<Sample>& a, const std::vector<Sample>& b) {
 //   joint_space vs geared rotor, h 1 ms (the spec's step): COM 0.19 mm, torso attitude 0.96 mrad,
 //   joints 0.68 mrad, IMU 0.90 m/s² (the same to six digits before and after the stepper moved
 //   to its own tree dynamics).
+// The scenario's standing posture is its own (the pattern's COM height 0.245 m, the walking
+// posture these figures were first measured in), so that they do not move with the shipped
+// gait posture. At the shipped 0.225 m the same comparison gives COM 0.14 mm, attitude
+// 0.83 mrad, joints 0.68 mrad and IMU 1.88 m/s² (sampled every 50 ms, contact vibration).
 TEST_CASE("gtx3 semi-implicit stepper converges to CPodes with the same model", "[gtx3][integrator]") {
-  const Gtx3RobotSpec spec = Spec();
+  Gtx3RobotSpec spec = Spec();
+  spec.multibody.pattern.com_height_m = 0.245;
   const double T = 0.6;
   MultibodySpec ref = spec.multibody;
   ref.integrator.method = "cpodes";
@@ -208,4 +213,46 @@ TEST_CASE("gtx3 semi-implicit stepper's own dynamics equal Simbody's", "[gtx3][i
     CHECK(d.com_velocity < 1e-14);
   }
   CHECK(with_contact > 10);
+}
+
+// A hard landing: the robot in its standing posture dropped flat onto the floor at 1 m/s. At the
+// spec's 1 ms step the linearly implicit step misjudges the first contact step (a joint thrown
+// to 16.8 rad/s, the robot bouncing 5.8 cm backwards within 0.1 s); with the velocity-change
+// guard (integrator.max_velocity_change) the step is split and follows a 0.1 ms reference
+// (measured: COM 1.5 mm apart at 0.1 s, largest joint speed 2.45 against 2.71 rad/s).
+TEST_CASE("gtx3 semi-implicit stepper splits a step no servo or contact can take", "[gtx3][integrator]") {
+  const Gtx3RobotSpec spec = Spec();
+  const Kinematics kin = SpecKinematics(spec);
+  PatternGenerator pg(kin, spec);
+  pg.Reset(Side::kRight, Vec2(0.0, 0.05), Vec2(0, 0), Vec2(0.0, 0.1));
+  const JointVector q_stand = pg.PostureNow();
+  struct Result {
+    double max_qdot{0.0};
+    V3 com{V3::Zero()};
+  };
+  auto drop = [&](double guard, double h) {
+    MultibodySpec ms = spec.multibody;
+    ms.integrator.max_velocity_change = guard;
+    ms.integrator.step_s = h;
+    Multibody mb(kin, ms, spec.gravity_mps2);
+    Iso3 X = pg.torso_A();
+    X.translation() += V3(0, 0, 0.01);
+    mb.SetState(0.0, X, V3::Zero(), V3(0.0, 0.0, -1.0), q_stand, JointVector::Zero());
+    Result r;
+    for (int k = 1; k <= 100; ++k) {
+      REQUIRE(mb.StepTo(0.001 * k) == SolverStatus::kOk);
+      r.max_qdot = std::max(r.max_qdot, mb.qdot().cwiseAbs().maxCoeff());
+    }
+    r.com = mb.Com();
+    return r;
+  };
+  const Result ref = drop(1e9, 1e-4);
+  const Result guarded = drop(spec.multibody.integrator.max_velocity_change, spec.multibody.integrator.step_s);
+  const Result unguarded = drop(1e9, spec.multibody.integrator.step_s);
+  INFO("max |qdot| ref " << ref.max_qdot << ", guarded " << guarded.max_qdot << ", unguarded " << unguarded.max_qdot
+                         << "; COM at 0.1 s apart from the reference: guarded " << (guarded.com - ref.com).norm()
+                         << " m, unguarded " << (unguarded.com - ref.com).norm() << " m");
+  CHECK((unguarded.com - ref.com).norm() > 0.02);  // the failure the guard exists for
+  CHECK((guarded.com - ref.com).norm() < 0.003);
+  CHECK(guarded.max_qdot < 1.2 * ref.max_qdot);
 }
