@@ -71,7 +71,7 @@ multibody:                  # the Simbody plant (plants/gtx3); every key has a d
     lift_height_m: 0.025
     com_correction_gain: 0.01           # adaptation blend of the model state towards the estimate, per tick
     com_velocity_correction_gain: 0.01
-    command_preview_s: 0.0125           # bus latency 8.5 ms + half the 8 ms hold
+    command_preview_s: 0.008            # commands aimed at their arrival after the 8.5 ms bus latency (0.0125, the middle of the hold: diagonal + lateral falls 19 + 15 in 700 eps, 7 seeds; 0.008: 5 + 5, forward 0 -> 2)
     torque_feedforward_gain: 1.0        # inverse servo model: static torques / Kp
     dynamic_feedforward_gain: 1.0       # ... and (J_a q'' + Kd q' + friction) / Kp
     heading_gain: 1.0                   # heading hold: footholds yawed against the estimated heading error (lateral walk, 100 eps: drift 0.37 -> 0.05 rad)

@@ -49,9 +49,9 @@ TEST_CASE("gtx3 standing still 10 s drifts the COM less than 5 mm", "[gtx3][plan
 
 // The estimator against Truth while the unchanged controller walks forward, the IMU without
 // noise and bias, after the first two steps (docs/plants.md §2.7 budgets about 4 mm for the
-// COM in the support frame). Known miss, kept visible: max 4.04 mm, RMS 2.0 mm (in the 0.245 m
-// posture 6.5 / 4.1 mm); largest around the exchanges, where the stance foot is not flat (the
-// design's foot-flat assumption).
+// COM in the support frame). Known miss, kept visible: max 5.1 mm, RMS 2.2 mm (6.5 / 4.1 mm in
+// the earlier 0.245 m posture with the 12.5 ms command preview); largest around the exchanges,
+// where the stance foot is not flat (the design's foot-flat assumption).
 TEST_CASE("gtx3 estimator fed noise-free sensors matches truth while walking", "[gtx3][plant][!mayfail]") {
   Gtx3RobotSpec spec = gtx3_test::Spec();
   ImuSpec& imu = spec.multibody.imu;
@@ -219,7 +219,9 @@ TEST_CASE("gtx3 walks laterally for 20 s", "[gtx3][walk]") {
   v.vy_mps = 0.028;
   CheckWalk(v, 20.0, 1.6);
 }
-// Known miss, kept visible: the world-frame speeds (here x +39 %, y -38 % of the command).
+// Known miss, kept visible: the world-frame forward speed (here +35 % of the command; y within
+// 25 %), and the COP 1.4 mm outside the sole rectangle once (a contact sphere's bottom off a
+// tilted sole).
 // Part of it is Eq. (2) itself: with v_y != 0 the half step time tau(zeta) grows and s_x grows
 // with sinh(C tau): on the exact LIPM the same command walks 0.061 m/s forward (+21 %) and
 // 0.017 m/s sideways (-15 %). The heading holds (0.02 rad here).
@@ -238,7 +240,7 @@ TEST_CASE("gtx3 turns in place through 90 degrees", "[gtx3][walk]") {
 // Known miss, kept visible: in the walking posture (pattern COM height 0.225 m) the controller
 // cuts every right-support step of the turn short (about 0.5 s against 0.77 s for the left:
 // the COM enters it with 0.19 m/s of lateral speed instead of 0.35 and turns back before the
-// ankle); here the mean step is 0.65 s. Over gait_turn_gtx3.yaml (100 episodes, seeds 2025, 7,
+// ankle); here the mean step is 0.68 s. Over gait_turn_gtx3.yaml (100 episodes, seeds 2025, 7,
 // 11) 83-90 episodes have a mean step under 0.72 s, against 28-30 in the 0.245 m posture;
 // falls (0) and the yaw rate (+12 to +13 %) are the same in both postures.
 TEST_CASE("gtx3 turns in place with the nominal step time", "[gtx3][walk][!mayfail]") {
