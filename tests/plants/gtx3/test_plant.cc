@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 #include "control/controller.h"
 #include "core/random.h"
@@ -24,6 +25,31 @@ StepCommand OneLegCommand(const Vec2& pivot_A) {
   cmd.step_A = Vec2(0.0, 0.1);
   return cmd;
 }
+
+/// The unchanged controller walking forward at 0.0625 m/s on a plant made from `spec`.
+struct ForwardWalk {
+  std::unique_ptr<Plant> plant;
+  ControllerOptions opt;
+  std::unique_ptr<Controller> ctrl;
+  VelocityCommand v;
+  Feedback fb;
+  /// `setup` runs after the plant's Reset (faults, pushes), before the controller's.
+  template <class Setup>
+  ForwardWalk(const Gtx3RobotSpec& spec, std::uint64_t seed, Setup setup)
+      : plant(MakeGtx3Plant(spec, GAITPROOF_SOURCE_DIR)), ctrl(MakeController(opt, spec)) {
+    v.vx_mps = 0.0625;
+    plant->Reset(ctrl->NominalStart(v), RandomStream(seed, 0, "plant"));
+    setup(*plant);
+    fb = plant->GetFeedback();
+    ctrl->Reset(fb, v);
+  }
+  ForwardWalk(const Gtx3RobotSpec& spec, std::uint64_t seed) : ForwardWalk(spec, seed, [](Plant&) {}) {}
+  const Truth& Tick() {
+    plant->Advance(ctrl->Update(fb, v), opt.period_s);
+    fb = plant->GetFeedback();
+    return plant->GetTruth();
+  }
+};
 }  // namespace
 
 TEST_CASE("gtx3 standing still 10 s drifts the COM less than 5 mm", "[gtx3][plant]") {
@@ -59,25 +85,16 @@ TEST_CASE("gtx3 estimator fed noise-free sensors matches truth while walking", "
   imu.gyro_bias_sigma_radps = imu.accel_bias_sigma_mps2 = 0.0;
   imu.gyro_bias_walk_radps_per_sqrts = imu.accel_bias_walk_mps2_per_sqrts = 0.0;
   spec.multibody.estimator.preview_s = 0.0;
-  auto plant = MakeGtx3Plant(spec, GAITPROOF_SOURCE_DIR);
-  ControllerOptions opt;
-  auto ctrl = MakeController(opt, spec);
-  VelocityCommand v;
-  v.vx_mps = 0.0625;
-  plant->Reset(ctrl->NominalStart(v), RandomStream(3, 0, "plant"));
-  Feedback fb = plant->GetFeedback();
-  ctrl->Reset(fb, v);
+  ForwardWalk w(spec, 3);
   double max_err = 0.0, sum_sq = 0.0;
   int n = 0;
   for (int k = 0; k < 800; ++k) {  // 6.4 s
-    plant->Advance(ctrl->Update(fb, v), opt.period_s);
-    fb = plant->GetFeedback();
-    const Truth& tr = plant->GetTruth();
+    const Truth& tr = w.Tick();
     REQUIRE(tr.solver == SolverStatus::kOk);
     REQUIRE(tr.tilt_rad < 0.5);
     Gtx3Internals in;
-    REQUIRE(ReadGtx3Internals(*plant, &in));
-    const Vec2 c_true_A = tr.feet[static_cast<std::size_t>(FootIndex(fb.support))].pose.ToLocal(tr.com_W.head<2>());
+    REQUIRE(ReadGtx3Internals(*w.plant, &in));
+    const Vec2 c_true_A = tr.feet[static_cast<std::size_t>(FootIndex(w.fb.support))].pose.ToLocal(tr.com_W.head<2>());
     if (tr.t_s < 1.6) continue;  // the start-up steps
     const double e = (in.est_com_A - c_true_A).norm();
     max_err = std::max(max_err, e);
@@ -95,27 +112,17 @@ TEST_CASE("gtx3 estimator fed noise-free sensors matches truth while walking", "
 TEST_CASE("gtx3 heading estimate takes the gyro's yaw drift out while walking", "[gtx3][plant]") {
   Gtx3RobotSpec spec = gtx3_test::Spec();
   spec.multibody.imu.gyro_bias_sigma_radps = 0.0;
-  auto plant = MakeGtx3Plant(spec, GAITPROOF_SOURCE_DIR);
-  ControllerOptions opt;
-  auto ctrl = MakeController(opt, spec);
-  VelocityCommand v;
-  v.vx_mps = 0.0625;
-  plant->Reset(ctrl->NominalStart(v), RandomStream(3, 0, "plant"));
   const double bias = 0.02;
-  plant->AddChannelFault({"imu.gyro", "bias", {0.0, 0.0, bias}, 0.0, 100.0});
-  Feedback fb = plant->GetFeedback();
-  ctrl->Reset(fb, v);
+  ForwardWalk w(spec, 3, [&](Plant& p) { p.AddChannelFault({"imu.gyro", "bias", {0.0, 0.0, bias}, 0.0, 100.0}); });
   Gtx3Internals in;
   double max_err = 0.0, max_raw_err = 0.0;
   for (int k = 0; k < 1250; ++k) {  // 10 s
-    plant->Advance(ctrl->Update(fb, v), opt.period_s);
-    fb = plant->GetFeedback();
-    const Truth& tr = plant->GetTruth();
+    const Truth& tr = w.Tick();
     REQUIRE(tr.solver == SolverStatus::kOk);
     REQUIRE(tr.tilt_rad < 0.5);
-    REQUIRE(ReadGtx3Internals(*plant, &in));
+    REQUIRE(ReadGtx3Internals(*w.plant, &in));
     if (!in.heading_ready) continue;
-    const double yaw_true = in.foot_yaw_W[static_cast<std::size_t>(FootIndex(fb.support))];
+    const double yaw_true = in.foot_yaw_W[static_cast<std::size_t>(FootIndex(w.fb.support))];
     max_err = std::max(max_err, std::abs(std::remainder(in.heading_est_rad - yaw_true, 2.0 * M_PI)));
     const double raw = in.heading_est_rad + in.heading_drift_radps * tr.t_s;
     max_raw_err = std::max(max_raw_err, std::abs(std::remainder(raw - yaw_true, 2.0 * M_PI)));
