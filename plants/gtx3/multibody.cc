@@ -264,7 +264,6 @@ struct Multibody::Impl {
   double step_s{0.0};
   double max_velocity_change{10.0};
   static constexpr int kMaxStepSplits = 3;  ///< down to step_s / 64
-  std::int64_t split_steps{0};              ///< steps taken as quarter steps (diagnostics)
   double joint_armature{0.0};          // added to each servo joint's diagonal of M
   struct BodyRange {
     SimTK::MobilizedBody body;
@@ -456,7 +455,6 @@ struct Multibody::Impl {
         throw std::runtime_error("semi-implicit step: velocity change beyond integrator.max_velocity_change at t = " +
                                  std::to_string(t_own) + " s even at step " + std::to_string(h) + " s");
       }
-      ++split_steps;
       for (int k = 0; k < 4; ++k) Step(0.25 * h, depth + 1);
       return;
     }
