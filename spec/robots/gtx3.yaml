@@ -67,7 +67,7 @@ multibody:                  # the Simbody plant (plants/gtx3); every key has a d
     step_s: 0.001
     accuracy: 1.0e-3        # the error-controlled integrators (cpodes, rkm, rk3, see2) only
   pattern:
-    com_height_m: 0.225                 # walking posture; lateral + diagonal falls per 100 eps, seeds 2025/7/11: 0.245: 26-30 + 26-40, 0.225: 0-3 + 3-4 (plants/gtx3/tools/README.md)
+    com_height_m: 0.225                 # walking posture; lateral + diagonal falls per 100 eps, seeds 2025/7/11 (heading hold, step guard, 12.5 ms preview): 0.245: 24-31 + 25-34, 0.225: 0-2 + 3-4; 0.2375-0.24 fail (plants/gtx3/tools/README.md)
     lift_height_m: 0.025
     com_correction_gain: 0.01           # adaptation blend of the model state towards the estimate, per tick
     com_velocity_correction_gain: 0.01
