@@ -245,7 +245,7 @@ TEST_CASE("gtx3 turns in place through 90 degrees", "[gtx3][walk]") {
   CheckWalk(v, 10.0, 1.6, /*check_step_time=*/false);
 }
 // Known miss, kept visible: in the walking posture (pattern COM height 0.225 m) the controller
-// cuts every right-support step of the turn short (about 0.5 s against 0.77 s for the left:
+// cuts every right-support step of the turn short (0.4-0.66 s against 0.77 s for the left:
 // the COM enters it with 0.19 m/s of lateral speed instead of 0.35 and turns back before the
 // ankle); here the mean step is 0.68 s. Over gait_turn_gtx3.yaml (100 episodes, seeds 2025, 7,
 // 11) 72-77 episodes have a mean step under 0.72 s, against 28-30 in the 0.245 m posture;
