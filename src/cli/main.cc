@@ -399,19 +399,35 @@ int CmdRun(const RunArgs& a) {
   opt.progress = !a.quiet && rank == 0;
   opt.progress_label = "rank 0/" + std::to_string(size) + ": ";
   LocalRun r;
-  // One writer here too: each rank holds the lock of its own database, and rank 0 that of the
-  // folder's results.db, so a second job (MPI or not) into the folder is refused at once.
+  // One writer here too: rank 0 takes the lock of the folder's results.db first and tells the
+  // others; only then does each rank take the lock of its own database. A second job (MPI or
+  // not) into the folder is refused at once, as a whole: were the rank locks taken without
+  // waiting for rank 0, two jobs started together could each win one rank's lock and both fail.
   std::optional<gp::FolderLock> rank_lock, folder_lock;
-  try {
+  auto take = [&r](auto&& acquire) {
+    try {
+      acquire();
+    } catch (const gp::InputError& e) {
+      r.code = kExitInput;
+      r.error = std::string("error: ") + e.what();
+    } catch (const std::exception& e) {
+      r.code = kExitRuntime;
+      r.error = std::string("runtime failure: ") + e.what();
+    }
+  };
+  if (rank == 0) take([&] {
     fs::create_directories(shard_dir);
-    if (rank == 0) folder_lock.emplace(gp::FolderLock::Acquire(db));
-    rank_lock.emplace(gp::FolderLock::Acquire(opt.db_path));
-  } catch (const gp::InputError& e) {
-    r.code = kExitInput;
-    r.error = std::string("error: ") + e.what();
-  } catch (const std::exception& e) {
-    r.code = kExitRuntime;
-    r.error = std::string("runtime failure: ") + e.what();
+    folder_lock.emplace(gp::FolderLock::Acquire(db));
+  });
+  int folder_code = r.code;
+  MPI_Bcast(&folder_code, 1, MPI_INT, 0, MPI_COMM_WORLD);
+  if (folder_code != kExitOk) {
+    r.code = folder_code;  // rank 0 names the reason
+  } else {
+    take([&] {
+      fs::create_directories(shard_dir);
+      rank_lock.emplace(gp::FolderLock::Acquire(opt.db_path));
+    });
   }
   if (r.code == kExitOk) {
     InstallStopHandlers();
