@@ -244,18 +244,26 @@ struct LocalRun {
   gp::RunSummary summary;
 };
 
+/// Runs `f`; an InputError or other exception becomes r's exit code and message.
+template <class F>
+void CatchInto(LocalRun* r, F&& f) {
+  try {
+    f();
+  } catch (const gp::InputError& e) {
+    r->code = kExitInput;
+    r->error = std::string("error: ") + e.what();
+  } catch (const std::exception& e) {
+    r->code = kExitRuntime;
+    r->error = std::string("runtime failure: ") + e.what();
+  }
+}
+
 LocalRun RunLocal(const gp::Campaign& c, const gp::RunOptions& opt) {
   LocalRun r;
-  try {
+  CatchInto(&r, [&] {
     r.summary = gp::RunCampaign(c, opt);
     if (r.summary.interrupted) r.code = kExitInterrupted;
-  } catch (const gp::InputError& e) {
-    r.code = kExitInput;
-    r.error = std::string("error: ") + e.what();
-  } catch (const std::exception& e) {
-    r.code = kExitRuntime;
-    r.error = std::string("runtime failure: ") + e.what();
-  }
+  });
   return r;
 }
 
@@ -404,18 +412,7 @@ int CmdRun(const RunArgs& a) {
   // not) into the folder is refused at once, as a whole: were the rank locks taken without
   // waiting for rank 0, two jobs started together could each win one rank's lock and both fail.
   std::optional<gp::FolderLock> rank_lock, folder_lock;
-  auto take = [&r](auto&& acquire) {
-    try {
-      acquire();
-    } catch (const gp::InputError& e) {
-      r.code = kExitInput;
-      r.error = std::string("error: ") + e.what();
-    } catch (const std::exception& e) {
-      r.code = kExitRuntime;
-      r.error = std::string("runtime failure: ") + e.what();
-    }
-  };
-  if (rank == 0) take([&] {
+  if (rank == 0) CatchInto(&r, [&] {
     fs::create_directories(shard_dir);
     folder_lock.emplace(gp::FolderLock::Acquire(db));
   });
@@ -424,7 +421,7 @@ int CmdRun(const RunArgs& a) {
   if (folder_code != kExitOk) {
     r.code = folder_code;  // rank 0 names the reason
   } else {
-    take([&] {
+    CatchInto(&r, [&] {
       fs::create_directories(shard_dir);
       rank_lock.emplace(gp::FolderLock::Acquire(opt.db_path));
     });
