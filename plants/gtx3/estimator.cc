@@ -49,6 +49,12 @@ void Estimator::Reset(const Mat3& R_WT, Side support, const JointVector& q_enc, 
   t_exchange_s_ = 0.0;
   quiet_yaw_ = 0.0;
   quiet_s_ = 0.0;
+  window_yaw_ = 0.0;
+  window_s_ = 0.0;
+  landing_yaw_ = {0.0, 0.0};
+  landings_ = {0, 0};
+  landing_pending_ = false;
+  heading_at_exchange_ = heading_raw_;
 }
 
 double Estimator::SoleYawW(const JointVector& q_enc) const {
@@ -113,8 +119,7 @@ void Estimator::Tick(const JointVector& q_enc, const Vec2& pivot_A, double dt_s)
   Q *= qa;
   V3 c;
   double syaw = 0;
-  Vec2 sxy;
-  Kinematic(q_enc, &c, &swing_height_m_, &syaw, &sxy);
+  Kinematic(q_enc, &c, &swing_height_m_, &syaw, &swing_xy_);
   if (swing_height_m_ > e_.lock_separation_m) lock_released_ = true;
   // Heading: the support sole's yaw in {W}, unwrapped tick to tick. While the swing foot is up
   // and the exchange has settled, the loaded sole does not turn: its apparent turn is the
@@ -123,8 +128,21 @@ void Estimator::Tick(const JointVector& q_enc, const Vec2& pivot_A, double dt_s)
   const double d_yaw = std::remainder(SoleYawW(q_enc) - heading_raw_, 2.0 * M_PI);
   heading_raw_ += d_yaw;
   if (swing_height_m_ > e_.heading_swing_height_m && t_s_ - t_exchange_s_ > e_.heading_settle_s) {
-    quiet_yaw_ += d_yaw;
-    quiet_s_ += dt_s;
+    window_yaw_ += d_yaw;
+    window_s_ += dt_s;
+  } else {
+    CloseQuietWindow();
+  }
+  // Landing yaw: how far the new support sole turned while it took the load.
+  if (landing_pending_ && t_s_ - t_exchange_s_ >= e_.heading_settle_s) {
+    const double drift = heading_ready() ? heading_drift_radps() * (t_s_ - t_exchange_s_) : 0.0;
+    const double m = e_.landing_yaw_max_rad;
+    const double turn = std::clamp(heading_raw_ - heading_at_exchange_ - drift, -m, m);
+    const auto i = static_cast<std::size_t>(FootIndex(support_));
+    double& avg = landing_yaw_[i];
+    // The mean of the landings so far, then an exponential average with the spec's weight.
+    avg += std::max(1.0 / ++landings_[i], e_.landing_yaw_average_gain) * (turn - avg);
+    landing_pending_ = false;
   }
   const double r = e_.kf_position_sigma_m * e_.kf_position_sigma_m;
   for (int ax = 0; ax < 2; ++ax) {
@@ -143,11 +161,23 @@ void Estimator::Tick(const JointVector& q_enc, const Vec2& pivot_A, double dt_s)
   }
 }
 
+void Estimator::CloseQuietWindow() {
+  // A window whose sole turned faster than any plausible gyro bias saw the sole really turn
+  // (a slip on a corner): it says nothing about the drift and is left out.
+  if (window_s_ > 0.0 && std::abs(window_yaw_) <= e_.heading_max_drift_radps * window_s_) {
+    quiet_yaw_ += window_yaw_;
+    quiet_s_ += window_s_;
+  }
+  window_yaw_ = 0.0;
+  window_s_ = 0.0;
+}
+
 bool Estimator::TouchdownDetected(double swing_phase) const {
   return lock_released_ && swing_phase >= e_.min_swing_phase && swing_height_m_ < e_.touchdown_height_m;
 }
 
 void Estimator::Exchange(const JointVector& q_enc) {
+  CloseQuietWindow();
   V3 c_old;
   double sh = 0, syaw = 0;
   Vec2 sxy;
@@ -167,6 +197,8 @@ void Estimator::Exchange(const JointVector& q_enc) {
   // The new support sole's yaw: the heading jumps by the feet's relative yaw, not by drift.
   heading_raw_ += std::remainder(SoleYawW(q_enc) - heading_raw_, 2.0 * M_PI);
   t_exchange_s_ = t_s_;
+  heading_at_exchange_ = heading_raw_;
+  landing_pending_ = true;
 }
 
 Feedback Estimator::MakeFeedback(double t_s, std::int64_t step_count, const Vec2& pivot_A) const {

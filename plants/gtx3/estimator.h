@@ -10,6 +10,8 @@
 ///   * Per-axis LIPM Kalman filter (pivot = commanded ZMP) and a forward preview by the latency.
 ///   * Touchdown: the swing ankle down to the support ankle's height past a swing phase, with a
 ///     separation lock (the support exchange is detected here, never read from truth).
+#include <array>
+
 #include "core/random.h"
 #include "core/robot_spec.h"
 #include "plants/gtx3/multibody_spec.h"
@@ -74,12 +76,17 @@ class Estimator {
   double tilt_rad() const;
   const V3& last_gyro() const { return last_gyro_; }
   double swing_height_m() const { return swing_height_m_; }
+  /// Swing ankle in {A} (horizontal) from the encoders and the filter's tilt, last Tick.
+  const Vec2& swing_xy_A() const { return swing_xy_; }
   /// Yaw of the support sole in {W} (rad, continuous over exchanges), corrected by the drift
   /// rate of the filter's yaw measured while the support sole is loaded alone.
   double heading_rad() const { return heading_raw_ - (heading_ready() ? heading_drift_radps() : 0.0) * t_s_; }
   /// The filter's yaw drift rate (rad/s) and whether enough quiet support time backs it.
   double heading_drift_radps() const { return quiet_s_ > 0.0 ? quiet_yaw_ / quiet_s_ : 0.0; }
   bool heading_ready() const { return quiet_s_ >= e_.heading_min_window_s; }
+  /// The yaw (rad) the sole of `side` made on loading, averaged over its landings so far: from
+  /// the exchange to heading_settle_s after it, the filter's drift removed. 0 before the first.
+  double landing_yaw_rad(Side side) const { return landing_yaw_[static_cast<std::size_t>(FootIndex(side))]; }
   /// Torso pose in {A} from the last kinematic solution.
   const Iso3& torso_A() const { return torso_A_; }
 
@@ -98,14 +105,22 @@ class Estimator {
   Vec2 x_{0, 0}, v_{0, 0};
   Eigen::Matrix2d P_[2];
   double swing_height_m_{0.0};
+  Vec2 swing_xy_{0, 0};
   bool lock_released_{false};
   Iso3 torso_A_{Iso3::Identity()};
   double SoleYawW(const JointVector& q_enc) const;
+  std::array<double, 2> landing_yaw_{};  ///< per foot ([0] right), see landing_yaw_rad
+  std::array<int, 2> landings_{};        ///< landings measured per foot
+  bool landing_pending_{false};          ///< the current support's landing yaw is still to be taken
+  double heading_at_exchange_{0.0};
   double heading_raw_{0.0};     ///< support sole yaw in {W}, unwrapped, filter attitude as is
   double t_s_{0.0};             ///< time since Reset
   double t_exchange_s_{0.0};
   double quiet_yaw_{0.0};       ///< yaw change of the support sole over the quiet windows
   double quiet_s_{0.0};         ///< their total duration
+  double window_yaw_{0.0};      ///< the open quiet window's yaw change ...
+  double window_s_{0.0};        ///< ... and duration (counted when it closes)
+  void CloseQuietWindow();
 };
 
 }  // namespace gaitproof::gtx3

@@ -196,6 +196,7 @@ class Gtx3Plant final : public Plant {
     if (!fall_hold_) {
       // Heading hold: the support sole's estimated yaw against the commanded step yaws' sum.
       pg_.SetHeadingError(est_.heading_ready() ? std::remainder(est_.heading_rad() - heading_commanded_, kTwoPi) : 0.0);
+      pg_.SetLandingYaw(est_.landing_yaw_rad(Other(pg_.support())));
       q_cmd = pg_.Tick(command, dt_s);
     }
     last_cmd_ = q_cmd;
@@ -251,6 +252,7 @@ class Gtx3Plant final : public Plant {
     out->est_com_vel_A = est_.com_vel_A();
     out->est_tilt_rad = est_.tilt_rad();
     out->est_swing_height_m = est_.swing_height_m();
+    out->est_swing_A = est_.swing_xy_A();
     out->fall_hold = fall_hold_;
     auto roll_pitch = [](const Mat3& R) { return Vec2(std::atan2(R(2, 1), R(2, 2)), std::asin(-R(2, 0))); };
     out->torso_roll_pitch = roll_pitch(mb_.TorsoPose().linear());
@@ -258,11 +260,16 @@ class Gtx3Plant final : public Plant {
       const Mat3 R = mb_.LinkPose(kin_.foot_link(s)).linear();
       out->foot_roll_pitch[FootIndex(s)] = roll_pitch(R);
       out->foot_yaw_W[FootIndex(s)] = std::atan2(R(1, 0), R(0, 0));
+      const Eigen::Isometry3d X = mb_.LinkPose(kin_.foot_link(s));
+      Vec3 sum = Vec3::Zero();
+      for (const V3& p : kin_.sole_points_F()) sum += X * p;
+      out->sole_centre_W[FootIndex(s)] = sum / static_cast<double>(kin_.sole_points_F().size());
     }
     out->heading_est_rad = est_.heading_rad();
     out->heading_drift_radps = est_.heading_drift_radps();
     out->heading_ready = est_.heading_ready();
     out->heading_commanded_rad = heading_commanded_;
+    out->landing_yaw_rad = {est_.landing_yaw_rad(Side::kRight), est_.landing_yaw_rad(Side::kLeft)};
     static_assert(kNumServos == 12, "Gtx3Internals holds 12 servos");
     const JointVector q = mb_.q(), qdot = mb_.qdot();
     for (int i = 0; i < kNumServos; ++i) {

@@ -33,14 +33,17 @@ struct Gtx3Internals {
   Vec2 est_com_vel_A{0.0, 0.0};
   double est_tilt_rad{0.0};
   double est_swing_height_m{0.0};
+  Vec2 est_swing_A{0.0, 0.0};     ///< swing ankle in {A} from the encoders (estimator)
   bool fall_hold{false};
   Vec2 torso_roll_pitch{0.0, 0.0};  ///< true torso roll and pitch (rad, ZYX Euler), diagnostics only
   std::array<Vec2, 2> foot_roll_pitch{};  ///< true roll and pitch of each sole ([0] right)
   std::array<double, 2> foot_yaw_W{};     ///< true yaw of each sole in {W} ([0] right, ZYX Euler)
+  std::array<Vec3, 2> sole_centre_W{};    ///< true mean of each sole's corner contact points in {W} ([0] right)
   double heading_est_rad{0.0};        ///< estimated yaw of the support sole in {W} (continuous)
   double heading_drift_radps{0.0};    ///< the estimator's measured yaw drift rate of its attitude filter
   bool heading_ready{false};          ///< enough loaded single-support time to trust that rate
   double heading_commanded_rad{0.0};  ///< the commanded step yaws summed: the heading to hold
+  std::array<double, 2> landing_yaw_rad{};  ///< the estimator's per-foot landing yaw ([0] right)
   // The servo inputs and the true multibody state, for replaying a run in another simulator
   // (tests/bench/bench_gtx3.cc). Joints in servo order: MultibodyNames right_leg_joints, then
   // left_leg_joints. World frame {W} (the Simbody ground, z up).

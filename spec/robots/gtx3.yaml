@@ -76,10 +76,11 @@ multibody:                  # the Simbody plant (plants/gtx3); every key has a d
     dynamic_feedforward_gain: 1.0       # ... and (J_a q'' + Kd q' + friction) / Kp
     heading_gain: 1.0                   # heading hold: footholds yawed against the estimated heading error (lateral walk, 100 eps: drift 0.37 -> 0.05 rad)
     heading_max_correction_rad: 0.05    # per step (0.1: no better)
+    landing_yaw_gain: 1.0               # footholds pre-rotated against the yaw each sole makes on loading (about 0.02 rad outwards; diagonal vx +25.9 -> +24.6 %)
     touchdown_depth_m: 0.005         # the landing foot is commanded this far below the ground: it is loaded by the exchange (0.002: paper protocol 59-69 % survival, 0.004-0.006: 97-99 %, seed-7 sweep)
-    touchdown_ramp_phase: 0.05
+    touchdown_ramp_phase: 0.02          # depth blended in over the last 2 % of the swing (0.05: the foot was down and loaded from 0.95 while still the swing foot)
   estimator:
     preview_s: 0.02
     feedback: model_blend   # the controller reads the blended model state (docs/plants.md §2.7)
-    min_swing_phase: 0.95
+    min_swing_phase: 0.98   # touchdown accepted from here (0.95: every exchange 32 ms before the controller's dT, steps 0.77 s, forward +11 %)
     touchdown_height_m: 0.002

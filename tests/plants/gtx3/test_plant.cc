@@ -7,7 +7,9 @@
 #include <memory>
 
 #include "control/controller.h"
+#include "control/nominal_gait.h"
 #include "core/random.h"
+#include "plants/gtx3/estimator.h"
 #include "plants/gtx3/multibody.h"
 #include "plants/gtx3/pattern_generator.h"
 #include "walk_util.h"
@@ -135,6 +137,60 @@ TEST_CASE("gtx3 heading estimate takes the gyro's yaw drift out while walking", 
   CHECK(max_err < 0.02);      // ... and taken out
 }
 
+// The heading's drift rate is measured while the loaded sole cannot turn; a sole that does
+// turn there (the robot spinning on a corner: 0.4-0.6 rad in 0.1 s was seen in walking) is a
+// real turn, not drift. Fed the IMU of a robot on one leg, swing foot up, with a gyro bias of
+// 0.02 rad/s: a still window, then a window in which the robot really turns 0.3 rad. The turn
+// must stay in the heading, the bias must still be measured; counting the turning window as
+// drift would give a rate of about 0.2 rad/s and a heading near 0.
+TEST_CASE("gtx3 heading estimate keeps a real turn of the support sole out of the drift", "[gtx3][plant]") {
+  const Gtx3RobotSpec spec = gtx3_test::Spec();
+  const Kinematics kin(LoadRobotModel(std::string(GAITPROOF_SOURCE_DIR) + "/" + spec.multibody.urdf),
+                       spec.multibody.names, spec.multibody.pattern.knee_min_rad);
+  PatternGenerator pg(kin, spec);
+  pg.Reset(Side::kRight, Vec2(0.0, 0.0), Vec2(0, 0), Vec2(0.0, 0.1));
+  JointVector q = pg.PostureNow();
+  for (int k = 0; k < 50; ++k) q = pg.Tick(OneLegCommand(Vec2(0, 0)), 0.008);  // mid-swing
+  const Mat3 R0 = pg.torso_A().linear();
+  Estimator est(kin, spec);
+  est.Reset(R0, Side::kRight, q, Vec2(0, 0));
+  REQUIRE(est.swing_height_m() > 2.0 * spec.multibody.estimator.heading_swing_height_m);
+  const double heading0 = est.heading_rad();  // the sole's yaw at the commanded (compensated) joints
+  const double bias = 0.02, g = spec.gravity_mps2, imu_dt = 1.0 / spec.multibody.imu.rate_hz;
+  double yaw = 0.0, t = 0.0;
+  // `seconds` of ticks with the body turning about the vertical at `rate`.
+  auto run = [&](double seconds, double rate) {
+    for (int k = 0; k < static_cast<int>(std::lround(seconds / 0.008)); ++k) {
+      for (int i = 0; i < static_cast<int>(std::lround(0.008 / imu_dt)); ++i) {
+        yaw += rate * imu_dt;
+        const Mat3 R = Eigen::AngleAxisd(yaw, V3::UnitZ()).toRotationMatrix() * R0;
+        ImuSample s;
+        s.gyro_radps = R.transpose() * V3(0.0, 0.0, rate + bias);
+        s.accel_mps2 = R.transpose() * V3(0.0, 0.0, g);
+        est.ImuUpdate(s);
+      }
+      est.Tick(q, Vec2(0, 0), 0.008);
+      t += 0.008;
+    }
+  };
+  auto close_window = [&] {  // two exchanges: the same support again, its window closed
+    est.Exchange(q);
+    est.Exchange(q);
+  };
+  run(1.0, 0.0);  // still
+  close_window();
+  REQUIRE(est.heading_ready());
+  run(0.2, 0.0);
+  run(0.3, 1.0);  // the real turn, 0.3 rad
+  run(0.5, 0.0);
+  close_window();
+  run(0.2, 0.0);
+  INFO("drift rate " << est.heading_drift_radps() << " rad/s; heading change " << est.heading_rad() - heading0
+                     << " rad; true turn " << yaw << " rad at " << t << " s");
+  CHECK(est.heading_drift_radps() == Approx(bias).margin(0.1 * bias));
+  CHECK(est.heading_rad() - heading0 == Approx(yaw).margin(0.01));
+}
+
 TEST_CASE("gtx3 hard push ends in a detected fall on the floor, not through it", "[gtx3][plant]") {
   const Gtx3RobotSpec spec = gtx3_test::Spec();
   auto plant = MakeGtx3Plant(spec, GAITPROOF_SOURCE_DIR);
@@ -192,17 +248,20 @@ TEST_CASE("gtx3 faults: declared channels accepted with evidence, others refused
 }
 
 namespace {
-void CheckWalk(const VelocityCommand& v, double duration_s, double settle_s, bool check_step_time = true) {
+void CheckWalk(const VelocityCommand& v, double duration_s, double settle_s) {
   const Gtx3RobotSpec spec = gtx3_test::Spec();
   const gtx3_test::WalkResult r = gtx3_test::Walk(v, duration_s, settle_s);
+  // The controller's own nominal step time for this command, 2τ(ζ(v_y)) (Eq. 2e-2f): the
+  // spec's 0.8 s for v_y = 0, longer with a lateral speed (0.93 s lateral, 0.90 s diagonal, as
+  // the exact LIPM walks them).
+  const double T_nom = control::ComputeNominalGait(DeriveGait(spec), v, Side::kRight).step_time_s;
   INFO("fell " << r.fell << " at " << r.t_fall_s << " s; heading change " << r.yaw_end_rad - r.yaw_start_rad
-               << " rad; steps " << r.step_times_s.size() << " mean step "
-               << r.mean_step_time_s << " s; min COP margin " << r.min_cop_margin_m << " m over " << r.cop_samples
-               << " samples");
+               << " rad; steps " << r.step_times_s.size() << " mean step " << r.mean_step_time_s << " s (nominal "
+               << T_nom << " s); min COP margin " << r.min_cop_margin_m << " m over " << r.cop_samples << " samples");
   REQUIRE_FALSE(r.fell);
   CHECK(r.min_cop_margin_m > -1e-3);
   REQUIRE(r.step_times_s.size() >= 2);
-  if (check_step_time) CHECK(std::abs(r.mean_step_time_s - spec.gait.step_time_s) < 0.1 * spec.gait.step_time_s);
+  CHECK(std::abs(r.mean_step_time_s - T_nom) < 0.1 * T_nom);
   const Vec3 d = r.com_end_W - r.com_start_W;
   const double T = r.t_measured_s;
   REQUIRE(T > 0.0);
@@ -226,13 +285,11 @@ TEST_CASE("gtx3 walks laterally for 20 s", "[gtx3][walk]") {
   v.vy_mps = 0.028;
   CheckWalk(v, 20.0, 1.6);
 }
-// Known miss, kept visible: the world-frame forward speed (here +35 % of the command; y within
-// 25 %), and the COP 1.4 mm outside the sole rectangle once (a contact sphere's bottom off a
-// tilted sole).
-// Part of it is Eq. (2) itself: with v_y != 0 the half step time tau(zeta) grows and s_x grows
-// with sinh(C tau): on the exact LIPM the same command walks 0.061 m/s forward (+21 %) and
-// 0.017 m/s sideways (-15 %). The heading holds (0.02 rad here).
-TEST_CASE("gtx3 walks diagonally for 20 s", "[gtx3][walk][!mayfail]") {
+// The world-frame forward speed is the tightest: +24.6 % of the command over 100 episodes
+// (gait_diagonal_gtx3.yaml), nearly all of it Eq. (2) itself: with v_y != 0 the half step time
+// tau(zeta) grows and s_x grows with sinh(C tau), so on the exact LIPM the same command walks
+// 0.061 m/s forward (+21.5 %) and 0.017 m/s sideways (-14.7 %).
+TEST_CASE("gtx3 walks diagonally for 20 s", "[gtx3][walk]") {
   VelocityCommand v;
   v.vx_mps = 0.05;
   v.vy_mps = 0.02;
@@ -240,17 +297,6 @@ TEST_CASE("gtx3 walks diagonally for 20 s", "[gtx3][walk][!mayfail]") {
 }
 // Through 90 degrees in 10 s.
 TEST_CASE("gtx3 turns in place through 90 degrees", "[gtx3][walk]") {
-  VelocityCommand v;
-  v.vyaw_radps = 0.1571;
-  CheckWalk(v, 10.0, 1.6, /*check_step_time=*/false);
-}
-// Known miss, kept visible: in the walking posture (pattern COM height 0.225 m) the controller
-// cuts every right-support step of the turn short (0.4-0.66 s against 0.77 s for the left:
-// the COM enters it with 0.19 m/s of lateral speed instead of 0.35 and turns back before the
-// ankle); here the mean step is 0.68 s. Over gait_turn_gtx3.yaml (100 episodes, seeds 2025, 7,
-// 11) 72-77 episodes have a mean step under 0.72 s, against 28-30 in the 0.245 m posture;
-// falls (0) and the yaw rate (+12 to +13 %) are the same in both postures.
-TEST_CASE("gtx3 turns in place with the nominal step time", "[gtx3][walk][!mayfail]") {
   VelocityCommand v;
   v.vyaw_radps = 0.1571;
   CheckWalk(v, 10.0, 1.6);
