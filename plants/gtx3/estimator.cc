@@ -40,6 +40,7 @@ void Estimator::Reset(const Mat3& R_WT, Side support, const JointVector& q_enc, 
   Vec2 sxy;
   Kinematic(q_enc, &c, &sh, &syaw, &sxy);
   x_ = c.head<2>();
+  com_acc_A_.setZero();
   v_ = com_vel_A;
   for (auto& P : P_) P = Eigen::Vector2d(e_.kf_position_sigma_m * e_.kf_position_sigma_m, 0.01).asDiagonal();
   swing_height_m_ = sh;
@@ -65,7 +66,10 @@ double Estimator::SoleYawW(const JointVector& q_enc) const {
 }
 
 void Estimator::ImuUpdate(const ImuSample& s) {
-  const V3 a = s.accel_mps2;
+  // The torso accelerates with the COM: the planned acceleration in {A} is taken out of the
+  // specific force, in the body frame of the last kinematic solution.
+  const V3 a = s.accel_mps2 - e_.accel_compensation_gain *
+                                  (torso_A_.linear().transpose() * V3(com_acc_A_.x(), com_acc_A_.y(), 0.0));
   const double an = a.norm();
   V3 w = s.gyro_radps - gyro_bias_est_;
   last_gyro_ = w;
@@ -188,6 +192,7 @@ void Estimator::Exchange(const JointVector& q_enc) {
   // The old support seen from the new one has yaw −ψ: v_new = R(−ψ)·v_old.
   v_ = Rotate(syaw, v_);
   x_ = c.head<2>();
+  com_acc_A_ = Rotate(syaw, com_acc_A_);
   for (auto& P : P_) {
     P(0, 0) = e_.kf_position_sigma_m * e_.kf_position_sigma_m;
     P(0, 1) = P(1, 0) = 0.0;

@@ -57,6 +57,10 @@ class Estimator {
   /// Starts with the attitude `R_WT` (its roll/pitch only are used), the support side and the
   /// measured joints; the COM state is initialised from the kinematics at velocity com_vel_A.
   void Reset(const Mat3& R_WT, Side support, const JointVector& q_enc, const Vec2& com_vel_A);
+  /// The COM acceleration in {A} the joint commands plan until the next call (the pattern
+  /// generator's ω²(r − Z)); estimator.accel_compensation_gain of it is taken out of the
+  /// accelerometer before the attitude filter reads it as gravity.
+  void SetComAcceleration(const Vec2& a_A) { com_acc_A_ = a_A; }
   /// One IMU sample (Mahony update over the IMU period).
   void ImuUpdate(const ImuSample& s);
   /// One control tick with the encoders, the pivot commanded over the tick, `dt_s`.
@@ -103,6 +107,7 @@ class Estimator {
   V3 last_gyro_{V3::Zero()};
   Side support_{Side::kRight};
   Vec2 x_{0, 0}, v_{0, 0};
+  Vec2 com_acc_A_{0, 0};  ///< the planned COM acceleration in {A} (accelerometer compensation)
   Eigen::Matrix2d P_[2];
   double swing_height_m_{0.0};
   Vec2 swing_xy_{0, 0};

@@ -198,6 +198,7 @@ class Gtx3Plant final : public Plant {
       pg_.SetHeadingError(est_.heading_ready() ? std::remainder(est_.heading_rad() - heading_commanded_, kTwoPi) : 0.0);
       pg_.SetLandingYaw(est_.landing_yaw_rad(Other(pg_.support())));
       q_cmd = pg_.Tick(command, dt_s);
+      est_.SetComAcceleration(pg_.com_ref_acc_A());
     }
     last_cmd_ = q_cmd;
     delay_.push_back({t_, q_cmd});

@@ -232,6 +232,9 @@ struct EstimatorSpec {
   double mahony_kp_radps{1.0};
   double mahony_ki_radps2{0.03};
   double accel_trust_tolerance{0.15};  ///< K_tol: accel trusted while ||a| − g| < K_tol·g
+  /// The accelerometer less this fraction of the planned COM acceleration (the pattern
+  /// generator's ω²(r − Z)) before the attitude filter takes it as gravity's direction; 0 off.
+  double accel_compensation_gain{0.0};
   double kf_accel_sigma_mps2{0.5};     ///< process noise (white acceleration)
   double kf_position_sigma_m{0.0025};  ///< kinematic COM measurement noise
   double touchdown_height_m{0.002};    ///< swing ankle this close to the support ankle height ⇒ down
@@ -265,6 +268,7 @@ struct EstimatorSpec {
     a.Field("mahony_kp_radps", mahony_kp_radps, Range::NonNegative());
     a.Field("mahony_ki_radps2", mahony_ki_radps2, Range::NonNegative());
     a.Field("accel_trust_tolerance", accel_trust_tolerance, Range::Positive());
+    a.Field("accel_compensation_gain", accel_compensation_gain, Range::Closed(0.0, 1.0));
     a.Field("kf_accel_sigma_mps2", kf_accel_sigma_mps2, Range::Positive());
     a.Field("kf_position_sigma_m", kf_position_sigma_m, Range::Positive());
     a.Field("touchdown_height_m", touchdown_height_m, Range::NonNegative());

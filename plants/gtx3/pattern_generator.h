@@ -75,6 +75,8 @@ class PatternGenerator {
   bool ik_saturated() const { return ik_saturated_; }
   /// The clamped pivot of the last tick, in {A}.
   const Vec2& pivot_A() const { return pivot_A_; }
+  /// The reference's acceleration ω²(r − Z) in {A}.
+  Vec2 com_ref_acc_A() const { return omega_ * omega_ * (r_ - pivot_A_); }
   double omega_radps() const { return omega_; }
 
  private:

@@ -77,10 +77,10 @@ TEST_CASE("gtx3 standing still 10 s drifts the COM less than 5 mm", "[gtx3][plan
 
 // The estimator against Truth while the unchanged controller walks forward, the IMU without
 // noise and bias, after the first two steps (docs/plants.md §2.7 budgets about 4 mm for the
-// COM in the support frame). Known miss, kept visible: max 5.1 mm, RMS 2.2 mm (6.5 / 4.1 mm in
-// the earlier 0.245 m posture with the 12.5 ms command preview); largest around the exchanges,
-// where the stance foot is not flat (the design's foot-flat assumption).
-TEST_CASE("gtx3 estimator fed noise-free sensors matches truth while walking", "[gtx3][plant][!mayfail]") {
+// COM in the support frame): max 1.4 mm, RMS 0.8 mm. Without the accelerometer compensation
+// (estimator.accel_compensation_gain 0) the walking accelerations tilt the attitude filter and
+// the same walk gives 8.2 / 3.6 mm.
+TEST_CASE("gtx3 estimator fed noise-free sensors matches truth while walking", "[gtx3][plant]") {
   Gtx3RobotSpec spec = gtx3_test::Spec();
   ImuSpec& imu = spec.multibody.imu;
   imu.gyro_noise_density_radps_per_sqrtHz = imu.accel_noise_density_mps2_per_sqrtHz = 0.0;
