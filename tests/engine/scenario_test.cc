@@ -292,7 +292,7 @@ TEST_CASE("The episode pool returns batches in request order, the same for 1 and
 
 TEST_CASE("On the GTX-III, a push's phase is measured from the controller's exchange, not the lagging plant's") {
   Campaign c = Shipped("paper_gtx3.yaml");
-  c.duration_s = 6.6;
+  c.duration_s = 8.0;  // the first gait cycle from 4.8 s may start as late as 6.4 s, and its phase 0.5 is 0.4 s on
   auto pushed_at = [&](double phase) {
     Scenario s;
     s.noise = {c.seed, 0};
