@@ -3,6 +3,9 @@
 // robot-side internals (plants/gtx3/tools/README.md).
 //
 //   gtx3_trace SPEC.yaml OUT.csv DURATION_S VX VY VYAW [PUSH_T PUSH_DUR FX FY] [KIND]
+//
+// GTX3_TRACE_SEED and GTX3_TRACE_EPISODE (default 1 and 0) pick the plant's noise: those of a
+// campaign's episode (its seed and index) replay that episode's IMU noise and biases.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
