@@ -52,10 +52,6 @@ void Estimator::Reset(const Mat3& R_WT, Side support, const JointVector& q_enc, 
   quiet_s_ = 0.0;
   window_yaw_ = 0.0;
   window_s_ = 0.0;
-  landing_yaw_ = {0.0, 0.0};
-  landings_ = {0, 0};
-  landing_pending_ = false;
-  heading_at_exchange_ = heading_raw_;
 }
 
 double Estimator::SoleYawW(const JointVector& q_enc) const {
@@ -137,17 +133,6 @@ void Estimator::Tick(const JointVector& q_enc, const Vec2& pivot_A, double dt_s)
   } else {
     CloseQuietWindow();
   }
-  // Landing yaw: how far the new support sole turned while it took the load.
-  if (landing_pending_ && t_s_ - t_exchange_s_ >= e_.heading_settle_s) {
-    const double drift = heading_ready() ? heading_drift_radps() * (t_s_ - t_exchange_s_) : 0.0;
-    const double m = e_.landing_yaw_max_rad;
-    const double turn = std::clamp(heading_raw_ - heading_at_exchange_ - drift, -m, m);
-    const auto i = static_cast<std::size_t>(FootIndex(support_));
-    double& avg = landing_yaw_[i];
-    // The mean of the landings so far, then an exponential average with the spec's weight.
-    avg += std::max(1.0 / ++landings_[i], e_.landing_yaw_average_gain) * (turn - avg);
-    landing_pending_ = false;
-  }
   const double r = e_.kf_position_sigma_m * e_.kf_position_sigma_m;
   for (int ax = 0; ax < 2; ++ax) {
     double xs = x_[ax], vs = v_[ax];
@@ -202,8 +187,6 @@ void Estimator::Exchange(const JointVector& q_enc) {
   // The new support sole's yaw: the heading jumps by the feet's relative yaw, not by drift.
   heading_raw_ += std::remainder(SoleYawW(q_enc) - heading_raw_, 2.0 * M_PI);
   t_exchange_s_ = t_s_;
-  heading_at_exchange_ = heading_raw_;
-  landing_pending_ = true;
 }
 
 Feedback Estimator::MakeFeedback(double t_s, std::int64_t step_count, const Vec2& pivot_A) const {

@@ -10,8 +10,6 @@
 ///   * Per-axis LIPM Kalman filter (pivot = commanded ZMP) and a forward preview by the latency.
 ///   * Touchdown: the swing ankle down to the support ankle's height past a swing phase, with a
 ///     separation lock (the support exchange is detected here, never read from truth).
-#include <array>
-
 #include "core/random.h"
 #include "core/robot_spec.h"
 #include "plants/gtx3/multibody_spec.h"
@@ -88,9 +86,6 @@ class Estimator {
   /// The filter's yaw drift rate (rad/s) and whether enough quiet support time backs it.
   double heading_drift_radps() const { return quiet_s_ > 0.0 ? quiet_yaw_ / quiet_s_ : 0.0; }
   bool heading_ready() const { return quiet_s_ >= e_.heading_min_window_s; }
-  /// The yaw (rad) the sole of `side` made on loading, averaged over its landings so far: from
-  /// the exchange to heading_settle_s after it, the filter's drift removed. 0 before the first.
-  double landing_yaw_rad(Side side) const { return landing_yaw_[static_cast<std::size_t>(FootIndex(side))]; }
   /// Torso pose in {A} from the last kinematic solution.
   const Iso3& torso_A() const { return torso_A_; }
 
@@ -114,10 +109,6 @@ class Estimator {
   bool lock_released_{false};
   Iso3 torso_A_{Iso3::Identity()};
   double SoleYawW(const JointVector& q_enc) const;
-  std::array<double, 2> landing_yaw_{};  ///< per foot ([0] right), see landing_yaw_rad
-  std::array<int, 2> landings_{};        ///< landings measured per foot
-  bool landing_pending_{false};          ///< the current support's landing yaw is still to be taken
-  double heading_at_exchange_{0.0};
   double heading_raw_{0.0};     ///< support sole yaw in {W}, unwrapped, filter attitude as is
   double t_s_{0.0};             ///< time since Reset
   double t_exchange_s_{0.0};

@@ -196,7 +196,6 @@ class Gtx3Plant final : public Plant {
     if (!fall_hold_) {
       // Heading hold: the support sole's estimated yaw against the commanded step yaws' sum.
       pg_.SetHeadingError(est_.heading_ready() ? std::remainder(est_.heading_rad() - heading_commanded_, kTwoPi) : 0.0);
-      pg_.SetLandingYaw(est_.landing_yaw_rad(Other(pg_.support())));
       q_cmd = pg_.Tick(command, dt_s);
       est_.SetComAcceleration(pg_.com_ref_acc_A());
     }
@@ -270,7 +269,6 @@ class Gtx3Plant final : public Plant {
     out->heading_drift_radps = est_.heading_drift_radps();
     out->heading_ready = est_.heading_ready();
     out->heading_commanded_rad = heading_commanded_;
-    out->landing_yaw_rad = {est_.landing_yaw_rad(Side::kRight), est_.landing_yaw_rad(Side::kLeft)};
     static_assert(kNumServos == 12, "Gtx3Internals holds 12 servos");
     const JointVector q = mb_.q(), qdot = mb_.qdot();
     for (int i = 0; i < kNumServos; ++i) {

@@ -43,7 +43,6 @@ struct Gtx3Internals {
   double heading_drift_radps{0.0};    ///< the estimator's measured yaw drift rate of its attitude filter
   bool heading_ready{false};          ///< enough loaded single-support time to trust that rate
   double heading_commanded_rad{0.0};  ///< the commanded step yaws summed: the heading to hold
-  std::array<double, 2> landing_yaw_rad{};  ///< the estimator's per-foot landing yaw ([0] right)
   // The servo inputs and the true multibody state, for replaying a run in another simulator
   // (tests/bench/bench_gtx3.cc). Joints in servo order: MultibodyNames right_leg_joints, then
   // left_leg_joints. World frame {W} (the Simbody ground, z up).

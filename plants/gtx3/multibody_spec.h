@@ -190,9 +190,6 @@ struct PatternGeneratorSpec {
   /// correction bounded by heading_max_correction_rad; 0 turns it off.
   double heading_gain{0.0};
   double heading_max_correction_rad{0.05};
-  /// Landing yaw compensation: each foothold's yaw is pre-rotated against the yaw its sole made
-  /// on loading at that side's previous landings (measured by the estimator); 0 turns it off.
-  double landing_yaw_gain{0.0};
   int com_iterations{4};             ///< whole-body COM fixed-point iterations per tick
   double com_iteration_gain{1.25};
   double com_tolerance_m{1.0e-4};
@@ -219,7 +216,6 @@ struct PatternGeneratorSpec {
     a.Field("dynamic_feedforward_gain", dynamic_feedforward_gain, Range::Closed(0.0, 1.5));
     a.Field("heading_gain", heading_gain, Range::Closed(0.0, 1.0));
     a.Field("heading_max_correction_rad", heading_max_correction_rad, Range::Closed(0.0, 0.3));
-    a.Field("landing_yaw_gain", landing_yaw_gain, Range::Closed(0.0, 1.0));
     a.Field("com_iterations", com_iterations, Range::Closed(0, 20));
     a.Field("com_iteration_gain", com_iteration_gain, Range::Open(0.0, 2.0));
     a.Field("com_tolerance_m", com_tolerance_m, Range::Positive());
@@ -254,11 +250,6 @@ struct EstimatorSpec {
   double heading_min_window_s{0.5};
   /// A quiet window whose sole turned faster than this is a real turn (a slip), not drift.
   double heading_max_drift_radps{0.05};
-  /// Landing yaw: the new support sole's yaw change from the exchange to heading_settle_s after
-  /// it (drift removed), bounded by landing_yaw_max_rad, averaged per side: the mean of the
-  /// landings so far, then an exponential average with this weight.
-  double landing_yaw_average_gain{0.3};
-  double landing_yaw_max_rad{0.05};
   double fall_tilt_rad{0.52};          ///< robot-side fall detector: tilt above this ...
   double fall_rate_radps{1.0};         ///< ... and |gyro| above this ...
   int fall_ticks{3};                   ///< ... for this many ticks ⇒ servos hold
@@ -280,8 +271,6 @@ struct EstimatorSpec {
     a.Field("heading_settle_s", heading_settle_s, Range::NonNegative());
     a.Field("heading_min_window_s", heading_min_window_s, Range::Positive());
     a.Field("heading_max_drift_radps", heading_max_drift_radps, Range::Positive());
-    a.Field("landing_yaw_average_gain", landing_yaw_average_gain, Range::Closed(0.0, 1.0));
-    a.Field("landing_yaw_max_rad", landing_yaw_max_rad, Range::Closed(0.0, 0.3));
     a.Field("fall_tilt_rad", fall_tilt_rad, Range::Positive());
     a.Field("fall_rate_radps", fall_rate_radps, Range::NonNegative());
     a.Field("fall_ticks", fall_ticks, Range::Closed(1, 1000));

@@ -126,8 +126,7 @@ JointVector PatternGenerator::Tick(const StepCommand& cmd, double dt_s) {
     target_ += dn > p_.max_target_change_m ? Vec2(d * (p_.max_target_change_m / dn)) : d;
     cmd_yaw_ = cmd.step_yaw_rad;
     const double hc = p_.heading_max_correction_rad;
-    const double yaw = cmd.step_yaw_rad - std::clamp(p_.heading_gain * heading_error_, -hc, hc) -
-                       p_.landing_yaw_gain * landing_yaw_;
+    const double yaw = cmd.step_yaw_rad - std::clamp(p_.heading_gain * heading_error_, -hc, hc);
     target_yaw_ += std::clamp(yaw - target_yaw_, -p_.max_yaw_change_rad, p_.max_yaw_change_rad);
   }
   const bool in_ds = t_swing_s_ <= p_.ds_time_s;

@@ -47,9 +47,6 @@ class PatternGenerator {
   /// Heading hold (PatternGeneratorSpec::heading_gain): the estimated heading error of the
   /// support sole (rad, + = turned left of the commanded heading), for the next foothold yaw.
   void SetHeadingError(double e_rad) { heading_error_ = e_rad; }
-  /// The yaw the swing sole is expected to make on loading (rad); the foothold is pre-rotated by
-  /// −landing_yaw_gain times it.
-  void SetLandingYaw(double yaw_rad) { landing_yaw_ = yaw_rad; }
   /// The commanded yaw of the current foothold relative to the support sole (the controller's,
   /// without the heading correction).
   double commanded_step_yaw_rad() const { return cmd_yaw_; }
@@ -102,7 +99,6 @@ class PatternGenerator {
   bool ik_saturated_{false};
   Vec2 pivot_A_{0, 0};
   double heading_error_{0.0};
-  double landing_yaw_{0.0};
   double cmd_yaw_{0.0};
   Iso3 torso_now_A_{Iso3::Identity()};
   Iso3 torso_guess_A_{Iso3::Identity()};

@@ -76,7 +76,6 @@ multibody:                  # the Simbody plant (plants/gtx3); every key has a d
     dynamic_feedforward_gain: 1.0       # ... and (J_a q'' + Kd q' + friction) / Kp
     heading_gain: 1.0                   # heading hold: footholds yawed against the estimated heading error (lateral walk, 100 eps: drift 0.37 -> 0.05 rad)
     heading_max_correction_rad: 0.05    # per step (0.1: no better)
-    landing_yaw_gain: 1.0               # footholds pre-rotated against the yaw each sole makes on loading (about 0.02 rad outwards; diagonal vx +25.9 -> +24.6 %)
     touchdown_depth_m: 0.005         # the landing foot is commanded this far below the ground: it is loaded by the exchange (0.002: paper protocol 59-69 % survival, 0.004-0.006: 97-99 %, seed-7 sweep)
     touchdown_ramp_phase: 0.02          # depth blended in over the last 2 % of the swing (0.05: the foot was down and loaded from 0.95 while still the swing foot)
   estimator:

@@ -63,7 +63,7 @@ int main(int argc, char** argv) {
   out << "t,sup_fb,steps_fb,fb_cx,fb_cy,fb_vx,fb_vy,cmd_sup,cmd_zx,cmd_zy,cmd_dT,cmd_Lx,cmd_Ly,cmd_yaw,"
          "tr_cx_A,tr_cy_A,tr_vx_A,tr_vy_A,com_z,tilt,zmp_x_A,zmp_y_A,zmp_valid,r_contact,l_contact,tr_sup,"
          "ref_cx,ref_cy,ref_vx,ref_vy,piv_x,piv_y,sw_x,sw_y,phase,ik_sat,est_cx,est_cy,est_vx,est_vy,"
-         "est_tilt,sw_h,hold,tr_sw_x_A,tr_sw_y_A,com_Wx,com_Wy,torso_roll,torso_pitch,rfoot_roll,rfoot_pitch,lfoot_roll,lfoot_pitch,rfoot_yaw,lfoot_yaw,r_hipyaw_cmd,l_hipyaw_cmd,r_hipyaw_q,l_hipyaw_q,heading_est,heading_cmd,heading_drift,rsole_x_W,rsole_y_W,lsole_x_W,lsole_y_W,est_sw_x,est_sw_y,r_landing_yaw,l_landing_yaw\n";
+         "est_tilt,sw_h,hold,tr_sw_x_A,tr_sw_y_A,com_Wx,com_Wy,torso_roll,torso_pitch,rfoot_roll,rfoot_pitch,lfoot_roll,lfoot_pitch,rfoot_yaw,lfoot_yaw,r_hipyaw_cmd,l_hipyaw_cmd,r_hipyaw_q,l_hipyaw_q,heading_est,heading_cmd,heading_drift,rsole_x_W,rsole_y_W,lsole_x_W,lsole_y_W,est_sw_x,est_sw_y\n";
   const int n = static_cast<int>(std::lround(duration / opt.period_s));
   Gtx3Internals in;
   for (int k = 0; k < n; ++k) {
@@ -101,7 +101,7 @@ int main(int argc, char** argv) {
         << in.joint_q[6] << ',' << in.heading_est_rad << ',' << in.heading_commanded_rad << ','
         << in.heading_drift_radps << ',' << in.sole_centre_W[0].x() << ',' << in.sole_centre_W[0].y() << ','
         << in.sole_centre_W[1].x() << ',' << in.sole_centre_W[1].y() << ',' << in.est_swing_A.x() << ','
-        << in.est_swing_A.y() << ',' << in.landing_yaw_rad[0] << ',' << in.landing_yaw_rad[1] << '\n';
+        << in.est_swing_A.y() << '\n';
     if (tr.solver != SolverStatus::kOk || tr.tilt_rad > 1.2) break;
   }
   return 0;
