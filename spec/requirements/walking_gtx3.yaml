@@ -4,7 +4,7 @@
 # capture point leaves the N-step region around each exchange, in every undisturbed walk: the
 # monitors' ZMP-01 and CP-01 (walking.yaml) failed every GTX-III episode when these windows were
 # chosen (since the robot software lands on the controller's schedule, undisturbed ZMP-01 fails
-# in 8 of 100 forward walks and 71-99 of 100 in the other gaits; CP-01 in 0-49). The formulas below
+# in 7 of 100 forward walks and 70-99 of 100 in the other gaits; CP-01 in 0-49). The formulas below
 # tolerate what undisturbed walking does and nothing more. The windows were chosen once, from
 # the tolerance study (spec/requirements/gtx3_tolerance_study.yaml, same formula texts), by the
 # rules of §7; they are not tuned to later campaigns.

@@ -79,7 +79,7 @@ multibody:                  # the Simbody plant (plants/gtx3); every key has a d
     touchdown_depth_m: 0.005         # the landing foot is commanded this far below the ground: it is loaded by the exchange (0.002: paper protocol 59-69 % survival, 0.004-0.006: 97-99 %, seed-7 sweep)
     touchdown_ramp_phase: 0.02          # depth blended in over the last 2 % of the swing (0.05: the foot was down and loaded from 0.95 while still the swing foot)
   estimator:
-    accel_compensation_gain: 1.0   # the accelerometer less the planned COM acceleration before the attitude filter (noise-free forward walk: COM error max 8.2 -> 1.4 mm)
+    accel_compensation_gain: 1.0   # the accelerometer less the planned COM acceleration before the attitude filter (noise-free forward walk: COM error max 8.4 -> 1.4 mm)
     mahony_ki_radps2: 0.25         # gyro bias integrator, critically damped with Kp 1 (0.03: a 2-sigma bias still tilted the estimate after 20 s)
     preview_s: 0.02
     feedback: model_blend   # the controller reads the blended model state (docs/plants.md §2.7)

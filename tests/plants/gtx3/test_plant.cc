@@ -79,7 +79,7 @@ TEST_CASE("gtx3 standing still 10 s drifts the COM less than 5 mm", "[gtx3][plan
 // noise and bias, after the first two steps (docs/plants.md §2.7 budgets about 4 mm for the
 // COM in the support frame): max 1.4 mm, RMS 0.8 mm. Without the accelerometer compensation
 // (estimator.accel_compensation_gain 0) the walking accelerations tilt the attitude filter and
-// the same walk gives 8.2 / 3.6 mm.
+// the same walk gives 8.4 / 3.6 mm.
 TEST_CASE("gtx3 estimator fed noise-free sensors matches truth while walking", "[gtx3][plant]") {
   Gtx3RobotSpec spec = gtx3_test::Spec();
   ImuSpec& imu = spec.multibody.imu;
