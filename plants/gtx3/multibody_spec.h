@@ -2,8 +2,9 @@
 /// Parameters of the multibody (Simbody) plant: the `multibody:` section of the robot spec,
 /// which core keeps untyped (RobotSpec::plant_sections) and this plant loads and validates.
 /// Depends on core only (built even when Simbody is not, so that every build resolves the
-/// section identically). Sources of the defaults: gtx3.md 1.3-1.5 (servo, IMU, geometry) and gtx3-software.md
-/// (pattern generator, IK, estimator, contact). SI units; angles in radians.
+/// section identically). The defaults and where they come from: docs/plants.md §2.1-2.8 (model,
+/// servos, contact, IMU, pattern generator, IK, estimator, integrator) and plants/gtx3/README.md.
+/// SI units; angles in radians.
 #include <string>
 #include <vector>
 
@@ -35,7 +36,8 @@ struct MultibodyNames {
   }
 };
 
-/// Position servo (MX-64 class, gtx3.md 1.3/1.5; gtx3-software.md 4.1-4.2). Same for every joint.
+/// Position servo (MX-64 class; docs/plants.md §2.3, plants/gtx3/README.md "Servos and armature").
+/// Same for every joint.
 ///   τ = sat( Kp·deadzone(q_cmd(t − latency) − q, backlash/2) − Kd·q̇ − τ_c·tanh(q̇/v_c), ±τ_max(q̇) )
 ///   τ_max(q̇) = τ_stall·clamp(1 − sign(τ)·q̇/ω_noload, 0, 1)
 struct ServoSpec {
@@ -76,7 +78,7 @@ struct ServoSpec {
   }
 };
 
-/// 6-axis MEMS IMU (gtx3.md 1.4/1.5). Discrete noise σ = density·sqrt(rate).
+/// 6-axis MEMS IMU (docs/plants.md §2.5). Discrete noise σ = density·sqrt(rate).
 struct ImuSpec {
   double rate_hz{500.0};
   double gyro_noise_density_radps_per_sqrtHz{8.7e-5};
@@ -99,7 +101,7 @@ struct ImuSpec {
 };
 
 /// Compliant sphere/half-space contact (Hertz + Hunt-Crossley, regularised Coulomb friction;
-/// gtx3-software.md 5.2). Every URDF <collision><sphere> is a contact sphere.
+/// docs/plants.md §2.4). Every URDF <collision><sphere> is a contact sphere.
 struct ContactSpec {
   double stiffness_Pa{1.0e7};            ///< effective modulus E: F = (4/3)E·sqrt(R)·x^1.5
   double dissipation_s_per_m{1.5};       ///< Hunt-Crossley c: F·(1 + 1.5·c·ẋ)
@@ -113,7 +115,7 @@ struct ContactSpec {
   /// F/(m·g) × the foot spacing (3 N ⇒ ≈ 6 mm at 0.1 m).
   double foot_on_N{0.5};
   double foot_off_N{0.2};
-  double zmp_valid_on_weight_fraction{0.10};   ///< monitors.md 1.3: valid above 0.10·m·g
+  double zmp_valid_on_weight_fraction{0.10};   ///< docs/monitors.md §1.3: valid above 0.10·m·g
   double zmp_valid_off_weight_fraction{0.05};  ///< invalid below 0.05·m·g
 
   template <class A>
@@ -132,7 +134,7 @@ struct ContactSpec {
   }
 };
 
-/// Simbody integrator for the sampled 8 ms loop (gtx3-software.md 4.3; choice measured, see
+/// Simbody integrator for the sampled 8 ms loop (docs/plants.md §2.8; choice measured, see
 /// plants/gtx3/README.md).
 struct IntegratorSpec {
   /// "semi_implicit": fixed-step semi-implicit Euler over Simbody's dynamics, linearly
@@ -161,7 +163,7 @@ struct IntegratorSpec {
   }
 };
 
-/// Pattern generator and whole-body-COM IK (gtx3-software.md 1.2, 2).
+/// Pattern generator and whole-body-COM IK (docs/plants.md §2.6).
 struct PatternGeneratorSpec {
   double com_height_m{0.245};        ///< walking-posture COM height (knees bent)
   double lift_height_m{0.025};       ///< swing-foot apex above the ground
@@ -174,7 +176,7 @@ struct PatternGeneratorSpec {
   double max_yaw_change_rad{0.02};   ///< per tick, on the foothold yaw
   double lift_slew_mps{0.5};         ///< bound on the lift reference rate
   /// k_c, k_v: per tick, the model state (COM reference) is pulled towards the estimate by
-  /// these fractions of the position and velocity differences (gtx3-software.md 3.4).
+  /// these fractions of the position and velocity differences (docs/plants.md §2.7).
   double com_correction_gain{0.01};
   double com_velocity_correction_gain{0.01};
   double zmp_sole_margin_m{0.005};   ///< the pivot is clamped to the sole minus this
@@ -223,7 +225,7 @@ struct PatternGeneratorSpec {
   }
 };
 
-/// State estimator from IMU + encoders only (gtx3-software.md 3).
+/// State estimator from IMU + encoders only (docs/plants.md §2.7).
 struct EstimatorSpec {
   double mahony_kp_radps{1.0};
   double mahony_ki_radps2{0.03};
@@ -239,7 +241,7 @@ struct EstimatorSpec {
   double preview_s{0.02};              ///< feedback forward-predicted by this latency (estimate only)
   /// What the Feedback reports: "estimate" (the Kalman filter, forward-predicted by
   /// preview_s) or "model_blend" (the pattern generator's model state after the adaptation
-  /// blend towards the estimate, the state the joint commands realise; gtx3-software.md 3.4).
+  /// blend towards the estimate, the state the joint commands realise; docs/plants.md §2.7).
   std::string feedback{"model_blend"};
   /// Heading: the support sole's yaw in {W} from the attitude filter and the encoders, less
   /// the filter's yaw drift rate, measured while the support sole cannot turn (the swing ankle
@@ -279,7 +281,7 @@ struct EstimatorSpec {
 
 struct MultibodySpec {
   std::string urdf{"plants/gtx3/gtx3.urdf"};  ///< absolute, or relative to the repository root
-  double control_period_s{0.008};             ///< the robot's servo/bus cycle (gtx3.md 1.2)
+  double control_period_s{0.008};             ///< the robot's servo/bus cycle (docs/plants.md §2.1)
   MultibodyNames names;
   ServoSpec servo;
   ImuSpec imu;

@@ -28,7 +28,7 @@ inline AxisState Propagate(const AxisState& s0, double p, double C, double t) {
   return {p + d * ch + (s0.v / C) * sh, d * C * sh + s0.v * ch};
 }
 
-/// Eq. (2f) (controller.md §4): the time from the apex at distance α from the pivot to the
+/// Eq. (2f) (docs/controller.md §4): the time from the apex at distance α from the pivot to the
 /// distance r, τ(r) = acosh(r/α)/C [s]. Precondition: r ≥ α > 0. Used by the gait design
 /// (RobotSpec → GaitParameters) and by the controller's nominal gait.
 inline double TimeFromApex(double r, double alpha, double C) { return std::acosh(r / alpha) / C; }

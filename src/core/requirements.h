@@ -19,8 +19,8 @@ struct Requirement {
   double max_failure_probability{0.01}; ///< bound `certify` checks the Clopper-Pearson bound against
   std::string description;
 
-  // Monitor parameters (monitors.md §2, §3). Each monitor reads only the fields of its kind;
-  // the defaults are the monitors.md recommendations for GTX-III.
+  // Monitor parameters (docs/monitors.md §2, §3). Each monitor reads only the fields of its kind;
+  // the defaults are the docs/monitors.md recommendations for GTX-III.
   int capture_steps{8};                 ///< N of the N-step box capture region (8 stands for ∞, §2.3)
   double fall_tilt_max_rad{0.785398};   ///< θ_fall: tilt above this is a fall (45°, §3.2)
   double fall_com_height_fraction{0.6}; ///< COM height below this fraction of z0 is a fall (§3.2)

@@ -4,7 +4,7 @@
 /// outcome) and per-requirement aggregates (k failures in n, worst margin and where it came
 /// from, first-violation times, the one-sided Clopper-Pearson bound against the spec).
 ///
-/// Conventions (monitors.md §4–§6):
+/// Conventions (docs/monitors.md §4–§6):
 /// * A requirement fails in an episode when its verdict has passed = false. An episode with no
 ///   verdict for a requirement (a timeout, a crash before the monitor was built) counts as a
 ///   failure of it: certification must not gain from missing evidence. Such episodes are also
