@@ -1,6 +1,6 @@
-# The paper protocol on the GTX-III with each force component narrowed to ±7 N, where uniform
-# random search needs more than 100 episodes on median to its first fall (how the range was
-# found: README, "Benchmarks and measured figures"; scripts/falsify_benchmark.sh).
+# The paper protocol on the GTX-III with each force component narrowed to ±7 N: the range of
+# the GTX-III falsification benchmark (scripts/falsify_benchmark.sh; docs/measurements.md, "Not
+# yet re-measured on the current robot", says what regenerates its figures).
 name: falsify-gtx3-7N
 description: paper protocol on the GTX-III, force components uniform in [-7, 7] N
 plant: gtx3

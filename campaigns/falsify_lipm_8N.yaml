@@ -4,7 +4,7 @@
 name: falsify-lipm-8N
 description: paper protocol on the LIPM, force components uniform in [-8, 8] N
 plant: lipm
-lipm: {integrator: cvode}         # not the default ARKODE: the falsification figures in the README were measured with CVODE
+lipm: {integrator: cvode}         # not the default ARKODE: the falsification figures in docs/measurements.md were measured with CVODE
 robot: ../spec/robots/gtx3.yaml
 controller: {kind: capture_step, period_s: 0.008}
 gait:

@@ -67,7 +67,7 @@ namespace gaitproof {
 struct LipmOptions {
   /// "arkode_erk" (the default): SUNDIALS ARKODE explicit Dormand–Prince 5(4), which restarts
   /// at full order and so usually takes one step per 8 ms segment (about 4x cheaper than CVODE
-  /// at the same tolerances; chosen by measurement, README "Figures"). "cvode": SUNDIALS CVODE
+  /// at the same tolerances; chosen by measurement, docs/measurements.md). "cvode": SUNDIALS CVODE
   /// (the design's first integrator; it restarts at order 1 at every segment and takes about 11
   /// steps). "closed_form": the exact per-segment solution (the test oracle, and the cheapest).
   std::string integrator{"arkode_erk"};
