@@ -42,8 +42,8 @@ multibody:                  # the Simbody plant (plants/gtx3); every key has a d
     gear_ratio: 200
     rotor_mass_kg: 0.005
     # joint_space: J_a on the joint's diagonal of the mass matrix (the geared rotor's N -> inf
-    # limit; needs the semi_implicit stepper). geared_rotor is the reference model (CPodes,
-    # ~0.2x real time); link_inertia distorts the body dynamics; none is stiff.
+    # limit; needs the semi_implicit stepper). geared_rotor is the reference model (a rotor body
+    # per joint, needs CPodes, slow); link_inertia distorts the body dynamics; none is stiff.
     armature_model: joint_space
   imu:
     rate_hz: 500
@@ -67,21 +67,21 @@ multibody:                  # the Simbody plant (plants/gtx3); every key has a d
     step_s: 0.001
     accuracy: 1.0e-3        # the error-controlled integrators (cpodes, rkm, rk3, see2) only
   pattern:
-    com_height_m: 0.225                 # walking posture; lateral + diagonal falls per 100 eps, seeds 2025/7/11 (heading hold, step guard, 12.5 ms preview): 0.245: 24-31 + 25-34, 0.225: 0-2 + 3-4; 0.2375-0.24 fail (plants/gtx3/tools/README.md)
+    com_height_m: 0.225                 # walking posture: the whole-body COM height the IK holds with bent knees (docs/plants.md §2.6)
     lift_height_m: 0.025
     com_correction_gain: 0.01           # adaptation blend of the model state towards the estimate, per tick
     com_velocity_correction_gain: 0.01
-    command_preview_s: 0.008            # commands aimed at their arrival after the 8.5 ms bus latency (0.0125, the middle of the hold: diagonal + lateral falls 19 + 15 in 700 eps, 7 seeds; 0.008: 5 + 5, forward 0 -> 2)
+    command_preview_s: 0.008            # joint commands for the COM reference this far ahead: aimed at their arrival after the 8.5 ms bus latency
     torque_feedforward_gain: 1.0        # inverse servo model: static torques / Kp
     dynamic_feedforward_gain: 1.0       # ... and (J_a q'' + Kd q' + friction) / Kp
-    heading_gain: 1.0                   # heading hold: footholds yawed against the estimated heading error (lateral walk, 100 eps: drift 0.37 -> 0.05 rad)
-    heading_max_correction_rad: 0.05    # per step (0.1: no better)
-    touchdown_depth_m: 0.005         # the landing foot is commanded this far below the ground: it is loaded by the exchange (0.002: paper protocol 59-69 % survival, 0.004-0.006: 97-99 %, seed-7 sweep)
-    touchdown_ramp_phase: 0.02          # depth blended in over the last 2 % of the swing (0.05: the foot was down and loaded from 0.95 while still the swing foot)
+    heading_gain: 1.0                   # heading hold: footholds yawed against the estimated heading error (docs/plants.md §2.6)
+    heading_max_correction_rad: 0.05    # the heading hold's largest foothold yaw correction per step
+    touchdown_depth_m: 0.005         # the landing foot is commanded this far below the ground: it is loaded by the exchange
+    touchdown_ramp_phase: 0.02          # depth blended in over the last 2 % of the swing, so the foot is pressed only as the exchange comes
   estimator:
-    accel_compensation_gain: 1.0   # the accelerometer less the planned COM acceleration before the attitude filter (noise-free forward walk: COM error max 8.4 -> 1.4 mm)
-    mahony_ki_radps2: 0.25         # gyro bias integrator, critically damped with Kp 1 (0.03: a 2-sigma bias still tilted the estimate after 20 s)
+    accel_compensation_gain: 1.0   # the accelerometer less the planned COM acceleration before the attitude filter (noise-free forward walk: COM error at most 1.4 mm, docs/measurements.md §2)
+    mahony_ki_radps2: 0.25         # gyro bias integrator gain, critically damped with Kp 1
     preview_s: 0.02
     feedback: model_blend   # the controller reads the blended model state (docs/plants.md §2.7)
-    min_swing_phase: 0.98   # touchdown accepted from here (0.95: every exchange 32 ms before the controller's dT, steps 0.77 s, forward +11 %)
+    min_swing_phase: 0.98   # touchdown accepted from this swing phase on (docs/plants.md §2.7)
     touchdown_height_m: 0.002
