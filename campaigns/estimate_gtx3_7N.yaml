@@ -1,7 +1,7 @@
 # A rare-event estimate on the multibody robot: the paper protocol on the GTX-III with the force
 # components narrowed to [-7, 7] N, judged by the GTX-III requirement set (walking_gtx3.yaml),
 # whose CP-02 has a continuous robustness (the capture point's margin, with its 0.4 s tolerance)
-# where FALL-01's is a plateau until the robot is lost. docs/estimate.md §6.
+# where FALL-01's is a plateau until the robot is lost. docs/estimate.md §5.1.
 #   gaitproof estimate campaigns/estimate_gtx3_7N.yaml --requirement CP-02 --method subset \
 #     --per-level 500 --budget 3000 --seed 1 --out DIR
 name: estimate-gtx3-7N

@@ -1,13 +1,14 @@
-# What "walking correctly" means on the GTX-III multibody plant, with the temporal tolerances its
-# measured gait needs (docs/requirements.md §7 gives every number with its evidence). The centre
-# of pressure of the real feet rolls onto the heel for up to 100 ms after each exchange, and the
-# capture point leaves the N-step region around each exchange, in every undisturbed walk: the
-# monitors' ZMP-01 and CP-01 (walking.yaml) failed every GTX-III episode when these windows were
-# chosen (since the robot software lands on the controller's schedule, undisturbed ZMP-01 fails
-# in 7 of 100 forward walks and 70-99 of 100 in the other gaits; CP-01 in 0-49). The formulas below
-# tolerate what undisturbed walking does and nothing more. The windows were chosen once, from
-# the tolerance study (spec/requirements/gtx3_tolerance_study.yaml, same formula texts), by the
-# rules of §7; they are not tuned to later campaigns.
+# What "walking correctly" means on the GTX-III multibody plant, with temporal tolerances
+# (docs/requirements.md §7 gives every number with its evidence). On this plant the monitors'
+# ZMP-01 and CP-01 (walking.yaml) fail in many walks that do not fall: around the support
+# exchanges the centre of pressure comes within 5 mm of a sole edge, and after some exchanges the
+# capture point leaves the N-step region (undisturbed, ZMP-01 fails in 7 of 100 forward walks and
+# 70-99 of 100 in the other gaits, CP-01 in 49 of 100 lateral walks; docs/measurements.md §2).
+# The formulas below tolerate the COP outside the support polygon and the capture point outside
+# its region for a bounded time. The windows were chosen once, from the tolerance study
+# (spec/requirements/gtx3_tolerance_study.yaml, same formula texts), by the rules of
+# docs/requirements.md §7.2; they are not tuned to later campaigns. On the current robot those
+# rules ask for less than these windows (docs/requirements.md §7.2).
 confidence: 0.95
 requirements:
   - {id: FALL-01, monitor: fall, max_failure_probability: 0.001}
