@@ -43,7 +43,8 @@ multibody:                  # the Simbody plant (plants/gtx3); every key has a d
     rotor_mass_kg: 0.005
     # joint_space: J_a on the joint's diagonal of the mass matrix (the geared rotor's N -> inf
     # limit; needs the semi_implicit stepper). geared_rotor is the reference model (a rotor body
-    # per joint, needs CPodes, slow); link_inertia distorts the body dynamics; none is stiff.
+    # per joint; needs one of Simbody's integrators, slow); link_inertia distorts the body
+    # dynamics; none is stiff.
     armature_model: joint_space
   imu:
     rate_hz: 500
