@@ -2,7 +2,8 @@
 # limit: the bounds on λ·Z_y, ±0.015 m in spec/robots/gtx3.yaml, an assumption of the design
 # (the paper does not give it). The sole is 0.08 m wide (±0.04 m about the ankle). Every point runs
 # the same 100 pushed episodes (common random numbers), so points compare paired.
-# docs/sweeps.md gives the figure and what it means for the shipped default.
+# docs/sweeps.md §4.1 says what it measures for the shipped default; its figure is yet to be
+# measured on the current robot (docs/measurements.md §10 gives the command).
 name: sweep-zmp-y-gtx3
 description: the paper's push protocol on the GTX-III multibody plant against the lateral ZMP limit ±λZ_y
 plant: gtx3
