@@ -21,6 +21,21 @@ std::string UrdfPath(const std::string& repo_root, const std::string& urdf) {
   return repo_root + "/" + urdf;
 }
 
+/// The robot as built must weigh what its spec says (`mass_kg`, the mass the controller's
+/// model and the reports use) to within kUrdfMassTolerance: a URDF of another robot, or with a
+/// link's mass mistyped, is refused rather than walked.
+constexpr double kUrdfMassTolerance = 0.10;
+
+RobotModel CheckedModel(const Gtx3RobotSpec& spec, const std::string& repo_root) {
+  const std::string path = UrdfPath(repo_root, spec.multibody.urdf);
+  RobotModel model = LoadRobotModel(path);
+  const double m = model.TotalMass();
+  if (!(std::abs(m - spec.mass_kg) <= kUrdfMassTolerance * spec.mass_kg))
+    throw InputError(path + ": the URDF's links weigh " + std::to_string(m) + " kg in all, the robot spec's mass_kg is " +
+                     std::to_string(spec.mass_kg) + " kg (they must agree within 10 %)");
+  return model;
+}
+
 
 constexpr double kTimeEps = 1e-9;
 constexpr double kTwoPi = 6.283185307179586;
@@ -52,7 +67,7 @@ class Gtx3Plant final : public Plant {
  public:
   Gtx3Plant(const Gtx3RobotSpec& spec, const std::string& repo_root)
       : spec_(spec),
-        kin_(LoadRobotModel(UrdfPath(repo_root, spec.multibody.urdf)), spec.multibody.names,
+        kin_(CheckedModel(spec, repo_root), spec.multibody.names,
              spec.multibody.pattern.knee_min_rad),
         mb_(kin_, spec.multibody, spec.gravity_mps2),
         pg_(kin_, spec),

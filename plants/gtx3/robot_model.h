@@ -6,6 +6,8 @@
 /// parent link (mass lumped, frames and collision spheres re-expressed on the parent).
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -61,9 +63,22 @@ struct RobotModel {
   double TotalMass() const;
 };
 
-/// Parses `urdf_path` (urdf::parseURDFFile) into a RobotModel. Throws InputError naming the
-/// file on a parse failure, a joint type other than revolute/continuous/fixed, or a link with
-/// moving children and no mass.
+/// Limits of the URDF loader (docs/plants.md §2.2): what a URDF larger, deeper or less physical
+/// than these is refused for, before any of it reaches the model.
+constexpr std::uint64_t kMaxUrdfBytes = 8u << 20;   ///< file size
+constexpr int kMaxUrdfDepth = 64;                   ///< XML element nesting
+constexpr std::size_t kMaxUrdfLinks = 1000;         ///< links
+constexpr double kMaxUrdfLength_m = 100.0;          ///< |origin component|, sphere radius
+constexpr double kMaxUrdfLinkMass_kg = 1000.0;      ///< one link's mass
+constexpr double kMaxUrdfInertia_kgm2 = 1000.0;     ///< |inertia entry|
+
+/// Parses `urdf_path` (urdfdom) into a RobotModel. Throws InputError naming the file on: a path
+/// that is not a regular file, a file over the limits above, any error the URDF library reports
+/// (it would otherwise go on with a changed model), a joint type other than
+/// revolute/continuous/fixed, joints that close a loop, a non-finite or out-of-range origin,
+/// mass or inertia, an inertia that is not positive definite or breaks the triangle inequality,
+/// a collision without geometry or a sphere radius that is not positive, a revolute joint
+/// without ordered finite limits, a non-positive effort, or a moving link with no mass.
 RobotModel LoadRobotModel(const std::string& urdf_path);
 
 }  // namespace gaitproof::gtx3
