@@ -193,10 +193,34 @@ void YamlLoader::CheckNoUnknownKeys() const {
   }
 }
 
+namespace {
+
+/// Counts the nodes of `n` as a reader walking it meets them (an alias once per reference, as a
+/// merge or a conversion expands it), and stops at kMaxYamlNodes.
+void CountYamlNodes(const YAML::Node& n, std::size_t& count, const std::string& origin) {
+  if (++count > kMaxYamlNodes)
+    throw InputError(origin + ": expands to more than " + std::to_string(kMaxYamlNodes) +
+                     " YAML nodes (aliases repeat what they name)");
+  if (n.IsMap()) {
+    for (const auto& kv : n) {
+      CountYamlNodes(kv.first, count, origin);
+      CountYamlNodes(kv.second, count, origin);
+    }
+  } else if (n.IsSequence()) {
+    for (const auto& e : n) CountYamlNodes(e, count, origin);
+  }
+}
+
+}  // namespace
+
 ConfigNode LoadYamlNode(const std::string& file) {
   std::error_code ec;
   if (std::filesystem::is_directory(file, ec))
     throw InputError(file + ": is a directory, expected a YAML file");
+  if (std::filesystem::exists(file, ec) && !std::filesystem::is_regular_file(file, ec))
+    throw InputError(file + ": is not a regular file, expected a YAML file");
+  if (std::filesystem::is_regular_file(file, ec) && std::filesystem::file_size(file, ec) > kMaxYamlBytes)
+    throw InputError(file + ": is larger than " + std::to_string(kMaxYamlBytes) + " bytes, expected a YAML file");
   std::ifstream in(file);
   if (!in) throw InputError(file + ": cannot open file (does it exist?)");
   std::stringstream ss;
@@ -206,7 +230,11 @@ ConfigNode LoadYamlNode(const std::string& file) {
 
 ConfigNode ParseYamlText(const std::string& text, const std::string& origin) {
   try {
+    if (text.size() > kMaxYamlBytes)
+      throw InputError(origin + ": is larger than " + std::to_string(kMaxYamlBytes) + " bytes");
     YAML::Node n = YAML::Load(text);
+    std::size_t count = 0;
+    CountYamlNodes(n, count, origin);
     return ConfigNode(n, origin, "");
   } catch (const YAML::Exception& e) {
     std::ostringstream os;

@@ -234,7 +234,15 @@ void LoadValue(const ConfigNode& n, T& value, const Range& range) {
   }
 }
 
-/// Parses a YAML (or JSON) file. Missing or unparsable files are InputErrors naming the file.
+/// Limits of every YAML input (campaigns, robot specs, requirement sets): a file of at most
+/// kMaxYamlBytes, and at most kMaxYamlNodes nodes as a reader meets them (an alias counted at
+/// each reference, so that a small file of nested aliases cannot expand without bound).
+constexpr std::size_t kMaxYamlBytes = 16u << 20;
+constexpr std::size_t kMaxYamlNodes = 100000;
+
+/// Loads a YAML file: InputError naming it for a directory, a special file (a device, a FIFO),
+/// a file over kMaxYamlBytes, invalid YAML or more than kMaxYamlNodes nodes. A missing or
+/// unparsable file is an InputError naming the file.
 ConfigNode LoadYamlNode(const std::string& file);
 /// Parses YAML text; `origin` names it in error messages.
 ConfigNode ParseYamlText(const std::string& text, const std::string& origin);

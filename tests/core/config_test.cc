@@ -71,3 +71,27 @@ TEST_CASE("A robot spec keeps a plant's section untyped, for the plant to load")
   CHECK_THROWS_WITH(LoadValue(ParseYamlText("multibody: 3\n", "robot.yaml"), s, Range::Any()),
                     Catch::Contains("unknown key 'multibody'"));
 }
+
+TEST_CASE("A YAML alias bomb is refused before it expands, naming the file") {
+  // Nine levels of ten aliases each: 10^9 nodes once expanded, from under 1 kB of text.
+  std::string text = "a0: &a0 [x, x, x, x, x, x, x, x, x, x]\n";
+  for (int i = 1; i <= 9; ++i) {
+    const std::string p = "*a" + std::to_string(i - 1);
+    text += "a" + std::to_string(i) + ": &a" + std::to_string(i) + " [" + p;
+    for (int k = 0; k < 9; ++k) text += ", " + p;
+    text += "]\n";
+  }
+  REQUIRE(text.size() < 1000);
+  CHECK_THROWS_WITH(ParseYamlText(text, "bomb.yaml"),
+                    Catch::Contains("bomb.yaml") && Catch::Contains("more than 100000 YAML nodes"));
+  // The same shape at two levels (121 nodes) is ordinary YAML.
+  CHECK_NOTHROW(ParseYamlText("a0: &a0 [x, x]\na1: [*a0, *a0]\n", "small.yaml"));
+}
+
+TEST_CASE("A special file or an oversized text is refused as YAML, naming it") {
+  CHECK_THROWS_WITH(LoadYamlNode("/dev/zero"), Catch::Contains("/dev/zero") && Catch::Contains("not a regular file"));
+  CHECK_THROWS_WITH(LoadYamlNode("/dev/null"), Catch::Contains("/dev/null") && Catch::Contains("not a regular file"));
+  CHECK_THROWS_WITH(LoadYamlNode("/tmp"), Catch::Contains("/tmp") && Catch::Contains("directory"));
+  const std::string big(kMaxYamlBytes + 1, '#');
+  CHECK_THROWS_WITH(ParseYamlText(big, "big.yaml"), Catch::Contains("big.yaml") && Catch::Contains("larger than"));
+}
