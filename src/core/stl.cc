@@ -139,8 +139,34 @@ class Parser {
   bool IsWord(const char* w) const { return Peek().kind == Tok::kIdent && Peek().text == w; }
   [[noreturn]] void Fail(const Token& t, const std::string& what) const { throw SyntaxError(t.column, what); }
 
+  /// Counts one level of the parser's recursion (a prefix operator, a parenthesis, an
+  /// `implies`), refusing the formula past kMaxFormulaDepth before the stack can run out.
+  class Level {
+   public:
+    Level(Parser& p, const Token& t) : p_(p) {
+      if (++p_.level_ > kMaxFormulaDepth) p_.TooDeep(t);
+    }
+    ~Level() { --p_.level_; }
+    Level(const Level&) = delete;
+    Level& operator=(const Level&) = delete;
+
+   private:
+    Parser& p_;
+  };
+  [[noreturn]] void TooDeep(const Token& t) const {
+    Fail(t, "the formula nests operators more than " + std::to_string(kMaxFormulaDepth) + " deep");
+  }
+
+  /// Adds a node; a tree deeper than kMaxFormulaDepth (a long chain of `and`, say) is refused,
+  /// as every later walk of it recurses once per level.
   int Add(Node n) {
+    int d = 1;
+    if (n.lhs >= 0) d = std::max(d, 1 + depth_[static_cast<std::size_t>(n.lhs)]);
+    if (n.rhs >= 0) d = std::max(d, 1 + depth_[static_cast<std::size_t>(n.rhs)]);
+    if (d > kMaxFormulaDepth) throw SyntaxError(n.column, "the formula nests operators more than " +
+                                                             std::to_string(kMaxFormulaDepth) + " deep");
     f_.nodes.push_back(n);
+    depth_.push_back(d);
     return static_cast<int>(f_.nodes.size()) - 1;
   }
 
@@ -148,6 +174,7 @@ class Parser {
     const int lhs = Or();
     if (IsWord("implies")) {
       const Token& op = Next();
+      const Level level(*this, op);
       const int rhs = Implies();
       Node n;
       n.op = Op::kImplies;
@@ -210,6 +237,7 @@ class Parser {
       else if (t.text == "historically") op = Op::kHistorically;
       else if (t.text == "once") op = Op::kOnce;
       if (op != Op::kAtom) {
+        const Level level(*this, t);
         Next();
         Node n;
         n.op = op;
@@ -220,6 +248,7 @@ class Parser {
       }
     }
     if (t.kind == Tok::kLParen) {
+      const Level level(*this, t);
       Next();
       const int inner = Implies();
       if (Peek().kind != Tok::kRParen) Fail(Peek(), "expected ')' to close the '(' at column " +
@@ -357,6 +386,8 @@ class Parser {
 
   std::vector<Token> toks_;
   std::size_t pos_{0};
+  int level_{0};            // the parser's current recursion depth
+  std::vector<int> depth_;  // each node's depth in the tree
   const std::vector<Signal>& signals_;
   const std::map<std::string, double>& constants_;
   Formula f_;
@@ -438,6 +469,9 @@ Formula Parse(const std::string& text, const std::vector<Signal>& signals,
     (void)v;
     if (Keywords().count(k)) throw InputError("named constant '" + k + "': expected a name that is not an operator");
   }
+  if (text.size() > kMaxFormulaChars)
+    throw SyntaxError(1, "the formula is " + std::to_string(text.size()) + " characters long (at most " +
+                             std::to_string(kMaxFormulaChars) + ")");
   Parser p(text, signals, constants);
   return p.Run();
 }

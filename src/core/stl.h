@@ -85,8 +85,14 @@ class SyntaxError : public InputError {
   std::string what_;
 };
 
+/// Limits of a formula (docs/requirements.md §3): its text, and how deep its operators nest (the
+/// parser, the offline and online evaluators walk the tree by recursion).
+constexpr std::size_t kMaxFormulaChars = 65536;
+constexpr int kMaxFormulaDepth = 200;
+
 /// Parses `text` against `signals` and the named `constants`. Throws SyntaxError (unknown
-/// signal: the message lists the available ones; `==` refused; a bound with b < a or a < 0).
+/// signal: the message lists the available ones; `==` refused; a bound with b < a or a < 0;
+/// a text over kMaxFormulaChars; operators or parentheses nested over kMaxFormulaDepth deep).
 Formula Parse(const std::string& text, const std::vector<Signal>& signals,
               const std::map<std::string, double>& constants = {});
 

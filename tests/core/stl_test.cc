@@ -212,3 +212,27 @@ TEST_CASE("stl: the online output delay is the horizon of the evaluated formula"
   CHECK(stl::OnlineEvaluator(Compile("always eventually[1,3] x > 0")).Delay() == 3);
   CHECK(stl::OnlineEvaluator(Compile("always (eventually[0,2] (x > 0 until[0,1] y > 0) and historically[0,4] x > 0)")).Delay() == 3);
 }
+
+TEST_CASE("stl: a formula nested past the depth limit is refused, not recursed into") {
+  const std::vector<stl::Signal> sig = {{"zmp_margin", "m"}};
+  auto nested = [](const std::string& open, const std::string& close, int n) {
+    std::string s;
+    for (int i = 0; i < n; ++i) s += open;
+    s += "zmp_margin > 0";
+    for (int i = 0; i < n; ++i) s += close;
+    return s;
+  };
+  CHECK_NOTHROW(stl::Parse(nested("not ", "", 150), sig));
+  CHECK_NOTHROW(stl::Parse(nested("(", ")", 150), sig));
+  CHECK_THROWS_WITH(stl::Parse(nested("not ", "", 5000), sig), Catch::Contains("nests operators more than 200 deep"));
+  CHECK_THROWS_WITH(stl::Parse(nested("(", ")", 20000), sig), Catch::Contains("nests operators more than 200 deep"));
+  CHECK_THROWS_AS(stl::Parse(nested("not ", "", 25000), sig), stl::SyntaxError);
+  CHECK_THROWS_WITH(stl::Parse(nested("always[0, 1] ", "", 5000), sig), Catch::Contains("more than 200 deep"));
+  std::string chain = "zmp_margin > 0";
+  for (int i = 0; i < 2000; ++i) chain += " and zmp_margin > 0";
+  CHECK_THROWS_WITH(stl::Parse(chain, sig), Catch::Contains("more than 200 deep"));
+  std::string implies = "zmp_margin > 0";
+  for (int i = 0; i < 2000; ++i) implies += " implies zmp_margin > 0";
+  CHECK_THROWS_WITH(stl::Parse(implies, sig), Catch::Contains("more than 200 deep"));
+  CHECK_THROWS_WITH(stl::Parse(std::string(70000, ' ') + "zmp_margin > 0", sig), Catch::Contains("at most 65536"));
+}
