@@ -5,6 +5,11 @@
      contact sphere of the plant (feet: sole corners; knees, torso box corners, elbows, head).
      Joint damping is not used (the servo model owns it); effort is the servo stall torque. -->
 <robot name="gtx3">
+  <!-- Visual geometry (boxes, cylinders, spheres sized to the links as built) is for viewers
+       only: the plant reads inertials, joints and the collision spheres, never the visuals. -->
+  <material name="gtx3_body"><color rgba="0.75 0.77 0.8 1"/></material>
+  <material name="gtx3_joint"><color rgba="0.25 0.27 0.3 1"/></material>
+  <material name="gtx3_sole"><color rgba="0.15 0.35 0.6 1"/></material>
   <link name="torso">
     <inertial>
       <origin xyz="0 0 0.058" rpy="0 0 0"/>
@@ -55,6 +60,26 @@
       <origin xyz="0.0000 -0.1000 0.0500" rpy="0 0 0"/>
       <geometry><sphere radius="0.02"/></geometry>
     </collision>
+    <visual>
+      <origin xyz="0 0 0.058" rpy="0 0 0"/>
+      <geometry><box size="0.1 0.16 0.17"/></geometry>
+      <material name="gtx3_body"/>
+    </visual>
+    <visual>
+      <origin xyz="0 0 0.193" rpy="0 0 0"/>
+      <geometry><sphere radius="0.05"/></geometry>
+      <material name="gtx3_body"/>
+    </visual>
+    <visual>
+      <origin xyz="0 0.1 0.08" rpy="0 0 0"/>
+      <geometry><box size="0.03 0.03 0.1"/></geometry>
+      <material name="gtx3_joint"/>
+    </visual>
+    <visual>
+      <origin xyz="0 -0.1 0.08" rpy="0 0 0"/>
+      <geometry><box size="0.03 0.03 0.1"/></geometry>
+      <material name="gtx3_joint"/>
+    </visual>
   </link>
   <link name="imu_link"/>
   <joint name="imu_joint" type="fixed">
@@ -68,6 +93,11 @@
       <mass value="0.165"/>
       <inertia ixx="3.9e-05" ixy="0" ixz="0" iyy="4.5e-05" iyz="0" izz="5e-05"/>
     </inertial>
+    <visual>
+      <origin xyz="0 0 -0.015" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.018" length="0.03"/></geometry>
+      <material name="gtx3_joint"/>
+    </visual>
   </link>
   <joint name="r_hip_yaw" type="revolute">
     <parent link="torso"/>
@@ -82,6 +112,11 @@
       <mass value="0.165"/>
       <inertia ixx="7.4e-05" ixy="0" ixz="0" iyy="4.6e-05" iyz="0" izz="7.4e-05"/>
     </inertial>
+    <visual>
+      <origin xyz="0 0 0" rpy="0 1.5707963 0"/>
+      <geometry><cylinder radius="0.018" length="0.04"/></geometry>
+      <material name="gtx3_joint"/>
+    </visual>
   </link>
   <joint name="r_hip_roll" type="revolute">
     <parent link="r_hip_yaw_link"/>
@@ -96,6 +131,11 @@
       <mass value="0.205"/>
       <inertia ixx="0.00023" ixy="0" ixz="0" iyy="0.00022" iyz="0" izz="7e-05"/>
     </inertial>
+    <visual>
+      <origin xyz="0 0 -0.0525" rpy="0 0 0"/>
+      <geometry><box size="0.04 0.045 0.105"/></geometry>
+      <material name="gtx3_body"/>
+    </visual>
   </link>
   <joint name="r_hip_pitch" type="revolute">
     <parent link="r_hip_roll_link"/>
@@ -114,6 +154,11 @@
       <origin xyz="0.0250 0.0000 0.0000" rpy="0 0 0"/>
       <geometry><sphere radius="0.02"/></geometry>
     </collision>
+    <visual>
+      <origin xyz="0 0 -0.0525" rpy="0 0 0"/>
+      <geometry><box size="0.04 0.045 0.105"/></geometry>
+      <material name="gtx3_body"/>
+    </visual>
   </link>
   <joint name="r_knee" type="revolute">
     <parent link="r_thigh"/>
@@ -128,6 +173,11 @@
       <mass value="0.155"/>
       <inertia ixx="7e-05" ixy="0" ixz="0" iyy="4.3e-05" iyz="0" izz="7e-05"/>
     </inertial>
+    <visual>
+      <origin xyz="0 0 0" rpy="1.5707963 0 0"/>
+      <geometry><cylinder radius="0.015" length="0.045"/></geometry>
+      <material name="gtx3_joint"/>
+    </visual>
   </link>
   <joint name="r_ankle_pitch" type="revolute">
     <parent link="r_shank"/>
@@ -158,6 +208,11 @@
       <origin xyz="0.0600 0.0400 -0.0300" rpy="0 0 0"/>
       <geometry><sphere radius="0.005"/></geometry>
     </collision>
+    <visual>
+      <origin xyz="-0.01 0 -0.03" rpy="0 0 0"/>
+      <geometry><box size="0.15 0.09 0.01"/></geometry>
+      <material name="gtx3_sole"/>
+    </visual>
   </link>
   <joint name="r_ankle_roll" type="revolute">
     <parent link="r_ankle_link"/>
@@ -172,6 +227,11 @@
       <mass value="0.165"/>
       <inertia ixx="3.9e-05" ixy="0" ixz="0" iyy="4.5e-05" iyz="0" izz="5e-05"/>
     </inertial>
+    <visual>
+      <origin xyz="0 0 -0.015" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.018" length="0.03"/></geometry>
+      <material name="gtx3_joint"/>
+    </visual>
   </link>
   <joint name="l_hip_yaw" type="revolute">
     <parent link="torso"/>
@@ -186,6 +246,11 @@
       <mass value="0.165"/>
       <inertia ixx="7.4e-05" ixy="0" ixz="0" iyy="4.6e-05" iyz="0" izz="7.4e-05"/>
     </inertial>
+    <visual>
+      <origin xyz="0 0 0" rpy="0 1.5707963 0"/>
+      <geometry><cylinder radius="0.018" length="0.04"/></geometry>
+      <material name="gtx3_joint"/>
+    </visual>
   </link>
   <joint name="l_hip_roll" type="revolute">
     <parent link="l_hip_yaw_link"/>
@@ -200,6 +265,11 @@
       <mass value="0.205"/>
       <inertia ixx="0.00023" ixy="0" ixz="0" iyy="0.00022" iyz="0" izz="7e-05"/>
     </inertial>
+    <visual>
+      <origin xyz="0 0 -0.0525" rpy="0 0 0"/>
+      <geometry><box size="0.04 0.045 0.105"/></geometry>
+      <material name="gtx3_body"/>
+    </visual>
   </link>
   <joint name="l_hip_pitch" type="revolute">
     <parent link="l_hip_roll_link"/>
@@ -218,6 +288,11 @@
       <origin xyz="0.0250 0.0000 0.0000" rpy="0 0 0"/>
       <geometry><sphere radius="0.02"/></geometry>
     </collision>
+    <visual>
+      <origin xyz="0 0 -0.0525" rpy="0 0 0"/>
+      <geometry><box size="0.04 0.045 0.105"/></geometry>
+      <material name="gtx3_body"/>
+    </visual>
   </link>
   <joint name="l_knee" type="revolute">
     <parent link="l_thigh"/>
@@ -232,6 +307,11 @@
       <mass value="0.155"/>
       <inertia ixx="7e-05" ixy="0" ixz="0" iyy="4.3e-05" iyz="0" izz="7e-05"/>
     </inertial>
+    <visual>
+      <origin xyz="0 0 0" rpy="1.5707963 0 0"/>
+      <geometry><cylinder radius="0.015" length="0.045"/></geometry>
+      <material name="gtx3_joint"/>
+    </visual>
   </link>
   <joint name="l_ankle_pitch" type="revolute">
     <parent link="l_shank"/>
@@ -262,6 +342,11 @@
       <origin xyz="0.0600 0.0400 -0.0300" rpy="0 0 0"/>
       <geometry><sphere radius="0.005"/></geometry>
     </collision>
+    <visual>
+      <origin xyz="-0.01 0 -0.03" rpy="0 0 0"/>
+      <geometry><box size="0.15 0.09 0.01"/></geometry>
+      <material name="gtx3_sole"/>
+    </visual>
   </link>
   <joint name="l_ankle_roll" type="revolute">
     <parent link="l_ankle_link"/>

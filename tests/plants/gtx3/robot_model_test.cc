@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <filesystem>
+#include <regex>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -10,6 +11,7 @@
 #include "core/error.h"
 #include "plants/gtx3/gtx3_plant.h"
 #include "plants/gtx3/robot_model.h"
+#include "walk_util.h"
 
 using namespace gaitproof;
 using namespace gaitproof::gtx3;
@@ -113,4 +115,47 @@ TEST_CASE("A URDF that weighs other than the robot spec's mass is refused by the
   }
   spec.multibody.urdf = Mutated("torso_3kg", "<mass value=\"2.83\"/>", "<mass value=\"3.0\"/>");
   CHECK_NOTHROW(MakeGtx3Plant(spec, GAITPROOF_SOURCE_DIR));  // 4.97 kg: within 10 %
+}
+
+TEST_CASE("The URDF's visual geometry changes neither the model nor the plant's behaviour", "[gtx3][urdf]") {
+  const std::string text = ShippedText();
+  REQUIRE(text.find("<visual>") != std::string::npos);
+  const std::string stripped = std::regex_replace(text, std::regex("<visual>[\\s\\S]*?</visual>"), "");
+  REQUIRE(stripped.find("<visual>") == std::string::npos);
+  const std::string path = Mutated("no_visuals", text, stripped);
+  const RobotModel a = LoadRobotModel(kShipped), b = LoadRobotModel(path);
+  REQUIRE(a.links.size() == b.links.size());
+  for (std::size_t i = 0; i < a.links.size(); ++i) {
+    const ModelLink &x = a.links[i], &y = b.links[i];
+    CHECK(x.name == y.name);
+    CHECK(x.parent == y.parent);
+    CHECK(x.X_PJ.matrix() == y.X_PJ.matrix());
+    CHECK(x.axis_L == y.axis_L);
+    CHECK(x.mass_kg == y.mass_kg);
+    CHECK(x.com_L == y.com_L);
+    CHECK(x.inertia_com_L == y.inertia_com_L);
+    REQUIRE(x.spheres.size() == y.spheres.size());
+    for (std::size_t s = 0; s < x.spheres.size(); ++s) {
+      CHECK(x.spheres[s].centre_L == y.spheres[s].centre_L);
+      CHECK(x.spheres[s].radius_m == y.spheres[s].radius_m);
+    }
+  }
+  REQUIRE(a.joints.size() == b.joints.size());
+  for (std::size_t i = 0; i < a.joints.size(); ++i) {
+    CHECK(a.joints[i].lower_rad == b.joints[i].lower_rad);
+    CHECK(a.joints[i].upper_rad == b.joints[i].upper_rad);
+    CHECK(a.joints[i].effort_Nm == b.joints[i].effort_Nm);
+  }
+  // Three seconds of walking on each: the same trajectory to the last bit.
+  Gtx3RobotSpec spec = gtx3_test::Spec();
+  spec.multibody.urdf = path;
+  auto plain = MakeGtx3Plant(spec, GAITPROOF_SOURCE_DIR);
+  const VelocityCommand v{0.1, 0.0, 0.0};
+  const gtx3_test::WalkResult with = gtx3_test::Walk(v, 3.0, 1.0);
+  const gtx3_test::WalkResult without = gtx3_test::Walk(v, 3.0, 1.0, plain.get());
+  CHECK(with.com_end_W == without.com_end_W);
+  CHECK(with.step_times_s == without.step_times_s);
+  CHECK(with.min_cop_margin_m == without.min_cop_margin_m);
+  CHECK(with.max_fb_err_m == without.max_fb_err_m);
+  CHECK(with.cop_samples == without.cop_samples);
 }
