@@ -149,7 +149,7 @@ std::vector<std::int64_t> PushOccurrencesUnpushed(const Campaign& c) {
   EpisodeRequest q;
   q.scenario = probe;
   const EpisodeResult r = EpisodeRunner(c).Run(q);
-  for (const auto& p : r.params["pushes"]) ++occurrences[p["fault"].get<std::size_t>()];
+  for (const PushRecord& p : r.params.pushes) ++occurrences[p.fault];
   return occurrences;
 }
 

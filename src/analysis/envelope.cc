@@ -299,15 +299,15 @@ EnvelopeResult RunEnvelope(const Campaign& c, const EnvelopeOptions& options) {
   EpisodeRunner runner(d);
   const EpisodeResult ref_result = runner.Run(ref, &ref_trace);
   session.Run({*ref.scenario}, {ref.origin});
-  if (ref_result.fell || ref_result.status != "ok")
+  if (ref_result.fell || ref_result.status != EpisodeStatus::kOk)
     throw RuntimeFailure("envelope: the unpushed walk of campaign '" + c.name + "' does not stand (" +
-                         (ref_result.fell ? "falls at " + Num(*ref_result.t_fall_s) + " s" : ref_result.status) +
+                         (ref_result.fell ? "falls at " + Num(*ref_result.t_fall_s) + " s" : std::string(StatusName(ref_result.status))) +
                          "): there is no envelope to search");
-  const auto& pushes = ref_result.params["pushes"];
+  const std::vector<PushRecord>& pushes = ref_result.params.pushes;
   if (pushes.empty())
     throw InputError("envelope: faults[" + std::to_string(f0) + "]'s trigger never fires within the episode of campaign '" +
                      c.name + "'");
-  const double t_exchange = pushes[0]["t_s"].get<double>() - pushes[0]["phase"].get<double>() * T;
+  const double t_exchange = pushes[0].t_s - pushes[0].phase * T;
 
   int n_steps = 8;
   for (const Requirement& r : d.requirements.set.requirements)
@@ -376,7 +376,7 @@ EnvelopeResult RunEnvelope(const Campaign& c, const EnvelopeOptions& options) {
     const std::vector<EpisodeResult> results = session.Run(batch, origins);
     for (std::size_t b = 0; b < results.size(); ++b) {
       Chain& ch = chains[who[b]];
-      const bool survived = !results[b].fell && results[b].status == "ok";
+      const bool survived = !results[b].fell && results[b].status == EpisodeStatus::kOk;
       ch.search->Record(origins[b]["impulse_Ns"].get<double>(), survived, results[b].index);
       if (!ch.search->done()) continue;
       EnvelopeCell& cell = res.cells[static_cast<std::size_t>(ch.phase * nd + ch.dir)];

@@ -294,7 +294,7 @@ SensitivityResult RunSensitivity(const Campaign& c, const SensitivityOptions& op
           req.index = e;
           EpisodeResult r = runner.Run(req);
           r.index = static_cast<std::int64_t>(k);
-          r.origin = row_origin(k, e, values);
+          r.origin = OriginFromJson(row_origin(k, e, values), origin);
           out[k - lo] = std::move(r);
         } catch (...) {
           std::lock_guard<std::mutex> lock(mu);
@@ -308,9 +308,9 @@ SensitivityResult RunSensitivity(const Campaign& c, const SensitivityOptions& op
       EpisodeResult row = store->Read(static_cast<std::int64_t>(k));
       const std::vector<double> values = row_values(k);
       const nlohmann::json want = row_origin(k, EpisodeIndex(design[k][d]), values);
-      if (row.origin != want)
+      if (row.origin != OriginFromJson(want, origin))
         throw InputError(res.db_path + ": cannot resume: row " + std::to_string(k) + " is not the episode the design asks for (origin " +
-                         row.origin.dump() + ", asked " + want.dump() + "); give a new --out");
+                         OriginToJson(row.origin).dump() + ", asked " + want.dump() + "); give a new --out");
       out[k - lo] = std::move(row);
       ++res.resumed_episodes;
     }

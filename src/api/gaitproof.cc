@@ -138,9 +138,10 @@ std::vector<EpisodeResult> Session::Run(const std::vector<Scenario>& scenarios, 
   for (std::size_t i = 0; i < requests.size(); ++i) {
     if (store_ && requests[i].index < stored_) {
       EpisodeResult row = store_->Read(requests[i].index);
-      if (row.origin != requests[i].origin || !ScenarioServedFrom(ScenarioToJson(*requests[i].scenario), row.scenario))
+      if (OriginToJson(row.origin) != requests[i].origin ||
+          !ScenarioServedFrom(ScenarioToJson(*requests[i].scenario), row.scenario))
         throw InputError(store_->path() + ": cannot resume: row " + std::to_string(row.index) +
-                         " is not the episode this search asks for next (origin " + row.origin.dump() + ", asked " +
+                         " is not the episode this search asks for next (origin " + OriginToJson(row.origin).dump() + ", asked " +
                          requests[i].origin.dump() + "); give a new --out");
       results[i] = std::move(row);
       ++served_;

@@ -87,14 +87,14 @@ gp::EpisodeResult ReplayEpisode(const std::string& db_path, std::int64_t index, 
       throw gp::InputError(db_path + ": episode " + std::to_string(index) + " has no stored scenario to replay");
     const std::string origin = db_path + ": episode " + std::to_string(index);
     request.scenario = gp::ScenarioFromJson(row.scenario, origin);
-    request.origin = row.origin;
+    request.origin = gp::OriginToJson(row.origin);
     if (stored) *stored = row;
-    if (!c.sweep.empty() && row.origin.is_object() && row.origin.contains("axis_values")) {
+    if (!c.sweep.empty() && row.origin && row.origin->fields.contains("axis_values")) {
       // A row run at its own values of the sweep's axes (a sensitivity design row): its campaign
       // is the stored one with each axis set to them (engine/sweep.h CampaignAt).
       std::vector<double> values;
       try {
-        values = row.origin.at("axis_values").get<std::vector<double>>();
+        values = row.origin->fields.at("axis_values").get<std::vector<double>>();
       } catch (const nlohmann::json::exception&) {
         throw gp::InputError(origin + ": origin.axis_values: expected a list of numbers");
       }
@@ -535,7 +535,7 @@ int CmdReplay(const std::string& db_path, std::int64_t index, const std::string&
     return kExitVerdict;
   }
   std::printf("episode %lld reproduces its database row (%s, fell: %s)\n", static_cast<long long>(index),
-              again.status.c_str(), again.fell ? "yes" : "no");
+              gp::StatusName(again.status), again.fell ? "yes" : "no");
   if (!trace_file.empty())
     std::printf("trace: %s (%zu ticks)\n", trace_file.c_str(), trace.rows.size());
   return kExitOk;

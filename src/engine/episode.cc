@@ -11,6 +11,7 @@
 #include "engine/faults.h"
 #include "engine/scenario.h"
 #include "engine/plants.h"
+#include "store/record_codec.h"
 #include "monitors/registry.h"
 #include "monitors/stl_requirement.h"
 #include "monitors/stl_signals.h"
@@ -80,10 +81,6 @@ bool GaitConditionHolds(const TriggerSpec& ts, const Truth& tr, double nominal_s
   return true;
 }
 
-nlohmann::json OptionalTime(const std::optional<double>& t) {
-  return t ? nlohmann::json(*t) : nlohmann::json(nullptr);
-}
-
 bool IsFinite(const Vec3& v) { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); }
 
 /// An occurrence to fire when its start time comes.
@@ -139,8 +136,9 @@ EpisodeResult EpisodeRunner::Run(const EpisodeRequest& request, Trace* trace) {
   EpisodeResult result;
   result.index = index;
   result.seed = c.seed;
-  result.origin = request.origin.is_null() ? SampledOrigin(index) : request.origin;
-  nlohmann::json pushes = nlohmann::json::array();
+  result.origin = request.origin.is_null() ? EpisodeOrigin::Sampled(index)
+                                           : OriginFromJson(request.origin, "episode request: origin");
+  std::vector<PushRecord> pushes;
   Scenario realised;  // what the source served, in the order it was asked
   realised.noise = noise;
 
@@ -281,19 +279,20 @@ EpisodeResult EpisodeRunner::Run(const EpisodeRequest& request, Trace* trace) {
     const bool plant_agrees = truth_now.step_count == fb_step && truth_now.support == fb_support;
     const double t_in_step = plant_agrees ? truth_now.t_since_exchange_s + (t_start - t_now)
                                           : t_start - StepStart(truth_now);
-    nlohmann::json entry = {{"fault", i},
-                            {"t_s", t_start},
-                            {"duration_s", values.duration_s},
-                            {"force_N", {values.force_W.x(), values.force_W.y(), values.force_W.z()}},
-                            {"impulse_Ns", PushImpulse(values)},
-                            {"support", SideName(fb_support)},
-                            {"phase", t_in_step / nominal_step_s},
-                            {"step", fb_step}};
+    PushRecord entry;
+    entry.fault = i;
+    entry.t_s = t_start;
+    entry.duration_s = values.duration_s;
+    entry.force_N = {values.force_W.x(), values.force_W.y(), values.force_W.z()};
+    entry.impulse_Ns = PushImpulse(values);
+    entry.support = SideName(fb_support);
+    entry.phase = t_in_step / nominal_step_s;
+    entry.step = fb_step;
     if (!plant_agrees) {
-      entry["plant_support"] = SideName(truth_now.support);
-      entry["plant_step"] = truth_now.step_count;
+      entry.plant_support = SideName(truth_now.support);
+      entry.plant_step = truth_now.step_count;
     }
-    if (values.profile != "rect") entry["profile"] = values.profile;
+    if (values.profile != "rect") entry.profile = values.profile;
     pushes.push_back(std::move(entry));
   };
   // The trigger of fault i fires at t_fire: its next occurrence pushes now, later in the step
@@ -466,12 +465,12 @@ EpisodeResult EpisodeRunner::Run(const EpisodeRequest& request, Trace* trace) {
                                   trace_signals->values() + trace_signals->size());
       }
       if (truth.solver != SolverStatus::kOk) {
-        result.status = "solver_failure";
+        result.status = EpisodeStatus::kSolverFailure;
         error = SolverStatusName(truth.solver);
         stopped = true;
       } else if (!IsFinite(truth.com_W) || !IsFinite(truth.com_vel_W)) {
         // A plant that lets a NaN through without flagging it is caught here.
-        result.status = "solver_failure";
+        result.status = EpisodeStatus::kSolverFailure;
         error = "non-finite plant state";
         stopped = true;
       }
@@ -484,11 +483,11 @@ EpisodeResult EpisodeRunner::Run(const EpisodeRequest& request, Trace* trace) {
   } catch (const InputError& e) {
     // A plant that refuses what the episode gave it (a value it cannot take) ends this episode
     // only; the campaign goes on, and the row says why.
-    result.status = "solver_failure";
+    result.status = EpisodeStatus::kSolverFailure;
     error = std::string("plant refused input: ") + e.what();
     stopped = true;
   } catch (const std::exception& e) {
-    result.status = "solver_failure";
+    result.status = EpisodeStatus::kSolverFailure;
     error = e.what();
     stopped = true;
   }
@@ -499,10 +498,10 @@ EpisodeResult EpisodeRunner::Run(const EpisodeRequest& request, Trace* trace) {
     EpisodeResult out;
     out.index = index;
     out.seed = c.seed;
-    out.status = "timeout";
+    out.status = EpisodeStatus::kTimeout;
     out.origin = result.origin;
     out.scenario = ScenarioToJson(realised);
-    out.figures = {{"error", "wall-clock budget episode_timeout_s = " + std::to_string(timeout_s) + " s exceeded"}};
+    out.figures.error = "wall-clock budget episode_timeout_s = " + std::to_string(timeout_s) + " s exceeded";
     out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     return out;
   }
@@ -535,28 +534,33 @@ EpisodeResult EpisodeRunner::Run(const EpisodeRequest& request, Trace* trace) {
     }
     result.verdicts.push_back(std::move(v));
   }
-  result.params = {{"pushes", std::move(pushes)}};
+  result.params.drawn = true;
+  result.params.pushes = std::move(pushes);
   result.scenario = ScenarioToJson(realised);
   if (n_faults > 0) {
     // Evidence, one entry per fault of the campaign: when it became active and how far it
     // moved its signal (pushes: the force they applied [N]; channels: max |faulted − clean|).
     const std::vector<FaultEvidence> plant_evidence = plant_fault_count ? plant_->Evidence() : std::vector<FaultEvidence>{};
-    nlohmann::json evidence = nlohmann::json::array();
+    std::vector<FaultRecord> evidence;
     for (std::size_t i = 0; i < n_faults; ++i) {
       const FaultSpec& f = c.faults[i];
-      nlohmann::json e = {{"fault", i}, {"channel", f.channel}, {"type", f.type}, {"present", present[i]}};
+      FaultRecord e;
+      e.fault = i;
+      e.channel = f.channel;
+      e.type = f.type;
+      e.present = present[i];
       std::optional<double> t_open, t_active;
       double effect = 0.0;
       if (present[i] && f.IsPush()) {
         t_open = t_active = push_evidence[i].t_first_s;
         effect = push_evidence[i].max_force_N;
       } else if (signals[i]) {
-        e["value"] = signals[i]->fault().value;
+        e.value = signals[i]->fault().value;
         t_open = signals[i]->t_open_s();
         t_active = signals[i]->evidence().t_active_s;
         effect = signals[i]->evidence().max_abs_effect;
       } else if (plant_faults[i]) {
-        e["value"] = plant_faults[i]->value;
+        e.value = plant_faults[i]->value;
         if (plant_faults[i]->t_start_s < result.sim_time_s) t_open = plant_faults[i]->t_start_s;
         for (const auto& pe : plant_evidence)
           if (pe.fault_index == plant_slot[i]) {
@@ -564,31 +568,27 @@ EpisodeResult EpisodeRunner::Run(const EpisodeRequest& request, Trace* trace) {
             effect = pe.max_abs_effect;
           }
       }
-      e["t_open_s"] = OptionalTime(t_open);
-      e["t_active_s"] = OptionalTime(t_active);
-      e["max_abs_effect"] = std::isfinite(effect) ? nlohmann::json(effect) : nlohmann::json(nullptr);
-      if (!std::isfinite(effect)) e["non_finite"] = true;
+      e.t_open_s = t_open;
+      e.t_active_s = t_active;
+      e.max_abs_effect = effect;
       evidence.push_back(std::move(e));
     }
-    result.params["faults"] = std::move(evidence);
+    result.params.faults = std::move(evidence);
   }
 
-  nlohmann::json fig = nlohmann::json::object();
-  if (exchange_times.size() >= 2) {
-    fig["mean_step_time_s"] = (exchange_times.back() - exchange_times.front()) /
-                              static_cast<double>(exchange_times.size() - 1);
-  } else {
-    fig["mean_step_time_s"] = nullptr;
-  }
+  EpisodeFigures& fig = result.figures;
+  fig.measured = true;
+  if (exchange_times.size() >= 2)
+    fig.mean_step_time_s = (exchange_times.back() - exchange_times.front()) /
+                           static_cast<double>(exchange_times.size() - 1);
   const Vec3 d = truth.com_W - com_start;
-  fig["com_displacement_W_m"] = {d.x(), d.y()};
-  fig["mean_speed_mps"] = result.sim_time_s > 0 ? std::hypot(d.x(), d.y()) / result.sim_time_s : 0.0;
-  fig["heading_change_rad"] = truth.SupportFoot().pose.yaw_rad;
+  fig.com_displacement_W_m = {d.x(), d.y()};
+  fig.mean_speed_mps = result.sim_time_s > 0 ? std::hypot(d.x(), d.y()) / result.sim_time_s : 0.0;
+  fig.heading_change_rad = truth.SupportFoot().pose.yaw_rad;
   const PlantCounters pc = plant_->Counters();
-  fig["integrator_steps"] = pc.integrator_steps - counters_start.integrator_steps;
-  fig["rhs_evaluations"] = pc.rhs_evaluations - counters_start.rhs_evaluations;
-  if (!error.empty()) fig["error"] = error;
-  result.figures = std::move(fig);
+  fig.integrator_steps = pc.integrator_steps - counters_start.integrator_steps;
+  fig.rhs_evaluations = pc.rhs_evaluations - counters_start.rhs_evaluations;
+  if (!error.empty()) fig.error = error;
   result.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return result;

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "store/record_codec.h"
 
 namespace gaitproof {
 
@@ -178,21 +179,22 @@ std::optional<EpisodeResult> EpisodeProcess::Run(const EpisodeRequest& request,
   const double t0 = Now();
 
   // The row of an episode whose child did not give one: what the request says, and why.
-  auto lost = [&](const std::string& status, const std::string& why) {
+  auto lost = [&](EpisodeStatus status, const std::string& why) {
     EpisodeResult r;
     r.index = request.index;
     r.seed = campaign_.seed;
     r.status = status;
-    r.origin = request.origin.is_null() ? SampledOrigin(request.index) : request.origin;
+    r.origin = request.origin.is_null() ? EpisodeOrigin::Sampled(request.index)
+                                        : OriginFromJson(request.origin, "episode request: origin");
     r.scenario = request.scenario ? ScenarioToJson(*request.scenario) : nlohmann::json(nullptr);
-    r.figures = {{"error", why}};
+    r.figures.error = why;
     r.wall_time_s = Now() - t0;
     return r;
   };
 
   if (!WriteFrame(fd_, nlohmann::json::to_cbor(j))) {
     const int status = Kill();
-    return lost("crash", DescribeWaitStatus(status) + " before the episode started");
+    return lost(EpisodeStatus::kCrash, DescribeWaitStatus(status) + " before the episode started");
   }
   std::optional<double> stop_since;
   for (;;) {
@@ -203,7 +205,7 @@ std::optional<EpisodeResult> EpisodeProcess::Run(const EpisodeRequest& request,
     const double now = Now();
     if (options_.hard_timeout_s > 0.0 && now - t0 > options_.hard_timeout_s) {
       Kill();
-      return lost("timeout", "worker process killed after " + std::to_string(now - t0) +
+      return lost(EpisodeStatus::kTimeout, "worker process killed after " + std::to_string(now - t0) +
                                  " s wall (hard limit " + std::to_string(options_.hard_timeout_s) +
                                  " s: the episode did not return to the cooperative watchdog)");
     }
@@ -218,7 +220,7 @@ std::optional<EpisodeResult> EpisodeProcess::Run(const EpisodeRequest& request,
   std::vector<std::uint8_t> in;
   if (!ReadFrame(fd_, &in)) {
     const int status = Kill();
-    return lost("crash", DescribeWaitStatus(status) + " during the episode");
+    return lost(EpisodeStatus::kCrash, DescribeWaitStatus(status) + " during the episode");
   }
   const nlohmann::json reply = nlohmann::json::from_cbor(in);
   if (reply.contains("error")) throw std::runtime_error(reply.at("error").get<std::string>());

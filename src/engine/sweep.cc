@@ -234,8 +234,12 @@ Campaign CampaignAtBase(const Campaign& c, const nlohmann::json& base, const std
 
 void MarkSweepRow(const Campaign& c, const SweepPoint& p, std::int64_t episode, EpisodeResult* r) {
   r->index = p.index * c.episodes + episode;
-  r->origin = SampledOrigin(r->index);
-  r->params["sweep"] = {{"point", p.index}, {"episode", episode}, {"values", SweepValuesJson(c, p.values)}};
+  r->origin = EpisodeOrigin::Sampled(r->index);
+  SweepRecord s;
+  s.point = p.index;
+  s.episode = episode;
+  for (std::size_t k = 0; k < c.sweep.size() && k < p.values.size(); ++k) s.values[c.sweep[k].name] = p.values[k];
+  r->params.sweep = std::move(s);
 }
 
 }  // namespace gaitproof

@@ -30,33 +30,18 @@ std::string ShortFallReason(const std::string& full) {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kPi = 3.14159265358979323846;
 
-double NumberOr(const nlohmann::json& o, const char* key, double fallback) {
-  if (!o.is_object()) return fallback;
-  const auto it = o.find(key);
-  if (it == o.end() || !it->is_number()) return fallback;
-  return it->get<double>();
-}
-
-PushRecord ParsePush(const nlohmann::json& p) {
-  PushRecord r;
-  r.t_s = NumberOr(p, "t_s", 0.0);
-  r.duration_s = NumberOr(p, "duration_s", 0.0);
-  const auto f = p.find("force_N");
-  if (f != p.end() && f->is_array()) {
-    for (std::size_t i = 0; i < 3 && i < f->size(); ++i)
-      if ((*f)[i].is_number()) r.force_N[i] = (*f)[i].get<double>();
-  }
-  const double norm = std::sqrt(r.force_N[0] * r.force_N[0] + r.force_N[1] * r.force_N[1] +
-                                r.force_N[2] * r.force_N[2]);
-  r.impulse_Ns = NumberOr(p, "impulse_Ns", norm * r.duration_s);
+AppliedPush DigestPush(const PushRecord& p) {
+  AppliedPush r;
+  r.t_s = p.t_s;
+  r.duration_s = p.duration_s;
+  r.force_N = p.force_N;
+  r.impulse_Ns = p.impulse_Ns;
   double deg = std::atan2(r.force_N[1], r.force_N[0]) * 180.0 / kPi;
   if (deg < 0.0) deg += 360.0;
   if (deg >= 360.0) deg -= 360.0;
   r.direction_deg = deg;
-  const auto ph = p.find("phase");
-  if (ph != p.end() && ph->is_number()) r.phase = ph->get<double>();
-  const auto s = p.find("support");
-  if (s != p.end() && s->is_string()) r.support = s->get<std::string>();
+  r.phase = p.phase;
+  r.support = p.support;
   return r;
 }
 
@@ -69,45 +54,11 @@ struct RawEpisode {
 }  // namespace
 
 RequirementTargets TargetsFromJson(const nlohmann::json& set, const std::string& origin) {
-  if (!set.is_object())
-    throw InputError(origin + ": expected a requirement set object {confidence, requirements}");
+  StoredRequirementSet decoded = DecodeRequirementSet(set, origin);
   RequirementTargets t;
   t.origin = origin;
-  if (set.contains("confidence")) {
-    const auto& c = set["confidence"];
-    if (!c.is_number() || !(c.get<double>() > 0.0 && c.get<double>() < 1.0))
-      throw InputError(origin + ": key 'confidence': expected a number in (0, 1)");
-    t.confidence = c.get<double>();
-  }
-  const auto it = set.find("requirements");
-  if (it == set.end() || !it->is_array() || it->empty())
-    throw InputError(origin + ": key 'requirements': expected a non-empty list of requirements");
-  std::set<std::string> ids;
-  for (std::size_t i = 0; i < it->size(); ++i) {
-    const auto& r = (*it)[i];
-    const std::string key = "requirements[" + std::to_string(i) + "]";
-    if (!r.is_object()) throw InputError(origin + ": key '" + key + "': expected a map");
-    RequirementTarget target;
-    if (!r.contains("id") || !r["id"].is_string() || r["id"].get<std::string>().empty())
-      throw InputError(origin + ": key '" + key + ".id': expected a non-empty string");
-    target.id = r["id"].get<std::string>();
-    if (!ids.insert(target.id).second)
-      throw InputError(origin + ": key '" + key + ".id': duplicate id '" + target.id + "'");
-    if (r.contains("monitor")) {
-      if (!r["monitor"].is_string())
-        throw InputError(origin + ": key '" + key + ".monitor': expected a string");
-      target.monitor = r["monitor"].get<std::string>();
-    }
-    if (r.contains("max_failure_probability")) {
-      const auto& p = r["max_failure_probability"];
-      if (!p.is_number() || p.get<double>() < 0.0 || p.get<double>() > 1.0)
-        throw InputError(origin + ": key '" + key +
-                         ".max_failure_probability': expected a number in [0, 1]");
-      target.max_failure_probability = p.get<double>();
-    }
-    target.definition = r;
-    t.requirements.push_back(std::move(target));
-  }
+  t.confidence = decoded.confidence;
+  t.requirements = std::move(decoded.requirements);
   return t;
 }
 
@@ -128,6 +79,7 @@ CampaignAnalysis Analyze(const ResultStore& store,
   CampaignAnalysis a;
   a.db_path = store.path();
   a.manifest = store.ReadManifest();
+  a.campaign = DecodeStoredCampaign(a.manifest.config, store.path());
   a.kind = store.Kind();
   for (const char* s : {"ok", "solver_failure", "timeout"}) a.status_counts[s] = 0;
 
@@ -140,15 +92,11 @@ CampaignAnalysis Analyze(const ResultStore& store,
     d.index = r.index;
     d.status = r.status;
     d.fell = r.fell;
-    d.survived = !r.fell && r.status == "ok";
+    d.survived = !r.fell && r.status == EpisodeStatus::kOk;
     d.t_fall_s = r.t_fall_s;
     d.fall_reason = ShortFallReason(r.fall_reason);
     d.sim_time_s = r.sim_time_s;
-    const auto pushes = r.params.is_object() ? r.params.find("pushes") : r.params.end();
-    if (r.params.is_object() && pushes != r.params.end() && pushes->is_array()) {
-      for (const auto& p : *pushes)
-        if (p.is_object()) d.pushes.push_back(ParsePush(p));
-    }
+    for (const PushRecord& p : r.params.pushes) d.pushes.push_back(DigestPush(p));
     if (r.fell && r.t_fall_s) {
       for (std::size_t i = 0; i < d.pushes.size(); ++i)
         if (d.pushes[i].t_s < *r.t_fall_s &&
@@ -173,10 +121,10 @@ CampaignAnalysis Analyze(const ResultStore& store,
   if (targets) {
     t = *targets;
   } else {
-    const std::string origin = store.path() + " (manifest config.requirements)";
-    const auto it = a.manifest.config.find("requirements");
-    if (a.manifest.config.is_object() && it != a.manifest.config.end() && it->is_object()) {
-      t = TargetsFromJson(*it, origin);
+    if (a.campaign.requirements) {
+      t.origin = store.path() + " (manifest config.requirements)";
+      t.confidence = a.campaign.requirements->confidence;
+      t.requirements = a.campaign.requirements->requirements;
     } else {
       // No resolved requirement set stored: judge what the monitors reported, bounds unknown.
       t.origin = store.path() + " (verdicts; no requirement set in the manifest)";
@@ -212,7 +160,7 @@ CampaignAnalysis Analyze(const ResultStore& store,
   for (auto& e : raw) {
     EpisodeDigest& d = e.digest;
     ++a.n;
-    ++a.status_counts[d.status];
+    ++a.status_counts[StatusName(d.status)];
     if (d.fell) ++a.falls;
     if (d.survived) ++a.survived;
     if (d.fell && !d.fall_push) ++a.unattributed_falls;
@@ -404,54 +352,23 @@ std::vector<BinCount> CountImpulseBins(const CampaignAnalysis& a, const std::vec
   return out;
 }
 
-nlohmann::json ProtocolOf(const nlohmann::json& config) {
-  auto get = [&](const char* key) -> nlohmann::json {
-    if (!config.is_object()) return nullptr;
-    const auto it = config.find(key);
-    return it == config.end() ? nlohmann::json(nullptr) : *it;
-  };
-  nlohmann::json p = nlohmann::json::object();
-  for (const char* key : {"plant", "plant_options", "gait", "duration_s", "faults", "seed"})
-    p[key] = get(key);
-  // A push's length was the fault's `duration_s` until it became `pulse_s`: the protocol keeps
-  // the first name, so baselines written before the rename compare as the same protocol.
-  if (p["faults"].is_array())
-    for (auto& f : p["faults"])
-      if (f.is_object() && f.contains("pulse_s") && !f.contains("duration_s")) {
-        f["duration_s"] = f["pulse_s"];
-        f.erase("pulse_s");
-      }
+nlohmann::json ProtocolOf(const StoredCampaign& campaign) {
+  nlohmann::json p = campaign.protocol;
   // The options of the plant that ran belong to the protocol; another plant's do not (one
   // plant's robot spec section does not change another plant's run, nor its option section).
   // Which sections are whose, the plant registry says.
-  const nlohmann::json plant = get("plant");
-  const std::string plant_name = plant.is_string() ? plant.get<std::string>() : std::string();
   const PlantRegistry& plants = BuiltinPlants();
-  if (const PlantRegistration* ran = plants.Find(plant_name); ran && !ran->options_key.empty())
-    p[ran->options_key] = get(ran->options_key.c_str());
-  nlohmann::json robot = get("robot");
-  if (robot.is_object()) {
-    robot.erase("limits");
-    robot.erase("name");
-    if (plant.is_string())
-      for (const auto& other : plants.entries())
-        if (other.name != plant_name && !other.robot_section.empty()) robot.erase(other.robot_section);
+  if (const PlantRegistration* ran = plants.Find(campaign.plant); ran && !ran->options_key.empty()) {
+    const auto it = campaign.sections.find(ran->options_key);
+    p[ran->options_key] = it == campaign.sections.end() ? nlohmann::json(nullptr) : it->second;
   }
-  p["robot"] = robot;
-  nlohmann::json reqs = nlohmann::json::array();
-  const nlohmann::json set = get("requirements");
-  if (set.is_object() && set.contains("requirements") && set["requirements"].is_array()) {
-    for (auto r : set["requirements"]) {
-      if (r.is_object()) {
-        r.erase("max_failure_probability");
-        r.erase("description");
-      }
-      reqs.push_back(r);
-    }
-  }
-  p["requirements"] = reqs;
+  if (p["plant"].is_string() && p["robot"].is_object())
+    for (const auto& other : plants.entries())
+      if (other.name != campaign.plant && !other.robot_section.empty()) p["robot"].erase(other.robot_section);
   return p;
 }
+
+nlohmann::json ProtocolOf(const nlohmann::json& config) { return ProtocolOf(DecodeStoredCampaign(config, "config")); }
 
 std::string ProtocolHash(const nlohmann::json& protocol) {
   return Sha256Hex(CanonicalJson(protocol));

@@ -18,6 +18,7 @@
 /// * Impulse bins count *episodes*: an episode is in bin b when it received at least one push
 ///   with impulse in b, and fails in bin b when its fall is attributed to a push in b. Episodes
 ///   are independent, so each bin's Clopper-Pearson interval is exact.
+#include <array>
 #include <cstdint>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -28,18 +29,12 @@
 #include "core/requirements.h"
 #include "report/stats.h"
 #include "store/store.h"
+#include "store/stored_campaign.h"
 
 namespace gaitproof {
 
 /// What a requirement demands, from the manifest's resolved campaign or a --spec file.
-struct RequirementTarget {
-  std::string id;
-  std::string monitor;
-  /// The bound certify checks against; nullopt when the database names no requirement set.
-  std::optional<double> max_failure_probability;
-  /// The requirement's full JSON (monitor parameters included), for the protocol fingerprint.
-  nlohmann::json definition = nlohmann::json::object();
-};
+using RequirementTarget = StoredRequirement;
 
 /// The requirement set a report judges against.
 struct RequirementTargets {
@@ -48,22 +43,22 @@ struct RequirementTargets {
   std::string origin;       ///< where it came from (manifest or spec file), for messages
 };
 
-/// Reads {"confidence", "requirements": [{id, monitor, max_failure_probability, ...}]} (the JSON
-/// of a RequirementSet). Unknown keys are kept in `definition` and otherwise ignored. Throws
+/// Reads the JSON of a RequirementSet (store/stored_campaign.h DecodeRequirementSet). Throws
 /// InputError naming `origin` on a malformed set.
 RequirementTargets TargetsFromJson(const nlohmann::json& set, const std::string& origin);
 /// From a loaded spec file (core/requirements.h).
 RequirementTargets TargetsFromSet(const RequirementSet& set, const std::string& origin);
 
-/// One applied push (params.pushes[] of an episode).
-struct PushRecord {
+/// One applied push as the report reads it (the record's PushRecord, store/result.h, with its
+/// direction).
+struct AppliedPush {
   double t_s{0.0};
   double duration_s{0.0};
-  double force_N[3]{0.0, 0.0, 0.0};
+  std::array<double, 3> force_N{0.0, 0.0, 0.0};
   double impulse_Ns{0.0};
   double direction_deg{0.0};  ///< atan2(F_y, F_x) in [0, 360)
-  std::optional<double> phase;  ///< t_since_exchange / nominal step time; absent if not recorded
-  std::string support;        ///< "right" / "left" / "" if not recorded
+  double phase{0.0};          ///< t_since_exchange / nominal step time
+  std::string support;        ///< "right" / "left"
 };
 
 /// Outcome of one requirement in one episode.
@@ -79,13 +74,13 @@ struct RequirementOutcome {
 
 struct EpisodeDigest {
   std::int64_t index{0};
-  std::string status;
+  EpisodeStatus status{EpisodeStatus::kOk};
   bool fell{false};
   bool survived{false};
   std::optional<double> t_fall_s;
   std::string fall_reason;
   double sim_time_s{0.0};
-  std::vector<PushRecord> pushes;
+  std::vector<AppliedPush> pushes;
   std::optional<std::size_t> fall_push;  ///< index into pushes of the push the fall is attributed to
   std::vector<RequirementOutcome> outcomes;  ///< parallel to CampaignAnalysis::requirements
 };
@@ -115,6 +110,7 @@ struct RequirementSummary {
 struct CampaignAnalysis {
   std::string db_path;
   Manifest manifest;
+  StoredCampaign campaign;      ///< the manifest's resolved campaign, decoded once
   std::string kind{"sampled"};  ///< the store's kind (store/store.h): sampled, or what chose the episodes
   double confidence{0.95};
   std::string requirements_origin;
@@ -181,6 +177,8 @@ std::vector<BinCount> CountImpulseBins(const CampaignAnalysis& a, const std::vec
 /// duration_s, faults, seed, the physical robot (robot minus `limits` and `name`) and each
 /// requirement's id, monitor and monitor parameters (not its bound or description). The
 /// controller and robot.limits are deliberately left out: they are what a comparison varies.
+nlohmann::json ProtocolOf(const StoredCampaign& campaign);
+/// The same, of a resolved campaign's JSON.
 nlohmann::json ProtocolOf(const nlohmann::json& config);
 /// SHA-256 of the canonical JSON of the protocol.
 std::string ProtocolHash(const nlohmann::json& protocol);

@@ -134,9 +134,9 @@ RunSide SideFromAnalysis(const CampaignAnalysis& a) {
   s.campaign = a.manifest.campaign_name;
   s.config_hash = a.manifest.config_hash;
   s.code_version = a.manifest.code_version;
-  s.controller = Member(a.manifest.config, "controller");
-  s.robot_limits = Member(Member(a.manifest.config, "robot"), "limits");
-  s.protocol = ProtocolOf(a.manifest.config);
+  s.controller = a.campaign.controller;
+  s.robot_limits = a.campaign.robot_limits;
+  s.protocol = ProtocolOf(a.campaign);
   s.protocol_hash = ProtocolHash(s.protocol);
   s.confidence = a.confidence;
   for (const auto& e : a.episodes) s.indices.push_back(e.index);

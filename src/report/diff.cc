@@ -37,17 +37,10 @@ std::string ReplayCommand(const std::string& db, std::int64_t i) {
          std::to_string(i) + ".csv";
 }
 
-std::string PlantOf(const CampaignAnalysis& a) {
-  const auto& c = a.manifest.config;
-  if (c.is_object() && c.contains("plant") && c["plant"].is_string()) return c["plant"].get<std::string>();
-  return "?";
-}
+std::string PlantOf(const CampaignAnalysis& a) { return a.campaign.plant.empty() ? "?" : a.campaign.plant; }
 
 nlohmann::json LimitsOf(const CampaignAnalysis& a) {
-  const auto& c = a.manifest.config;
-  if (c.is_object() && c.contains("robot") && c["robot"].is_object() && c["robot"].contains("limits"))
-    return c["robot"]["limits"];
-  return nlohmann::json::object();
+  return a.campaign.robot_limits.is_null() ? nlohmann::json::object() : a.campaign.robot_limits;
 }
 
 nlohmann::json Sub(const nlohmann::json& j, const char* key) {
@@ -81,8 +74,8 @@ double FirstPushTime(const EpisodeDigest& e) {
 
 }  // namespace
 
-nlohmann::json ScenarioProtocolOf(const nlohmann::json& config) {
-  nlohmann::json p = ProtocolOf(config);
+nlohmann::json ScenarioProtocolOf(const StoredCampaign& campaign) {
+  nlohmann::json p = ProtocolOf(campaign);
   p.erase("plant");
   p.erase("plant_options");
   for (const auto& reg : BuiltinPlants().entries()) {
@@ -141,12 +134,12 @@ TriageResult TriagePair(const Trace& a, const Trace& b, const EpisodeDigest& da,
   r.index = da.index;
   r.from_s = from_a;
   r.from_b_s = from_b;
-  r.fell_a = da.fell || da.status != "ok";
-  r.fell_b = db.fell || db.status != "ok";
+  r.fell_a = da.fell || da.status != EpisodeStatus::kOk;
+  r.fell_b = db.fell || db.status != EpisodeStatus::kOk;
   r.t_fall_a = da.t_fall_s;
   r.t_fall_b = db.t_fall_s;
-  r.reason_a = da.fell ? da.fall_reason : (da.status != "ok" ? da.status : "");
-  r.reason_b = db.fell ? db.fall_reason : (db.status != "ok" ? db.status : "");
+  r.reason_a = da.fell ? da.fall_reason : (da.status != EpisodeStatus::kOk ? StatusName(da.status) : "");
+  r.reason_b = db.fell ? db.fall_reason : (db.status != EpisodeStatus::kOk ? StatusName(db.status) : "");
 
   // Capture points, each side aligned at its own first push (the same gait event, which the two
   // plants reach at different times) and taken relative to where it was then: how differently
@@ -283,7 +276,7 @@ Diff MakeDiff(CampaignAnalysis a, CampaignAnalysis b) {
   Diff d;
   d.plant_a = PlantOf(a);
   d.plant_b = PlantOf(b);
-  const nlohmann::json pa = ScenarioProtocolOf(a.manifest.config), pb = ScenarioProtocolOf(b.manifest.config);
+  const nlohmann::json pa = ScenarioProtocolOf(a.campaign), pb = ScenarioProtocolOf(b.campaign);
   if (pa != pb) {
     std::ostringstream os;
     os << "cannot diff " << b.db_path << " with " << a.db_path
@@ -294,9 +287,9 @@ Diff MakeDiff(CampaignAnalysis a, CampaignAnalysis b) {
     for (std::size_t i = 0; i < diffs.size(); ++i) os << (i ? "; " : "") << diffs[i];
     throw InputError(os.str());
   }
-  for (const auto& line : DiffJson(ProtocolOf(a.manifest.config), ProtocolOf(b.manifest.config), 10))
+  for (const auto& line : DiffJson(ProtocolOf(a.campaign), ProtocolOf(b.campaign), 10))
     d.differences.push_back(line);
-  for (const auto& line : DiffJson(Sub(a.manifest.config, "controller"), Sub(b.manifest.config, "controller"), 10))
+  for (const auto& line : DiffJson(a.campaign.controller, b.campaign.controller, 10))
     d.differences.push_back("controller " + line);
   for (const auto& line : DiffJson(LimitsOf(a), LimitsOf(b), 10)) d.differences.push_back("robot.limits " + line);
   if (a.requirements.size() != b.requirements.size())
@@ -367,7 +360,7 @@ nlohmann::json DiffToJson(const Diff& d) {
   nlohmann::json j = {{"format", "gaitproof-diff-1"},
                       {"a", side(d.a, d.plant_a)},
                       {"b", side(d.b, d.plant_b)},
-                      {"scenario_protocol_hash", ProtocolHash(ScenarioProtocolOf(d.a.manifest.config))},
+                      {"scenario_protocol_hash", ProtocolHash(ScenarioProtocolOf(d.a.campaign))},
                       {"differences", d.differences},
                       {"paired_episodes", d.paired.size()},
                       {"thresholds",
@@ -551,7 +544,7 @@ std::string DiffHtml(const Diff& d, const std::vector<DiffFigureTraces>& traces)
   row2("code version", Esc(d.a.manifest.code_version), Esc(d.b.manifest.code_version));
   row2("episodes", std::to_string(d.a.n), std::to_string(d.b.n));
   row2("survived", std::to_string(d.a.survived), std::to_string(d.b.survived));
-  h << "</table>\n<p>Same scenarios (<code>" << Esc(ProtocolHash(ScenarioProtocolOf(d.a.manifest.config)))
+  h << "</table>\n<p>Same scenarios (<code>" << Esc(ProtocolHash(ScenarioProtocolOf(d.a.campaign)))
     << "</code>): " << d.paired.size() << " paired episodes (same seed and index, the same pushes at the same "
        "controller gait events). Allowed differences:</p>\n<ul>\n";
   for (const auto& line : d.differences) h << "<li><code>" << Esc(line) << "</code></li>\n";

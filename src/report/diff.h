@@ -112,7 +112,7 @@ struct Diff {
 Diff MakeDiff(CampaignAnalysis a, CampaignAnalysis b);
 
 /// The protocol of the scenarios: ProtocolOf without the plant.
-nlohmann::json ScenarioProtocolOf(const nlohmann::json& config);
+nlohmann::json ScenarioProtocolOf(const StoredCampaign& campaign);
 
 nlohmann::json DiffToJson(const Diff& d);
 /// `traces`: for the first episode of each triage group, its two traces (may be absent).

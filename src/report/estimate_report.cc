@@ -83,8 +83,8 @@ std::string WriteEstimateReport(const ResultStore& store, const std::string& dir
       const std::int64_t row = f["row"].get<std::int64_t>();
       const EpisodeResult r = store.Read(row);
       std::ostringstream pushes;
-      for (const auto& push : r.params["pushes"])
-        pushes << FormatG(push["t_s"].get<double>(), 4) << ": " << push["force_N"].dump() << "; ";
+      for (const PushRecord& push : r.params.pushes)
+        pushes << FormatG(push.t_s, 4) << ": " << PushToJson(push)["force_N"].dump() << "; ";
       h << "<tr><td>" << row << "</td><td>" << XmlEscape(pushes.str()) << "</td><td><code>"
         << XmlEscape(f["replay"].get<std::string>()) << "</code></td></tr>\n";
     }

@@ -52,11 +52,10 @@ std::string WriteFalsifyReport(const ResultStore& store, const std::string& dir)
     const EpisodeResult r = store.Read(j["best_row"].get<std::int64_t>());
     h << "<h2>The pushes of the best scenario</h2>\n<table><tr><th>t (s)</th><th>force (N)</th><th>impulse (N·s)</th>"
          "<th>support</th><th>phase</th></tr>\n";
-    for (const auto& push : r.params["pushes"])
-      h << "<tr><td>" << FormatG(push["t_s"].get<double>(), 5) << "</td><td>" << XmlEscape(push["force_N"].dump())
-        << "</td><td>" << FormatG(push["impulse_Ns"].get<double>(), 4) << "</td><td>"
-        << XmlEscape(push["support"].get<std::string>()) << "</td><td>" << FormatG(push["phase"].get<double>(), 3)
-        << "</td></tr>\n";
+    for (const PushRecord& push : r.params.pushes)
+      h << "<tr><td>" << FormatG(push.t_s, 5) << "</td><td>" << XmlEscape(PushToJson(push)["force_N"].dump())
+        << "</td><td>" << FormatG(push.impulse_Ns, 4) << "</td><td>" << XmlEscape(push.support) << "</td><td>"
+        << FormatG(push.phase, 3) << "</td></tr>\n";
     h << "</table>\n";
   }
   h << "</body></html>\n";

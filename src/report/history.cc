@@ -121,11 +121,10 @@ std::string Figure(const std::string& svg, const std::string& caption) {
 }  // namespace
 
 nlohmann::json HistorySummary(const CampaignAnalysis& a, double episode_time_s) {
-  nlohmann::json protocol = ProtocolOf(a.manifest.config);
+  nlohmann::json protocol = ProtocolOf(a.campaign);
   protocol.erase("seed");
-  const auto& cfg = a.manifest.config;
   nlohmann::json s = {{"campaign", a.manifest.campaign_name},
-                      {"plant", Str(cfg, "plant")},
+                      {"plant", a.campaign.plant},
                       {"seed", a.manifest.seed},
                       {"planned", a.manifest.episodes},
                       {"episodes", a.n},
@@ -133,9 +132,8 @@ nlohmann::json HistorySummary(const CampaignAnalysis& a, double episode_time_s) 
                       {"falls", a.falls},
                       {"status", a.status_counts},
                       {"protocol_hash_without_seed", ProtocolHash(protocol)},
-                      {"controller", cfg.is_object() && cfg.contains("controller") ? cfg["controller"] : nlohmann::json(nullptr)},
-                      {"robot_limits", cfg.is_object() && cfg.contains("robot") && cfg["robot"].is_object() && cfg["robot"].contains("limits")
-                                           ? cfg["robot"]["limits"] : nlohmann::json(nullptr)},
+                      {"controller", a.campaign.controller},
+                      {"robot_limits", a.campaign.robot_limits},
                       {"episode_time_s", episode_time_s},
                       {"database", std::filesystem::absolute(a.db_path).lexically_normal().string()}};
   std::vector<std::int64_t> not_survived;
@@ -282,11 +280,26 @@ nlohmann::json NightlyJson(const std::vector<HistorySeries>& series, double alph
 namespace {
 
 
-std::string SeriesHtml(const HistorySeries& s, double alpha, std::int64_t builds_shown) {
-  std::ostringstream h;
-  const std::size_t first = s.points.size() > static_cast<std::size_t>(builds_shown) ? s.points.size() - static_cast<std::size_t>(builds_shown) : 0;
+/// The builds of a series a page shows, their counts and the build axis.
+struct SeriesView {
   std::vector<const HistoryPoint*> pts;
-  for (std::size_t i = first; i < s.points.size(); ++i) pts.push_back(&s.points[i]);
+  std::vector<std::vector<Counts>> counts;  ///< per shown build: survival, then each requirement
+  double lo{0.0}, hi{0.0};                ///< the build axis
+};
+
+SeriesView ViewOf(const HistorySeries& s, std::int64_t builds_shown) {
+  SeriesView v;
+  const std::size_t first = s.points.size() > static_cast<std::size_t>(builds_shown) ? s.points.size() - static_cast<std::size_t>(builds_shown) : 0;
+  for (std::size_t i = first; i < s.points.size(); ++i) v.pts.push_back(&s.points[i]);
+  for (const auto* p : v.pts) v.counts.push_back(CountsOf(p->entry));
+  const double b0 = static_cast<double>(v.pts.front()->entry.build), b1 = static_cast<double>(v.pts.back()->entry.build);
+  v.lo = b0 - 0.5;
+  v.hi = std::max(b1 + 0.5, b0 + 0.5);
+  return v;
+}
+
+void SeriesHeader(const HistorySeries& s, const SeriesView& v, std::ostream& h) {
+  const auto& pts = v.pts;
   const HistoryPoint& last = s.points.back();
   const std::string anchor = "c-" + std::to_string(std::hash<std::string>{}(s.campaign) % 1000000);
   h << "<h2 id=\"" << anchor << "\">" << Esc(s.campaign) << "</h2>\n";
@@ -298,117 +311,127 @@ std::string SeriesHtml(const HistorySeries& s, double alpha, std::int64_t builds
   else
     h << "<span class=\"pass\">No regression in effect</span>";
   h << ".</p>\n";
+}
 
-  // Rates against build with Clopper-Pearson bands.
-  const auto counts_of = [](const HistoryPoint& p) { return CountsOf(p.entry); };
-  std::vector<std::vector<Counts>> counts;
-  for (const auto* p : pts) counts.push_back(counts_of(*p));
-  const double b0 = static_cast<double>(pts.front()->entry.build), b1 = static_cast<double>(pts.back()->entry.build);
-  const double lo = b0 - 0.5, hi = std::max(b1 + 0.5, b0 + 0.5);
-  {
-    SvgPlot p("Survival per build", {lo, hi, "build"}, {0.0, 105.0, "episodes surviving (%)"}, 900, 300);
+/// Rates against build with Clopper-Pearson bands.
+void SurvivalPlot(const SeriesView& v, std::ostream& h) {
+  const auto& pts = v.pts;
+  const auto& counts = v.counts;
+  const double lo = v.lo, hi = v.hi;
+  SvgPlot p("Survival per build", {lo, hi, "build"}, {0.0, 105.0, "episodes surviving (%)"}, 900, 300);
+  std::vector<double> x, y, l, u;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const Counts& c = counts[i][0];
+    if (c.n == 0) continue;
+    const auto ci = stats::ClopperPearsonInterval(c.n - c.k, c.n, 0.95);
+    x.push_back(static_cast<double>(pts[i]->entry.build));
+    y.push_back(100.0 * static_cast<double>(c.n - c.k) / static_cast<double>(c.n));
+    l.push_back(100.0 * ci.lo);
+    u.push_back(100.0 * ci.hi);
+  }
+  p.Band(x, l, u, kSurvivalColor, "95 % Clopper-Pearson interval");
+  p.Line(x, y, kSurvivalColor, "survival");
+  p.Points(x, y, kSurvivalColor);
+  bool lf = true, lb = true;
+  for (const auto* q : pts) {
+    if (q->regression) { p.VLine(static_cast<double>(q->entry.build), kFlagColor, lf ? "flagged regression" : ""); lf = false; }
+    if (q->improved) { p.VLine(static_cast<double>(q->entry.build), kBetterColor, lb ? "significant improvement" : ""); lb = false; }
+  }
+  h << Figure(p.Render(), "Survival (no fall, status ok) of each build's episodes with its two-sided 95 % exact "
+                          "Clopper-Pearson interval; red lines: builds flagged against the build before them.");
+}
+
+void RequirementRatePlot(const SeriesView& v, std::ostream& h) {
+  const auto& pts = v.pts;
+  const auto& counts = v.counts;
+  const double lo = v.lo, hi = v.hi;
+  SvgPlot p("Failure rate per requirement and build", {lo, hi, "build"}, {0.0, 105.0, "episodes failing the requirement (%)"}, 900, 320);
+  const std::size_t nreq = counts.front().size();
+  for (std::size_t r = 1; r < nreq; ++r) {
     std::vector<double> x, y, l, u;
     for (std::size_t i = 0; i < pts.size(); ++i) {
-      const Counts& c = counts[i][0];
+      if (counts[i].size() != nreq) continue;
+      const Counts& c = counts[i][r];
       if (c.n == 0) continue;
-      const auto ci = stats::ClopperPearsonInterval(c.n - c.k, c.n, 0.95);
+      const auto ci = stats::ClopperPearsonInterval(c.k, c.n, 0.95);
       x.push_back(static_cast<double>(pts[i]->entry.build));
-      y.push_back(100.0 * static_cast<double>(c.n - c.k) / static_cast<double>(c.n));
+      y.push_back(100.0 * static_cast<double>(c.k) / static_cast<double>(c.n));
       l.push_back(100.0 * ci.lo);
       u.push_back(100.0 * ci.hi);
     }
-    p.Band(x, l, u, kSurvivalColor, "95 % Clopper-Pearson interval");
-    p.Line(x, y, kSurvivalColor, "survival");
-    p.Points(x, y, kSurvivalColor);
-    bool lf = true, lb = true;
-    for (const auto* q : pts) {
-      if (q->regression) { p.VLine(static_cast<double>(q->entry.build), kFlagColor, lf ? "flagged regression" : ""); lf = false; }
-      if (q->improved) { p.VLine(static_cast<double>(q->entry.build), kBetterColor, lb ? "significant improvement" : ""); lb = false; }
-    }
-    h << Figure(p.Render(), "Survival (no fall, status ok) of each build's episodes with its two-sided 95 % exact "
-                            "Clopper-Pearson interval; red lines: builds flagged against the build before them.");
+    const std::string color = kReqColors[(r - 1) % (sizeof(kReqColors) / sizeof(*kReqColors))];
+    p.Band(x, l, u, color, "", 0.15);
+    p.Line(x, y, color, counts.front()[r].label);
+    p.Points(x, y, color, "", 2.5);
   }
-  {
-    SvgPlot p("Failure rate per requirement and build", {lo, hi, "build"}, {0.0, 105.0, "episodes failing the requirement (%)"}, 900, 320);
-    const std::size_t nreq = counts.front().size();
-    for (std::size_t r = 1; r < nreq; ++r) {
-      std::vector<double> x, y, l, u;
-      for (std::size_t i = 0; i < pts.size(); ++i) {
-        if (counts[i].size() != nreq) continue;
-        const Counts& c = counts[i][r];
-        if (c.n == 0) continue;
-        const auto ci = stats::ClopperPearsonInterval(c.k, c.n, 0.95);
-        x.push_back(static_cast<double>(pts[i]->entry.build));
-        y.push_back(100.0 * static_cast<double>(c.k) / static_cast<double>(c.n));
-        l.push_back(100.0 * ci.lo);
-        u.push_back(100.0 * ci.hi);
-      }
-      const std::string color = kReqColors[(r - 1) % (sizeof(kReqColors) / sizeof(*kReqColors))];
-      p.Band(x, l, u, color, "", 0.15);
-      p.Line(x, y, color, counts.front()[r].label);
-      p.Points(x, y, color, "", 2.5);
-    }
-    for (const auto* q : pts)
-      if (q->regression) p.VLine(static_cast<double>(q->entry.build), kFlagColor, "");
-    p.Legend("95 % Clopper-Pearson intervals", "#888888", "band");
-    h << Figure(p.Render(), "Each requirement's failure rate per build (an episode without a verdict counts as a failure), "
-                            "with two-sided 95 % exact Clopper-Pearson bands.");
-  }
-  {
-    std::vector<double> x, y;
-    for (const auto* q : pts) {
-      const auto& v = q->entry.summary.contains("episode_time_s") ? q->entry.summary["episode_time_s"] : nlohmann::json(nullptr);
-      if (!v.is_number()) continue;
-      x.push_back(static_cast<double>(q->entry.build));
-      y.push_back(v.get<double>());
-    }
-    double y0 = 0.0, y1 = 0.0;
-    ExpandToFit(y, &y0, &y1);
-    y0 = std::min(0.0, y0);
-    SvgPlot p("Runtime per build", {lo, hi, "build"}, {y0, y1, "summed episode wall time (s)"}, 900, 240);
-    p.Line(x, y, "#555555", "episode time");
-    p.Points(x, y, "#555555", "", 2.5);
-    h << Figure(p.Render(), "The wall time of all of a build's episodes, summed (CPU seconds of simulation, not the run's elapsed time).");
-  }
+  for (const auto* q : pts)
+    if (q->regression) p.VLine(static_cast<double>(q->entry.build), kFlagColor, "");
+  p.Legend("95 % Clopper-Pearson intervals", "#888888", "band");
+  h << Figure(p.Render(), "Each requirement's failure rate per build (an episode without a verdict counts as a failure), "
+                          "with two-sided 95 % exact Clopper-Pearson bands.");
+}
 
-  // Builds table, newest first.
+void RuntimePlot(const SeriesView& v, std::ostream& h) {
+  const auto& pts = v.pts;
+  const double lo = v.lo, hi = v.hi;
+  std::vector<double> x, y;
+  for (const auto* q : pts) {
+    const auto& t = q->entry.summary.contains("episode_time_s") ? q->entry.summary["episode_time_s"] : nlohmann::json(nullptr);
+    if (!t.is_number()) continue;
+    x.push_back(static_cast<double>(q->entry.build));
+    y.push_back(t.get<double>());
+  }
+  double y0 = 0.0, y1 = 0.0;
+  ExpandToFit(y, &y0, &y1);
+  y0 = std::min(0.0, y0);
+  SvgPlot p("Runtime per build", {lo, hi, "build"}, {y0, y1, "summed episode wall time (s)"}, 900, 240);
+  p.Line(x, y, "#555555", "episode time");
+  p.Points(x, y, "#555555", "", 2.5);
+  h << Figure(p.Render(), "The wall time of all of a build's episodes, summed (CPU seconds of simulation, not the run's elapsed time).");
+}
+
+/// One build's row of the builds table (`columns`: survival plus the requirements shown).
+void BuildRow(const HistoryPoint& q, const std::vector<Counts>& c, std::size_t columns, std::ostream& h) {
+  h << "<tr><td>" << q.entry.build << "</td><td><code>" << Esc(q.entry.code_version) << "</code></td><td>"
+    << Esc(q.entry.run_created_utc) << "</td><td>" << Esc(Str(q.entry.summary, "seed")) << "</td><td>"
+    << (c[0].n - c[0].k) << " / " << c[0].n << " (" << Rate(c[0].n - c[0].k, c[0].n) << ")</td>";
+  const auto& reqs = q.entry.summary["requirements"];
+  for (std::size_t r = 1; r < columns; ++r) {
+    if (r >= c.size()) { h << "<td>—</td>"; continue; }
+    const auto& wm = reqs[r - 1].contains("worst_margin") ? reqs[r - 1]["worst_margin"] : nlohmann::json(nullptr);
+    h << "<td>" << c[r].k << " / " << c[r].n << ", "
+      << (wm.is_number() ? FormatG(wm.get<double>(), 3) + " " + Esc(Str(reqs[r - 1], "unit")) : std::string("—")) << "</td>";
+  }
+  const auto& et = q.entry.summary.contains("episode_time_s") ? q.entry.summary["episode_time_s"] : nlohmann::json(nullptr);
+  h << "<td>" << (et.is_number() ? FormatG(et.get<double>(), 3) : "—") << "</td><td>";
+  if (!q.comparable) {
+    h << (q.not_comparable_reason.empty() ? "first build" : "not compared: " + Esc(q.not_comparable_reason));
+  } else {
+    const HistoryRow* best = &q.rows.front();
+    for (const auto& r : q.rows)
+      if (r.p_holm_worse < best->p_holm_worse) best = &r;
+    if (q.regression) h << "<span class=\"fail\">REGRESSION</span> ";
+    else if (q.improved) h << "<span class=\"pass\">improved</span> ";
+    else h << "ok ";
+    h << Esc(best->label) << " " << best->k_prev << "/" << best->n_prev << " → " << best->k << "/" << best->n
+      << ", Holm p " << FormatProbability(best->p_holm_worse);
+    if (best->mcnemar) h << "; paired (same seed): McNemar " << best->mcnemar->b << "/" << best->mcnemar->c << ", p " << FormatProbability(best->mcnemar->p_greater);
+    else h << "; fresh seed: not paired";
+  }
+  h << "</td></tr>\n";
+}
+
+/// The builds table, newest first.
+void BuildsTable(const SeriesView& v, std::ostream& h) {
   h << "<table><tr><th>build</th><th>code version</th><th>run (UTC)</th><th>seed</th><th>survival</th>";
-  for (std::size_t r = 1; r < counts.back().size(); ++r) h << "<th>" << Esc(counts.back()[r].label) << " k/n, worst margin</th>";
+  for (std::size_t r = 1; r < v.counts.back().size(); ++r) h << "<th>" << Esc(v.counts.back()[r].label) << " k/n, worst margin</th>";
   h << "<th>episode time (s)</th><th>against the build before (Fisher p_&gt;, Holm over the rows)</th></tr>\n";
-  for (std::size_t ii = pts.size(); ii-- > 0;) {
-    const HistoryPoint& q = *pts[ii];
-    const auto& c = counts[ii];
-    h << "<tr><td>" << q.entry.build << "</td><td><code>" << Esc(q.entry.code_version) << "</code></td><td>"
-      << Esc(q.entry.run_created_utc) << "</td><td>" << Esc(Str(q.entry.summary, "seed")) << "</td><td>"
-      << (c[0].n - c[0].k) << " / " << c[0].n << " (" << Rate(c[0].n - c[0].k, c[0].n) << ")</td>";
-    const auto& reqs = q.entry.summary["requirements"];
-    for (std::size_t r = 1; r < counts.back().size(); ++r) {
-      if (r >= c.size()) { h << "<td>—</td>"; continue; }
-      const auto& wm = reqs[r - 1].contains("worst_margin") ? reqs[r - 1]["worst_margin"] : nlohmann::json(nullptr);
-      h << "<td>" << c[r].k << " / " << c[r].n << ", "
-        << (wm.is_number() ? FormatG(wm.get<double>(), 3) + " " + Esc(Str(reqs[r - 1], "unit")) : std::string("—")) << "</td>";
-    }
-    const auto& et = q.entry.summary.contains("episode_time_s") ? q.entry.summary["episode_time_s"] : nlohmann::json(nullptr);
-    h << "<td>" << (et.is_number() ? FormatG(et.get<double>(), 3) : "—") << "</td><td>";
-    if (!q.comparable) {
-      h << (q.not_comparable_reason.empty() ? "first build" : "not compared: " + Esc(q.not_comparable_reason));
-    } else {
-      const HistoryRow* best = &q.rows.front();
-      for (const auto& r : q.rows)
-        if (r.p_holm_worse < best->p_holm_worse) best = &r;
-      if (q.regression) h << "<span class=\"fail\">REGRESSION</span> ";
-      else if (q.improved) h << "<span class=\"pass\">improved</span> ";
-      else h << "ok ";
-      h << Esc(best->label) << " " << best->k_prev << "/" << best->n_prev << " → " << best->k << "/" << best->n
-        << ", Holm p " << FormatProbability(best->p_holm_worse);
-      if (best->mcnemar) h << "; paired (same seed): McNemar " << best->mcnemar->b << "/" << best->mcnemar->c << ", p " << FormatProbability(best->mcnemar->p_greater);
-      else h << "; fresh seed: not paired";
-    }
-    h << "</td></tr>\n";
-  }
+  for (std::size_t ii = v.pts.size(); ii-- > 0;) BuildRow(*v.pts[ii], v.counts[ii], v.counts.back().size(), h);
   h << "</table>\n";
+}
 
-  // Flagged builds: the first build of each regression.
+/// Flagged builds: the first build of each regression.
+void RegressionList(const HistorySeries& s, double alpha, std::ostream& h) {
   std::vector<const HistoryPoint*> flagged;
   for (const auto& q : s.points)
     if (q.regression) flagged.push_back(&q);
@@ -430,8 +453,11 @@ std::string SeriesHtml(const HistorySeries& s, double alpha, std::int64_t builds
     }
     h << "</ul>\n";
   }
+}
 
-  // The latest build's newly failing and passing episodes.
+/// The latest build's newly failing and passing episodes.
+void LatestChanges(const HistorySeries& s, std::ostream& h) {
+  const HistoryPoint& last = s.points.back();
   h << "<h3>Latest build against the one before</h3>\n";
   const std::string db = Str(last.entry.summary, "database");
   if (!last.comparable) {
@@ -455,8 +481,10 @@ std::string SeriesHtml(const HistorySeries& s, double alpha, std::int64_t builds
     }
     if (!any) h << "<p>No episode fails now that passed in the build before, nor the other way round.</p>\n";
   }
+}
 
-  // Failure ages.
+void FailureAges(const HistorySeries& s, std::ostream& h) {
+  const std::string db = Str(s.points.back().entry.summary, "database");
   h << "<h3>Failure age</h3>\n";
   if (s.ages.empty()) {
     h << "<p>No episode fails in the latest build.</p>\n";
@@ -472,6 +500,19 @@ std::string SeriesHtml(const HistorySeries& s, double alpha, std::int64_t builds
     h << "</table>\n";
     if (s.ages.size() > kListLimit) h << "<p class=\"note\">… and " << s.ages.size() - kListLimit << " more (nightly.json).</p>\n";
   }
+}
+
+std::string SeriesHtml(const HistorySeries& s, double alpha, std::int64_t builds_shown) {
+  std::ostringstream h;
+  const SeriesView v = ViewOf(s, builds_shown);
+  SeriesHeader(s, v, h);
+  SurvivalPlot(v, h);
+  RequirementRatePlot(v, h);
+  RuntimePlot(v, h);
+  BuildsTable(v, h);
+  RegressionList(s, alpha, h);
+  LatestChanges(s, h);
+  FailureAges(s, h);
   return h.str();
 }
 

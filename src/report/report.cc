@@ -95,7 +95,7 @@ std::string FailureMaps(const CampaignAnalysis& a) {
   for (const auto& e : a.episodes)
     for (const auto& p : e.pushes) {
       sides.insert(p.support);
-      if (p.phase && std::isfinite(*p.phase)) phase_top = std::max(phase_top, *p.phase);
+      if (std::isfinite(p.phase)) phase_top = std::max(phase_top, p.phase);
     }
   phase_top = std::ceil(phase_top * 10.0 - 1e-9) / 10.0;
   const int phase_bins = std::max(1, static_cast<int>(std::lround(phase_top * 10.0)));
@@ -109,22 +109,22 @@ std::string FailureMaps(const CampaignAnalysis& a) {
     std::int64_t no_phase = 0;
     for (const auto& e : a.episodes) {
       for (std::size_t i = 0; i < e.pushes.size(); ++i) {
-        const PushRecord& p = e.pushes[i];
+        const AppliedPush& p = e.pushes[i];
         if (p.support != side) continue;
         if (e.fell && e.t_fall_s && p.t_s >= *e.t_fall_s) continue;
-        if (!p.phase || !std::isfinite(*p.phase)) {
+        if (!std::isfinite(p.phase)) {
           ++no_phase;
           continue;
         }
         const int di = std::min(kDirBins - 1, static_cast<int>(p.direction_deg / 30.0));
-        const int pi = std::min(phase_bins - 1, std::max(0, static_cast<int>(*p.phase * 10.0)));
+        const int pi = std::min(phase_bins - 1, std::max(0, static_cast<int>(p.phase * 10.0)));
         const auto cell = static_cast<std::size_t>(pi * kDirBins + di);
         ++n[cell];
         if (e.fall_push && *e.fall_push == i) {
           ++k[cell];
           if (fx.size() < kMaxFallMarkers) {
             fx.push_back(p.direction_deg);
-            fy.push_back(*p.phase);
+            fy.push_back(p.phase);
           }
         }
       }
@@ -215,20 +215,6 @@ std::string MarginHistogram(const CampaignAnalysis& a, std::size_t j) {
 // ---------------------------------------------------------------------------------------------
 // The worst episode's trace.
 
-/// The robot's foot as the run had it: the config's robot.foot read as the robot spec reads it
-/// (core/robot_spec.h FootSpec, its defaults for absent keys; all defaults if it does not load).
-FootSpec FootOf(const nlohmann::json& config) {
-  FootSpec foot;
-  if (!config.is_object() || !config.contains("robot") || !config["robot"].is_object()) return foot;
-  const auto& robot = config["robot"];
-  if (!robot.contains("foot") || !robot["foot"].is_object()) return foot;
-  try {
-    LoadValue(ParseYamlText(robot["foot"].dump(), "config robot.foot"), foot, Range::Any());
-  } catch (const InputError&) {
-    foot = FootSpec{};
-  }
-  return foot;
-}
 
 std::vector<double> Strided(const std::vector<double>& v, std::size_t stride) {
   std::vector<double> out;
@@ -281,7 +267,7 @@ std::string TraceFigures(const CampaignAnalysis& a, const EpisodeDigest& e, cons
   std::string out;
 
   // Ground plane, equal scales.
-  const FootSpec foot = FootOf(a.manifest.config);
+  const FootSpec& foot = a.campaign.foot;  // robot.foot as the run had it
   std::vector<std::vector<double>> soles_x, soles_y;
   std::vector<double> ankles_x, ankles_y;
   for (std::size_t i = 0; i < fx.size(); ++i) {
@@ -417,7 +403,7 @@ std::string PushTable(const EpisodeDigest& e) {
     os << "<tr><td>" << i << "</td><td>" << FormatG(p.t_s, 5) << "</td><td>" << FormatG(p.duration_s, 3)
        << "</td><td>" << FormatG(p.force_N[0], 3) << ", " << FormatG(p.force_N[1], 3) << ", "
        << FormatG(p.force_N[2], 3) << "</td><td>" << FormatG(p.impulse_Ns, 3) << "</td><td>"
-       << FormatF(p.direction_deg, 1) << "</td><td>" << (p.phase ? FormatF(*p.phase, 3) : "—")
+       << FormatF(p.direction_deg, 1) << "</td><td>" << (std::isfinite(p.phase) ? FormatF(p.phase, 3) : "—")
        << "</td><td>" << Esc(p.support) << "</td><td>"
        << (e.fall_push && *e.fall_push == i ? "<b>fall attributed to this push</b>" : "")
        << "</td></tr>\n";
@@ -440,8 +426,7 @@ std::string ReportHtml(const CampaignAnalysis& a, const WorstTrace& worst) {
   h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>gaitproof report: "
     << Esc(m.campaign_name) << "</title>\n<style>" << PageCss() << "</style></head><body>\n";
   h << "<h1>gaitproof report: " << Esc(m.campaign_name) << "</h1>\n";
-  if (m.config.is_object() && m.config.contains("description") && m.config["description"].is_string())
-    h << "<p>" << Esc(m.config["description"].get<std::string>()) << "</p>\n";
+  if (!a.campaign.description.empty()) h << "<p>" << Esc(a.campaign.description) << "</p>\n";
 
   h << "<h2>Campaign and provenance</h2>\n<table>\n";
   auto row = [&](const std::string& k, const std::string& v) {
@@ -452,15 +437,13 @@ std::string ReportHtml(const CampaignAnalysis& a, const WorstTrace& worst) {
   row("episodes", std::to_string(a.n) + " of " + std::to_string(m.episodes) + " planned" +
                       (a.n == m.episodes ? "" : " <span class=\"fail\">(incomplete run)</span>"));
   row("seed", std::to_string(m.seed));
-  for (const char* key : {"plant", "duration_s"})
-    if (m.config.is_object() && m.config.contains(key))
-      row(key, Esc(m.config[key].is_string() ? m.config[key].get<std::string>() : m.config[key].dump()));
-  if (m.config.is_object() && m.config.contains("controller"))
-    row("controller", "<code>" + Esc(m.config["controller"].dump()) + "</code>");
-  if (m.config.is_object() && m.config.contains("faults"))
-    row("faults", "<code>" + Esc(m.config["faults"].dump()) + "</code>");
+  const StoredCampaign& c = a.campaign;
+  if (!c.plant.empty()) row("plant", Esc(c.plant));
+  if (!c.duration_s.is_null()) row("duration_s", Esc(c.duration_s.is_string() ? c.duration_s.get<std::string>() : c.duration_s.dump()));
+  if (!c.controller.is_null()) row("controller", "<code>" + Esc(c.controller.dump()) + "</code>");
+  if (!c.faults.is_null()) row("faults", "<code>" + Esc(c.faults.dump()) + "</code>");
   row("config hash", "<code>" + Esc(m.config_hash) + "</code>");
-  row("protocol hash", "<code>" + Esc(ProtocolHash(ProtocolOf(m.config))) + "</code>");
+  row("protocol hash", "<code>" + Esc(ProtocolHash(ProtocolOf(c))) + "</code>");
   row("code version", "<code>" + Esc(m.code_version) + "</code>");
   row("created (UTC)", Esc(m.created_utc));
   if (m.provenance.is_object())
@@ -533,7 +516,7 @@ std::string ReportHtml(const CampaignAnalysis& a, const WorstTrace& worst) {
   } else {
     h << "<p>Episode " << we->index << " (most negative normalised worst margin over the "
          "requirements): status "
-      << Esc(we->status) << ", " << (we->fell ? "fell" : "did not fall");
+      << Esc(StatusName(we->status)) << ", " << (we->fell ? "fell" : "did not fall");
     if (we->fell && we->t_fall_s)
       h << " at t = " << FormatG(*we->t_fall_s, 5) << " s (" << Esc(we->fall_reason) << ")";
     h << ". Replay: <code>" << Esc(ReplayCommand(a.db_path, we->index)) << "</code></p>\n";

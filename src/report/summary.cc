@@ -23,21 +23,6 @@ nlohmann::json OptionalJson(const std::optional<T>& v) {
   return *v;
 }
 
-std::string ConfigString(const nlohmann::json& config, const char* key) {
-  if (!config.is_object()) return "";
-  const auto it = config.find(key);
-  if (it == config.end()) return "";
-  return it->is_string() ? it->get<std::string>() : it->dump();
-}
-
-std::string ControllerKind(const nlohmann::json& config) {
-  if (config.is_object() && config.contains("controller")) {
-    const auto& c = config["controller"];
-    if (c.is_object() && c.contains("kind") && c["kind"].is_string()) return c["kind"].get<std::string>();
-    if (c.is_string()) return c.get<std::string>();
-  }
-  return "";
-}
 
 std::string VerdictWord(const RequirementSummary& r) {
   if (!r.meets) return "no bound";
@@ -54,10 +39,9 @@ std::string IndexList(const std::vector<std::int64_t>& v, std::size_t limit) {
 }  // namespace
 
 std::string CampaignLine(const CampaignAnalysis& a) {
-  const auto& c = a.manifest.config;
   std::string s = "'" + a.manifest.campaign_name + "'";
-  const std::string plant = ConfigString(c, "plant");
-  const std::string controller = ControllerKind(c);
+  const std::string& plant = a.campaign.plant;
+  const std::string& controller = a.campaign.controller_kind;
   if (!plant.empty()) s += ", plant " + plant;
   if (!controller.empty()) s += ", controller " + controller;
   return s;
@@ -70,18 +54,16 @@ nlohmann::json SummaryJson(const CampaignAnalysis& a) {
   j["database"] = a.db_path;
   nlohmann::json campaign;
   campaign["name"] = m.campaign_name;
-  campaign["description"] = ConfigString(m.config, "description");
-  campaign["plant"] = ConfigString(m.config, "plant");
-  campaign["controller"] =
-      m.config.is_object() && m.config.contains("controller") ? m.config["controller"] : nlohmann::json(nullptr);
-  campaign["duration_s"] =
-      m.config.is_object() && m.config.contains("duration_s") ? m.config["duration_s"] : nlohmann::json(nullptr);
+  campaign["description"] = a.campaign.description;
+  campaign["plant"] = a.campaign.plant;
+  campaign["controller"] = a.campaign.controller;
+  campaign["duration_s"] = a.campaign.duration_s;
   campaign["episodes_planned"] = m.episodes;
   campaign["seed"] = m.seed;
   j["campaign"] = campaign;
   nlohmann::json prov;
   prov["config_hash"] = m.config_hash;
-  prov["protocol_hash"] = ProtocolHash(ProtocolOf(m.config));
+  prov["protocol_hash"] = ProtocolHash(ProtocolOf(a.campaign));
   prov["code_version"] = m.code_version;
   prov["created_utc"] = m.created_utc;
   prov["build"] = m.provenance;
@@ -156,13 +138,13 @@ std::string SummaryMarkdown(const CampaignAnalysis& a) {
   const auto& m = a.manifest;
   std::ostringstream md;
   md << "# gaitproof summary: " << m.campaign_name << "\n\n";
-  const std::string desc = ConfigString(m.config, "description");
+  const std::string& desc = a.campaign.description;
   if (!desc.empty()) md << desc << "\n\n";
   md << "| | |\n|---|---|\n";
   md << "| campaign | " << CampaignLine(a) << " |\n";
   md << "| database | `" << a.db_path << "` |\n";
   md << "| config hash | `" << m.config_hash << "` |\n";
-  md << "| protocol hash | `" << ProtocolHash(ProtocolOf(m.config)) << "` |\n";
+  md << "| protocol hash | `" << ProtocolHash(ProtocolOf(a.campaign)) << "` |\n";
   md << "| code version | `" << m.code_version << "` |\n";
   md << "| created (UTC) | " << m.created_utc << " |\n";
   md << "| seed | " << m.seed << " |\n";

@@ -17,22 +17,6 @@ namespace {
 
 const char* const kPalette[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
 
-/// The campaign's own value of an axis (its first path in the resolved campaign), if a number.
-std::optional<double> OwnValue(const nlohmann::json& config, const SweepAxisInfo& axis) {
-  if (axis.scale) return 1.0;
-  if (axis.paths.empty()) return std::nullopt;
-  std::string path = axis.paths[0];
-  const bool negate = !path.empty() && path[0] == '-';
-  if (negate) path = path.substr(1);
-  try {
-    const nlohmann::json& v = JsonAtPath(config, path);
-    if (!v.is_number()) return std::nullopt;
-    return negate ? -v.get<double>() : v.get<double>();
-  } catch (const std::invalid_argument&) {
-    return std::nullopt;
-  }
-}
-
 void Pair(bool fail_here, bool fail_ref, SweepRate* r) {
   ++r->pairs;
   if (fail_here && !fail_ref) ++r->worse;
@@ -56,29 +40,15 @@ std::string Percent(double p) { return FormatF(100.0 * p, 1) + " %"; }
 }  // namespace
 
 std::optional<SweepAnalysis> AnalyzeSweep(const CampaignAnalysis& a) {
-  const nlohmann::json& config = a.manifest.config;
-  if (!config.is_object() || !config.contains("sweep") || !config["sweep"].is_array() || config["sweep"].empty())
-    return std::nullopt;
+  if (a.campaign.sweep.empty()) return std::nullopt;
   // Chosen episodes over a sweep's axes (a sensitivity study) are not its grid.
   if (a.kind != "sampled") return std::nullopt;
   const std::string origin = a.db_path + " (manifest)";
   SweepAnalysis s;
   s.campaign = a.manifest.campaign_name;
   s.confidence = a.confidence;
-  try {
-    for (const auto& j : config["sweep"]) {
-      SweepAxisInfo axis;
-      axis.name = j.at("name").get<std::string>();
-      axis.paths = j.at("paths").get<std::vector<std::string>>();
-      axis.values = j.at("values").get<std::vector<double>>();
-      axis.scale = j.value("scale", false);
-      if (axis.values.empty()) throw InputError(origin + ": sweep axis '" + axis.name + "' has no values");
-      s.axes.push_back(std::move(axis));
-    }
-    s.episodes_per_point = config.at("episodes").get<std::int64_t>();
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(origin + ": a malformed sweep in the stored campaign: " + e.what());
-  }
+  for (const StoredSweepAxis& j : a.campaign.sweep) s.axes.push_back({j.name, j.paths, j.values, j.scale});
+  s.episodes_per_point = a.campaign.episodes;
   if (s.episodes_per_point < 1) throw InputError(origin + ": the stored campaign has no episodes per point");
   std::int64_t n_points = 1;
   for (const auto& axis : s.axes) n_points *= static_cast<std::int64_t>(axis.values.size());
@@ -87,7 +57,7 @@ std::optional<SweepAnalysis> AnalyzeSweep(const CampaignAnalysis& a) {
   std::vector<std::optional<std::size_t>> own(s.axes.size());
   bool all_own = true;
   for (std::size_t k = 0; k < s.axes.size(); ++k) {
-    const auto v = OwnValue(config, s.axes[k]);
+    const std::optional<double>& v = a.campaign.sweep[k].own_value;
     if (v)
       for (std::size_t m = 0; m < s.axes[k].values.size(); ++m)
         if (s.axes[k].values[m] == *v) own[k] = m;
@@ -306,11 +276,9 @@ std::string SweepHtml(const SweepAnalysis& s) {
 }
 
 void RefuseSweep(const CampaignAnalysis& a, const std::string& command) {
-  const nlohmann::json& config = a.manifest.config;
-  if (!config.is_object() || !config.contains("sweep") || !config["sweep"].is_array() || config["sweep"].empty()) return;
+  if (a.campaign.sweep.empty()) return;
   std::int64_t points = 1;
-  for (const auto& axis : config["sweep"])
-    if (axis.contains("values") && axis["values"].is_array()) points *= static_cast<std::int64_t>(axis["values"].size());
+  for (const StoredSweepAxis& axis : a.campaign.sweep) points *= static_cast<std::int64_t>(axis.values.size());
   if (a.kind != "sampled")
     throw InputError(a.db_path + ": episodes of '" + a.kind + "' at parameter values varied over the campaign's sweep axes (campaign '" +
                      a.manifest.campaign_name + "'); " + command + " judges one campaign at fixed parameters");

@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "core/error.h"
+#include "store/record_codec.h"
 
 namespace gaitproof {
 
@@ -106,14 +107,12 @@ constexpr const char* kFormat = "gaitproof-results-1";
 
 /// A JSON column of a stored row; a damaged value is an InputError naming the database, the
 /// row and the column (never a bare JSON library message).
+std::string ColumnWhere(const std::string& path, const std::string& row, const std::string& column) {
+  return path + ": " + row + ": column " + column;
+}
 nlohmann::json ParseColumn(const std::string& path, const std::string& text, const std::string& column,
                            const std::string& row) {
-  try {
-    return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(path + ": " + row + ": column " + column +
-                     " is not valid JSON (the database is damaged): " + e.what());
-  }
+  return JsonFromText(text, ColumnWhere(path, row, column));
 }
 
 /// SQLite's message, with the operating system's error when there is one (e.g. "File too large").
@@ -370,15 +369,15 @@ void ResultStore::Write(const std::vector<EpisodeResult>& results) {
       e.Reset();
       e.Bind(1, r.index);
       e.Bind(2, static_cast<std::int64_t>(r.seed));
-      e.Bind(3, r.params.dump());
+      e.Bind(3, ParamsText(r.params));
       e.Bind(4, std::int64_t{r.fell ? 1 : 0});
       if (r.t_fall_s) e.Bind(5, *r.t_fall_s); else e.BindNull(5);
       e.Bind(6, r.fall_reason);
-      e.Bind(7, r.status);
+      e.Bind(7, std::string(StatusName(r.status)));
       e.Bind(8, r.steps);
       e.Bind(9, r.sim_time_s);
       e.Bind(10, std::int64_t{r.terminated_early ? 1 : 0});
-      e.Bind(11, r.figures.dump());
+      e.Bind(11, FiguresText(r.figures));
       e.Bind(12, r.wall_time_s);
       e.Step(path_);
       for (const auto& vd : r.verdicts) {
@@ -401,7 +400,7 @@ void ResultStore::Write(const std::vector<EpisodeResult>& results) {
       if (!r.scenario.is_null()) {
         sc.Reset();
         sc.Bind(1, r.index);
-        sc.Bind(2, r.origin.dump());
+        sc.Bind(2, OriginText(r.origin));
         sc.Bind(3, r.scenario.dump());
         sc.Step(path_);
       }
@@ -464,14 +463,7 @@ StoreTotals ResultStore::Totals() const {
 
 std::vector<FaultTally> ResultStore::FaultTallies() const {
   // One pass in SQL over the evidence arrays: no episode is parsed in C++.
-  Stmt s(db_,
-         "SELECT json_extract(f.value, '$.fault') AS i, "
-         "SUM(json_extract(f.value, '$.present')), "
-         "SUM(json_extract(f.value, '$.t_active_s') IS NOT NULL), "
-         "MAX(COALESCE(json_extract(f.value, '$.max_abs_effect'), 0.0)) "
-         "FROM episodes, json_each(episodes.params_json, '$.faults') AS f "
-         "GROUP BY i ORDER BY i",
-         path_);
+  Stmt s(db_, FaultTallySql(), path_);
   std::vector<FaultTally> out;
   while (s.Step(path_)) out.push_back({s.Int(0), s.Int(1), s.Int(2), s.Real(3)});
   return out;
@@ -636,15 +628,15 @@ EpisodeResult ReadEpisodeRow(Stmt& s, const std::string& path) {
   r.index = s.Int(0);
   r.seed = static_cast<std::uint64_t>(s.Int(1));
   const std::string row = "episode " + std::to_string(r.index);
-  r.params = ParseColumn(path, s.Text(2), "episodes.params_json", row);
+  r.params = ParamsFromText(s.Text(2), ColumnWhere(path, row, "episodes.params_json"));
   r.fell = s.Int(3) != 0;
   if (!s.IsNull(4)) r.t_fall_s = s.Real(4);
   r.fall_reason = s.Text(5);
-  r.status = s.Text(6);
+  r.status = StatusFromText(s.Text(6), ColumnWhere(path, row, "episodes.status"));
   r.steps = s.Int(7);
   r.sim_time_s = s.Real(8);
   r.terminated_early = s.Int(9) != 0;
-  r.figures = ParseColumn(path, s.Text(10), "episodes.figures_json", row);
+  r.figures = FiguresFromText(s.Text(10), ColumnWhere(path, row, "episodes.figures_json"));
   r.wall_time_s = s.Real(11);
   return r;
 }
@@ -684,7 +676,7 @@ void ResultStore::ReadScenario(EpisodeResult* r) const {
   Stmt s(db_, "SELECT origin_json, scenario_json FROM scenarios WHERE idx = ?", path_);
   s.Bind(1, r->index);
   if (!s.Step(path_)) return;
-  r->origin = ParseStored(s.Text(0), "scenarios.origin_json", r->index);
+  r->origin = OriginFromText(s.Text(0), ColumnWhere(path_, "episode " + std::to_string(r->index), "scenarios.origin_json"));
   r->scenario = ParseStored(s.Text(1), "scenarios.scenario_json", r->index);
 }
 

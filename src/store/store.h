@@ -34,6 +34,7 @@
 #include <string>
 #include <vector>
 
+#include "store/record_codec.h"
 #include "store/result.h"
 
 struct sqlite3;

@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include "store/record_codec.h"
 #include "engine/engine_test_util.h"  // ScratchDir
 
 #include <filesystem>
@@ -116,12 +117,12 @@ TEST_CASE("A small LIPM envelope: one push per cell where asked, every episode s
     }
     for (const auto& e : cell.evaluations) {
       const EpisodeResult row = store->Read(e.row);
-      CHECK(row.origin["direction_deg"].get<double>() == cell.direction_deg);
-      CHECK(row.origin["phase"].get<double>() == cell.phase);
+      CHECK(OriginToJson(row.origin)["direction_deg"].get<double>() == cell.direction_deg);
+      CHECK(OriginToJson(row.origin)["phase"].get<double>() == cell.phase);
       CHECK(e.survived == !row.fell);
       // One push, in the cell's direction, at the cell's phase (step time 0.8 s, first trigger 1.6 s).
-      REQUIRE(row.params["pushes"].size() == 1);
-      const auto& p = row.params["pushes"][0];
+      REQUIRE(ParamsToJson(row.params)["pushes"].size() == 1);
+      const nlohmann::json p = ParamsToJson(row.params)["pushes"][0];
       CHECK(p["t_s"].get<double>() == Approx(1.6 + 0.8 * cell.phase).margin(1e-9));
       CHECK(p["impulse_Ns"].get<double>() == Approx(e.impulse_Ns).margin(1e-9));
       const double az = std::atan2(p["force_N"][1].get<double>(), p["force_N"][0].get<double>()) * 180.0 / M_PI;
@@ -134,7 +135,7 @@ TEST_CASE("A small LIPM envelope: one push per cell where asked, every episode s
       EpisodeRequest q;
       q.index = row.index;
       q.scenario = ScenarioFromJson(row.scenario, "row");
-      q.origin = row.origin;
+      q.origin = OriginToJson(row.origin);
       CHECK(ResultToJson(runner.Run(q)).dump() == ResultToJson(row).dump());
     }
     CHECK(std::isfinite(cell.predicted_Ns));

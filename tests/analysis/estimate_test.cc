@@ -190,9 +190,8 @@ TEST_CASE("An estimate on the smoke campaign: the campaign's distributions, ever
     bool failed = false;
     for (const Verdict& v : e.verdicts) failed = failed || !v.passed;
     any_failed += failed ? 1 : 0;
-    for (const auto& push : e.params["pushes"])
-      for (const auto& f : push["force_N"]) {
-        const double x = f.get<double>();
+    for (const PushRecord& push : e.params.pushes)
+      for (const double x : push.force_N) {
         CHECK(x >= -10.0);
         CHECK(x <= 10.0);
         sum += x;

@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include "store/record_codec.h"
 #include "engine/engine_test_util.h"  // ScratchDir
 
 // Built with pagmo 2 only (scripts/setup.sh installs it); without it there is no falsify.
@@ -109,7 +110,7 @@ TEST_CASE("A small falsification on the LIPM finds a fall, stores every episode,
   EpisodeRequest q;
   q.index = row.index;
   q.scenario = ScenarioFromJson(row.scenario, "row");
-  q.origin = row.origin;
+  q.origin = OriginToJson(row.origin);
   const Campaign stored = LoadResolvedCampaign(store->ReadManifest().config, "manifest");
   CHECK(ResultToJson(EpisodeRunner(stored).Run(q)).dump() == ResultToJson(row).dump());
   // Same seed, same path, with one thread.

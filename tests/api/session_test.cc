@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include "store/record_codec.h"
 #include "engine/engine_test_util.h"  // ScratchDir
 
 #include <filesystem>
@@ -35,14 +36,14 @@ TEST_CASE("Session runs chosen scenarios, returns verdicts in order and stores e
   for (std::size_t i = 0; i < r.size(); ++i) {
     CHECK(r[i].index == static_cast<std::int64_t>(i));
     CHECK(FindVerdict(r[i], "FALL-01") != nullptr);
-    CHECK(r[i].origin["kind"] == "test");
+    CHECK(OriginToJson(r[i].origin)["kind"] == "test");
   }
   CHECK(FindVerdict(r[0], "NO-SUCH") == nullptr);
-  CHECK(r[1].params["pushes"][0]["force_N"][1] == 10.0);
+  CHECK(ParamsToJson(r[1].params)["pushes"][0]["force_N"][1] == 10.0);
   // A second call appends after the first.
   const std::vector<EpisodeResult> more = s.Run({OnePush(s, 5.0, 0.25)}, {{{"kind", "test"}, {"step", 2}}});
   CHECK(more[0].index == 3);
-  CHECK(more[0].origin["step"] == 2);
+  CHECK(OriginToJson(more[0].origin)["step"] == 2);
   REQUIRE(s.store() != nullptr);
   CHECK(s.store()->Count() == 4);
   CHECK(s.store()->Kind() == "test");
@@ -80,5 +81,5 @@ TEST_CASE("A session refuses a sweep campaign and runs one of its points") {
   Session s(point);
   const std::vector<EpisodeResult> r = s.RunSampled({0});
   REQUIRE(r.size() == 1);
-  CHECK(r[0].status == "ok");
+  CHECK(r[0].status == EpisodeStatus::kOk);
 }

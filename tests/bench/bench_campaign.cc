@@ -17,6 +17,7 @@
 #include "engine/episode.h"
 #include "engine/runner.h"
 #include "engine/scenario.h"
+#include "store/record_codec.h"
 
 namespace gp = gaitproof;
 
@@ -60,7 +61,7 @@ void BM_PaperEpisodeExplicit(benchmark::State& state) {
     gp::EpisodeRequest q;
     q.index = i;
     q.scenario = gp::ScenarioFromJson(r.scenario, "bench");
-    q.origin = r.origin;
+    q.origin = gp::OriginToJson(r.origin);
     requests.push_back(std::move(q));
   }
   std::size_t k = 0;

@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include "store/record_codec.h"
 #include "monitors/stl_signals.h"
 
 #include <algorithm>
@@ -39,13 +40,13 @@ TEST_CASE("Undisturbed walking passes every requirement and keeps the nominal st
   const Campaign c = OnePush("undisturbed", 0.0, 0.0, 1.0);
   EpisodeRunner runner(c);
   const EpisodeResult r = runner.Run(0);
-  CHECK(r.status == "ok");
+  CHECK(r.status == EpisodeStatus::kOk);
   CHECK_FALSE(r.fell);
   CHECK_FALSE(r.terminated_early);
   CHECK(r.sim_time_s == Approx(8.0));
   CHECK(r.steps == 10);  // one exchange every 0.8 s
-  CHECK(r.figures["mean_step_time_s"].get<double>() == Approx(0.8).margin(1e-6));
-  CHECK(r.figures["mean_speed_mps"].get<double>() == Approx(0.0625).epsilon(0.01));
+  CHECK(r.figures.mean_step_time_s.value_or(0.0) == Approx(0.8).margin(1e-6));
+  CHECK(r.figures.mean_speed_mps == Approx(0.0625).epsilon(0.01));
   for (const auto& v : r.verdicts) {
     INFO(v.requirement_id << " worst " << v.worst_margin << " " << v.reason);
     CHECK(v.passed);
@@ -58,18 +59,18 @@ TEST_CASE("A recoverable push is recovered, an unrecoverable one is a fall, not 
     const Campaign c = OnePush("recoverable", 0.0, 5.0, 1.6);
     EpisodeRunner runner(c);
     const EpisodeResult r = runner.Run(0);
-    CHECK(r.status == "ok");
+    CHECK(r.status == EpisodeStatus::kOk);
     CHECK_FALSE(r.fell);
-    REQUIRE(r.params["pushes"].size() == 1);
-    CHECK(r.params["pushes"][0]["t_s"].get<double>() == Approx(1.6));
-    CHECK(r.params["pushes"][0]["impulse_Ns"].get<double>() == Approx(0.25));
+    REQUIRE(ParamsToJson(r.params)["pushes"].size() == 1);
+    CHECK(ParamsToJson(r.params)["pushes"][0]["t_s"].get<double>() == Approx(1.6));
+    CHECK(ParamsToJson(r.params)["pushes"][0]["impulse_Ns"].get<double>() == Approx(0.25));
   }
   // Inward lateral push, large: the COM crosses over the stance foot.
   {
     const Campaign c = OnePush("unrecoverable", 0.0, -40.0, 1.9);
     EpisodeRunner runner(c);
     const EpisodeResult r = runner.Run(0);
-    CHECK(r.status == "ok");
+    CHECK(r.status == EpisodeStatus::kOk);
     CHECK(r.fell);
     CHECK(r.terminated_early);
     REQUIRE(r.t_fall_s.has_value());
@@ -89,7 +90,7 @@ TEST_CASE("Gait-cycle pushes start at the beginning of every second step from fr
   for (std::int64_t i = 0; i < 20; ++i) {
     const EpisodeResult r = runner.Run(i);
     if (r.fell) continue;
-    const auto& pushes = r.params["pushes"];
+    const nlohmann::json pushes = ParamsToJson(r.params)["pushes"];
     REQUIRE(pushes.size() == 10);  // 4.8, 6.4, ..., 19.2 s
     for (std::size_t k = 0; k < pushes.size(); ++k) {
       // Step times vary after pushes, so a cycle starts near, not exactly at, 4.8 + 1.6 k.

@@ -70,7 +70,8 @@ void RegisterSensorLipm() {
   RegisterPlant("sensor_lipm", [](const Campaign& c) { return std::make_unique<SensorLipm>(c); });
 }
 
-const nlohmann::json& Evidence(const EpisodeResult& r, std::size_t i) { return r.params["faults"][i]; }
+/// Fault i's evidence as the store keeps it (store/record_codec.h).
+nlohmann::json Evidence(const EpisodeResult& r, std::size_t i) { return ParamsToJson(r.params)["faults"][i]; }
 
 }  // namespace
 
@@ -143,7 +144,7 @@ TEST_CASE("Each fault of the catalogue campaign takes effect and records when an
   const Campaign c = LoadCampaign(Root() + "/campaigns/faults_catalogue_lipm.yaml");
   EpisodeRunner runner(c);
   const EpisodeResult r = runner.Run(0);
-  REQUIRE(r.params["faults"].size() == c.faults.size());
+  REQUIRE(r.params.faults.size() == c.faults.size());
   for (std::size_t i = 0; i < c.faults.size(); ++i) {
     const auto& e = Evidence(r, i);
     INFO("faults[" << i << "] " << e.dump());
@@ -161,13 +162,13 @@ TEST_CASE("Each fault of the catalogue campaign takes effect and records when an
   CHECK(Evidence(r, 7)["max_abs_effect"].get<double>() == Approx(0.005));
   // The half-sine push: impulse within its range, at a quarter of step 4.
   bool found = false;
-  for (const auto& p : r.params["pushes"]) {
+  for (const PushRecord& p : r.params.pushes) {
     found = true;
-    CHECK(p["profile"] == "half_sine");
-    CHECK(p["step"] == 4);
-    CHECK(p["phase"].get<double>() == Approx(0.25).margin(0.011));
-    CHECK(p["impulse_Ns"].get<double>() >= 0.2);
-    CHECK(p["impulse_Ns"].get<double>() <= 0.4);
+    CHECK(p.profile == std::optional<std::string>("half_sine"));
+    CHECK(p.step == 4);
+    CHECK(p.phase == Approx(0.25).margin(0.011));
+    CHECK(p.impulse_Ns >= 0.2);
+    CHECK(p.impulse_Ns <= 0.4);
   }
   CHECK(found);
   // The same episode without faults differs: the faults act on the loop.
@@ -252,16 +253,16 @@ TEST_CASE("A deliberately diverging episode is a solver_failure, the others comp
   CHECK(s.episodes == c.episodes);
   int failed = 0, ok = 0;
   ResultStore::Open(o.db_path, true)->ForEach([&](const EpisodeResult& r) {
-    const bool present = r.params["faults"][0]["present"].get<bool>();
-    INFO(r.index << " " << r.status);
+    const bool present = r.params.faults.at(0).present;
+    INFO(r.index << " " << StatusName(r.status));
     if (present) {
       ++failed;
-      CHECK(r.status == "solver_failure");
+      CHECK(r.status == EpisodeStatus::kSolverFailure);
       CHECK(r.sim_time_s < 1.3);
-      CHECK(r.figures.contains("error"));
+      CHECK(r.figures.error);
     } else {
       ++ok;
-      CHECK(r.status == "ok");
+      CHECK(r.status == EpisodeStatus::kOk);
       CHECK(r.sim_time_s == Approx(3.0));
     }
   });
@@ -305,7 +306,7 @@ TEST_CASE("An episode over its wall-clock budget is a timeout, the campaign goes
   CHECK(s.failures == c.episodes);
   std::string first;
   ResultStore::Open(o.db_path, true)->ForEach([&](const EpisodeResult& r) {
-    CHECK(r.status == "timeout");
+    CHECK(r.status == EpisodeStatus::kTimeout);
     CHECK(r.verdicts.empty());
     if (first.empty()) first = ResultToJson(r).dump();
   });

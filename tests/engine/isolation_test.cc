@@ -10,6 +10,7 @@
 #include <limits>
 #include <thread>
 
+#include "store/record_codec.h"
 #include "engine/campaign.h"
 #include "engine/engine_test_util.h"
 #include "engine/episode.h"
@@ -105,15 +106,21 @@ TEST_CASE("A result survives the worker's wire format (ResultToWire as CBOR) fie
   EpisodeResult r;
   r.index = 12;
   r.seed = 9007199254740991ULL;
-  r.params = {{"pushes", nlohmann::json::array({{{"t_s", 4.8}, {"force_N", {1.0 / 3.0, -0.0, 1e-300}}}})}};
+  PushRecord p;
+  p.t_s = 4.8;
+  p.force_N = {1.0 / 3.0, -0.0, 1e-300};
+  r.params.drawn = true;
+  r.params.pushes = {p};
   r.fell = true;
   r.t_fall_s = 5.123456789012345;
   r.fall_reason = "tilt";
-  r.status = "ok";
+  r.status = EpisodeStatus::kOk;
   r.steps = 17;
   r.sim_time_s = 5.2;
   r.terminated_early = true;
-  r.figures = {{"nan", std::numeric_limits<double>::quiet_NaN()}, {"x", 0.1}};
+  r.figures.measured = true;
+  r.figures.mean_speed_mps = std::numeric_limits<double>::quiet_NaN();
+  r.figures.heading_change_rad = 0.1;
   Verdict v;
   v.requirement_id = "ZMP-01";
   v.monitor = "zmp_in_support_polygon";
@@ -128,13 +135,13 @@ TEST_CASE("A result survives the worker's wire format (ResultToWire as CBOR) fie
   v.reason = "why";
   r.verdicts = {v, Verdict{}};
   r.wall_time_s = 0.75;
-  r.origin = {{"kind", "envelope"}, {"direction_deg", 90}};
+  r.origin = EpisodeOrigin{"envelope", std::nullopt, {{"direction_deg", 90}}};
   r.scenario = {{"noise", 3}};
 
   const auto bytes = nlohmann::json::to_cbor(ResultToWire(r));
   const EpisodeResult b = ResultFromWire(nlohmann::json::from_cbor(bytes));
   CHECK(ResultToJson(b).dump() == ResultToJson(r).dump());  // dump: NaN != NaN as a value
-  CHECK(std::isnan(b.figures["nan"].get<double>()));
+  CHECK(std::isnan(b.figures.mean_speed_mps));
   CHECK(b.wall_time_s == r.wall_time_s);
   REQUIRE(b.verdicts.size() == 2);
   CHECK(b.verdicts[0].worst_margin == -std::numeric_limits<double>::infinity());
@@ -178,11 +185,11 @@ TEST_CASE("Isolated: an episode that aborts is a crash row naming the signal, an
   for (std::int64_t i = 0; i < 20; ++i) {
     const EpisodeResult r = store->Read(i);
     if (i == 7) {
-      CHECK(r.status == "crash");
-      CHECK(r.figures.value("error", "").find("signal 6 (SIGABRT)") != std::string::npos);
+      CHECK(r.status == EpisodeStatus::kCrash);
+      CHECK(r.figures.error.value_or("").find("signal 6 (SIGABRT)") != std::string::npos);
       CHECK(r.verdicts.empty());
     } else {
-      CHECK(r.status == "ok");
+      CHECK(r.status == EpisodeStatus::kOk);
       CHECK(ResultToJson(r) == ResultToJson(reference.Run(i)));
     }
   }
@@ -200,9 +207,9 @@ TEST_CASE("Isolated: an episode that never returns from a step is killed at the 
   CHECK(s.timeouts == 1);
   auto store = ResultStore::Open(o.db_path, true);
   const EpisodeResult r = store->Read(7);
-  CHECK(r.status == "timeout");
-  CHECK(r.figures.value("error", "").find("hard limit") != std::string::npos);
-  CHECK(store->Read(8).status == "ok");
+  CHECK(r.status == EpisodeStatus::kTimeout);
+  CHECK(r.figures.error.value_or("").find("hard limit") != std::string::npos);
+  CHECK(store->Read(8).status == EpisodeStatus::kOk);
 }
 
 TEST_CASE("Isolated: a stop while an episode hangs ends the run within the grace, stores no row for it, and keeps the rows before it") {

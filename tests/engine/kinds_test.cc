@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include "store/record_codec.h"
 #include "engine/campaign.h"
 #include "engine/engine_test_util.h"
 #include "engine/episode.h"
@@ -39,7 +40,7 @@ TEST_CASE("Resume and merge keep their guarantees for sampled campaigns and refu
   const std::string chosen = ChosenDb(c, dir);
   CHECK(ResultStore::Open(chosen, true)->Kind() == "envelope");
   const EpisodeResult row = ResultStore::Open(chosen, true)->Read(0);
-  CHECK(row.origin["kind"] == "envelope");
+  CHECK(OriginToJson(row.origin)["kind"] == "envelope");
   CHECK(ResultToJson(row).contains("origin"));  // a chosen episode's export says where it came from
 
   RunOptions o;

@@ -3,6 +3,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "store/record_codec.h"
 #include "engine/campaign.h"
 #include "engine/engine_test_util.h"
 #include "engine/episode.h"
@@ -44,7 +45,7 @@ EpisodeRequest FromRow(const Campaign& c, const EpisodeResult& r) {
   q.index = r.index;
   q.scenario = ScenarioFromJson(r.scenario, "row");
   ValidateScenario(c, *q.scenario, "row");
-  q.origin = r.origin;
+  q.origin = OriginToJson(r.origin);
   return q;
 }
 
@@ -71,7 +72,7 @@ TEST_CASE("A sampled episode and the explicit scenario read back from its row gi
     EpisodeRunner runner(c);
     for (std::int64_t i = 0; i < c.episodes; ++i) {
       const EpisodeResult row = store->Read(i);
-      REQUIRE(row.origin == SampledOrigin(i));
+      REQUIRE(OriginToJson(row.origin) == SampledOrigin(i));
       REQUIRE(row.scenario.is_object());
       const EpisodeResult again = runner.Run(FromRow(c, row));
       INFO(name << " episode " << i);
@@ -103,10 +104,10 @@ TEST_CASE("Occurrence k of a gait-cycle push takes its own force and starts at t
   Trace trace;
   EpisodeRunner runner(c);
   const EpisodeResult r = runner.Run(q, &trace);
-  REQUIRE(r.status == "ok");
+  REQUIRE(r.status == EpisodeStatus::kOk);
   // The third firing of the trigger is the exchange at 1.6 + 2 * 1.6 = 4.8 s; phase 0.3 of the
   // 0.8 s nominal step puts the push at 5.04 s, for 0.05 s.
-  const auto& pushes = r.params["pushes"];
+  const nlohmann::json pushes = ParamsToJson(r.params)["pushes"];
   REQUIRE(pushes.size() == 3);
   CHECK(pushes[2]["t_s"].get<double>() == Approx(5.04).margin(1e-9));
   CHECK(pushes[2]["phase"].get<double>() == Approx(0.3).margin(1e-6));
@@ -143,7 +144,7 @@ TEST_CASE("A push may start at an absolute time or at a phase of a given step, i
   EpisodeRequest q;
   q.scenario = s;
   const EpisodeResult r = EpisodeRunner(c).Run(q);
-  const auto& pushes = r.params["pushes"];
+  const nlohmann::json pushes = ParamsToJson(r.params)["pushes"];
   REQUIRE(pushes.size() == 2);  // the trigger's own firings find no occurrence of their own
   CHECK(pushes[0]["t_s"].get<double>() == Approx(0.5));
   CHECK(pushes[1]["step"].get<std::int64_t>() == 3);
@@ -256,12 +257,12 @@ TEST_CASE("A plant's input error in one episode of 100 is that episode's recorde
   auto store = ResultStore::Open(o.db_path, true);
   int ok = 0;
   store->ForEach([&](const EpisodeResult& r) {
-    if (r.status == "ok") {
+    if (r.status == EpisodeStatus::kOk) {
       ++ok;
     } else {
       CHECK(r.index == 7);
-      CHECK(r.status == "solver_failure");
-      CHECK(r.figures["error"].get<std::string>().find("plant refused input: refusing_lipm") != std::string::npos);
+      CHECK(r.status == EpisodeStatus::kSolverFailure);
+      CHECK(r.figures.error.value_or("").find("plant refused input: refusing_lipm") != std::string::npos);
     }
   });
   CHECK(ok == 99);
@@ -307,8 +308,8 @@ TEST_CASE("On the GTX-III, a push's phase is measured from the controller's exch
     EpisodeRequest q;
     q.scenario = s;
     const EpisodeResult r = EpisodeRunner(c).Run(q);
-    REQUIRE(r.params["pushes"].size() == 1);
-    return r.params["pushes"][0]["t_s"].get<double>();
+    REQUIRE(ParamsToJson(r.params)["pushes"].size() == 1);
+    return ParamsToJson(r.params)["pushes"][0]["t_s"].get<double>();
   };
   const double t0 = pushed_at(0.0), t_half = pushed_at(0.5);
   // 0.5 of the 0.8 s nominal step later: the phases do not collapse onto the trigger's tick.
@@ -328,7 +329,7 @@ void CheckGaitCyclePushesMeetRightExchange(const std::string& campaign, double d
   c.gait.back().until_s = duration_s;
   Trace trace;
   const EpisodeResult r = EpisodeRunner(c).Run(0, &trace);
-  const auto& pushes = r.params["pushes"];
+  const nlohmann::json pushes = ParamsToJson(r.params)["pushes"];
   REQUIRE(pushes.size() >= 2);
   const double dt = c.controller.period_s;
   for (const auto& p : pushes) {

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "store/record_codec.h"
 #include "core/error.h"
 #include "engine/campaign.h"
 #include "engine/engine_test_util.h"
@@ -87,14 +88,14 @@ TEST_CASE("A sweep's row p*E+i is episode i of the campaign at point p, with the
       request.index = i;
       const EpisodeResult alone = runner.Run(request, nullptr);
       CHECK(WithoutSweep(row) == WithoutSweep(alone));
-      CHECK(row.params["sweep"]["point"] == p);
-      CHECK(row.params["sweep"]["episode"] == i);
-      CHECK(row.params["sweep"]["values"]["zmp_y"] == limits[p]);
-      CHECK(row.origin == SampledOrigin(static_cast<std::int64_t>(p) * c.episodes + i));
+      CHECK(ParamsToJson(row.params)["sweep"]["point"] == p);
+      CHECK(ParamsToJson(row.params)["sweep"]["episode"] == i);
+      CHECK(ParamsToJson(row.params)["sweep"]["values"]["zmp_y"] == limits[p]);
+      CHECK(OriginToJson(row.origin) == SampledOrigin(static_cast<std::int64_t>(p) * c.episodes + i));
       // Common random numbers: the same push forces at both points.
       const EpisodeResult other = store->Read((1 - static_cast<std::int64_t>(p)) * c.episodes + i);
-      REQUIRE(row.params["pushes"].size() >= 1);
-      CHECK(row.params["pushes"][0]["force_N"] == other.params["pushes"][0]["force_N"]);
+      REQUIRE(ParamsToJson(row.params)["pushes"].size() >= 1);
+      CHECK(ParamsToJson(row.params)["pushes"][0]["force_N"] == ParamsToJson(other.params)["pushes"][0]["force_N"]);
       if (row.fell != other.fell) ++differing_outcomes;
     }
   }

@@ -70,14 +70,14 @@ const nlohmann::json kLimits = {{"zmp_x_m", {-0.03, 0.03}}, {"zmp_y_m", {-0.015,
 EpisodeDigest Digest(std::int64_t i, bool fell, double t_fall = 0.0) {
   EpisodeDigest d;
   d.index = i;
-  d.status = "ok";
+  d.status = EpisodeStatus::kOk;
   d.fell = fell;
   d.survived = !fell;
   if (fell) {
     d.t_fall_s = t_fall;
     d.fall_reason = "tilt";
   }
-  PushRecord p;
+  AppliedPush p;
   p.t_s = 4.8;
   d.pushes.push_back(p);
   return d;

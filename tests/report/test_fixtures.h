@@ -60,26 +60,29 @@ inline nlohmann::json SyntheticConfig(std::int64_t episodes, std::uint64_t seed,
 
 /// The push of episode i: impulse 0.05·(1 + i mod 40) N·s (0.05 … 2.0), direction 37·i mod 360
 /// degrees, phase (i mod 10)/10 + 0.05, 0.1 s long, at t = 5.0 s during right support.
-inline nlohmann::json SyntheticPush(std::int64_t i) {
+inline PushRecord SyntheticPush(std::int64_t i) {
   const double impulse = 0.05 * static_cast<double>(1 + i % 40);
   const double theta = static_cast<double>((37 * i) % 360) * 3.14159265358979323846 / 180.0;
   const double force = impulse / 0.1;
-  return {{"t_s", 5.0},
-          {"duration_s", 0.1},
-          {"force_N", {force * std::cos(theta), force * std::sin(theta), 0.0}},
-          {"impulse_Ns", impulse},
-          {"support", "right"},
-          {"phase", static_cast<double>(i % 10) / 10.0 + 0.05},
-          {"step", 6}};
+  PushRecord p;
+  p.t_s = 5.0;
+  p.duration_s = 0.1;
+  p.force_N = {force * std::cos(theta), force * std::sin(theta), 0.0};
+  p.impulse_Ns = impulse;
+  p.support = "right";
+  p.phase = static_cast<double>(i % 10) / 10.0 + 0.05;
+  p.step = 6;
+  return p;
 }
 
 /// Episode i of a synthetic campaign; `fell` and `zmp_fails` decide its verdicts.
 inline EpisodeResult SyntheticEpisode(std::int64_t i, std::uint64_t seed, bool fell,
-                                      bool zmp_fails, const std::string& status = "ok") {
+                                      bool zmp_fails, EpisodeStatus status = EpisodeStatus::kOk) {
   EpisodeResult r;
   r.index = i;
   r.seed = seed;
-  r.params = {{"pushes", {SyntheticPush(i)}}};
+  r.params.drawn = true;
+  r.params.pushes = {SyntheticPush(i)};
   r.status = status;
   r.fell = fell;
   r.steps = fell ? 7 : 25;

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "store/record_codec.h"
 #include "core/error.h"
 #include "store/store.h"
 
@@ -40,12 +41,15 @@ EpisodeResult Result(std::int64_t i) {
   r.index = i;
   r.seed = 3;
   r.fell = i % 3 == 0;
-  r.status = i == 4 ? "timeout" : "ok";
-  r.params = {{"faults", nlohmann::json::array({{{"fault", 0}, {"present", true},
-                                                 {"t_active_s", i % 2 ? nlohmann::json(1.5) : nlohmann::json(nullptr)},
-                                                 {"max_abs_effect", 0.1 * static_cast<double>(i)}},
-                                                {{"fault", 1}, {"present", false}, {"t_active_s", nullptr},
-                                                 {"max_abs_effect", 0.0}}})}};
+  r.status = i == 4 ? EpisodeStatus::kTimeout : EpisodeStatus::kOk;
+  FaultRecord f0;
+  f0.fault = 0;
+  f0.present = true;
+  if (i % 2) f0.t_active_s = 1.5;
+  f0.max_abs_effect = 0.1 * static_cast<double>(i);
+  FaultRecord f1;
+  f1.fault = 1;
+  r.params.faults = {f0, f1};
   Verdict a;
   a.requirement_id = "B-02";  // requirement order is not alphabetical: merge must keep it
   a.monitor = "fall";

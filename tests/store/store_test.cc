@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <limits>
 
+#include "store/record_codec.h"
 #include "core/error.h"
 #include "store/store.h"
 
@@ -22,10 +23,14 @@ EpisodeResult MakeResult(std::int64_t i) {
   EpisodeResult r;
   r.index = i;
   r.seed = 7;
-  r.params = {{"pushes", nlohmann::json::array({{{"t_s", 4.8}, {"force_N", {1.0, -2.0, 0.5}}}})}};
+  PushRecord p;
+  p.t_s = 4.8;
+  p.force_N = {1.0, -2.0, 0.5};
+  r.params.drawn = true;
+  r.params.pushes = {p};
   r.fell = (i % 2) == 1;
   if (r.fell) r.t_fall_s = 5.25;
-  r.status = "ok";
+  r.status = EpisodeStatus::kOk;
   r.steps = 24 + i;
   r.sim_time_s = 20.0;
   Verdict v;

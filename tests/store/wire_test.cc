@@ -4,7 +4,7 @@
 #include <cstring>
 #include <limits>
 
-#include "store/result.h"
+#include "store/record_codec.h"
 
 using namespace gaitproof;
 
@@ -18,17 +18,34 @@ TEST_CASE("A result sent between MPI ranks reads back bit for bit, non-finite va
   EpisodeResult r;
   r.index = 41;
   r.seed = 18446744073709551615ull;
-  r.params = {{"pushes", nlohmann::json::array({{{"t_s", 4.8}, {"force_N", {0.1, -1.0 / 3.0, 2e-310}}}})}};
+  PushRecord p;
+  p.t_s = 4.8;
+  p.force_N = {0.1, -1.0 / 3.0, 2e-310};
+  p.phase = std::numeric_limits<double>::quiet_NaN();
+  r.params.drawn = true;
+  r.params.pushes = {p};
+  FaultRecord f;
+  f.fault = 0;
+  f.channel = "feedback.com";
+  f.type = "bias";
+  f.present = true;
+  f.value = std::vector<double>{-std::numeric_limits<double>::infinity(), 0.25};
+  f.max_abs_effect = std::numeric_limits<double>::infinity();
+  r.params.faults = {f};
   r.fell = true;
   r.t_fall_s = 5.0 + 1.0 / 7.0;
   r.fall_reason = "com_height";
-  r.status = "ok";
+  r.status = EpisodeStatus::kCrash;
   r.steps = 12;
   r.sim_time_s = 5.152;
   r.terminated_early = true;
-  r.figures = {{"mean_step_s", 0.8000000000000002}};
+  r.figures.measured = true;
+  r.figures.mean_step_time_s = 0.8000000000000002;
+  r.figures.heading_change_rad = -std::numeric_limits<double>::infinity();
+  r.figures.mean_speed_mps = std::numeric_limits<double>::quiet_NaN();
+  r.figures.error = "why";
   r.wall_time_s = 0.0123456789;
-  r.origin = {{"kind", "falsify"}, {"evaluation", 3}};
+  r.origin = EpisodeOrigin{"falsify", std::nullopt, {{"evaluation", 3}}};
   r.scenario = {{"noise", {{"seed", 2025}, {"index", 0}}}, {"faults", nlohmann::json::array()}};
   const double values[] = {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
                            std::numeric_limits<double>::quiet_NaN(), -0.0, 0.1 + 0.2, 1e-320};
@@ -64,6 +81,15 @@ TEST_CASE("A result sent between MPI ranks reads back bit for bit, non-finite va
     CHECK(b.verdicts[i].n_samples == 640);
     CHECK(b.verdicts[i].passed == false);
   }
-  CHECK(b.params == r.params);
+  CHECK(ParamsToJson(b.params, Doubles::kWire) == ParamsToJson(r.params, Doubles::kWire));  // NaN != NaN as a value
+  CHECK(b.status == EpisodeStatus::kCrash);
+  REQUIRE(b.params.faults.size() == 1);
+  CHECK(b.params.faults[0].max_abs_effect == std::numeric_limits<double>::infinity());
+  CHECK(b.params.faults[0].value == f.value);
+  CHECK(std::isnan(b.params.pushes[0].phase));
+  CHECK(SameBits(b.params.pushes[0].force_N[2], 2e-310));
+  CHECK(b.figures.heading_change_rad == -std::numeric_limits<double>::infinity());
+  CHECK(std::isnan(b.figures.mean_speed_mps));
+  CHECK(b.figures.error == r.figures.error);
   CHECK(b.seed == r.seed);
 }
