@@ -43,18 +43,6 @@ nlohmann::json LimitsOf(const CampaignAnalysis& a) {
   return a.campaign.robot_limits.is_null() ? nlohmann::json::object() : a.campaign.robot_limits;
 }
 
-nlohmann::json Sub(const nlohmann::json& j, const char* key) {
-  if (!j.is_object()) return nullptr;
-  const auto it = j.find(key);
-  return it == j.end() ? nlohmann::json(nullptr) : *it;
-}
-
-/// Range [lo, hi] of a limits entry; nullopt when absent or malformed.
-std::optional<std::pair<double, double>> RangeOf(const nlohmann::json& limits, const char* key) {
-  const auto v = Sub(limits, key);
-  if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number()) return std::nullopt;
-  return std::make_pair(v[0].get<double>(), v[1].get<double>());
-}
 
 bool AtBound(double x, double bound) { return std::abs(x - bound) <= 1e-9 * std::max(1.0, std::abs(bound)); }
 
@@ -85,18 +73,14 @@ nlohmann::json ScenarioProtocolOf(const StoredCampaign& campaign) {
   return p;
 }
 
-std::vector<GaitEvent> GaitEvents(const Trace& tr, const nlohmann::json& limits) {
+std::vector<GaitEvent> GaitEvents(const Trace& tr, const std::optional<LimitsSpec>& limits) {
   std::vector<GaitEvent> ev;
   if (tr.rows.empty()) return ev;
   const std::size_t it = tr.Column("t"), il = tr.Column("lambda"), ily = tr.Column("L_y"),
                     ilx = tr.Column("L_x"), iyo = tr.Column("y_offset"), ixo = tr.Column("x_offset"),
                     isc = tr.Column("step_count"), ifx = tr.Column("foot_x_W"), ify = tr.Column("foot_y_W");
-  const auto width = RangeOf(limits, "step_width_m");
-  const auto zmp_y = RangeOf(limits, "zmp_y_m");
-  const auto zmp_x = RangeOf(limits, "zmp_x_m");
-  const auto len = Sub(limits, "step_length_max_m");
-  const bool has_length_max = len.is_number();
-  const double length_max = has_length_max ? len.get<double>() : 0.0;
+  const bool checks = limits.has_value();
+  const LimitsSpec l = limits.value_or(LimitsSpec{});
   std::int64_t step = 0;
   std::set<std::string> clamped;  // clamps already hit in the current controller step
   for (std::size_t k = 0; k < tr.rows.size(); ++k) {
@@ -112,23 +96,20 @@ std::vector<GaitEvent> GaitEvents(const Trace& tr, const nlohmann::json& limits)
     auto clamp = [&](bool hit, const char* what) {
       if (hit && clamped.insert(what).second) ev.push_back({"clamp", step, r[it], 0.0, 0.0, what});
     };
-    if (width) {
-      const double w = lambda * r[ily];
-      clamp(AtBound(w, width->first), "step width at its minimum");
-      clamp(AtBound(w, width->second), "step width at its maximum");
-    }
-    if (has_length_max) clamp(AtBound(std::abs(r[ilx]), length_max), "step length at its maximum");
-    if (zmp_y) {
-      const double z = lambda * r[iyo];
-      clamp(AtBound(z, zmp_y->first) || AtBound(z, zmp_y->second), "lateral ZMP offset at its limit");
-    }
-    if (zmp_x) clamp(AtBound(r[ixo], zmp_x->first) || AtBound(r[ixo], zmp_x->second), "sagittal ZMP offset at its limit");
+    if (!checks) continue;
+    const double w = lambda * r[ily];
+    clamp(AtBound(w, l.step_width_m.lo), "step width at its minimum");
+    clamp(AtBound(w, l.step_width_m.hi), "step width at its maximum");
+    clamp(AtBound(std::abs(r[ilx]), l.step_length_max_m), "step length at its maximum");
+    const double z = lambda * r[iyo];
+    clamp(AtBound(z, l.zmp_y_m.lo) || AtBound(z, l.zmp_y_m.hi), "lateral ZMP offset at its limit");
+    clamp(AtBound(r[ixo], l.zmp_x_m.lo) || AtBound(r[ixo], l.zmp_x_m.hi), "sagittal ZMP offset at its limit");
   }
   return ev;
 }
 
 TriageResult TriagePair(const Trace& a, const Trace& b, const EpisodeDigest& da, const EpisodeDigest& db,
-                        const nlohmann::json& limits_a, const nlohmann::json& limits_b, double from_a,
+                        const std::optional<LimitsSpec>& limits_a, const std::optional<LimitsSpec>& limits_b, double from_a,
                         double from_b, const DiffThresholds& th) {
   TriageResult r;
   r.index = da.index;
@@ -680,7 +661,8 @@ int RunDiff(const DiffOptions& options, const DiffTraceProvider& provider, std::
   if (static_cast<std::int64_t>(order.size()) > options.triage_limit) order.resize(static_cast<std::size_t>(options.triage_limit));
   std::sort(order.begin(), order.end());
 
-  const nlohmann::json la = LimitsOf(d.a), lb = LimitsOf(d.b);
+  const std::optional<LimitsSpec>& la = d.a.campaign.limits;
+  const std::optional<LimitsSpec>& lb = d.b.campaign.limits;
   std::vector<TriageResult> results(order.size());
   std::vector<std::optional<std::pair<Trace, Trace>>> kept(order.size());
   std::atomic<std::size_t> next{0};

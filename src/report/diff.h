@@ -65,8 +65,9 @@ struct GaitEvent {
 };
 
 /// The controller's steps, the plant's footholds and the clamp hits of a trace. `limits` is the
-/// resolved robot.limits (zmp_x_m, zmp_y_m, step_width_m, step_length_max_m).
-std::vector<GaitEvent> GaitEvents(const Trace& trace, const nlohmann::json& limits);
+/// resolved robot.limits (zmp_x_m, zmp_y_m, step_width_m, step_length_max_m); without them no
+/// clamp is looked for.
+std::vector<GaitEvent> GaitEvents(const Trace& trace, const std::optional<LimitsSpec>& limits);
 
 /// The first difference between two paired episodes.
 struct TriageResult {
@@ -91,7 +92,7 @@ struct TriageResult {
 /// and footholds numbered from it, times taken after it, capture points relative to where each
 /// was at it. Event times are reported on A's clock (A's push + the time after the push).
 TriageResult TriagePair(const Trace& a, const Trace& b, const EpisodeDigest& da, const EpisodeDigest& db,
-                        const nlohmann::json& limits_a, const nlohmann::json& limits_b, double from_a,
+                        const std::optional<LimitsSpec>& limits_a, const std::optional<LimitsSpec>& limits_b, double from_a,
                         double from_b, const DiffThresholds& th);
 
 struct Diff {

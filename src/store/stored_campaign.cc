@@ -44,6 +44,17 @@ FootSpec FootOf(const json& robot) {
   return foot;
 }
 
+std::optional<LimitsSpec> LimitsOf(const json& limits) {
+  if (!limits.is_object()) return std::nullopt;
+  LimitsSpec l;
+  try {
+    LoadValue(ParseYamlText(limits.dump(), "config robot.limits"), l, Range::Any());
+  } catch (const InputError&) {
+    return std::nullopt;
+  }
+  return l;
+}
+
 std::optional<double> OwnValue(const json& config, const StoredSweepAxis& axis) {
   if (axis.scale) return 1.0;
   if (axis.paths.empty()) return std::nullopt;
@@ -168,6 +179,7 @@ StoredCampaign DecodeStoredCampaign(const json& config, const std::string& origi
   c.faults = Member(config, "faults");
   const json robot = Member(config, "robot");
   c.robot_limits = Member(robot, "limits");
+  c.limits = LimitsOf(c.robot_limits);
   c.foot = FootOf(robot);
   const json set = Member(config, "requirements");
   if (set.is_object()) c.requirements = DecodeRequirementSet(set, origin + " (manifest config.requirements)");

@@ -58,7 +58,9 @@ struct StoredCampaign {
   nlohmann::json controller;    ///< the controller section as configured; null when absent
   nlohmann::json duration_s;    ///< as stored; null when absent
   nlohmann::json faults;        ///< the fault box as configured; null when absent
-  nlohmann::json robot_limits;  ///< robot.limits as configured; null when absent
+  nlohmann::json robot_limits;  ///< robot.limits as configured (shown and compared); null when absent
+  /// robot.limits read as the robot spec reads it; nullopt when absent or when it does not load.
+  std::optional<LimitsSpec> limits;
   /// robot.foot read as the robot spec reads it (its defaults for absent keys; all defaults when
   /// it does not load).
   FootSpec foot;

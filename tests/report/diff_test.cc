@@ -64,8 +64,15 @@ Trace Walk(bool early, const std::function<double(double)>& cp_offset, int clamp
   return tr;
 }
 
-const nlohmann::json kLimits = {{"zmp_x_m", {-0.03, 0.03}}, {"zmp_y_m", {-0.015, 0.015}},
-                                {"step_width_m", {0.06, 0.16}}, {"step_length_max_m", 0.12}};
+std::optional<LimitsSpec> Limits() {
+  LimitsSpec l;
+  l.zmp_x_m = {-0.03, 0.03};
+  l.zmp_y_m = {-0.015, 0.015};
+  l.step_width_m = {0.06, 0.16};
+  l.step_length_max_m = 0.12;
+  return l;
+}
+const std::optional<LimitsSpec> kLimits = Limits();
 
 EpisodeDigest Digest(std::int64_t i, bool fell, double t_fall = 0.0) {
   EpisodeDigest d;
