@@ -25,4 +25,4 @@ add_custom_command(OUTPUT ${GP_MONITOR_STAMP} BYPRODUCTS ${GP_MONITOR_LIST}
   COMMENT "monitor registrations" VERBATIM)
 add_library(gaitproof_monitors STATIC ${GP_MONITOR_SOURCES} ${GP_MONITOR_LIST} ${GP_MONITOR_STAMP})
 target_include_directories(gaitproof_monitors PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(gaitproof_monitors PUBLIC gaitproof_core PRIVATE gaitproof_warnings)
+target_link_libraries(gaitproof_monitors PUBLIC gaitproof_core gaitproof_stl PRIVATE gaitproof_warnings)

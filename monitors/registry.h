@@ -15,7 +15,7 @@
 #include "core/monitor.h"
 #include "core/requirements.h"
 #include "core/robot_spec.h"
-#include "core/stl.h"
+#include "stl/stl.h"
 
 namespace gaitproof {
 

@@ -20,8 +20,8 @@
 #include "core/monitor.h"
 #include "core/requirements.h"
 #include "core/robot_spec.h"
-#include "core/stl.h"
-#include "core/stl_online.h"
+#include "stl/stl.h"
+#include "stl/stl_online.h"
 #include "monitors/stl_signals.h"
 
 namespace gaitproof {

@@ -25,7 +25,7 @@
 
 #include "core/monitor.h"
 #include "core/robot_spec.h"
-#include "core/stl.h"
+#include "stl/stl.h"
 
 namespace gaitproof {
 

@@ -23,6 +23,7 @@ function(gaitproof_add_tests name dir)
 endfunction()
 
 gaitproof_add_tests(tests_core core gaitproof_core)
+gaitproof_add_tests(tests_stl stl gaitproof_stl)
 gaitproof_add_tests(tests_store store gaitproof_store)
 if(TARGET gaitproof_control)
   gaitproof_add_tests(tests_control control gaitproof_control)

@@ -9,7 +9,7 @@
 #include "core/error.h"
 #include "core/monitor.h"
 #include "core/requirements.h"
-#include "core/stl.h"
+#include "stl/stl.h"
 #include "engine/episode.h"
 #include "store/trace.h"
 

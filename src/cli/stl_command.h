@@ -1,6 +1,6 @@
 #pragma once
 /// `gaitproof stl check TRACE.csv (--formula F | --requirements FILE --id ID)`: the offline
-/// robustness of a formula (core/stl.h) over a trace CSV whose columns are its signals (what
+/// robustness of a formula (stl/stl.h) over a trace CSV whose columns are its signals (what
 /// `gaitproof replay --trace` writes, docs/requirements.md §6). Prints the robustness at the
 /// first sample, the time of its worst point and of the first violation; exits 1 when it is
 /// negative, 2 on bad input.

@@ -13,7 +13,7 @@ namespace gaitproof {
 struct Requirement {
   std::string id;                       ///< e.g. "ZMP-01"
   std::string monitor;                  ///< monitor kind (the monitor registry's, monitors/registry.h); "stl" for a formula
-  std::string stl;                      ///< a formula (core/stl.h, docs/requirements.md) instead of a monitor kind
+  std::string stl;                      ///< a formula (stl/stl.h, docs/requirements.md) instead of a monitor kind
   double char_scale{1.0};               ///< a formula's characteristic scale, in its unit (normalised margins only)
   double safety_margin_m{0.0};          ///< δ_safe subtracted from a distance margin
   double max_failure_probability{0.01}; ///< bound `certify` checks the Clopper-Pearson bound against

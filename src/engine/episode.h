@@ -19,7 +19,7 @@
 #include <optional>
 
 #include "core/plant.h"
-#include "core/stl.h"
+#include "stl/stl.h"
 #include "engine/campaign.h"
 #include "engine/scenario.h"
 #include "store/result.h"

@@ -29,8 +29,8 @@
 #define CALLGRIND_TOGGLE_COLLECT
 #endif
 
-#include "core/stl.h"
-#include "core/stl_online.h"
+#include "stl/stl.h"
+#include "stl/stl_online.h"
 #include "engine/campaign.h"
 #include "engine/episode.h"
 #include "monitors/stl_signals.h"

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "core/monitor.h"
-#include "core/stl.h"
+#include "stl/stl.h"
 #include "engine/campaign.h"
 #include "engine/episode.h"
 #include "engine_test_util.h"

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "core/stl.h"
-#include "core/stl_online.h"
+#include "stl/stl.h"
+#include "stl/stl_online.h"
 #include "stl_reference.h"
 
 using namespace gaitproof;

@@ -1,5 +1,5 @@
 #pragma once
-/// Sliding-window aggregates for the online STL evaluator (core/stl_online.h), allocation-free
+/// Sliding-window aggregates for the online STL evaluator (stl/stl_online.h), allocation-free
 /// after construction. docs/requirements.md §3 gives the algorithms.
 ///
 /// * MonotoneWindow: min or max over a window of the most recent samples, O(1) amortised per

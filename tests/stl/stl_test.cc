@@ -1,4 +1,4 @@
-// The formula language of core/stl.h: each operator's robustness on the hand-worked traces of
+// The formula language of stl/stl.h: each operator's robustness on the hand-worked traces of
 // docs/requirements.md §2 (offline, online and the naive reference), and the parse and bound
 // errors of §1.
 #include <catch2/catch.hpp>
@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "core/stl.h"
-#include "core/stl_online.h"
+#include "stl/stl.h"
+#include "stl/stl_online.h"
 #include "stl_reference.h"
 
 using namespace gaitproof;

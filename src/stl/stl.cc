@@ -1,4 +1,4 @@
-#include "core/stl.h"
+#include "stl/stl.h"
 
 #include <algorithm>
 #include <cctype>
@@ -7,7 +7,7 @@
 #include <set>
 #include <sstream>
 
-#include "core/stl_window.h"
+#include "stl/stl_window.h"
 
 namespace gaitproof::stl {
 namespace {

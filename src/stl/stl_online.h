@@ -1,5 +1,5 @@
 #pragma once
-/// Online robustness of a formula (core/stl.h), one sample per control tick, allocation-free
+/// Online robustness of a formula (stl/stl.h), one sample per control tick, allocation-free
 /// after construction (docs/requirements.md §3).
 ///
 /// Every node is a stream operator that emits its robustness at sample i as soon as the inputs
@@ -17,10 +17,12 @@
 #include <memory>
 #include <vector>
 
-#include "core/stl.h"
-#include "core/stl_window.h"
+#include "stl/stl.h"
+#include "stl/stl_window.h"
 
 namespace gaitproof::stl {
+
+enum class FastKind : std::uint8_t;  // a steady step's kind (stl_online.cc)
 
 class OnlineEvaluator {
  public:
@@ -87,6 +89,15 @@ class OnlineEvaluator {
                             double* registers);
 
  private:
+  // Construction, in this order: the nodes evaluated, their streams, then one step per
+  // operator (its general Step and, when it has one, its steady Fast, folded where possible).
+  struct Build;
+  void SelectNodes();
+  void MakeStreams();
+  void AddStep(int k, Build* b);
+  void AddSteadyStep(const Node& n, const Step& st, std::int64_t lag, Build* b);
+  static bool SteadyKind(const Node& n, FastKind* kind, std::int64_t* start);
+  void FoldSteadyStep(const Node& n, const Fast& fs, const Build& b);
   static Runner ChooseRunner(const std::vector<Fast>& program);
   Runner runner_{nullptr};
   const Fast* steady_data_{nullptr};  // steady_program_.data(), .size(); value_.data()

@@ -1,4 +1,4 @@
-#include "core/stl_online.h"
+#include "stl/stl_online.h"
 
 #include <algorithm>
 
@@ -200,10 +200,64 @@ const char* Name(Op op) {
 }
 }  // namespace
 
+// What construction keeps between its steps: node k emits its output for sample i at the push
+// of sample i + lag[k], one per push from then on (an operand with the shorter lag of the two
+// waits in its queue); step_of[k] is its slot in value_; uses[k] counts its parents.
+struct OnlineEvaluator::Build {
+  std::vector<std::int64_t> lag;
+  std::vector<int> step_of;
+  std::vector<int> uses;
+  int first_step{0};
+  std::int64_t warm{0};   // pushes after which every node emits once per push
+  bool steady_ok{true};   // the steady steps apply (a tree of steady operators)
+};
+
 OnlineEvaluator::OnlineEvaluator(const Formula& f) : f_(f) {
   GP_CHECK(f_.period_s > 0.0, "the online evaluator needs a discretised formula");
   const int body = f_.VerdictBody();
   top_ = body >= 0 ? body : f_.root;
+  SelectNodes();
+  delay_ = f_.Horizon(top_);
+  MakeStreams();
+  Build b;
+  b.lag.assign(f_.nodes.size(), 0);
+  b.step_of.assign(f_.nodes.size(), -1);
+  b.uses.assign(f_.nodes.size(), 0);
+  for (int k : order_) {
+    const Node& n = f_.node(k);
+    if (n.op != Op::kAtom) continue;
+    b.step_of[static_cast<std::size_t>(k)] = static_cast<int>(atoms_.size());
+    atoms_.push_back({n.signal, n.greater, n.constant, streams_[static_cast<std::size_t>(k)].get()});
+  }
+  b.first_step = static_cast<int>(atoms_.size());
+  program_.reserve(order_.size());
+  steady_program_.reserve(order_.size());
+  for (int k : order_) {
+    const Node& n = f_.node(k);
+    if (n.lhs >= 0) ++b.uses[static_cast<std::size_t>(n.lhs)];
+    if (n.rhs >= 0) ++b.uses[static_cast<std::size_t>(n.rhs)];
+  }
+  for (int k : order_)
+    if (k != top_ && b.uses[static_cast<std::size_t>(k)] != 1) b.steady_ok = false;  // not a tree: general steps
+  for (int k : order_)
+    if (f_.node(k).op != Op::kAtom) AddStep(k, &b);
+  GP_CHECK(b.lag[static_cast<std::size_t>(top_)] == delay_, "online evaluator: output lag differs from the horizon");
+  // A formula that is one atom keeps the general Push (it has no steps).
+  if (b.steady_ok && !program_.empty()) {
+    warm_ = steady_warm_ = b.warm;
+    runner_ = ChooseRunner(steady_program_);
+  } else {
+    steady_program_.clear();
+  }
+  value_.assign(atoms_.size() + program_.size(), 0.0);
+  has_.assign(atoms_.size() + program_.size(), 0);
+  for (std::size_t k = 0; k < atoms_.size(); ++k) has_[k] = 1;
+  steady_data_ = steady_program_.data();
+  steady_count_ = steady_program_.size();
+  registers_ = value_.data();
+}
+
+void OnlineEvaluator::SelectNodes() {
   // The evaluated subtree, children first (nodes are stored children first).
   std::vector<bool> in(f_.nodes.size(), false);
   in[static_cast<std::size_t>(top_)] = true;
@@ -222,7 +276,9 @@ OnlineEvaluator::OnlineEvaluator(const Formula& f) : f_(f) {
                                       "expected a bound [a, b] (only an outermost 'always' may be unbounded)");
     order_.push_back(k);
   }
-  delay_ = f_.Horizon(top_);
+}
+
+void OnlineEvaluator::MakeStreams() {
   const auto queue = static_cast<std::size_t>(delay_ + 2);
   streams_.resize(f_.nodes.size());
   for (int k : order_) {
@@ -255,167 +311,141 @@ OnlineEvaluator::OnlineEvaluator(const Formula& f) : f_(f) {
     }
     streams_[static_cast<std::size_t>(k)] = std::make_unique<Stream>(queue, is_min, window_len, far_len, delayed_len);
   }
-  // Node k emits its output for sample i at the push of sample i + lag(k), one per push from
-  // then on; an operand with the shorter lag of the two waits in its queue.
-  std::vector<std::int64_t> lag(f_.nodes.size(), 0);
-  std::vector<int> step_of(f_.nodes.size(), -1);
-  for (int k : order_) {
-    const Node& n = f_.node(k);
-    if (n.op != Op::kAtom) continue;
-    step_of[static_cast<std::size_t>(k)] = static_cast<int>(atoms_.size());
-    atoms_.push_back({n.signal, n.greater, n.constant, streams_[static_cast<std::size_t>(k)].get()});
+}
+
+void OnlineEvaluator::AddStep(int k, Build* b) {
+  const Node& n = f_.node(k);
+  Step st;
+  st.op = n.op;
+  st.greater = n.greater;
+  st.is_min = n.op == Op::kAlways || n.op == Op::kHistorically;
+  st.signal = n.signal;
+  st.constant = n.constant;
+  st.a = n.a;
+  st.b = n.b;
+  st.s = streams_[static_cast<std::size_t>(k)].get();
+  std::int64_t l = 0;
+  if (n.lhs >= 0) {
+    st.lhs = b->step_of[static_cast<std::size_t>(n.lhs)];
+    st.c = streams_[static_cast<std::size_t>(n.lhs)].get();
+    l = b->lag[static_cast<std::size_t>(n.lhs)];
   }
-  const int first_step = static_cast<int>(atoms_.size());
-  program_.reserve(order_.size());
-  steady_program_.reserve(order_.size());
-  std::vector<int> uses(f_.nodes.size(), 0);  // parents of each node (one in a formula tree)
-  for (int k : order_) {
-    const Node& n = f_.node(k);
-    if (n.lhs >= 0) ++uses[static_cast<std::size_t>(n.lhs)];
-    if (n.rhs >= 0) ++uses[static_cast<std::size_t>(n.rhs)];
+  if (n.rhs >= 0) {
+    st.rhs = b->step_of[static_cast<std::size_t>(n.rhs)];
+    st.d = streams_[static_cast<std::size_t>(n.rhs)].get();
+    const std::int64_t r = b->lag[static_cast<std::size_t>(n.rhs)];
+    st.lhs_queued = l < r;
+    st.rhs_queued = r < l;
+    l = std::max(l, r);
   }
-  bool steady_ok = true;
-  for (int k : order_)
-    if (k != top_ && uses[static_cast<std::size_t>(k)] != 1) steady_ok = false;  // not a tree: general steps
-  std::int64_t warm = 0;
-  for (int k : order_) {
-    const Node& n = f_.node(k);
-    if (n.op == Op::kAtom) continue;
-    Step st;
-    st.op = n.op;
-    st.greater = n.greater;
-    st.is_min = n.op == Op::kAlways || n.op == Op::kHistorically;
-    st.signal = n.signal;
-    st.constant = n.constant;
-    st.a = n.a;
-    st.b = n.b;
-    st.s = streams_[static_cast<std::size_t>(k)].get();
-    std::int64_t l = 0;
-    if (n.lhs >= 0) {
-      st.lhs = step_of[static_cast<std::size_t>(n.lhs)];
-      st.c = streams_[static_cast<std::size_t>(n.lhs)].get();
-      l = lag[static_cast<std::size_t>(n.lhs)];
-    }
-    if (n.rhs >= 0) {
-      st.rhs = step_of[static_cast<std::size_t>(n.rhs)];
-      st.d = streams_[static_cast<std::size_t>(n.rhs)].get();
-      const std::int64_t r = lag[static_cast<std::size_t>(n.rhs)];
-      st.lhs_queued = l < r;
-      st.rhs_queued = r < l;
-      l = std::max(l, r);
-    }
-    // The steady state of this step: its input for sample j = n_ − l arrives at every push,
-    // and j is past the step's start-up (the windows full, the delay lines primed).
-    Fast fs;
-    fs.lq = st.lhs_queued;
-    fs.rq = st.rhs_queued;
-    fs.lhs = st.lhs;
-    fs.rhs = st.rhs;
-    fs.dst = first_step + static_cast<int>(program_.size());
-    // An atom operand (used by this step alone) is computed in the step.
-    if (n.lhs >= 0 && f_.node(n.lhs).op == Op::kAtom && uses[static_cast<std::size_t>(n.lhs)] == 1) {
-      const Node& at = f_.node(n.lhs);
-      fs.la = true;
-      fs.ls = at.signal;
-      fs.lc = at.constant;
-      fs.lg = at.greater;
-    }
-    if (n.rhs >= 0 && f_.node(n.rhs).op == Op::kAtom && uses[static_cast<std::size_t>(n.rhs)] == 1) {
-      const Node& at = f_.node(n.rhs);
-      fs.ra = true;
-      fs.rs = at.signal;
-      fs.rc = at.constant;
-      fs.rg = at.greater;
-    }
-    fs.off = l;
-    fs.a = n.a;
-    fs.b = n.b;
-    fs.s = st.s;
-    fs.c = st.c;
-    fs.d = st.d;
-    std::int64_t start = 0;  // smallest j with the steady behaviour
-    bool steady = true;
-    switch (n.op) {
-      case Op::kNot: fs.kind = FastKind::kNot; break;
-      case Op::kAnd: fs.kind = FastKind::kAnd; break;
-      case Op::kOr: fs.kind = FastKind::kOr; break;
-      case Op::kImplies: fs.kind = FastKind::kImplies; break;
-      case Op::kAlways: case Op::kEventually:
-        fs.kind = n.op == Op::kAlways ? FastKind::kFutureMin : FastKind::kFutureMax;
-        start = n.b;
-        break;
-      case Op::kHistorically: case Op::kOnce: {
-        const bool mn = n.op == Op::kHistorically;
-        if (n.b < 0) {
-          fs.kind = mn ? FastKind::kPastRunMin : FastKind::kPastRunMax;
-          start = n.a + 1;
-        } else if (n.a == n.b) {
-          fs.kind = n.a > 0 ? FastKind::kPastDelay : FastKind::kPastCopy;
-          start = n.a;
-        } else {
-          fs.kind = mn ? FastKind::kPastWinMin : FastKind::kPastWinMax;
-          start = n.b;
-        }
-        break;
+  AddSteadyStep(n, st, l, b);
+  if (n.op == Op::kAlways || n.op == Op::kEventually || n.op == Op::kUntil) l += n.b;
+  b->lag[static_cast<std::size_t>(k)] = l;
+  b->step_of[static_cast<std::size_t>(k)] = b->first_step + static_cast<int>(program_.size());
+  program_.push_back(st);
+}
+
+// The steady state of a step: its input for sample j = n_ − l arrives at every push, and j is
+// past the step's start-up (the windows full, the delay lines primed).
+void OnlineEvaluator::AddSteadyStep(const Node& n, const Step& st, std::int64_t l, Build* b) {
+  Fast fs;
+  fs.lq = st.lhs_queued;
+  fs.rq = st.rhs_queued;
+  fs.lhs = st.lhs;
+  fs.rhs = st.rhs;
+  fs.dst = b->first_step + static_cast<int>(program_.size());
+  // An atom operand (used by this step alone) is computed in the step.
+  if (n.lhs >= 0 && f_.node(n.lhs).op == Op::kAtom && b->uses[static_cast<std::size_t>(n.lhs)] == 1) {
+    const Node& at = f_.node(n.lhs);
+    fs.la = true;
+    fs.ls = at.signal;
+    fs.lc = at.constant;
+    fs.lg = at.greater;
+  }
+  if (n.rhs >= 0 && f_.node(n.rhs).op == Op::kAtom && b->uses[static_cast<std::size_t>(n.rhs)] == 1) {
+    const Node& at = f_.node(n.rhs);
+    fs.ra = true;
+    fs.rs = at.signal;
+    fs.rc = at.constant;
+    fs.rg = at.greater;
+  }
+  fs.off = l;
+  fs.a = n.a;
+  fs.b = n.b;
+  fs.s = st.s;
+  fs.c = st.c;
+  fs.d = st.d;
+  std::int64_t start = 0;  // smallest j with the steady behaviour
+  if (!SteadyKind(n, &fs.kind, &start)) {
+    b->steady_ok = false;
+    return;
+  }
+  b->warm = std::max(b->warm, l + start);
+  FoldSteadyStep(n, fs, *b);
+}
+
+bool OnlineEvaluator::SteadyKind(const Node& n, FastKind* kind, std::int64_t* start) {
+  switch (n.op) {
+    case Op::kNot: *kind = FastKind::kNot; return true;
+    case Op::kAnd: *kind = FastKind::kAnd; return true;
+    case Op::kOr: *kind = FastKind::kOr; return true;
+    case Op::kImplies: *kind = FastKind::kImplies; return true;
+    case Op::kAlways: case Op::kEventually:
+      *kind = n.op == Op::kAlways ? FastKind::kFutureMin : FastKind::kFutureMax;
+      *start = n.b;
+      return true;
+    case Op::kHistorically: case Op::kOnce: {
+      const bool mn = n.op == Op::kHistorically;
+      if (n.b < 0) {
+        *kind = mn ? FastKind::kPastRunMin : FastKind::kPastRunMax;
+        *start = n.a + 1;
+      } else if (n.a == n.b) {
+        *kind = n.a > 0 ? FastKind::kPastDelay : FastKind::kPastCopy;
+        *start = n.a;
+      } else {
+        *kind = mn ? FastKind::kPastWinMin : FastKind::kPastWinMax;
+        *start = n.b;
       }
-      default: steady = false; break;  // until, since: always the general steps
+      return true;
     }
-    if (!steady) {
-      steady_ok = false;
-    } else {
-      warm = std::max(warm, l + start);
-      // A `not` over a step used by it alone: that step negates its output into this register.
-      Fast* child = nullptr;
-      Fast* last = steady_program_.empty() ? nullptr : &steady_program_.back();
-      const bool binary = n.op == Op::kAnd || n.op == Op::kOr || n.op == Op::kImplies;
-      if (n.op == Op::kNot && !fs.la && uses[static_cast<std::size_t>(n.lhs)] == 1 && last &&
-          last->dst == fs.lhs && !last->neg && last->post == FastKind::kNot)
-        child = last;
-      // A binary operator whose operand is the last step (not queued): folded into that step.
-      bool fused = false;
-      if (binary && last && last->post == FastKind::kNot) {
-        const bool self_left = !fs.la && !fs.lq && last->dst == fs.lhs;
-        const bool self_right = !self_left && !fs.ra && !fs.rq && last->dst == fs.rhs;
-        if (self_left || self_right) {
-          last->post = fs.kind;
-          last->post_left = self_left;
-          last->pa = self_left ? fs.ra : fs.la;
-          last->ps = self_left ? fs.rs : fs.ls;
-          last->pc = self_left ? fs.rc : fs.lc;
-          last->pg = self_left ? fs.rg : fs.lg;
-          last->po = self_left ? fs.rhs : fs.lhs;
-          last->pq = self_left ? fs.rq : fs.lq;
-          last->pqs = self_left ? fs.d : fs.c;
-          last->dst = fs.dst;
-          fused = true;
-        }
-      }
-      if (child) {
-        child->neg = true;
-        child->dst = fs.dst;
-      } else if (!fused) {
-        steady_program_.push_back(fs);
-      }
+    default: return false;  // until, since: always the general steps
+  }
+}
+
+// Appends steady step `fs` of node `n` to steady_program_, or folds it into the last step.
+void OnlineEvaluator::FoldSteadyStep(const Node& n, const Fast& fs, const Build& b) {
+  // A `not` over a step used by it alone: that step negates its output into this register.
+  Fast* child = nullptr;
+  Fast* last = steady_program_.empty() ? nullptr : &steady_program_.back();
+  const bool binary = n.op == Op::kAnd || n.op == Op::kOr || n.op == Op::kImplies;
+  if (n.op == Op::kNot && !fs.la && b.uses[static_cast<std::size_t>(n.lhs)] == 1 && last &&
+      last->dst == fs.lhs && !last->neg && last->post == FastKind::kNot)
+    child = last;
+  // A binary operator whose operand is the last step (not queued): folded into that step.
+  bool fused = false;
+  if (binary && last && last->post == FastKind::kNot) {
+    const bool self_left = !fs.la && !fs.lq && last->dst == fs.lhs;
+    const bool self_right = !self_left && !fs.ra && !fs.rq && last->dst == fs.rhs;
+    if (self_left || self_right) {
+      last->post = fs.kind;
+      last->post_left = self_left;
+      last->pa = self_left ? fs.ra : fs.la;
+      last->ps = self_left ? fs.rs : fs.ls;
+      last->pc = self_left ? fs.rc : fs.lc;
+      last->pg = self_left ? fs.rg : fs.lg;
+      last->po = self_left ? fs.rhs : fs.lhs;
+      last->pq = self_left ? fs.rq : fs.lq;
+      last->pqs = self_left ? fs.d : fs.c;
+      last->dst = fs.dst;
+      fused = true;
     }
-    if (n.op == Op::kAlways || n.op == Op::kEventually || n.op == Op::kUntil) l += n.b;
-    lag[static_cast<std::size_t>(k)] = l;
-    step_of[static_cast<std::size_t>(k)] = first_step + static_cast<int>(program_.size());
-    program_.push_back(st);
   }
-  GP_CHECK(lag[static_cast<std::size_t>(top_)] == delay_, "online evaluator: output lag differs from the horizon");
-  // A formula that is one atom keeps the general Push (it has no steps).
-  if (steady_ok && !program_.empty()) {
-    warm_ = steady_warm_ = warm;
-    runner_ = ChooseRunner(steady_program_);
-  } else {
-    steady_program_.clear();
+  if (child) {
+    child->neg = true;
+    child->dst = fs.dst;
+  } else if (!fused) {
+    steady_program_.push_back(fs);
   }
-  value_.assign(atoms_.size() + program_.size(), 0.0);
-  has_.assign(atoms_.size() + program_.size(), 0);
-  for (std::size_t k = 0; k < atoms_.size(); ++k) has_[k] = 1;
-  steady_data_ = steady_program_.data();
-  steady_count_ = steady_program_.size();
-  registers_ = value_.data();
 }
 
 OnlineEvaluator::~OnlineEvaluator() = default;
@@ -530,7 +560,7 @@ inline double AtomValue(const double* values, int signal, bool greater, double c
 
 // One steady step: the operations of PushGeneral for a push at which the step emits, in the
 // same order on the same values (the outputs are the same bit for bit,
-// tests/core/stl_steady_test.cc). `n`: the index of the sample pushed.
+// tests/stl/stl_steady_test.cc). `n`: the index of the sample pushed.
 template <class T, bool kStore = true>
 inline __attribute__((always_inline)) double SteadyStep(const Fast& f, std::int64_t n, const double* values,
                                                         double* val) {

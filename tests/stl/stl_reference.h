@@ -1,5 +1,5 @@
 #pragma once
-// A naive evaluator of core/stl.h's robustness, straight from the definitions of
+// A naive evaluator of stl/stl.h's robustness, straight from the definitions of
 // docs/requirements.md §2 (every window rescanned at every sample, O(n·window) per node): the
 // oracle the offline and online evaluators are tested against. Independent of both.
 #include <algorithm>
@@ -8,7 +8,7 @@
 #include <limits>
 #include <vector>
 
-#include "core/stl.h"
+#include "stl/stl.h"
 
 namespace gaitproof::test {
 
