@@ -98,9 +98,6 @@ void CheckRequirementOrAny(const Campaign& c, const std::string& requirement, co
 /// when either is NaN (a missing verdict fails the union too).
 double UnionRobustness(double a, double b);
 
-/// Clopper-Pearson interval of k successes in n trials at two-sided `confidence`.
-std::pair<double, double> ClopperPearson(std::int64_t k, std::int64_t n, double confidence);
-
 struct EstimateOptions {
   std::string requirement;        ///< a requirement id, or "any"
   RareEventSettings settings;

@@ -1,7 +1,6 @@
 // The OpenTURNS side of rare-event estimation (analysis/estimate.h): subset simulation, NAIS and
 // plain Monte Carlo of P(g(U) < 0) in standard normal space, with g evaluated in whole batches.
 #include <algorithm>
-#include <boost/math/distributions/beta.hpp>
 #include <boost/math/distributions/normal.hpp>
 #include <cmath>
 #include <memory>
@@ -23,6 +22,7 @@
 
 #include "analysis/estimate.h"
 #include "core/error.h"
+#include "stats/stats.h"
 
 namespace gaitproof {
 
@@ -106,15 +106,6 @@ std::pair<double, double> LogNormalInterval(double p, double cov, double confide
 
 }  // namespace
 
-std::pair<double, double> ClopperPearson(std::int64_t k, std::int64_t n, double confidence) {
-  if (n <= 0) return {0.0, 1.0};
-  const double a = (1.0 - confidence) / 2.0;
-  const double kd = static_cast<double>(k), nd = static_cast<double>(n);
-  const double lo = k == 0 ? 0.0 : boost::math::quantile(boost::math::beta_distribution<>(kd, nd - kd + 1.0), a);
-  const double hi = k == n ? 1.0 : boost::math::quantile(boost::math::beta_distribution<>(kd + 1.0, nd - kd), 1.0 - a);
-  return {lo, hi};
-}
-
 nlohmann::json RareEventEstimate::ToJson() const {
   auto fin = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
   nlohmann::json j = {{"method", method},
@@ -194,7 +185,9 @@ RareEventEstimate EstimateInStandardSpace(std::size_t n, const RareEventSettings
     r.failures = ledger->failures;
     r.probability = N > 0 ? static_cast<double>(r.failures) / N : 0.0;
     r.cov = r.failures > 0 ? std::sqrt((1.0 - r.probability) / (r.probability * N)) : std::numeric_limits<double>::infinity();
-    std::tie(r.lo, r.hi) = ClopperPearson(r.failures, ledger->evaluations, s.confidence);
+    const stats::ProbabilityInterval ci = stats::ClopperPearsonInterval(r.failures, ledger->evaluations, s.confidence);
+    r.lo = ci.lo;
+    r.hi = ci.hi;
     r.interval = "Clopper-Pearson exact binomial interval on the failure count";
     r.ess = N;
     r.mc_equivalent = N;

@@ -1,6 +1,6 @@
-# gaitproof_report: certification and comparison statistics, the campaign summary, the HTML,
-# Markdown, JSON and JUnit reports, and the `report`, `certify` and `compare` commands. Reads the
-# results store; never runs a simulation (a replayed trace comes in through a hook).
+# gaitproof_report: certification and comparison (on gaitproof_stats), the campaign summary, the
+# HTML, Markdown, JSON and JUnit reports, and the `report`, `certify` and `compare` commands.
+# Reads the results store; never runs a simulation (a replayed trace comes in through a hook).
 file(GLOB GP_REPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 if(NOT GP_REPORT_SOURCES)
   return()
@@ -13,5 +13,5 @@ else()
 endif()
 # gaitproof_plants: the plant registry says which config sections belong to which plant (the
 # protocol of a run, analysis.h ProtocolOf); the report runs no plant.
-target_link_libraries(gaitproof_report PUBLIC gaitproof_store CLI11::CLI11
+target_link_libraries(gaitproof_report PUBLIC gaitproof_store gaitproof_stats CLI11::CLI11
   nlohmann_json::nlohmann_json ${GP_BOOST_HEADERS} PRIVATE gaitproof_plants gaitproof_warnings)

@@ -27,7 +27,7 @@
 #include <vector>
 
 #include "core/requirements.h"
-#include "report/stats.h"
+#include "stats/stats.h"
 #include "store/store.h"
 #include "store/stored_campaign.h"
 

@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "report/baseline.h"
-#include "report/stats.h"
+#include "stats/stats.h"
 
 namespace gaitproof {
 

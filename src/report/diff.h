@@ -32,7 +32,7 @@
 #include <vector>
 
 #include "report/analysis.h"
-#include "report/stats.h"
+#include "stats/stats.h"
 #include "store/trace.h"
 
 namespace gaitproof {

@@ -35,7 +35,7 @@
 #include <CLI/CLI.hpp>
 
 #include "report/analysis.h"
-#include "report/stats.h"
+#include "stats/stats.h"
 #include "store/history_store.h"
 
 namespace gaitproof {

@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "report/analysis.h"
-#include "report/stats.h"
+#include "stats/stats.h"
 
 namespace gaitproof {
 

@@ -11,6 +11,7 @@
 #include "analysis/estimate.h"
 #include "engine/episode.h"
 #include "engine/engine_test_util.h"  // ScratchDir
+#include "stats/stats.h"
 #include "store/store.h"
 
 using namespace gaitproof;
@@ -112,14 +113,15 @@ TEST_CASE("Plain Monte Carlo: failure count, exact Clopper-Pearson interval, the
   CHECK(e.evaluations == 20000);
   CHECK(calls == 20000);
   CHECK(e.probability == Approx(static_cast<double>(e.failures) / 20000.0));
-  const auto ci = ClopperPearson(e.failures, 20000, 0.95);
-  CHECK(e.lo == ci.first);
-  CHECK(e.hi == ci.second);
+  // The interval is src/stats' two-sided Clopper-Pearson interval on the count.
+  const stats::ProbabilityInterval ci = stats::ClopperPearsonInterval(e.failures, 20000, 0.95);
+  CHECK(e.lo == ci.lo);
+  CHECK(e.hi == ci.hi);
   CHECK(e.lo < 0.01);
   CHECK(e.hi > 0.01);
   // Clopper-Pearson: 0 of 100 gives [0, 0.0362] at 95 % (two-sided, 2.5 % per tail).
-  CHECK(ClopperPearson(0, 100, 0.95).second == Approx(0.036217).epsilon(1e-4));
-  CHECK(ClopperPearson(0, 100, 0.95).first == 0.0);
+  CHECK(stats::ClopperPearsonInterval(0, 100, 0.95).hi == Approx(0.036217).epsilon(1e-4));
+  CHECK(stats::ClopperPearsonInterval(0, 100, 0.95).lo == 0.0);
 }
 
 TEST_CASE("The union of two limit states is estimated as the minimum of the two") {

@@ -8,7 +8,7 @@
 
 #include "core/error.h"
 #include "report/certify.h"
-#include "report/stats.h"
+#include "stats/stats.h"
 #include "report/test_fixtures.h"
 
 using namespace gaitproof;

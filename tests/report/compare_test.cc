@@ -11,7 +11,7 @@
 #include "report/compare.h"
 #include "report/io.h"
 #include "report/report.h"
-#include "report/stats.h"
+#include "stats/stats.h"
 #include "report/test_fixtures.h"
 
 using namespace gaitproof;

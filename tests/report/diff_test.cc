@@ -9,7 +9,7 @@
 
 #include "core/error.h"
 #include "report/diff.h"
-#include "report/stats.h"
+#include "stats/stats.h"
 #include "report/test_fixtures.h"
 
 using namespace gaitproof;

@@ -7,7 +7,7 @@
 #include "core/error.h"
 #include "report/analysis.h"
 #include "report/io.h"
-#include "report/stats.h"
+#include "stats/stats.h"
 #include "report/summary.h"
 #include "report/test_fixtures.h"
 

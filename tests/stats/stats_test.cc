@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "core/error.h"
-#include "report/stats.h"
+#include "stats/stats.h"
 
 using namespace gaitproof;
 using namespace gaitproof::stats;
