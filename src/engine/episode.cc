@@ -7,7 +7,7 @@
 #include <limits>
 #include <optional>
 
-#include "core/fault_signal.h"
+#include "engine/fault_signal.h"
 #include "engine/faults.h"
 #include "engine/scenario.h"
 #include "engine/plants.h"

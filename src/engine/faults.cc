@@ -4,7 +4,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "core/fault_signal.h"
+#include "engine/fault_signal.h"
 #include "engine/plants.h"
 #include "engine/scenario.h"
 #include "store/store.h"

@@ -1,11 +1,11 @@
-// core/fault_signal: each type changes its signal as documented and records its evidence.
+// engine/fault_signal: each type changes its signal as documented and records its evidence.
 #include <catch2/catch.hpp>
 
 #include <cmath>
 #include <vector>
 
 #include "core/error.h"
-#include "core/fault_signal.h"
+#include "engine/fault_signal.h"
 
 using namespace gaitproof;
 

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "core/fault_signal.h"
+#include "engine/fault_signal.h"
 #include "engine/campaign.h"
 #include "engine/engine_test_util.h"
 #include "engine/episode.h"

@@ -1,4 +1,4 @@
-#include "core/fault_signal.h"
+#include "engine/fault_signal.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,7 +1,7 @@
 #pragma once
 /// Signal faults: one ChannelFault applied to one sampled vector signal, with the evidence that
-/// it took effect. Used by the engine for the seam channels it owns (feedback.*, command.*)
-/// and available to plants for their internal channels (sensors, servos, model parameters).
+/// it took effect. Used by the engine for the seam channels it owns (feedback.*, command.*);
+/// plants apply the faults of their own channels themselves (Plant::AddChannelFault).
 ///
 /// A FaultSignal is per-episode state (its own delay line, last values and noise stream):
 /// build a new one for every episode, so nothing leaks from one episode into the next.
