@@ -50,4 +50,4 @@ if(TARGET gaitproof_plant_gtx3)
     GAITPROOF_SIMBODY_VERSION="$<IF:$<BOOL:${Simbody_FOUND}>,${Simbody_VERSION},not found>"
     GAITPROOF_URDFDOM_VERSION="$<IF:$<BOOL:${urdfdom_FOUND}>,${urdfdom_VERSION},not found>")
 endif()
-gaitproof_register_plant(RegisterGtx3Plant gaitproof_plant_gtx3_registration)
+gaitproof_register_plant(RegisterGtx3Plant gaitproof_plant_gtx3_registration NAME gtx3 ROBOT_SECTION multibody)

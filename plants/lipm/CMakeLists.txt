@@ -22,4 +22,4 @@ target_link_libraries(gaitproof_plant_lipm PUBLIC gaitproof_core
 # ASan's as an archive), whose malloc and operator new the shared libraries must bind to.
 target_link_options(gaitproof_plant_lipm INTERFACE
   "LINKER:--exclude-libs,libsundials_cvode.a:libsundials_arkode.a:libsundials_nvecserial.a:libsundials_sunmatrixdense.a:libsundials_sunlinsoldense.a:libsundials_sunnonlinsolfixedpoint.a:libsundials_sunnonlinsolnewton.a:libsundials_generic.a")
-gaitproof_register_plant(RegisterLipmPlant gaitproof_plant_lipm)
+gaitproof_register_plant(RegisterLipmPlant gaitproof_plant_lipm NAME lipm OPTIONS_SECTION lipm)

@@ -11,6 +11,7 @@ void RegisterLipmPlant(PlantRegistry& registry) {
   r.make = [](const PlantSetup& s) { return MakeLipmPlant(s.spec, s.options.Get<LipmOptions>("lipm")); };
   r.options_key = "lipm";
   r.default_options = DefaultOptions<LipmOptions>();
+  r.exact_lipm_dynamics = true;
   registry.Add(std::move(r));
 }
 

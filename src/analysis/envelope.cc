@@ -14,6 +14,7 @@
 #include "engine/episode.h"
 #include "gaitproof/gaitproof.h"
 #include "monitors/capture_region.h"
+#include "plants/registry.h"
 #include "store/store.h"
 #include "store/trace.h"
 
@@ -312,7 +313,9 @@ EnvelopeResult RunEnvelope(const Campaign& c, const EnvelopeOptions& options) {
   int n_steps = 8;
   for (const Requirement& r : d.requirements.set.requirements)
     if (r.monitor == "capture_point_bounded") n_steps = r.capture_steps;
-  const bool predict = d.plant == "lipm";
+  // The capture-region prediction holds for a plant whose dynamics are the exact LIPM.
+  const PlantRegistration* plant = BuiltinPlants().Find(d.plant);
+  const bool predict = plant && plant->exact_lipm_dynamics;
 
   const int nd = options.directions, np = options.phases;
   res.cells.resize(static_cast<std::size_t>(nd * np));

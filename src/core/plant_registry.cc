@@ -35,6 +35,17 @@ const PlantRegistration* PlantRegistry::Find(const std::string& name) const {
   return nullptr;
 }
 
+void CheckPlantSections(const PlantRegistry& registry, const std::vector<PlantSectionNames>& table) {
+  for (const PlantSectionNames& row : table) {
+    const PlantRegistration* r = registry.Find(row.name);
+    GP_CHECK(r, "plant '" << row.name << "' is declared by its CMake call but not registered");
+    GP_CHECK(r->options_key == row.options_key && r->robot_section == row.robot_section,
+             "plant '" << row.name << "': its registration names the sections ('" << r->options_key << "', '"
+                       << r->robot_section << "'), its CMake call ('" << row.options_key << "', '"
+                       << row.robot_section << "')");
+  }
+}
+
 PlantRegistry& Plants() {
   static PlantRegistry registry;
   return registry;

@@ -11,7 +11,7 @@ if(TARGET Boost::headers)
 else()
   set(GP_BOOST_HEADERS Boost::boost)
 endif()
-# gaitproof_plants: the plant registry says which config sections belong to which plant (the
-# protocol of a run, analysis.h ProtocolOf); the report runs no plant.
+# gaitproof_plant_sections: the table of which config sections belong to which plant (the
+# protocol of a run, analysis.h ProtocolOf); the report links no plant and runs none.
 target_link_libraries(gaitproof_report PUBLIC gaitproof_store gaitproof_stats CLI11::CLI11
-  nlohmann_json::nlohmann_json ${GP_BOOST_HEADERS} PRIVATE gaitproof_plants gaitproof_warnings)
+  nlohmann_json::nlohmann_json ${GP_BOOST_HEADERS} PRIVATE gaitproof_plant_sections gaitproof_warnings)

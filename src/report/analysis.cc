@@ -8,7 +8,6 @@
 #include "core/config.h"
 #include "core/error.h"
 #include "core/plant_registry.h"
-#include "plants/registry.h"
 
 namespace gaitproof {
 
@@ -357,13 +356,14 @@ nlohmann::json ProtocolOf(const StoredCampaign& campaign) {
   // The options of the plant that ran belong to the protocol; another plant's do not (one
   // plant's robot spec section does not change another plant's run, nor its option section).
   // Which sections are whose, the plant registry says.
-  const PlantRegistry& plants = BuiltinPlants();
-  if (const PlantRegistration* ran = plants.Find(campaign.plant); ran && !ran->options_key.empty()) {
-    const auto it = campaign.sections.find(ran->options_key);
-    p[ran->options_key] = it == campaign.sections.end() ? nlohmann::json(nullptr) : it->second;
-  }
+  const std::vector<PlantSectionNames>& plants = BuiltinPlantSections();
+  for (const PlantSectionNames& ran : plants)
+    if (ran.name == campaign.plant && !ran.options_key.empty()) {
+      const auto it = campaign.sections.find(ran.options_key);
+      p[ran.options_key] = it == campaign.sections.end() ? nlohmann::json(nullptr) : it->second;
+    }
   if (p["plant"].is_string() && p["robot"].is_object())
-    for (const auto& other : plants.entries())
+    for (const auto& other : plants)
       if (other.name != campaign.plant && !other.robot_section.empty()) p["robot"].erase(other.robot_section);
   return p;
 }

@@ -12,7 +12,7 @@
 
 #include "core/error.h"
 #include "core/plant_registry.h"
-#include "plants/registry.h"
+#include "core/plant_registry.h"
 #include "report/completeness.h"
 #include "report/sweep_report.h"
 #include "report/io.h"
@@ -66,7 +66,7 @@ nlohmann::json ScenarioProtocolOf(const StoredCampaign& campaign) {
   nlohmann::json p = ProtocolOf(campaign);
   p.erase("plant");
   p.erase("plant_options");
-  for (const auto& reg : BuiltinPlants().entries()) {
+  for (const auto& reg : BuiltinPlantSections()) {
     if (!reg.options_key.empty()) p.erase(reg.options_key);
     if (!reg.robot_section.empty() && p["robot"].is_object()) p["robot"].erase(reg.robot_section);
   }
