@@ -7,7 +7,7 @@
 
 using namespace gaitproof;
 
-TEST_CASE("Registrations naming the sections of their CMake call pass the check; any difference fails it") {
+TEST_CASE("Registrations naming the sections of their CMake call pass the check, and any difference fails it") {
   PlantRegistry registry;
   PlantRegistration a;
   a.name = "alpha";
