@@ -26,7 +26,7 @@
 ///     A restart costs nothing (no multistep history), which suits the 8 ms sampled loop.
 ///   * cpodes, rkm, rk3, see2: Simbody's error-controlled integrators; cpodes with the
 ///     geared_rotor armature is the reference the semi-implicit stepper is tested against
-///     (tests/plants/gtx3/test_integrator.cc), at about 0.4x real time.
+///     (tests/plants/gtx3/integrator_test.cc), at about 0.4x real time.
 #include <array>
 #include <memory>
 #include <string>

@@ -3,7 +3,7 @@
 /// further body), for the semi-implicit stepper's hot loop (multibody.h). Simbody builds the
 /// same tree and remains its oracle: poses, velocities, the mass matrix, the point Jacobians,
 /// the generalized forces and N(q) are tested equal to Simbody's to round-off
-/// (tests/plants/gtx3/test_integrator.cc). Every method after construction runs without heap
+/// (tests/plants/gtx3/integrator_test.cc). Every method after construction runs without heap
 /// allocation: sizes are bounded at compile time (kMaxTreeBodies).
 ///
 /// Generalized coordinates, in Simbody's order for a Free base followed by Pins in body order:
