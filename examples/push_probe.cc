@@ -9,6 +9,7 @@
 //   push_probe CAMPAIGN.yaml OUT.db [DIRECTIONS]
 //
 // The campaign's first fault must be a push (e.g. campaigns/smoke_lipm.yaml).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -18,7 +19,7 @@
 
 #include "gaitproof/gaitproof.h"
 
-namespace gp = gaitproof;
+namespace gp = gaitproof::api;
 
 int main(int argc, char** argv) {
   if (argc < 3) {
@@ -28,7 +29,7 @@ int main(int argc, char** argv) {
   try {
     gp::SessionOptions options;
     options.db_path = argv[2];
-    options.kind = "example:push_probe";
+    options.label = "example:push_probe";
     gp::Session session = gp::Session::Load(argv[1], options);
     const int directions = argc > 3 ? std::atoi(argv[3]) : 4;
     const std::vector<gp::FaultBox> box = session.Box();
@@ -37,9 +38,10 @@ int main(int argc, char** argv) {
       return 2;
     }
     // The push lasts the campaign's shortest pulse; its horizontal force stays inside the box.
-    const gp::ParameterRange& duration = box[0].ranges.back();
+    const gp::Range& duration = box[0].ranges.back();
     const double pulse_s = duration.lo;
-    const double max_force_N = box[0].push_form == "cartesian"
+    const bool cartesian = box[0].push_form == gp::PushForm::kCartesian;
+    const double max_force_N = cartesian
                                    ? std::min(std::abs(box[0].ranges[0].hi), std::abs(box[0].ranges[1].hi))
                                    : box[0].ranges[0].hi;
 
@@ -49,22 +51,16 @@ int main(int argc, char** argv) {
       // One scenario per candidate force: a single push of the first fault, at phase 0.5.
       auto scenario_for = [&](double force_N) {
         gp::Scenario s = session.EmptyScenario();
-        gp::PushOccurrence o;
-        o.values.force_W = gp::Vec3(force_N * std::cos(theta), force_N * std::sin(theta), 0.0);
-        o.values.duration_s = pulse_s;
-        o.values.profile = "rect";
-        o.start.kind = gp::PushStart::Kind::kPhase;
-        o.start.phase = 0.5;
-        s.faults[0].pushes.push_back(o);
+        s.faults[0].pushes.push_back(
+            gp::PushOccurrence::AtPhase(0.5, {force_N * std::cos(theta), force_N * std::sin(theta), 0.0}, pulse_s));
         return s;
       };
       // The largest force along theta whose components stay in the box (a Cartesian box is a
       // square, not a disc).
       const double c = std::max(std::abs(std::cos(theta)), std::abs(std::sin(theta)));
-      double lo = 0.0, hi = box[0].push_form == "cartesian" ? max_force_N / c : max_force_N;
+      double lo = 0.0, hi = cartesian ? max_force_N / c : max_force_N;
       int episodes = 0;
-      nlohmann::json origin = {{"kind", "example:push_probe"}, {"direction_deg", 360.0 * d / directions}};
-      const std::vector<gp::EpisodeResult> top = session.Run({scenario_for(hi)}, {origin});
+      const std::vector<gp::EpisodeOutcome> top = session.Run({scenario_for(hi)});
       ++episodes;
       if (!top[0].fell) {
         std::printf("%13.1f  %19.4f  %15s  %8d\n", 360.0 * d / directions, hi * pulse_s, "none", episodes);
@@ -72,7 +68,7 @@ int main(int argc, char** argv) {
       }
       for (int it = 0; it < 8; ++it) {
         const double mid = 0.5 * (lo + hi);
-        const std::vector<gp::EpisodeResult> r = session.Run({scenario_for(mid)}, {origin});
+        const std::vector<gp::EpisodeOutcome> r = session.Run({scenario_for(mid)});
         ++episodes;
         (r[0].fell ? hi : lo) = mid;
       }

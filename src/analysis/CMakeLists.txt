@@ -1,7 +1,7 @@
-# gaitproof_analysis: questions answered by searching chosen scenarios through the public API
-# (push-recovery envelopes, falsification, rare-event estimates). Depends on the API and on the
-# monitors' capture-region math.
-if(NOT TARGET gaitproof_api)
+# gaitproof_analysis: questions answered by searching chosen scenarios (push-recovery
+# envelopes, falsification, rare-event estimates, sensitivity), on the engine's scenario session
+# (engine/session.h), the monitors' capture-region math and the statistics.
+if(NOT TARGET gaitproof_engine)
   return()
 endif()
 file(GLOB GP_ANALYSIS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
@@ -18,7 +18,7 @@ if(NOT TARGET OT)
   message(STATUS "gaitproof: OpenTURNS not found: estimate and sensitivity are not built")
 endif()
 add_library(gaitproof_analysis STATIC ${GP_ANALYSIS_SOURCES})
-target_link_libraries(gaitproof_analysis PUBLIC gaitproof_api gaitproof_monitors PRIVATE gaitproof_stats gaitproof_warnings)
+target_link_libraries(gaitproof_analysis PUBLIC gaitproof_engine gaitproof_monitors PRIVATE gaitproof_stats gaitproof_warnings)
 if(TARGET Pagmo::pagmo)
   target_link_libraries(gaitproof_analysis PRIVATE Pagmo::pagmo)
   target_compile_definitions(gaitproof_analysis PUBLIC GAITPROOF_HAVE_FALSIFY=1)

@@ -12,7 +12,7 @@
 #include <unistd.h>
 
 #include "engine/episode.h"
-#include "gaitproof/gaitproof.h"
+#include "engine/session.h"
 #include "monitors/capture_region.h"
 #include "plants/registry.h"
 #include "store/store.h"
@@ -247,95 +247,171 @@ nlohmann::json EnvelopeResult::ToJson() const {
           {"cells", cells_j}};
 }
 
-EnvelopeResult RunEnvelope(const Campaign& c, const EnvelopeOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
-  std::size_t f0 = 0;
-  const Campaign d = EnvelopeCampaign(c, options, &f0);
-  if (options.out_dir.empty()) Bad("--out", "expected an output folder");
-  EnvelopeResult res;
-  res.options = options;
-  res.duration_s = d.faults[f0].pulse_s.Min();
-  res.max_impulse_Ns = d.faults[f0].impulse_Ns->Max();
-  res.db_path = (std::filesystem::path(options.out_dir) / "results.db").string();
-  res.csv_path = (std::filesystem::path(options.out_dir) / "envelope.csv").string();
-  res.json_path = (std::filesystem::path(options.out_dir) / "envelope.json").string();
-  if (!options.resume && std::filesystem::exists(res.db_path))
-    throw InputError(res.db_path + ": results database already exists; give a new --out folder, or continue it with --resume");
-  std::filesystem::create_directories(options.out_dir);
+namespace {
 
-  SessionOptions so;
-  so.threads = options.threads;
-  so.db_path = res.db_path;
-  so.kind = "envelope";
-  so.resume = options.resume;
-  so.info = {{"envelope_options", res.OptionsJson()}};
-  so.executor = options.executor;
-  Session session(d, so);
-  auto stopped = [&] {
-    return (options.stop && options.stop->load()) ||
-           (options.stop_after_episodes > 0 && session.store()->Count() >= options.stop_after_episodes);
-  };
-  const std::string profile = d.faults[f0].profile;
-  const double T = d.robot.spec.gait.step_time_s;
+/// The search's episodes: one push of fault f0 of the envelope campaign per episode.
+struct EnvelopeSearch {
+  const Campaign& d;
+  std::size_t f0;
+  double duration_s;
+  std::string profile;
+  ScenarioSession& session;
 
-  auto scenario_for = [&](double theta_deg, double phase, double J) {
+  /// The scenario of a push of impulse J along theta_deg at `phase` of the step.
+  Scenario Push(double theta_deg, double phase, double J) const {
     Scenario s = session.EmptyScenario();
     PushOccurrence o;
-    const double peak = PeakForForImpulse(J, res.duration_s, profile);
+    const double peak = PeakForForImpulse(J, duration_s, profile);
     o.values.force_W = PolarForce(peak, theta_deg * M_PI / 180.0, 0.0);
-    o.values.duration_s = res.duration_s;
+    o.values.duration_s = duration_s;
     o.values.profile = profile;
     o.start.kind = PushStart::Kind::kPhase;
     o.start.phase = phase;
     s.faults[f0].pushes = {o};
     return s;
-  };
+  }
+};
 
-  // The unpushed walk (a zero impulse at phase 0): it must stand, and it locates the exchange
-  // the trigger fires at.
-  Trace ref_trace;
+/// The unpushed walk (a zero impulse at phase 0), stored as the database's first row: it must
+/// stand, and it locates the exchange the trigger fires at (returned; its trace in *trace).
+double ReferenceWalk(const Campaign& c, const EnvelopeSearch& search, Trace* trace) {
   EpisodeRequest ref;
-  ref.scenario = scenario_for(0.0, 0.0, 0.0);
+  ref.scenario = search.Push(0.0, 0.0, 0.0);
   ref.origin = {{"kind", "envelope"}, {"reference", true}};
-  EpisodeRunner runner(d);
-  const EpisodeResult ref_result = runner.Run(ref, &ref_trace);
-  session.Run({*ref.scenario}, {ref.origin});
+  EpisodeRunner runner(search.d);
+  const EpisodeResult ref_result = runner.Run(ref, trace);
+  search.session.Run({*ref.scenario}, {ref.origin});
   if (ref_result.fell || ref_result.status != EpisodeStatus::kOk)
     throw RuntimeFailure("envelope: the unpushed walk of campaign '" + c.name + "' does not stand (" +
                          (ref_result.fell ? "falls at " + Num(*ref_result.t_fall_s) + " s" : std::string(StatusName(ref_result.status))) +
                          "): there is no envelope to search");
   const std::vector<PushRecord>& pushes = ref_result.params.pushes;
   if (pushes.empty())
-    throw InputError("envelope: faults[" + std::to_string(f0) + "]'s trigger never fires within the episode of campaign '" +
-                     c.name + "'");
-  const double t_exchange = pushes[0].t_s - pushes[0].phase * T;
+    throw InputError("envelope: faults[" + std::to_string(search.f0) +
+                     "]'s trigger never fires within the episode of campaign '" + c.name + "'");
+  const double T = search.d.robot.spec.gait.step_time_s;
+  return pushes[0].t_s - pushes[0].phase * T;
+}
 
+/// The cells of the envelope, with the capture-region prediction where the plant's dynamics
+/// are the exact LIPM (NaN elsewhere).
+void LayOutCells(const EnvelopeSearch& search, const EnvelopeOptions& options, const Trace& ref_trace,
+                 double t_exchange, EnvelopeResult* res) {
+  const Campaign& d = search.d;
   int n_steps = 8;
   for (const Requirement& r : d.requirements.set.requirements)
     if (r.monitor == "capture_point_bounded") n_steps = r.capture_steps;
-  // The capture-region prediction holds for a plant whose dynamics are the exact LIPM.
   const PlantRegistration* plant = BuiltinPlants().Find(d.plant);
   const bool predict = plant && plant->exact_lipm_dynamics;
-
   const int nd = options.directions, np = options.phases;
-  res.cells.resize(static_cast<std::size_t>(nd * np));
+  res->cells.resize(static_cast<std::size_t>(nd * np));
   for (int j = 0; j < np; ++j)
     for (int i = 0; i < nd; ++i) {
-      EnvelopeCell& cell = res.cells[static_cast<std::size_t>(j * nd + i)];
+      EnvelopeCell& cell = res->cells[static_cast<std::size_t>(j * nd + i)];
       cell.direction_deg = 360.0 * i / nd;
       cell.phase = static_cast<double>(j) / np;
       if (predict)
         cell.predicted_Ns = PredictCell(d, ref_trace, t_exchange, cell.phase, cell.direction_deg * M_PI / 180.0,
-                                        res.duration_s, res.max_impulse_Ns, n_steps);
+                                        res->duration_s, res->max_impulse_Ns, n_steps);
     }
+}
 
-  // One chain per phase over the directions; every chain contributes one episode per batch.
-  struct Chain {
-    int phase;
-    int dir{0};
-    std::optional<CellSearch> search;
-    std::vector<double> found;  // boundaries of the cells done, in direction order
-  };
+/// One chain per phase over the directions; every chain contributes one episode per batch.
+struct Chain {
+  int phase;
+  int dir{0};
+  std::optional<CellSearch> search;
+  std::vector<double> found;  // boundaries of the cells done, in direction order
+};
+
+/// Runs one batch: the next episode of every chain still searching, each recorded in its cell's
+/// search (a finished cell filled, its chain moved to the next direction). Returns the cells
+/// finished, or -1 when no chain was left to run.
+std::int64_t RunChainBatch(const EnvelopeSearch& search, const EnvelopeOptions& options, std::vector<Chain>* chains,
+                           EnvelopeResult* res) {
+  const int nd = options.directions;
+  std::vector<Scenario> batch;
+  std::vector<nlohmann::json> origins;
+  std::vector<std::size_t> who;
+  for (std::size_t k = 0; k < chains->size(); ++k) {
+    Chain& ch = (*chains)[k];
+    if (!ch.search) continue;
+    const EnvelopeCell& cell = res->cells[static_cast<std::size_t>(ch.phase * nd + ch.dir)];
+    const double J = ch.search->next();
+    batch.push_back(search.Push(cell.direction_deg, cell.phase, J));
+    origins.push_back({{"kind", "envelope"},
+                       {"direction_deg", cell.direction_deg},
+                       {"phase", cell.phase},
+                       {"impulse_Ns", J},
+                       {"cell", ch.phase * nd + ch.dir}});
+    who.push_back(k);
+  }
+  if (batch.empty()) return -1;
+  std::int64_t done = 0;
+  const std::vector<EpisodeResult> results = search.session.Run(batch, origins);
+  for (std::size_t b = 0; b < results.size(); ++b) {
+    Chain& ch = (*chains)[who[b]];
+    const bool survived = !results[b].fell && results[b].status == EpisodeStatus::kOk;
+    ch.search->Record(origins[b]["impulse_Ns"].get<double>(), survived, results[b].index);
+    if (!ch.search->done()) continue;
+    EnvelopeCell& cell = res->cells[static_cast<std::size_t>(ch.phase * nd + ch.dir)];
+    ch.search->Fill(&cell);
+    ++done;
+    ch.found.push_back(std::isfinite(cell.impulse_fail_Ns) ? 0.5 * (cell.impulse_max_Ns + cell.impulse_fail_Ns)
+                                                           : res->max_impulse_Ns);
+    if (++ch.dir >= nd) {
+      ch.search.reset();
+      continue;
+    }
+    // Warm start: the boundary extrapolated linearly from the two previous directions.
+    const std::size_t n = ch.found.size();
+    const double guess = n >= 2 ? 2.0 * ch.found[n - 1] - ch.found[n - 2] : ch.found[n - 1];
+    ch.search.emplace(guess, res->max_impulse_Ns, options.resolution_Ns, true);
+  }
+  return done;
+}
+
+/// envelope.csv, envelope.json and the database's run_info "envelope" of a finished search.
+void WriteEnvelopeFiles(const EnvelopeResult& res, ResultStore* store) {
+  std::ostringstream csv;
+  csv << "direction_deg,phase,impulse_max_Ns,impulse_fail_Ns,episodes,monotone\n";
+  for (const EnvelopeCell& cell : res.cells)
+    csv << Num(cell.direction_deg) << ',' << Num(cell.phase) << ',' << Num(cell.impulse_max_Ns) << ','
+        << Num(cell.impulse_fail_Ns) << ',' << cell.evaluations.size() << ',' << (cell.monotone ? "true" : "false")
+        << '\n';
+  WriteFileAtomically(res.csv_path, csv.str());
+  const nlohmann::json j = res.ToJson();
+  WriteFileAtomically(res.json_path, j.dump(1) + "\n");
+  store->SetInfo("envelope", j);
+  store->MarkComplete();
+}
+
+}  // namespace
+
+EnvelopeResult RunEnvelope(const Campaign& c, const EnvelopeOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  std::size_t f0 = 0;
+  const Campaign d = EnvelopeCampaign(c, options, &f0);
+  if (options.run.out_dir.empty()) Bad("--out", "expected an output folder");
+  EnvelopeResult res;
+  res.options = options;
+  res.duration_s = d.faults[f0].pulse_s.Min();
+  res.max_impulse_Ns = d.faults[f0].impulse_Ns->Max();
+  res.db_path = (std::filesystem::path(options.run.out_dir) / "results.db").string();
+  res.csv_path = (std::filesystem::path(options.run.out_dir) / "envelope.csv").string();
+  res.json_path = (std::filesystem::path(options.run.out_dir) / "envelope.json").string();
+  if (!options.run.resume && std::filesystem::exists(res.db_path))
+    throw InputError(res.db_path + ": results database already exists; give a new --out folder, or continue it with --resume");
+  std::filesystem::create_directories(options.run.out_dir);
+
+  ScenarioSession session(d, SessionOptionsFor(options.run, res.db_path, "envelope",
+                                               {{"envelope_options", res.OptionsJson()}}));
+  const EnvelopeSearch search{d, f0, res.duration_s, d.faults[f0].profile, session};
+  Trace ref_trace;
+  const double t_exchange = ReferenceWalk(c, search, &ref_trace);
+  LayOutCells(search, options, ref_trace, t_exchange, &res);
+
+  const int nd = options.directions, np = options.phases;
   std::vector<Chain> chains;
   for (int j = 0; j < np; ++j) {
     Chain ch{j, 0, std::nullopt, {}};
@@ -349,7 +425,7 @@ EnvelopeResult RunEnvelope(const Campaign& c, const EnvelopeOptions& options) {
   const bool tty = isatty(STDERR_FILENO) != 0;
   std::int64_t last_decile = 0;
   auto progress = [&] {
-    if (!options.progress) return;
+    if (!options.run.progress) return;
     const std::int64_t decile = total_cells > 0 ? cells_done * 10 / total_cells : 10;
     if (!tty && decile <= last_decile) return;
     last_decile = decile;
@@ -359,46 +435,12 @@ EnvelopeResult RunEnvelope(const Campaign& c, const EnvelopeOptions& options) {
     std::fflush(stderr);
   };
   for (;;) {
-    std::vector<Scenario> batch;
-    std::vector<nlohmann::json> origins;
-    std::vector<std::size_t> who;
-    for (std::size_t k = 0; k < chains.size(); ++k) {
-      Chain& ch = chains[k];
-      if (!ch.search) continue;
-      const EnvelopeCell& cell = res.cells[static_cast<std::size_t>(ch.phase * nd + ch.dir)];
-      const double J = ch.search->next();
-      batch.push_back(scenario_for(cell.direction_deg, cell.phase, J));
-      origins.push_back({{"kind", "envelope"},
-                         {"direction_deg", cell.direction_deg},
-                         {"phase", cell.phase},
-                         {"impulse_Ns", J},
-                         {"cell", ch.phase * nd + ch.dir}});
-      who.push_back(k);
-    }
-    if (batch.empty()) break;
-    const std::vector<EpisodeResult> results = session.Run(batch, origins);
-    for (std::size_t b = 0; b < results.size(); ++b) {
-      Chain& ch = chains[who[b]];
-      const bool survived = !results[b].fell && results[b].status == EpisodeStatus::kOk;
-      ch.search->Record(origins[b]["impulse_Ns"].get<double>(), survived, results[b].index);
-      if (!ch.search->done()) continue;
-      EnvelopeCell& cell = res.cells[static_cast<std::size_t>(ch.phase * nd + ch.dir)];
-      ch.search->Fill(&cell);
-      ++cells_done;
-      ch.found.push_back(std::isfinite(cell.impulse_fail_Ns) ? 0.5 * (cell.impulse_max_Ns + cell.impulse_fail_Ns)
-                                                             : res.max_impulse_Ns);
-      if (++ch.dir >= nd) {
-        ch.search.reset();
-        continue;
-      }
-      // Warm start: the boundary extrapolated linearly from the two previous directions.
-      const std::size_t n = ch.found.size();
-      const double guess = n >= 2 ? 2.0 * ch.found[n - 1] - ch.found[n - 2] : ch.found[n - 1];
-      ch.search.emplace(guess, res.max_impulse_Ns, options.resolution_Ns, true);
-    }
+    const std::int64_t done = RunChainBatch(search, options, &chains, &res);
+    if (done < 0) break;
+    cells_done += done;
     progress();
-    if (stopped()) {
-      if (options.progress && tty) std::fputc('\n', stderr);
+    if (StopRequested(options.run, session.store()->Count())) {
+      if (options.run.progress && tty) std::fputc('\n', stderr);
       res.interrupted = true;
       res.episodes = session.store()->Count();
       res.resumed_episodes = session.resumed_episodes();
@@ -406,25 +448,11 @@ EnvelopeResult RunEnvelope(const Campaign& c, const EnvelopeOptions& options) {
       return res;
     }
   }
-  if (options.progress && tty) std::fputc('\n', stderr);
+  if (options.run.progress && tty) std::fputc('\n', stderr);
   res.episodes = session.store()->Count();
   res.resumed_episodes = session.resumed_episodes();
   res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-
-  {
-    std::ostringstream csv;
-    csv << "direction_deg,phase,impulse_max_Ns,impulse_fail_Ns,episodes,monotone\n";
-    for (const EnvelopeCell& cell : res.cells)
-      csv << Num(cell.direction_deg) << ',' << Num(cell.phase) << ',' << Num(cell.impulse_max_Ns) << ','
-          << Num(cell.impulse_fail_Ns) << ',' << cell.evaluations.size() << ',' << (cell.monotone ? "true" : "false")
-          << '\n';
-    WriteFileAtomically(res.csv_path, csv.str());
-  }
-  const nlohmann::json j = res.ToJson();
-  WriteFileAtomically(res.json_path, j.dump(1) + "\n");
-  ResultStore* store = session.mutable_store();
-  store->SetInfo("envelope", j);
-  store->MarkComplete();
+  WriteEnvelopeFiles(res, session.mutable_store());
   return res;
 }
 

@@ -30,8 +30,8 @@
 #include <string>
 #include <vector>
 
+#include "analysis/run_options.h"
 #include "engine/campaign.h"
-#include "gaitproof/gaitproof.h"
 
 namespace gaitproof {
 
@@ -44,22 +44,7 @@ struct EnvelopeOptions {
   double max_impulse_Ns{0.0};
   /// Push length [s]; required when the campaign's push duration is not fixed.
   std::optional<double> duration_s;
-  int threads{0};
-  bool progress{true};
-  std::string out_dir;
-  /// Continue the search stored in out_dir/results.db (start it when absent): the search walks
-  /// its path again, serving the stored rows instead of running them, so the output equals an
-  /// uninterrupted search's and no row is written twice. The options must be those it was
-  /// started with (InputError otherwise).
-  bool resume{false};
-  /// Checked after every batch: when set (e.g. by a signal handler), the search stops with what
-  /// it has stored and EnvelopeResult::interrupted set; nothing else is written.
-  const std::atomic<bool>* stop{nullptr};
-  /// Stop the same way once at least this many episodes are stored (0: never): a cut at a
-  /// chosen point, for tests of resume.
-  std::int64_t stop_after_episodes{0};
-  /// Where batches run (SessionOptions::executor): e.g. over the ranks of an MPI job.
-  decltype(SessionOptions::executor) executor;
+  AnalysisRun run;  ///< threads, out_dir, resume, stop, where batches run (analysis/run_options.h)
 };
 
 struct EnvelopeEvaluation {

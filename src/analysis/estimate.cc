@@ -97,11 +97,11 @@ void CheckEstimateOptions(const Campaign& c, const EstimateOptions& o) {
 EstimateResult RunEstimate(const Campaign& c, const EstimateOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   CheckEstimateOptions(c, options);
-  if (options.out_dir.empty()) Bad("--out", "expected an output folder");
+  if (options.run.out_dir.empty()) Bad("--out", "expected an output folder");
   EstimateResult res;
-  res.db_path = (std::filesystem::path(options.out_dir) / "results.db").string();
-  res.json_path = (std::filesystem::path(options.out_dir) / "estimate.json").string();
-  if (!options.resume && std::filesystem::exists(res.db_path))
+  res.db_path = (std::filesystem::path(options.run.out_dir) / "results.db").string();
+  res.json_path = (std::filesystem::path(options.run.out_dir) / "estimate.json").string();
+  if (!options.run.resume && std::filesystem::exists(res.db_path))
     throw InputError(res.db_path + ": results database already exists; give a new --out folder, or continue it with --resume");
 
   const std::vector<std::int64_t> occurrences = PushOccurrencesUnpushed(c);
@@ -117,21 +117,15 @@ EstimateResult RunEstimate(const Campaign& c, const EstimateOptions& options) {
   const OT::ComposedDistribution joint(marginals);
   const OT::Function to_physical = joint.getInverseIsoProbabilisticTransformation();
 
-  std::filesystem::create_directories(options.out_dir);
-  SessionOptions so;
-  so.threads = options.threads;
-  so.db_path = res.db_path;
-  so.kind = "estimate";
-  so.resume = options.resume;
-  so.info = {{"estimate_options",
-              {{"requirement", options.requirement},
-               {"method", options.settings.method},
-               {"budget", options.settings.budget},
-               {"seed", options.settings.seed},
-               {"per_level", options.settings.per_level},
-               {"p0", options.settings.p0}}}};
-  so.executor = options.executor;
-  Session session(c, so);
+  std::filesystem::create_directories(options.run.out_dir);
+  const nlohmann::json info = {{"estimate_options",
+                                {{"requirement", options.requirement},
+                                 {"method", options.settings.method},
+                                 {"budget", options.settings.budget},
+                                 {"seed", options.settings.seed},
+                                 {"per_level", options.settings.per_level},
+                                 {"p0", options.settings.p0}}}};
+  ScenarioSession session(c, SessionOptionsFor(options.run, res.db_path, "estimate", info));
 
   std::vector<std::string> ids;
   if (options.requirement == "any") {
@@ -169,7 +163,7 @@ EstimateResult RunEstimate(const Campaign& c, const EstimateOptions& options) {
       }
     }
     seq += static_cast<std::int64_t>(rs.size());
-    if (options.progress) {
+    if (options.run.progress) {
       std::fprintf(stderr, tty ? "\restimate: %lld episodes, %zu in the failure domain   " : "estimate: %lld episodes, %zu in the failure domain\n",
                    static_cast<long long>(seq), res.failure_rows.size());
       std::fflush(stderr);
@@ -177,13 +171,12 @@ EstimateResult RunEstimate(const Campaign& c, const EstimateOptions& options) {
     return out;
   };
   auto stop = [&] {
-    if ((options.stop && options.stop->load()) ||
-        (options.stop_after_episodes > 0 && session.store()->Count() >= options.stop_after_episodes))
+    if (StopRequested(options.run, session.store()->Count()))
       res.interrupted = true;
     return res.interrupted;
   };
   res.estimate = EstimateInStandardSpace(n, options.settings, g, stop);
-  if (options.progress && tty) std::fputc('\n', stderr);
+  if (options.run.progress && tty) std::fputc('\n', stderr);
   res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   res.stored = session.store()->Count();
   res.resumed_episodes = session.resumed_episodes();

@@ -28,9 +28,9 @@
 #include <string>
 #include <vector>
 
+#include "analysis/run_options.h"
 #include "analysis/dimensions.h"
 #include "engine/campaign.h"
-#include "gaitproof/gaitproof.h"
 
 namespace gaitproof {
 
@@ -101,21 +101,7 @@ double UnionRobustness(double a, double b);
 struct EstimateOptions {
   std::string requirement;        ///< a requirement id, or "any"
   RareEventSettings settings;
-  int threads{0};
-  bool progress{true};
-  std::string out_dir;
-  /// Continue the estimate stored in out_dir/results.db (start it when absent): the method runs
-  /// again from its seed and the stored rows are served instead of run, so the output equals an
-  /// uninterrupted estimate's and no row is written twice. The options must be those it was
-  /// started with (InputError otherwise; --threads may differ).
-  bool resume{false};
-  /// Checked after every batch: when set (e.g. by a signal handler), the estimate stops with
-  /// what it has stored and EstimateResult::interrupted set; nothing else is written.
-  const std::atomic<bool>* stop{nullptr};
-  /// Stop the same way once at least this many episodes are stored (0: never): a cut at a
-  /// chosen point, for tests of resume.
-  std::int64_t stop_after_episodes{0};
-  decltype(SessionOptions::executor) executor;
+  AnalysisRun run;  ///< threads, out_dir, resume, stop, where batches run (analysis/run_options.h)
 };
 
 struct EstimateResult {

@@ -19,7 +19,7 @@
 
 #include "engine/episode.h"
 #include "engine/faults.h"
-#include "gaitproof/gaitproof.h"
+#include "engine/session.h"
 #include "store/store.h"
 
 namespace gaitproof {
@@ -184,26 +184,20 @@ nlohmann::json FalsifyResult::ToJson(const FalsifyOptions& o) const {
 FalsifyResult RunFalsify(const Campaign& c, const FalsifyOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   CheckFalsifyOptions(c, options);
-  if (options.out_dir.empty()) Bad("--out", "expected an output folder");
+  if (options.run.out_dir.empty()) Bad("--out", "expected an output folder");
   FalsifyResult res;
-  res.db_path = (std::filesystem::path(options.out_dir) / "results.db").string();
-  res.json_path = (std::filesystem::path(options.out_dir) / "falsify.json").string();
-  if (!options.resume && std::filesystem::exists(res.db_path))
+  res.db_path = (std::filesystem::path(options.run.out_dir) / "results.db").string();
+  res.json_path = (std::filesystem::path(options.run.out_dir) / "falsify.json").string();
+  if (!options.run.resume && std::filesystem::exists(res.db_path))
     throw InputError(res.db_path + ": results database already exists; give a new --out folder, or continue it with --resume");
 
   const std::vector<std::int64_t> occurrences = PushOccurrencesUnpushed(c);
   const std::vector<SearchDimension> dims = SearchDimensions(c, occurrences, options.search_timing);
   res.dimensions = dims.size();
 
-  std::filesystem::create_directories(options.out_dir);
-  SessionOptions so;
-  so.threads = options.threads;
-  so.db_path = res.db_path;
-  so.kind = "falsify";
-  so.resume = options.resume;
-  so.info = {{"falsify_options", FalsifyOptionsJson(options)}};
-  so.executor = options.executor;
-  Session session(c, so);
+  std::filesystem::create_directories(options.run.out_dir);
+  ScenarioSession session(
+      c, SessionOptionsFor(options.run, res.db_path, "falsify", {{"falsify_options", FalsifyOptionsJson(options)}}));
   const NoiseKey noise{c.seed, 0};
   const bool tty = isatty(STDERR_FILENO) != 0;
   double max_impulse = 0.0;  // the box's largest total impulse, for the impulse objective's scale
@@ -245,7 +239,7 @@ FalsifyResult RunFalsify(const Campaign& c, const FalsifyOptions& options) {
       // falsifier (scaled into [-1, 0)) ranks below every non-falsifying robustness (>= 0).
       obj[k] = options.minimise_impulse && falsified ? J / max_impulse - 1.0 : rob;
     }
-    if (options.progress && (tty || seq % 50 < static_cast<std::int64_t>(rs.size()))) {
+    if (options.run.progress && (tty || seq % 50 < static_cast<std::int64_t>(rs.size()))) {
       std::fprintf(stderr, tty ? "\rfalsify: %lld/%lld episodes, best robustness %.4g%s   " : "falsify: %lld/%lld episodes, best robustness %.4g%s\n",
                    static_cast<long long>(seq), static_cast<long long>(options.budget), res.best_robustness,
                    res.first_falsified >= 0 ? " (falsified)" : "");
@@ -254,13 +248,12 @@ FalsifyResult RunFalsify(const Campaign& c, const FalsifyOptions& options) {
     return obj;
   };
   auto stop = [&] {
-    if ((options.stop && options.stop->load()) ||
-        (options.stop_after_episodes > 0 && session.store()->Count() >= options.stop_after_episodes))
+    if (StopRequested(options.run, session.store()->Count()))
       res.interrupted = true;
     return res.interrupted || (!options.minimise_impulse && res.first_falsified >= 0);
   };
   res.episodes = MinimiseBatched(dims.size(), options.budget, options.optimizer, options.seed, evaluate, stop);
-  if (options.progress && tty) std::fputc('\n', stderr);
+  if (options.run.progress && tty) std::fputc('\n', stderr);
   res.episodes = session.store()->Count();
   res.resumed_episodes = session.resumed_episodes();
   if (res.interrupted) {

@@ -28,10 +28,10 @@
 #include <string>
 #include <vector>
 
+#include "analysis/run_options.h"
 #include "analysis/dimensions.h"
 #include "engine/campaign.h"
 #include "engine/scenario.h"
-#include "gaitproof/gaitproof.h"
 
 namespace gaitproof {
 
@@ -42,19 +42,7 @@ struct FalsifyOptions {
   std::uint64_t seed{0};
   bool minimise_impulse{false};    ///< after the first falsifier, look for the one of smallest total impulse
   bool search_timing{false};
-  int threads{0};
-  bool progress{true};
-  std::string out_dir;
-  /// Continue the search stored in out_dir/results.db (start it when absent); see
-  /// EnvelopeOptions::resume. The options must be those it was started with.
-  bool resume{false};
-  /// Checked after every batch: when set, the search stops with what it has stored and
-  /// FalsifyResult::interrupted set; falsify.json is not written.
-  const std::atomic<bool>* stop{nullptr};
-  /// Stop the same way once at least this many episodes are stored (0: never), for tests.
-  std::int64_t stop_after_episodes{0};
-  /// Where batches run (SessionOptions::executor).
-  decltype(SessionOptions::executor) executor;
+  AnalysisRun run;  ///< threads, out_dir, resume, stop, where batches run (analysis/run_options.h)
 };
 
 struct FalsifyResult {

@@ -27,7 +27,7 @@
 #include "core/files.h"
 #include "engine/episode.h"
 #include "engine/sweep.h"
-#include "gaitproof/gaitproof.h"
+#include "engine/session.h"
 #include "store/store.h"
 
 namespace gaitproof {
@@ -199,7 +199,10 @@ void CheckSensitivityOptions(const Campaign& c, const SensitivityOptions& o) {
                        "].values': expected at least 2 distinct values (the axis's range is [min, max])");
   CheckRequirementOrAny(c, o.requirement, "sensitivity");
   CheckSobolSettings(o.settings);
-  if (o.threads < 0) Bad("--threads", "expected 0 (all cores) or more");
+  if (o.run.threads < 0) Bad("--threads", "expected 0 (all cores) or more");
+  if (o.run.executor)
+    Bad("executor", "a sensitivity study runs its design rows at their own points of the sweep axes in this process: "
+                    "it takes no batch executor");
   // Every corner of the box (at most 2^12 of them checked) and its centre must be a campaign.
   const std::size_t d = ranges.size();
   const std::size_t corners = d <= 12 ? (std::size_t{1} << d) : 0;
@@ -212,161 +215,121 @@ void CheckSensitivityOptions(const Campaign& c, const SensitivityOptions& o) {
   }
 }
 
-SensitivityResult RunSensitivity(const Campaign& c, const SensitivityOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
-  CheckSensitivityOptions(c, options);
-  if (options.out_dir.empty()) Bad("--out", "expected an output folder");
-  SensitivityResult res;
-  res.db_path = (std::filesystem::path(options.out_dir) / "results.db").string();
-  res.json_path = (std::filesystem::path(options.out_dir) / "sensitivity.json").string();
-  if (!options.resume && std::filesystem::exists(res.db_path))
-    throw InputError(res.db_path + ": results database already exists; give a new --out folder, or continue it with --resume");
+namespace {
 
-  const SobolSettings& s = options.settings;
-  const std::size_t d = c.sweep.size(), n = d + 1;
-  for (const SweepAxis& a : c.sweep) res.inputs.push_back(a.name);
-  res.inputs.push_back(kEpisodeDrawsInput);
-  const auto ranges = Ranges(c);
-  const std::vector<std::vector<double>> design = SobolDesign(n, s);
-  const std::size_t rows = design.size();
+/// The pick-freeze design of a study and what each of its rows runs.
+struct SensitivityDesign {
+  const Campaign& c;
+  const SobolSettings& s;
+  std::vector<std::pair<double, double>> ranges;  // of the sweep axes
+  std::vector<std::vector<double>> rows;          // in [0, 1)^(d + 1)
+  std::size_t d{0};                               // sweep axes
+  std::string origin;
 
-  std::vector<std::string> ids;
-  if (options.requirement == "any") {
-    for (const Requirement& r : c.requirements.set.requirements) ids.push_back(r.id);
-  } else {
-    ids.push_back(options.requirement);
-  }
-
-  std::filesystem::create_directories(options.out_dir);
-  const nlohmann::json run_options = {{"requirement", options.requirement}, {"estimator", s.estimator},
-                                      {"size", s.size},                     {"seed", s.seed},
-                                      {"bootstrap", s.bootstrap},           {"confidence", s.confidence}};
-  const nlohmann::json info = {{"sensitivity_options", run_options}};
-  std::int64_t stored = 0;
-  auto store = options.resume && std::filesystem::exists(res.db_path)
-                   ? OpenChosenStoreToResume(c, res.db_path, "sensitivity", info, &stored)
-                   : CreateChosenStore(c, res.db_path, "sensitivity", info);
-  if (stored > static_cast<std::int64_t>(rows))
-    throw InputError(res.db_path + ": cannot resume: it holds " + std::to_string(stored) + " rows, the design has " +
-                     std::to_string(rows));
-
-  int threads = options.threads > 0 ? options.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const bool tty = isatty(STDERR_FILENO) != 0;
-  std::vector<double> failure(rows, 0.0), margin(rows, 0.0);
-  const std::string origin = "sensitivity: campaign '" + c.name + "'";
-  const std::size_t batch = 256;
-  // Row k of the design: its axis values, its episode and its origin.
-  auto row_values = [&](std::size_t k) {
+  /// Row k's values of the sweep axes.
+  std::vector<double> Values(std::size_t k) const {
     std::vector<double> values(d);
-    for (std::size_t a = 0; a < d; ++a) values[a] = ranges[a].first + design[k][a] * (ranges[a].second - ranges[a].first);
+    for (std::size_t a = 0; a < d; ++a) values[a] = ranges[a].first + rows[k][a] * (ranges[a].second - ranges[a].first);
     return values;
-  };
-  auto row_origin = [&](std::size_t k, std::int64_t e, const std::vector<double>& values) {
+  }
+  /// Row k's episode index (its own draws).
+  std::int64_t Episode(std::size_t k) const { return EpisodeIndex(rows[k][d]); }
+  /// Row k's origin in the database.
+  nlohmann::json Origin(std::size_t k) const {
+    const std::vector<double> values = Values(k);
     return nlohmann::json{{"kind", "sensitivity"},
                           {"row", k},
-                          {"episode", e},
+                          {"episode", Episode(k)},
                           {"axis_values", values},
                           {"values", SweepValuesJson(c, values)},
                           {"estimator", s.estimator},
                           {"size", s.size},
                           {"seed", s.seed}};
-  };
-  for (std::size_t lo = 0; lo < rows; lo += batch) {
-    if ((options.stop && options.stop->load()) ||
-        (options.stop_after_episodes > 0 && store->Count() >= options.stop_after_episodes)) {
-      res.interrupted = true;
-      break;
-    }
-    const std::size_t hi = std::min(rows, lo + batch);
-    std::vector<EpisodeResult> out(hi - lo);
-    std::atomic<std::size_t> next{lo};
-    std::exception_ptr error;
-    std::mutex mu;
-    auto work = [&] {
-      for (std::size_t k = next.fetch_add(1); k < hi; k = next.fetch_add(1)) {
-        if (static_cast<std::int64_t>(k) < stored) continue;  // served below
-        try {
-          const std::vector<double> values = row_values(k);
-          const std::int64_t e = EpisodeIndex(design[k][d]);
-          const Campaign at = CampaignAt(c, values, origin, "design row " + std::to_string(k));
-          EpisodeRunner runner(at);
-          EpisodeRequest req;
-          req.index = e;
-          EpisodeResult r = runner.Run(req);
-          r.index = static_cast<std::int64_t>(k);
-          r.origin = OriginFromJson(row_origin(k, e, values), origin);
-          out[k - lo] = std::move(r);
-        } catch (...) {
-          std::lock_guard<std::mutex> lock(mu);
-          if (!error) error = std::current_exception();
-          next.store(hi);
-        }
-      }
-    };
-    // A resumed study's stored rows: each must be the row the design asks for.
-    for (std::size_t k = lo; k < hi && static_cast<std::int64_t>(k) < stored; ++k) {
-      EpisodeResult row = store->Read(static_cast<std::int64_t>(k));
-      const std::vector<double> values = row_values(k);
-      const nlohmann::json want = row_origin(k, EpisodeIndex(design[k][d]), values);
-      if (row.origin != OriginFromJson(want, origin))
-        throw InputError(res.db_path + ": cannot resume: row " + std::to_string(k) + " is not the episode the design asks for (origin " +
-                         OriginToJson(row.origin).dump() + ", asked " + want.dump() + "); give a new --out");
-      out[k - lo] = std::move(row);
-      ++res.resumed_episodes;
-    }
-    std::vector<std::thread> pool;
-    const int t = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(threads), hi - lo));
-    for (int i = 1; i < t; ++i) pool.emplace_back(work);
-    work();
-    for (auto& th : pool) th.join();
-    if (error) std::rethrow_exception(error);
-    for (std::size_t k = lo; k < hi; ++k) {
-      const EpisodeResult& r = out[k - lo];
-      bool failed = false;
-      double m = std::numeric_limits<double>::infinity();
-      for (const std::string& id : ids) {
-        const double rob = RequirementRobustness(r, id);
-        if (std::isnan(rob)) {
-          failed = true;  // no verdict: counted as failed, and no margin
-          m = std::numeric_limits<double>::quiet_NaN();
-          continue;
-        }
-        if (rob < 0.0) failed = true;
-        if (!std::isnan(m)) m = std::min(m, rob);
-      }
-      failure[k] = failed ? 1.0 : 0.0;
-      margin[k] = m;
-      res.failures += failed ? 1 : 0;
-    }
-    if (static_cast<std::int64_t>(hi) > stored) {
-      // Only the rows past the stored ones are written (a batch the cut split is completed).
-      const std::size_t first = static_cast<std::size_t>(std::max<std::int64_t>(stored, static_cast<std::int64_t>(lo)));
-      std::vector<EpisodeResult> fresh(std::make_move_iterator(out.begin() + static_cast<std::ptrdiff_t>(first - lo)),
-                                       std::make_move_iterator(out.end()));
-      store->Write(fresh);
-    }
-    res.episodes = static_cast<std::int64_t>(hi);
-    if (options.progress) {
-      std::fprintf(stderr, tty ? "\rsensitivity: %lld of %zu episodes, %lld failed   " : "sensitivity: %lld of %zu episodes, %lld failed\n",
-                   static_cast<long long>(res.episodes), rows, static_cast<long long>(res.failures));
-      std::fflush(stderr);
-    }
   }
-  if (options.progress && tty) std::fputc('\n', stderr);
-  res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (res.interrupted) return res;
+  /// Runs row k: its episode in the campaign at its values of the axes.
+  EpisodeResult Run(std::size_t k) const {
+    const Campaign at = CampaignAt(c, Values(k), origin, "design row " + std::to_string(k));
+    EpisodeRunner runner(at);
+    EpisodeRequest req;
+    req.index = Episode(k);
+    EpisodeResult r = runner.Run(req);
+    r.index = static_cast<std::int64_t>(k);
+    r.origin = OriginFromJson(Origin(k), origin);
+    return r;
+  }
+};
 
-  res.outputs.push_back(SobolIndices(design, failure, s, "failure"));
-  res.outputs.push_back(SobolIndices(design, margin, s, "worst margin"));
+/// Rows [lo, hi) of the design: those below `stored` read back from `store` (each must be the
+/// row the design asks for; counted in *served), the others run on `threads` threads.
+std::vector<EpisodeResult> DesignRows(const SensitivityDesign& design, std::size_t lo, std::size_t hi,
+                                      std::int64_t stored, ResultStore& store, int threads, std::int64_t* served) {
+  std::vector<EpisodeResult> out(hi - lo);
+  for (std::size_t k = lo; k < hi && static_cast<std::int64_t>(k) < stored; ++k) {
+    EpisodeResult row = store.Read(static_cast<std::int64_t>(k));
+    const nlohmann::json want = design.Origin(k);
+    if (row.origin != OriginFromJson(want, design.origin))
+      throw InputError(store.path() + ": cannot resume: row " + std::to_string(k) +
+                       " is not the episode the design asks for (origin " + OriginToJson(row.origin).dump() + ", asked " + want.dump() +
+                       "); give a new --out");
+    out[k - lo] = std::move(row);
+    ++*served;
+  }
+  std::atomic<std::size_t> next{lo};
+  std::exception_ptr error;
+  std::mutex mu;
+  auto work = [&] {
+    for (std::size_t k = next.fetch_add(1); k < hi; k = next.fetch_add(1)) {
+      if (static_cast<std::int64_t>(k) < stored) continue;  // served above
+      try {
+        out[k - lo] = design.Run(k);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mu);
+        if (!error) error = std::current_exception();
+        next.store(hi);
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  const int t = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(threads), hi - lo));
+  for (int i = 1; i < t; ++i) pool.emplace_back(work);
+  work();
+  for (auto& th : pool) th.join();
+  if (error) std::rethrow_exception(error);
+  return out;
+}
 
+/// Whether `r` failed any of `ids` (a missing verdict fails, with no margin) and its worst
+/// normalised margin over them.
+bool ScoreRow(const EpisodeResult& r, const std::vector<std::string>& ids, double* margin) {
+  bool failed = false;
+  double m = std::numeric_limits<double>::infinity();
+  for (const std::string& id : ids) {
+    const double rob = RequirementRobustness(r, id);
+    if (std::isnan(rob)) {
+      failed = true;  // no verdict: counted as failed, and no margin
+      m = std::numeric_limits<double>::quiet_NaN();
+      continue;
+    }
+    if (rob < 0.0) failed = true;
+    if (!std::isnan(m)) m = std::min(m, rob);
+  }
+  *margin = m;
+  return failed;
+}
+
+/// sensitivity.json of a finished study.
+nlohmann::json SensitivityJson(const SensitivityDesign& design, const SensitivityOptions& options,
+                               const std::vector<std::string>& ids, const SensitivityResult& res) {
+  const Campaign& c = design.c;
+  const SobolSettings& s = design.s;
   nlohmann::json inputs = nlohmann::json::array();
-  for (std::size_t a = 0; a < d; ++a)
+  for (std::size_t a = 0; a < design.d; ++a)
     inputs.push_back({{"input", c.sweep[a].name},
                       {"paths", c.sweep[a].paths},
                       {"scale", c.sweep[a].scale},
                       {"distribution", "uniform"},
-                      {"lo", ranges[a].first},
-                      {"hi", ranges[a].second}});
+                      {"lo", design.ranges[a].first},
+                      {"hi", design.ranges[a].second}});
   inputs.push_back({{"input", kEpisodeDrawsInput},
                     {"distribution", "the episode index floor(u·2^31), u uniform on [0, 1)"},
                     {"what", "the episode's own draws: its pushes (and the plant's noise) from the random streams (campaign "
@@ -380,21 +343,101 @@ SensitivityResult RunSensitivity(const Campaign& c, const SensitivityOptions& op
                               ? "the minimum over the requirements of the verdict's worst margin over its characteristic "
                                 "scale (below 0 when failed): the estimate's union limit state"
                               : "the verdict's worst margin over its characteristic scale (below 0 when failed)";
-  res.json = {{"campaign", c.name},
-              {"method", "Sobol' indices by pick-freeze (OpenTURNS SobolIndicesExperiment, Monte Carlo base sample)"},
-              {"estimator", s.estimator},
-              {"size", s.size},
-              {"seed", s.seed},
-              {"requirement", options.requirement},
-              {"requirements", ids},
-              {"inputs", inputs},
-              {"episodes", res.episodes},
-              {"episodes_definition", "N·(d + 2) for d + 1 inputs (d axes and the episode draws): N·(d + 3)"},
-              {"failures", res.failures},
-              {"interval", {{"confidence", s.confidence}, {"bootstrap", s.bootstrap}, {"definition", SobolIntervalDefinition(s)}}},
-              {"outputs", outs},
-              {"replay", "gaitproof replay " + res.db_path + " --episode K (K the design row)"},
-              {"wall_time_s", res.wall_time_s}};
+  return {{"campaign", c.name},
+          {"method", "Sobol' indices by pick-freeze (OpenTURNS SobolIndicesExperiment, Monte Carlo base sample)"},
+          {"estimator", s.estimator},
+          {"size", s.size},
+          {"seed", s.seed},
+          {"requirement", options.requirement},
+          {"requirements", ids},
+          {"inputs", inputs},
+          {"episodes", res.episodes},
+          {"episodes_definition", "N·(d + 2) for d + 1 inputs (d axes and the episode draws): N·(d + 3)"},
+          {"failures", res.failures},
+          {"interval", {{"confidence", s.confidence}, {"bootstrap", s.bootstrap}, {"definition", SobolIntervalDefinition(s)}}},
+          {"outputs", outs},
+          {"replay", "gaitproof replay " + res.db_path + " --episode K (K the design row)"},
+          {"wall_time_s", res.wall_time_s}};
+}
+
+}  // namespace
+
+SensitivityResult RunSensitivity(const Campaign& c, const SensitivityOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  CheckSensitivityOptions(c, options);
+  if (options.run.out_dir.empty()) Bad("--out", "expected an output folder");
+  SensitivityResult res;
+  res.db_path = (std::filesystem::path(options.run.out_dir) / "results.db").string();
+  res.json_path = (std::filesystem::path(options.run.out_dir) / "sensitivity.json").string();
+  if (!options.run.resume && std::filesystem::exists(res.db_path))
+    throw InputError(res.db_path + ": results database already exists; give a new --out folder, or continue it with --resume");
+
+  const SobolSettings& s = options.settings;
+  SensitivityDesign design{c, s, Ranges(c), {}, c.sweep.size(), "sensitivity: campaign '" + c.name + "'"};
+  const std::size_t n = design.d + 1;
+  for (const SweepAxis& a : c.sweep) res.inputs.push_back(a.name);
+  res.inputs.push_back(kEpisodeDrawsInput);
+  design.rows = SobolDesign(n, s);
+  const std::size_t rows = design.rows.size();
+
+  std::vector<std::string> ids;
+  if (options.requirement == "any") {
+    for (const Requirement& r : c.requirements.set.requirements) ids.push_back(r.id);
+  } else {
+    ids.push_back(options.requirement);
+  }
+
+  std::filesystem::create_directories(options.run.out_dir);
+  const nlohmann::json run_options = {{"requirement", options.requirement}, {"estimator", s.estimator},
+                                      {"size", s.size},                     {"seed", s.seed},
+                                      {"bootstrap", s.bootstrap},           {"confidence", s.confidence}};
+  const nlohmann::json info = {{"sensitivity_options", run_options}};
+  std::int64_t stored = 0;
+  auto store = options.run.resume && std::filesystem::exists(res.db_path)
+                   ? OpenChosenStoreToResume(c, res.db_path, "sensitivity", info, &stored)
+                   : CreateChosenStore(c, res.db_path, "sensitivity", info);
+  if (stored > static_cast<std::int64_t>(rows))
+    throw InputError(res.db_path + ": cannot resume: it holds " + std::to_string(stored) + " rows, the design has " +
+                     std::to_string(rows));
+
+  const int threads = options.run.threads > 0 ? options.run.threads
+                                              : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const bool tty = isatty(STDERR_FILENO) != 0;
+  std::vector<double> failure(rows, 0.0), margin(rows, 0.0);
+  const std::size_t batch = 256;
+  for (std::size_t lo = 0; lo < rows; lo += batch) {
+    if (StopRequested(options.run, store->Count())) {
+      res.interrupted = true;
+      break;
+    }
+    const std::size_t hi = std::min(rows, lo + batch);
+    std::vector<EpisodeResult> out = DesignRows(design, lo, hi, stored, *store, threads, &res.resumed_episodes);
+    for (std::size_t k = lo; k < hi; ++k) {
+      const bool failed = ScoreRow(out[k - lo], ids, &margin[k]);
+      failure[k] = failed ? 1.0 : 0.0;
+      res.failures += failed ? 1 : 0;
+    }
+    if (static_cast<std::int64_t>(hi) > stored) {
+      // Only the rows past the stored ones are written (a batch the cut split is completed).
+      const std::size_t first = static_cast<std::size_t>(std::max<std::int64_t>(stored, static_cast<std::int64_t>(lo)));
+      std::vector<EpisodeResult> fresh(std::make_move_iterator(out.begin() + static_cast<std::ptrdiff_t>(first - lo)),
+                                       std::make_move_iterator(out.end()));
+      store->Write(fresh);
+    }
+    res.episodes = static_cast<std::int64_t>(hi);
+    if (options.run.progress) {
+      std::fprintf(stderr, tty ? "\rsensitivity: %lld of %zu episodes, %lld failed   " : "sensitivity: %lld of %zu episodes, %lld failed\n",
+                   static_cast<long long>(res.episodes), rows, static_cast<long long>(res.failures));
+      std::fflush(stderr);
+    }
+  }
+  if (options.run.progress && tty) std::fputc('\n', stderr);
+  res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (res.interrupted) return res;
+
+  res.outputs.push_back(SobolIndices(design.rows, failure, s, "failure"));
+  res.outputs.push_back(SobolIndices(design.rows, margin, s, "worst margin"));
+  res.json = SensitivityJson(design, options, ids, res);
   WriteFileAtomically(res.json_path, res.json.dump(1) + "\n");
   store->SetInfo("sensitivity", res.json);
   store->MarkComplete();

@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/run_options.h"
 #include "engine/campaign.h"
 
 namespace gaitproof {
@@ -75,19 +76,9 @@ std::string SobolIntervalDefinition(const SobolSettings& s);
 struct SensitivityOptions {
   std::string requirement{"any"};  ///< a requirement id, or "any"
   SobolSettings settings;
-  int threads{0};
-  bool progress{true};
-  std::string out_dir;
-  /// Continue the study stored in out_dir/results.db (start it when absent): its rows are the
-  /// design's first rows, served instead of run (each checked against the row the design asks
-  /// for), so the output equals an uninterrupted study's and no row is written twice. The
-  /// options must be those it was started with (InputError otherwise; --threads may differ).
-  bool resume{false};
-  /// Checked before every batch: when set, the study stops with what it has stored and
-  /// SensitivityResult::interrupted set; nothing else is written.
-  const std::atomic<bool>* stop{nullptr};
-  /// Stop the same way once at least this many episodes are stored (0: never), for tests.
-  std::int64_t stop_after_episodes{0};
+  /// threads, out_dir, resume, stop (analysis/run_options.h); its episodes run at their own
+  /// points of the sweep axes, on its own threads: an executor is refused.
+  AnalysisRun run;
 };
 
 struct SensitivityResult {

@@ -1,180 +1,264 @@
+// The public API (include/gaitproof/gaitproof.h) over the engine's scenario session
+// (engine/session.h): each API type converted from and to the engine's own here, and the
+// engine's errors rethrown as the API's.
 #include "gaitproof/gaitproof.h"
 
-#include <ctime>
-#include <filesystem>
 #include <utility>
 
-#include "engine/pool.h"
-#include "engine/provenance.h"
-#include "store/store.h"
+#include "core/error.h"
+#include "engine/session.h"
 
-namespace gaitproof {
+namespace gaitproof::api {
 
-std::unique_ptr<ResultStore> OpenChosenStoreToResume(const Campaign& c, const std::string& db, const std::string& kind,
-                                                     const nlohmann::json& info, std::int64_t* stored) {
-  std::unique_ptr<ResultStore> store = ResultStore::Open(db, false);
-  const Manifest m = store->ReadManifest();
-  const std::string hash = ConfigHash(c);
-  if (m.config_hash != hash)
-    throw InputError(db + ": cannot resume: the database holds config hash " + m.config_hash +
-                     ", the campaign and options given now hash to " + hash);
-  if (store->Kind() != kind)
-    throw InputError(db + ": cannot resume: the database holds " + store->Kind() + " episodes, not " + kind);
-  if (info.is_object())
-    for (auto it = info.begin(); it != info.end(); ++it) {
-      const auto value = store->GetInfo(it.key());
-      if (!value || *value != it.value())
-        throw InputError(db + ": cannot resume: run_info '" + it.key() + "' is " +
-                         (value ? value->dump() : std::string("absent")) + " in the database, " + it.value().dump() +
-                         " now (continue it with the options it was started with, or give a new --out)");
+namespace {
+
+namespace eng = ::gaitproof;
+
+/// Runs `f`, rethrowing the engine's errors as the API's (the message kept).
+template <class F>
+auto Translated(F f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const eng::InputError& e) {
+    throw InputError(e.what());
+  } catch (const eng::RuntimeFailure& e) {
+    throw RuntimeFailure(e.what());
+  }
+}
+
+const char* ProfileName(PushProfile p) { return p == PushProfile::kHalfSine ? "half_sine" : "rect"; }
+
+PushProfile ProfileOf(const std::string& name) {
+  return name == "half_sine" ? PushProfile::kHalfSine : PushProfile::kRectangular;
+}
+
+eng::PushStart::Kind StartKindOf(PushTiming t) {
+  switch (t) {
+    case PushTiming::kAtPhase: return eng::PushStart::Kind::kPhase;
+    case PushTiming::kAtTime: return eng::PushStart::Kind::kAtTime;
+    case PushTiming::kAtStepPhase: return eng::PushStart::Kind::kStepPhase;
+    case PushTiming::kAtTrigger: break;
+  }
+  return eng::PushStart::Kind::kTrigger;
+}
+
+PushTiming TimingOf(eng::PushStart::Kind k) {
+  switch (k) {
+    case eng::PushStart::Kind::kPhase: return PushTiming::kAtPhase;
+    case eng::PushStart::Kind::kAtTime: return PushTiming::kAtTime;
+    case eng::PushStart::Kind::kStepPhase: return PushTiming::kAtStepPhase;
+    case eng::PushStart::Kind::kTrigger: break;
+  }
+  return PushTiming::kAtTrigger;
+}
+
+eng::Scenario ToEngine(const Scenario& s) {
+  eng::Scenario out;
+  out.noise = {s.noise_seed, s.noise_index};
+  for (const FaultDraw& d : s.faults) {
+    eng::FaultDraw e;
+    e.present = d.present;
+    e.value = d.value;
+    for (const PushOccurrence& p : d.pushes) {
+      eng::PushOccurrence o;
+      o.values.force_W = eng::Vec3(p.force_N.x, p.force_N.y, p.force_N.z);
+      o.values.duration_s = p.duration_s;
+      o.values.profile = ProfileName(p.profile);
+      o.start.kind = StartKindOf(p.timing);
+      o.start.t_s = p.t_s;
+      o.start.phase = p.phase;
+      o.start.step = p.step;
+      e.pushes.push_back(o);
     }
-  *stored = store->NextIndex();
-  if (store->Count() != *stored)
-    throw InputError(db + ": cannot resume: rows 0.." + std::to_string(*stored - 1) + " are not all present (" +
-                     std::to_string(store->Count()) + " stored)");
-  return store;
-}
-
-std::unique_ptr<ResultStore> CreateChosenStore(const Campaign& c, const std::string& path, const std::string& kind,
-                                               const nlohmann::json& info) {
-  if (kind.empty() || kind == "sampled")
-    throw InputError("a database of chosen episodes needs a kind other than 'sampled', got '" + kind + "'");
-  Manifest m;
-  m.campaign_name = c.name;
-  m.config = ResolvedJson(c);
-  m.config_hash = ConfigHash(c);
-  m.code_version = CodeVersion();
-  m.provenance = BuildProvenance();
-  m.episodes = c.episodes;
-  m.seed = c.seed;
-  m.created_utc = UtcNow();
-  nlohmann::json all = info.is_object() ? info : nlohmann::json::object();
-  all["kind"] = kind;
-  return ResultStore::Create(path, m, all);
-}
-
-Session Session::Load(const std::string& campaign_file, const SessionOptions& options) {
-  return Session(LoadCampaign(campaign_file), options);
-}
-
-bool ScenarioServedFrom(const nlohmann::json& asked, const nlohmann::json& served) {
-  if (!asked.is_object() || !served.is_object()) return false;
-  if (asked.value("noise", nlohmann::json()) != served.value("noise", nlohmann::json())) return false;
-  const nlohmann::json& fa = asked["faults"];
-  const nlohmann::json& fs = served["faults"];
-  if (!fa.is_array() || !fs.is_array() || fa.size() != fs.size()) return false;
-  for (std::size_t i = 0; i < fa.size(); ++i) {
-    if (fa[i].value("present", false) != fs[i].value("present", false)) return false;
-    if (fa[i].value("value", nlohmann::json()) != fs[i].value("value", nlohmann::json())) return false;
-    const nlohmann::json pa = fa[i].value("pushes", nlohmann::json::array());
-    const nlohmann::json ps = fs[i].value("pushes", nlohmann::json::array());
-    if (ps.size() > pa.size()) return false;
-    for (std::size_t k = 0; k < ps.size(); ++k)
-      if (pa[k] != ps[k]) return false;
+    out.faults.push_back(std::move(e));
   }
-  return true;
+  return out;
 }
 
-Session::Session(Campaign campaign, const SessionOptions& options)
-    : campaign_(std::make_unique<Campaign>(std::move(campaign))), options_(options) {
-  // A session runs one campaign's scenarios; a sweep is a family of campaigns (RunCampaign
-  // runs it, or CampaignAt gives one point to a session).
-  if (!campaign_->sweep.empty())
-    throw InputError(campaign_->name + ": key 'sweep': a session explores one campaign; run a sweep with "
-                     "RunCampaign (gaitproof run), or open a session on one point (CampaignAt, engine/sweep.h)");
-  if (!options_.db_path.empty()) {
-    if (options_.resume && std::filesystem::exists(options_.db_path)) {
-      store_ = OpenChosenStoreToResume(*campaign_, options_.db_path, options_.kind, options_.info, &stored_);
-    } else {
-      store_ = CreateChosenStore(*campaign_, options_.db_path, options_.kind, options_.info);
+Scenario FromEngine(const eng::Scenario& s) {
+  Scenario out;
+  out.noise_seed = s.noise.seed;
+  out.noise_index = s.noise.index;
+  for (const eng::FaultDraw& d : s.faults) {
+    FaultDraw a;
+    a.present = d.present;
+    a.value = d.value;
+    for (const eng::PushOccurrence& o : d.pushes) {
+      PushOccurrence p;
+      p.force_N = {o.values.force_W.x(), o.values.force_W.y(), o.values.force_W.z()};
+      p.duration_s = o.values.duration_s;
+      p.profile = ProfileOf(o.values.profile);
+      p.timing = TimingOf(o.start.kind);
+      p.t_s = o.start.t_s;
+      p.phase = o.start.phase;
+      p.step = o.start.step;
+      a.pushes.push_back(p);
     }
+    out.faults.push_back(std::move(a));
   }
-  pool_ = std::make_unique<EpisodePool>(*campaign_, options_.threads);
+  return out;
 }
 
-Session::~Session() = default;
-Session::Session(Session&&) noexcept = default;
-Session& Session::operator=(Session&&) noexcept = default;
-
-Scenario Session::EmptyScenario() const {
-  Scenario s;
-  s.noise = {campaign_->seed, 0};
-  const std::vector<FaultBox> box = Box();
-  for (std::size_t i = 0; i < campaign_->faults.size(); ++i) {
-    FaultDraw d;
-    d.present = campaign_->faults[i].probability > 0.0;
-    if (d.present && !box[i].push)
-      for (const ParameterRange& r : box[i].ranges)
-        d.value.push_back(!r.choices.empty() ? r.choices.front()
-                          : std::isfinite(r.lo) && std::isfinite(r.hi) ? 0.5 * (r.lo + r.hi)
-                          : std::isfinite(r.lo) ? r.lo : std::isfinite(r.hi) ? r.hi : 0.0);
-    s.faults.push_back(std::move(d));
-  }
-  return s;
+Distribution DistributionOf(const std::string& name) {
+  if (name == "uniform") return Distribution::kUniform;
+  if (name == "normal") return Distribution::kNormal;
+  if (name == "choice") return Distribution::kChoice;
+  return Distribution::kFixed;
 }
 
-void Session::Validate(const Scenario& scenario) const { ValidateScenario(*campaign_, scenario, campaign_->name); }
-
-std::vector<EpisodeResult> Session::Run(const std::vector<Scenario>& scenarios, const std::vector<nlohmann::json>& origins) {
-  if (!origins.empty() && origins.size() != scenarios.size())
-    throw InputError("Session::Run: " + std::to_string(origins.size()) + " origins for " +
-                     std::to_string(scenarios.size()) + " scenarios");
-  for (std::size_t i = 0; i < scenarios.size(); ++i)
-    ValidateScenario(*campaign_, scenarios[i], campaign_->name + ", scenario " + std::to_string(i));
-  const std::int64_t first = store_ ? next_row_ : 0;
-  std::vector<EpisodeRequest> requests(scenarios.size());
-  for (std::size_t i = 0; i < scenarios.size(); ++i) {
-    requests[i].index = first + static_cast<std::int64_t>(i);
-    requests[i].scenario = scenarios[i];
-    requests[i].origin = origins.empty() ? nlohmann::json{{"kind", options_.kind}} : origins[i];
-    if (!requests[i].origin.is_object() || !requests[i].origin.contains("kind"))
-      requests[i].origin["kind"] = options_.kind;
+FaultBox FromEngine(const eng::FaultBox& b) {
+  FaultBox out;
+  out.fault = b.fault;
+  out.channel = b.channel;
+  out.optional = b.optional;
+  out.push = b.push;
+  out.push_form = !b.push ? PushForm::kNotAPush : b.push_form == "polar" ? PushForm::kPolar : PushForm::kCartesian;
+  for (const eng::ParameterRange& r : b.ranges) {
+    Range a;
+    a.key = r.key;
+    a.unit = r.unit;
+    a.lo = r.lo;
+    a.hi = r.hi;
+    a.choices = r.choices;
+    a.distribution = DistributionOf(r.distribution);
+    out.ranges.push_back(std::move(a));
   }
-  if (store_) next_row_ += static_cast<std::int64_t>(requests.size());
-  // A resumed database serves its rows; only the requests past them run.
-  std::vector<EpisodeResult> results(requests.size());
-  std::vector<EpisodeRequest> to_run;
-  std::vector<std::size_t> at;
-  for (std::size_t i = 0; i < requests.size(); ++i) {
-    if (store_ && requests[i].index < stored_) {
-      EpisodeResult row = store_->Read(requests[i].index);
-      if (OriginToJson(row.origin) != requests[i].origin ||
-          !ScenarioServedFrom(ScenarioToJson(*requests[i].scenario), row.scenario))
-        throw InputError(store_->path() + ": cannot resume: row " + std::to_string(row.index) +
-                         " is not the episode this search asks for next (origin " + OriginToJson(row.origin).dump() + ", asked " +
-                         requests[i].origin.dump() + "); give a new --out");
-      results[i] = std::move(row);
-      ++served_;
-    } else {
-      to_run.push_back(requests[i]);
-      at.push_back(i);
-    }
-  }
-  if (!to_run.empty()) {
-    const SessionOptions::BatchRunner local = [this](const std::vector<EpisodeRequest>& r) { return pool_->RunBatch(r); };
-    std::vector<EpisodeResult> ran = options_.executor ? options_.executor(*campaign_, to_run, local) : local(to_run);
-    if (ran.size() != to_run.size())
-      throw RuntimeFailure("Session::Run: " + std::to_string(ran.size()) + " results for " + std::to_string(to_run.size()) +
-                           " requests");
-    if (store_) store_->Write(ran);
-    for (std::size_t k = 0; k < ran.size(); ++k) results[at[k]] = std::move(ran[k]);
-  }
-  return results;
+  return out;
 }
 
-std::vector<EpisodeResult> Session::RunSampled(const std::vector<std::int64_t>& indices) {
-  std::vector<EpisodeRequest> requests(indices.size());
-  for (std::size_t i = 0; i < indices.size(); ++i) {
-    if (indices[i] < 0) throw InputError("Session::RunSampled: episode index " + std::to_string(indices[i]) + " < 0");
-    requests[i].index = indices[i];
+EpisodeStatus StatusOf(eng::EpisodeStatus status) {
+  switch (status) {
+    case eng::EpisodeStatus::kOk: return EpisodeStatus::kOk;
+    case eng::EpisodeStatus::kSolverFailure: return EpisodeStatus::kSolverFailure;
+    case eng::EpisodeStatus::kTimeout: return EpisodeStatus::kTimeout;
+    case eng::EpisodeStatus::kCrash: return EpisodeStatus::kCrash;
   }
-  return pool_->RunBatch(requests);
+  return EpisodeStatus::kOk;
 }
 
-const Verdict* FindVerdict(const EpisodeResult& r, const std::string& id) {
-  for (const Verdict& v : r.verdicts)
+EpisodeOutcome FromEngine(const eng::EpisodeResult& r) {
+  EpisodeOutcome out;
+  out.index = r.index;
+  out.fell = r.fell;
+  out.t_fall_s = r.t_fall_s;
+  out.fall_reason = r.fall_reason;
+  out.status = StatusOf(r.status);
+  out.steps = r.steps;
+  out.sim_time_s = r.sim_time_s;
+  for (const eng::Verdict& v : r.verdicts) {
+    Verdict a;
+    a.requirement_id = v.requirement_id;
+    a.passed = v.passed;
+    a.worst_margin = v.worst_margin;
+    a.unit = v.unit;
+    a.t_worst_s = v.t_worst_s;
+    a.first_violation_s = v.first_violation_s;
+    a.violation_duration_s = v.violation_duration_s;
+    a.reason = v.reason;
+    out.verdicts.push_back(std::move(a));
+  }
+  return out;
+}
+
+std::vector<EpisodeOutcome> FromEngine(const std::vector<eng::EpisodeResult>& results) {
+  std::vector<EpisodeOutcome> out;
+  out.reserve(results.size());
+  for (const eng::EpisodeResult& r : results) out.push_back(FromEngine(r));
+  return out;
+}
+
+PushOccurrence Push(PushTiming timing, Vec3 force_N, double duration_s, PushProfile profile) {
+  PushOccurrence p;
+  p.force_N = force_N;
+  p.duration_s = duration_s;
+  p.profile = profile;
+  p.timing = timing;
+  return p;
+}
+
+}  // namespace
+
+PushOccurrence PushOccurrence::AtTrigger(Vec3 force_N, double duration_s, PushProfile profile) {
+  return Push(PushTiming::kAtTrigger, force_N, duration_s, profile);
+}
+
+PushOccurrence PushOccurrence::AtPhase(double phase, Vec3 force_N, double duration_s, PushProfile profile) {
+  PushOccurrence p = Push(PushTiming::kAtPhase, force_N, duration_s, profile);
+  p.phase = phase;
+  return p;
+}
+
+PushOccurrence PushOccurrence::AtTime(double t_s, Vec3 force_N, double duration_s, PushProfile profile) {
+  PushOccurrence p = Push(PushTiming::kAtTime, force_N, duration_s, profile);
+  p.t_s = t_s;
+  return p;
+}
+
+PushOccurrence PushOccurrence::AtStepPhase(std::int64_t step, double phase, Vec3 force_N, double duration_s,
+                                           PushProfile profile) {
+  PushOccurrence p = Push(PushTiming::kAtStepPhase, force_N, duration_s, profile);
+  p.step = step;
+  p.phase = phase;
+  return p;
+}
+
+const Verdict* EpisodeOutcome::Find(const std::string& id) const {
+  for (const Verdict& v : verdicts)
     if (v.requirement_id == id) return &v;
   return nullptr;
 }
 
-}  // namespace gaitproof
+struct Session::Impl {
+  eng::ScenarioSession session;
+};
+
+Session::Session(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Session::~Session() = default;
+Session::Session(Session&&) noexcept = default;
+Session& Session::operator=(Session&&) noexcept = default;
+
+Session Session::Load(const std::string& campaign_file, const SessionOptions& options) {
+  return Translated([&] {
+    eng::ScenarioSessionOptions o;
+    o.threads = options.threads;
+    o.db_path = options.db_path;
+    o.kind = options.label;
+    o.resume = options.resume;
+    return Session(std::make_unique<Impl>(Impl{eng::ScenarioSession::Load(campaign_file, o)}));
+  });
+}
+
+std::string Session::CampaignName() const { return impl_->session.campaign().name; }
+
+std::vector<FaultBox> Session::Box() const {
+  return Translated([&] {
+    std::vector<FaultBox> out;
+    for (const eng::FaultBox& b : impl_->session.Box()) out.push_back(FromEngine(b));
+    return out;
+  });
+}
+
+Scenario Session::EmptyScenario() const {
+  return Translated([&] { return FromEngine(impl_->session.EmptyScenario()); });
+}
+
+void Session::Validate(const Scenario& scenario) const {
+  Translated([&] { impl_->session.Validate(ToEngine(scenario)); });
+}
+
+std::vector<EpisodeOutcome> Session::Run(const std::vector<Scenario>& scenarios) {
+  return Translated([&] {
+    std::vector<eng::Scenario> s;
+    s.reserve(scenarios.size());
+    for (const Scenario& a : scenarios) s.push_back(ToEngine(a));
+    return FromEngine(impl_->session.Run(s));
+  });
+}
+
+std::vector<EpisodeOutcome> Session::RunSampled(const std::vector<std::int64_t>& indices) {
+  return Translated([&] { return FromEngine(impl_->session.RunSampled(indices)); });
+}
+
+std::int64_t Session::ResumedEpisodes() const { return impl_->session.resumed_episodes(); }
+
+}  // namespace gaitproof::api

@@ -43,7 +43,7 @@ constexpr int kExitInterrupted = 130;
 
 /// How a search runs: in this process, or as rank 0 of an MPI job spreading its batches.
 struct SearchContext {
-  decltype(SessionOptions::executor) executor;
+  BatchExecutor executor;
   int ranks{1};
   int threads{0};
 };
@@ -82,7 +82,7 @@ int InSearchJob(int threads, const std::function<int(const SearchContext&)>& sea
     return code;
   }
   auto batches = std::make_shared<cli::MpiBatches>();
-  ctx.executor = [batches](const Campaign& c, const std::vector<EpisodeRequest>& q, const SessionOptions::BatchRunner& local) {
+  ctx.executor = [batches](const Campaign& c, const std::vector<EpisodeRequest>& q, const BatchRunner& local) {
     return batches->Run(c, q, local);
   };
   int code = kExitRuntime;
@@ -176,24 +176,50 @@ std::string Arg(const char* name, double v) {
   return std::string(" ") + name + " " + buf;
 }
 
-struct EnvelopeArgs {
+/// What every analysis command reads from its command line: the campaign, the analysis's
+/// options (their `run` from the shared flags, AddRunFlags) and --quiet.
+template <class Options>
+struct AnalysisArgs {
   std::string campaign;
-  std::string out;
-  EnvelopeOptions options;
-  double duration_s{0.0};
+  Options options;
   bool quiet{false};
-  bool resume{false};
+  const std::string& out() const { return options.run.out_dir; }
+};
+
+/// The flags every analysis command has, into its options' AnalysisRun (analysis/run_options.h).
+/// `what` names what --resume continues.
+void AddRunFlags(CLI::App* cmd, AnalysisRun* run, bool* quiet, const std::string& out_help, const std::string& what) {
+  cmd->add_option("--out", run->out_dir, out_help)->required();
+  cmd->add_option("--threads", run->threads, "worker threads (default: all cores)");
+  cmd->add_flag("--resume", run->resume, "continue the " + what + " stored in --out (start it if absent)");
+  // Not listed: stop as if interrupted once this many episodes are stored (tests of --resume).
+  cmd->add_option("--stop-after-episodes", run->stop_after_episodes)->group("");
+  cmd->add_flag("--quiet", *quiet, "no progress on stderr");
+}
+
+/// The run of an analysis as the command line sets it: progress unless --quiet, stopped by
+/// SIGINT/SIGTERM.
+template <class Options>
+Options WithCommandRun(const AnalysisArgs<Options>& a) {
+  Options o = a.options;
+  o.run.progress = !a.quiet;
+  o.run.stop = &cli::StopFlag();
+  return o;
+}
+
+struct EnvelopeArgs : AnalysisArgs<EnvelopeOptions> {
+  double duration_s{0.0};
   CLI::Option* max_impulse{nullptr};
   CLI::Option* duration{nullptr};
 };
 
 std::string EnvelopeResumeCommand(const EnvelopeArgs& a) {
-  std::string cmd = "gaitproof envelope " + a.campaign + " --out " + a.out + " --directions " +
+  std::string cmd = "gaitproof envelope " + a.campaign + " --out " + a.out() + " --directions " +
                     std::to_string(a.options.directions) + " --phases " + std::to_string(a.options.phases) +
                     Arg("--resolution", a.options.resolution_Ns);
   if (a.max_impulse->count() > 0) cmd += Arg("--max-impulse", a.options.max_impulse_Ns);
   if (a.duration->count() > 0) cmd += Arg("--duration", a.duration_s);
-  if (a.options.threads > 0) cmd += " --threads " + std::to_string(a.options.threads);
+  if (a.options.run.threads > 0) cmd += " --threads " + std::to_string(a.options.run.threads);
   return cmd + " --resume";
 }
 
@@ -209,30 +235,26 @@ Campaign LoadSearchCampaign(const std::string& file, const char* command) {
 
 int CmdEnvelope(const EnvelopeArgs& a) {
   const Campaign c = LoadSearchCampaign(a.campaign, "envelope");
-  EnvelopeOptions o = a.options;
-  if (a.out.empty()) throw InputError("envelope: --out: expected an output folder");
+  EnvelopeOptions o = WithCommandRun(a);
+  if (a.out().empty()) throw InputError("envelope: --out: expected an output folder");
   if (a.max_impulse->count() > 0 && !(o.max_impulse_Ns > 0.0))
     throw InputError("envelope: --max-impulse: expected an impulse > 0 N·s");
   if (a.duration->count() > 0 && !(a.duration_s > 0.0))
     throw InputError("envelope: --duration: expected a pulse length > 0 s");
-  o.out_dir = a.out;
   if (a.duration->count() > 0) o.duration_s = a.duration_s;
-  o.progress = !a.quiet;
-  o.resume = a.resume;
-  o.stop = &cli::StopFlag();
   // Options are checked before anything is created.
   EnvelopeCampaign(c, o, nullptr);
-  return InSearchJob(o.threads, [&](const SearchContext& ctx) {
-    SearchFolder folder(a.out, a.resume);
-    o.threads = ctx.threads;
-    o.executor = ctx.executor;
+  return InSearchJob(o.run.threads, [&](const SearchContext& ctx) {
+    SearchFolder folder(o.run.out_dir, o.run.resume);
+    o.run.threads = ctx.threads;
+    o.run.executor = ctx.executor;
     if (ctx.ranks == 1) cli::InstallStopHandlers();
     const EnvelopeResult r = InFolder(folder, [&] { return RunEnvelope(c, o); });
     if (r.interrupted) {
       PrintInterrupted(r.db_path, r.episodes, ctx.ranks, EnvelopeResumeCommand(a));
       return kExitInterrupted;
     }
-    const std::string html = WriteEnvelopeReport(*ResultStore::Open(r.db_path, true), a.out);
+    const std::string html = WriteEnvelopeReport(*ResultStore::Open(r.db_path, true), a.out());
     std::int64_t nonmono = 0;
     double weakest = r.max_impulse_Ns;
     const EnvelopeCell* weak = nullptr;
@@ -261,38 +283,28 @@ int CmdEnvelope(const EnvelopeArgs& a) {
 }
 
 #ifdef GAITPROOF_HAVE_FALSIFY
-struct FalsifyArgs {
-  std::string campaign;
-  std::string out;
-  FalsifyOptions options;
-  bool quiet{false};
-  bool resume{false};
-};
+using FalsifyArgs = AnalysisArgs<FalsifyOptions>;
 
 std::string FalsifyResumeCommand(const FalsifyArgs& a) {
   const FalsifyOptions& o = a.options;
   std::string cmd = "gaitproof falsify " + a.campaign + " --requirement " + o.requirement + " --budget " +
-                    std::to_string(o.budget) + " --out " + a.out + " --optimizer " + o.optimizer + " --seed " +
+                    std::to_string(o.budget) + " --out " + a.out() + " --optimizer " + o.optimizer + " --seed " +
                     std::to_string(o.seed);
   if (o.minimise_impulse) cmd += " --minimise-impulse";
   if (o.search_timing) cmd += " --search-timing";
-  if (o.threads > 0) cmd += " --threads " + std::to_string(o.threads);
+  if (o.run.threads > 0) cmd += " --threads " + std::to_string(o.run.threads);
   return cmd + " --resume";
 }
 
 int CmdFalsify(const FalsifyArgs& a) {
   const Campaign c = LoadSearchCampaign(a.campaign, "falsify");
-  FalsifyOptions o = a.options;
-  if (a.out.empty()) throw InputError("falsify: --out: expected an output folder");
-  o.out_dir = a.out;
-  o.progress = !a.quiet;
-  o.resume = a.resume;
-  o.stop = &cli::StopFlag();
+  FalsifyOptions o = WithCommandRun(a);
+  if (a.out().empty()) throw InputError("falsify: --out: expected an output folder");
   CheckFalsifyOptions(c, o);
-  return InSearchJob(o.threads, [&](const SearchContext& ctx) {
-    SearchFolder folder(a.out, a.resume);
-    o.threads = ctx.threads;
-    o.executor = ctx.executor;
+  return InSearchJob(o.run.threads, [&](const SearchContext& ctx) {
+    SearchFolder folder(o.run.out_dir, o.run.resume);
+    o.run.threads = ctx.threads;
+    o.run.executor = ctx.executor;
     if (ctx.ranks == 1) cli::InstallStopHandlers();
     const FalsifyResult r = InFolder(folder, [&] { return RunFalsify(c, o); });
     if (r.interrupted) {
@@ -316,7 +328,7 @@ int CmdFalsify(const FalsifyArgs& a) {
     if (r.resumed_episodes > 0)
       std::printf("resumed: %lld episodes read from the database, %lld run now\n",
                   static_cast<long long>(r.resumed_episodes), static_cast<long long>(r.episodes - r.resumed_episodes));
-    const std::string html = WriteFalsifyReport(*ResultStore::Open(r.db_path, true), a.out);
+    const std::string html = WriteFalsifyReport(*ResultStore::Open(r.db_path, true), a.out());
     std::printf("wrote %s\nwrote %s\nresults: %s\n", r.json_path.c_str(), html.c_str(), r.db_path.c_str());
     return 0;
   });
@@ -324,36 +336,26 @@ int CmdFalsify(const FalsifyArgs& a) {
 #endif
 
 #ifdef GAITPROOF_HAVE_ESTIMATE
-struct EstimateArgs {
-  std::string campaign;
-  std::string out;
-  EstimateOptions options;
-  bool quiet{false};
-  bool resume{false};
-};
+using EstimateArgs = AnalysisArgs<EstimateOptions>;
 
 std::string EstimateResumeCommand(const EstimateArgs& a) {
   const RareEventSettings& s = a.options.settings;
   std::string cmd = "gaitproof estimate " + a.campaign + " --requirement " + a.options.requirement + " --method " +
                     s.method + " --budget " + std::to_string(s.budget) + " --per-level " + std::to_string(s.per_level) +
-                    Arg("--p0", s.p0) + " --seed " + std::to_string(s.seed) + " --out " + a.out;
-  if (a.options.threads > 0) cmd += " --threads " + std::to_string(a.options.threads);
+                    Arg("--p0", s.p0) + " --seed " + std::to_string(s.seed) + " --out " + a.out();
+  if (a.options.run.threads > 0) cmd += " --threads " + std::to_string(a.options.run.threads);
   return cmd + " --resume";
 }
 
 int CmdEstimate(const EstimateArgs& a) {
   const Campaign c = LoadSearchCampaign(a.campaign, "estimate");
-  EstimateOptions o = a.options;
-  if (a.out.empty()) throw InputError("estimate: --out: expected an output folder");
-  o.out_dir = a.out;
-  o.progress = !a.quiet;
-  o.resume = a.resume;
-  o.stop = &cli::StopFlag();
+  EstimateOptions o = WithCommandRun(a);
+  if (a.out().empty()) throw InputError("estimate: --out: expected an output folder");
   CheckEstimateOptions(c, o);
-  return InSearchJob(o.threads, [&](const SearchContext& ctx) {
-    SearchFolder folder(a.out, a.resume);
-    o.threads = ctx.threads;
-    o.executor = ctx.executor;
+  return InSearchJob(o.run.threads, [&](const SearchContext& ctx) {
+    SearchFolder folder(o.run.out_dir, o.run.resume);
+    o.run.threads = ctx.threads;
+    o.run.executor = ctx.executor;
     if (ctx.ranks == 1) cli::InstallStopHandlers();
     const EstimateResult r = InFolder(folder, [&] { return RunEstimate(c, o); });
     if (r.interrupted) {
@@ -381,43 +383,33 @@ int CmdEstimate(const EstimateArgs& a) {
     } else {
       std::printf("no estimate: %s\n", e.note.c_str());
     }
-    const std::string html = WriteEstimateReport(*ResultStore::Open(r.db_path, true), a.out);
+    const std::string html = WriteEstimateReport(*ResultStore::Open(r.db_path, true), a.out());
     std::printf("wrote %s\nwrote %s\nresults: %s\n", r.json_path.c_str(), html.c_str(), r.db_path.c_str());
     return e.converged ? 0 : kExitRuntime;
   });
 }
 
-struct SensitivityArgs {
-  std::string campaign;
-  std::string out;
-  SensitivityOptions options;
-  bool quiet{false};
-  bool resume{false};
-};
+using SensitivityArgs = AnalysisArgs<SensitivityOptions>;
 
 std::string SensitivityResumeCommand(const SensitivityArgs& a) {
   const SobolSettings& s = a.options.settings;
-  std::string cmd = "gaitproof sensitivity " + a.campaign + " --out " + a.out + " --size " + std::to_string(s.size) +
+  std::string cmd = "gaitproof sensitivity " + a.campaign + " --out " + a.out() + " --size " + std::to_string(s.size) +
                     " --seed " + std::to_string(s.seed) + " --requirement " + a.options.requirement + " --estimator " +
                     s.estimator + " --bootstrap " + std::to_string(s.bootstrap) + Arg("--confidence", s.confidence);
-  if (a.options.threads > 0) cmd += " --threads " + std::to_string(a.options.threads);
+  if (a.options.run.threads > 0) cmd += " --threads " + std::to_string(a.options.run.threads);
   return cmd + " --resume";
 }
 
 int CmdSensitivity(const SensitivityArgs& a) {
   const Campaign c = LoadCampaign(a.campaign);
-  SensitivityOptions o = a.options;
-  if (a.out.empty()) throw InputError("sensitivity: --out: expected an output folder");
+  SensitivityOptions o = WithCommandRun(a);
+  if (a.out().empty()) throw InputError("sensitivity: --out: expected an output folder");
   const int world = cli::MpiWorldSizeFromEnv();
   if (world > 1)
     throw InputError("sensitivity: launched as one of " + std::to_string(world) +
                      " MPI processes: a sensitivity analysis runs in one process (on all its cores, --threads)");
-  o.out_dir = a.out;
-  o.progress = !a.quiet;
-  o.resume = a.resume;
-  o.stop = &cli::StopFlag();
   CheckSensitivityOptions(c, o);
-  SearchFolder folder(a.out, a.resume);
+  SearchFolder folder(o.run.out_dir, o.run.resume);
   cli::InstallStopHandlers();
   const SensitivityResult r = InFolder(folder, [&] { return RunSensitivity(c, o); });
   if (r.interrupted) {
@@ -446,7 +438,7 @@ int CmdSensitivity(const SensitivityArgs& a) {
     }
     if (!out.note.empty()) std::printf("  note: %s\n", out.note.c_str());
   }
-  const std::string html = WriteSensitivityReport(*ResultStore::Open(r.db_path, true), a.out);
+  const std::string html = WriteSensitivityReport(*ResultStore::Open(r.db_path, true), a.out());
   std::printf("wrote %s\nwrote %s\nresults: %s\n", r.json_path.c_str(), html.c_str(), r.db_path.c_str());
   return 0;
 }
@@ -505,18 +497,14 @@ void RegisterAnalysisCommands(CLI::App& app, int& exit_code) {
   auto* env = app.add_subcommand("envelope", "push-recovery envelope: the largest impulse survived per push direction and step phase");
   env->footer(footer);
   env->add_option("campaign", args->campaign, "campaign file")->required();
-  env->add_option("--out", args->out, "output folder (results.db, envelope.csv, envelope.json, envelope.html)")->required();
+  AddRunFlags(env, &args->options.run, &args->quiet, "output folder (results.db, envelope.csv, envelope.json, envelope.html)",
+              "search");
   env->add_option("--directions", args->options.directions, "push directions over 360 degrees (default 24)");
   env->add_option("--phases", args->options.phases, "step phases in [0, 1) (default 4)");
   env->add_option("--resolution", args->options.resolution_Ns, "impulse resolution in N·s (default 0.01)");
   args->max_impulse =
       env->add_option("--max-impulse", args->options.max_impulse_Ns, "largest impulse searched in N·s (default: mass x 1 m/s)");
   args->duration = env->add_option("--duration", args->duration_s, "push length in s (default: the campaign push's, when fixed)");
-  env->add_option("--threads", args->options.threads, "worker threads (default: all cores)");
-  env->add_flag("--resume", args->resume, "continue the search stored in --out (start it if absent)");
-  // Not listed: stop as if interrupted once this many episodes are stored (tests of --resume).
-  env->add_option("--stop-after-episodes", args->options.stop_after_episodes)->group("");
-  env->add_flag("--quiet", args->quiet, "no progress on stderr");
   env->callback([args, &exit_code] { exit_code = CmdEnvelope(*args); });
   auto ca = std::make_shared<CompareArgs>();
   auto* cmp = app.add_subcommand("envelope-compare", "two envelopes side by side: polar figures overlaid per phase, ratios per cell");
@@ -532,15 +520,11 @@ void RegisterAnalysisCommands(CLI::App& app, int& exit_code) {
   fal->add_option("campaign", fa->campaign, "campaign file")->required();
   fal->add_option("--requirement", fa->options.requirement, "requirement id to violate (e.g. FALL-01)")->required();
   fal->add_option("--budget", fa->options.budget, "episodes at most (default 200)");
-  fal->add_option("--out", fa->out, "output folder (results.db, falsify.json)")->required();
+  AddRunFlags(fal, &fa->options.run, &fa->quiet, "output folder (results.db, falsify.json)", "search");
   fal->add_option("--optimizer", fa->options.optimizer, "cmaes or xnes (pagmo 2), or random (default cmaes)");
   fal->add_option("--seed", fa->options.seed, "seed of the search (default 0)");
   fal->add_flag("--minimise-impulse", fa->options.minimise_impulse, "after the first falsifier, search for the one of smallest total impulse");
   fal->add_flag("--search-timing", fa->options.search_timing, "also search each push's start phase in its step (beyond the campaign's distribution)");
-  fal->add_option("--threads", fa->options.threads, "worker threads (default: all cores)");
-  fal->add_flag("--resume", fa->resume, "continue the search stored in --out (start it if absent)");
-  fal->add_option("--stop-after-episodes", fa->options.stop_after_episodes)->group("");
-  fal->add_flag("--quiet", fa->quiet, "no progress on stderr");
   fal->callback([fa, &exit_code] { exit_code = CmdFalsify(*fa); });
 #endif
 #ifdef GAITPROOF_HAVE_ESTIMATE
@@ -562,11 +546,7 @@ void RegisterAnalysisCommands(CLI::App& app, int& exit_code) {
                   "samples per subset level / NAIS iteration / MC batch (default 1000)");
   est->add_option("--p0", ea->options.settings.p0, "subset: conditional probability per level; nais: quantile level (default 0.1)");
   est->add_option("--seed", ea->options.settings.seed, "seed of the method (default 0)");
-  est->add_option("--out", ea->out, "output folder (results.db, estimate.json, estimate.html)")->required();
-  est->add_option("--threads", ea->options.threads, "worker threads (default: all cores)");
-  est->add_flag("--resume", ea->resume, "continue the estimate stored in --out (start it if absent)");
-  est->add_option("--stop-after-episodes", ea->options.stop_after_episodes)->group("");
-  est->add_flag("--quiet", ea->quiet, "no progress on stderr");
+  AddRunFlags(est, &ea->options.run, &ea->quiet, "output folder (results.db, estimate.json, estimate.html)", "estimate");
   est->callback([ea, &exit_code] { exit_code = CmdEstimate(*ea); });
   auto sa = std::make_shared<SensitivityArgs>();
   auto* sen = app.add_subcommand("sensitivity", "Sobol' indices of the outcome with respect to the campaign's sweep axes and the episode's own draws");
@@ -579,7 +559,8 @@ void RegisterAnalysisCommands(CLI::App& app, int& exit_code) {
       "(continue it with --resume and the same options).\n"
       "docs/sensitivity.md says how to read the indices.");
   sen->add_option("campaign", sa->campaign, "campaign file with sweep: axes")->required();
-  sen->add_option("--out", sa->out, "output folder (results.db, sensitivity.json, sensitivity.html)")->required();
+  AddRunFlags(sen, &sa->options.run, &sa->quiet, "output folder (results.db, sensitivity.json, sensitivity.html)",
+              "study");
   sen->add_option("--size", sa->options.settings.size, "base sample size N of the pick-freeze design (default 1000)");
   sen->add_option("--seed", sa->options.settings.seed, "seed of the design and the bootstrap (default 0)");
   sen->add_option("--requirement", sa->options.requirement,
@@ -587,10 +568,6 @@ void RegisterAnalysisCommands(CLI::App& app, int& exit_code) {
   sen->add_option("--estimator", sa->options.settings.estimator, "saltelli, jansen, martinez or mauntz (default saltelli)");
   sen->add_option("--bootstrap", sa->options.settings.bootstrap, "bootstrap resamples of the intervals (default 200)");
   sen->add_option("--confidence", sa->options.settings.confidence, "two-sided level of each interval (default 0.95)");
-  sen->add_option("--threads", sa->options.threads, "worker threads (default: all cores)");
-  sen->add_flag("--resume", sa->resume, "continue the study stored in --out (start it if absent)");
-  sen->add_option("--stop-after-episodes", sa->options.stop_after_episodes)->group("");
-  sen->add_flag("--quiet", sa->quiet, "no progress on stderr");
   sen->callback([sa, &exit_code] { exit_code = CmdSensitivity(*sa); });
 #endif
 }

@@ -32,7 +32,8 @@
 #include "store/folder_lock.h"
 #include "store/store.h"
 #ifdef GAITPROOF_HAVE_REPORT
-#include "report/commands.h"
+#include "cli/report_commands.h"
+#include "report/summary.h"
 #endif
 #ifdef GAITPROOF_HAVE_ANALYSIS
 #include "cli/analysis_commands.h"
@@ -267,145 +268,142 @@ LocalRun RunLocal(const gp::Campaign& c, const gp::RunOptions& opt) {
   return r;
 }
 
-int CmdRun(const RunArgs& a) {
-  gp::Campaign c = gp::LoadCampaign(a.campaign_file);
-  if (a.episodes > 0) c.episodes = a.episodes;
-  if (a.seed >= 0) c.seed = static_cast<std::uint64_t>(a.seed);
-  const std::string out_dir = a.out_dir.empty() ? (fs::path("reports") / "out" / c.name).string() : a.out_dir;
-  const int world = MpiWorldSizeFromEnv();
+/// Where a run writes: the output folder, the campaign's database, this process's database
+/// (a shard's own under --shard) and the number of MPI processes it was launched as.
+struct RunPlace {
+  std::string out_dir;
+  std::string db;
+  std::string my_db;
   gp::ShardSpec shard;
-  if (!a.shard.empty()) shard = gp::ShardSpec::Parse(a.shard, "--shard");
-  if (world > 1 && !a.shard.empty())
+  int world{1};
+};
+
+/// Loads the campaign with the command's overrides and decides where it runs; refuses (InputError)
+/// what cannot run, before anything is created.
+RunPlace PlanRun(const RunArgs& a, gp::Campaign* c) {
+  *c = gp::LoadCampaign(a.campaign_file);
+  if (a.episodes > 0) c->episodes = a.episodes;
+  if (a.seed >= 0) c->seed = static_cast<std::uint64_t>(a.seed);
+  RunPlace p;
+  p.out_dir = a.out_dir.empty() ? (fs::path("reports") / "out" / c->name).string() : a.out_dir;
+  p.world = MpiWorldSizeFromEnv();
+  if (!a.shard.empty()) p.shard = gp::ShardSpec::Parse(a.shard, "--shard");
+  if (p.world > 1 && !a.shard.empty())
     throw gp::InputError("--shard " + a.shard + " under mpirun: the ranks already split the campaign; drop --shard");
 #ifndef GAITPROOF_HAVE_MPI
-  if (world > 1)
-    throw gp::InputError("launched as one of " + std::to_string(world) +
+  if (p.world > 1)
+    throw gp::InputError("launched as one of " + std::to_string(p.world) +
                          " MPI processes, but this gaitproof was built without MPI: every process would "
                          "run the whole campaign (rebuild with libopenmpi-dev, or use --shard K/N)");
 #endif
-  const std::string db = (fs::path(out_dir) / "results.db").string();
+  p.db = (fs::path(p.out_dir) / "results.db").string();
   const std::string shard_db =
-      (fs::path(out_dir) / ("shard-" + std::to_string(shard.k) + "-of-" + std::to_string(shard.n) + ".db")).string();
-  const std::string my_db = shard.n > 1 ? shard_db : db;
+      (fs::path(p.out_dir) / ("shard-" + std::to_string(p.shard.k) + "-of-" + std::to_string(p.shard.n) + ".db")).string();
+  p.my_db = p.shard.n > 1 ? shard_db : p.db;
   {
     std::error_code ec;
-    const fs::file_status st = fs::status(out_dir, ec);
+    const fs::file_status st = fs::status(p.out_dir, ec);
     if (fs::exists(st) && !fs::is_directory(st))
-      throw gp::InputError("--out " + out_dir + ": exists and is not a folder (expected an output folder)");
+      throw gp::InputError("--out " + p.out_dir + ": exists and is not a folder (expected an output folder)");
   }
-  if (world == 1 && !a.resume && fs::exists(my_db))
-    throw gp::InputError(my_db + ": a results database already exists; choose another --out, remove it, or continue it with --resume");
+  if (p.world == 1 && !a.resume && fs::exists(p.my_db))
+    throw gp::InputError(p.my_db + ": a results database already exists; choose another --out, remove it, or continue it with --resume");
+  return p;
+}
 
-  gp::RunOptions opt;
-  opt.threads = a.threads;
-  opt.progress = !a.quiet;
-  opt.resume = a.resume;
-  opt.isolate = a.isolate;
-  opt.stop = &g_stop;
-  opt.extra_provenance = CliProvenance();
-
-  if (world == 1) {
-    // One writer per database: the folder's lock is taken before anything is written in it and
-    // held until the run ends. A refused run removes what it created (its lock file, and the
-    // folder when it made it).
-    bool made_folder = false;
-    {
+/// `run` in one process (the whole campaign or one --shard).
+int RunInProcess(const RunArgs& a, const gp::Campaign& c, const RunPlace& p, gp::RunOptions opt) {
+  // One writer per database: the folder's lock is taken before anything is written in it and
+  // held until the run ends. A refused run removes what it created (its lock file, and the
+  // folder when it made it).
+  bool made_folder = false;
+  {
+    std::error_code ec;
+    made_folder = fs::create_directories(p.out_dir, ec);
+    if (ec) throw gp::InputError("--out " + p.out_dir + ": cannot create the output folder: " + ec.message());
+  }
+  auto undo_folder = [&] {
+    std::error_code ec;
+    if (made_folder) fs::remove(p.out_dir, ec);  // only when empty
+  };
+  std::optional<gp::FolderLock> lock;
+  bool db_existed = false;
+  try {
+    lock.emplace(gp::FolderLock::Acquire(p.my_db));
+    if (!a.resume && fs::exists(p.my_db))
+      throw gp::InputError(p.my_db + ": a results database already exists; choose another --out, remove it, or continue it with --resume");
+    db_existed = fs::exists(p.my_db);
+  } catch (...) {
+    if (lock) lock->ReleaseAndRemove();
+    undo_folder();
+    throw;
+  }
+  opt.db_path = p.my_db;
+  opt.shard = p.shard;
+  InstallStopHandlers();
+  const LocalRun r = [&] {
+    StopWatchdog watchdog;
+    return RunLocal(c, opt);
+  }();
+  if (!r.error.empty()) std::fprintf(stderr, "%s\n", r.error.c_str());
+  if (r.code == kExitInput) {
+    if (!db_existed) {  // a database this run created and then refused to fill
       std::error_code ec;
-      made_folder = fs::create_directories(out_dir, ec);
-      if (ec) throw gp::InputError("--out " + out_dir + ": cannot create the output folder: " + ec.message());
+      for (const char* suffix : {"", "-wal", "-shm", "-journal"}) fs::remove(p.my_db + suffix, ec);
     }
-    auto undo_folder = [&] {
-      std::error_code ec;
-      if (made_folder) fs::remove(out_dir, ec);  // only when empty
-    };
-    std::optional<gp::FolderLock> lock;
-    bool db_existed = false;
-    try {
-      lock.emplace(gp::FolderLock::Acquire(my_db));
-      if (!a.resume && fs::exists(my_db))
-        throw gp::InputError(my_db + ": a results database already exists; choose another --out, remove it, or continue it with --resume");
-      db_existed = fs::exists(my_db);
-    } catch (...) {
-      if (lock) lock->ReleaseAndRemove();
-      undo_folder();
-      throw;
-    }
-    opt.db_path = my_db;
-    opt.shard = shard;
-    InstallStopHandlers();
-    const LocalRun r = [&] {
-      StopWatchdog watchdog;
-      return RunLocal(c, opt);
-    }();
-    if (!r.error.empty()) std::fprintf(stderr, "%s\n", r.error.c_str());
-    if (r.code == kExitInput) {
-      if (!db_existed) {  // a database this run created and then refused to fill
-        std::error_code ec;
-        for (const char* suffix : {"", "-wal", "-shm", "-journal"}) fs::remove(my_db + suffix, ec);
-      }
-      lock->ReleaseAndRemove();
-      undo_folder();
-      return r.code;
-    }
-    if (r.code != kExitOk && r.code != kExitInterrupted) {
-      lock->ReleaseAndRemove();  // what was committed stays; --resume continues it
-      return r.code;
-    }
-    auto store = gp::ResultStore::Open(my_db, true);
-    PrintSummary(c.name + (shard.n > 1 ? " shard " + a.shard : std::string()), my_db, store->Totals(), r.summary.wall_time_s);
-    store.reset();
-    if (r.code == kExitInterrupted) {
-      std::fprintf(stderr, "interrupted: %lld of %lld episodes stored in %s; continue with:\n  %s\n",
-                   static_cast<long long>(r.summary.episodes), static_cast<long long>(r.summary.expected),
-                   my_db.c_str(), ResumeCommand(a, out_dir).c_str());
-      lock->ReleaseAndRemove();
-      return kExitInterrupted;
-    }
-    WarnIneffective(r.summary.fault_coverage);
-    if (shard.n == 1) FinishOutputs(db, out_dir);
     lock->ReleaseAndRemove();
-    return kExitOk;
+    undo_folder();
+    return r.code;
   }
+  if (r.code != kExitOk && r.code != kExitInterrupted) {
+    lock->ReleaseAndRemove();  // what was committed stays; --resume continues it
+    return r.code;
+  }
+  auto store = gp::ResultStore::Open(p.my_db, true);
+  PrintSummary(c.name + (p.shard.n > 1 ? " shard " + a.shard : std::string()), p.my_db, store->Totals(),
+               r.summary.wall_time_s);
+  store.reset();
+  if (r.code == kExitInterrupted) {
+    std::fprintf(stderr, "interrupted: %lld of %lld episodes stored in %s; continue with:\n  %s\n",
+                 static_cast<long long>(r.summary.episodes), static_cast<long long>(r.summary.expected),
+                 p.my_db.c_str(), ResumeCommand(a, p.out_dir).c_str());
+    lock->ReleaseAndRemove();
+    return kExitInterrupted;
+  }
+  WarnIneffective(r.summary.fault_coverage);
+  if (p.shard.n == 1) FinishOutputs(p.db, p.out_dir);
+  lock->ReleaseAndRemove();
+  return kExitOk;
+}
 
 #ifdef GAITPROOF_HAVE_MPI
-  // Under mpirun: rank r runs shard r of R into its own database under out/shards/, and rank 0
-  // merges them into out/results.db once every rank has finished (the same code path and the
-  // same completeness check as --shard and `merge`; no results travel over MPI).
-  if (fs::exists(db)) {
-    auto store = gp::ResultStore::Open(db, true);
-    const gp::Manifest m = store->ReadManifest();
-    if (!a.resume)
-      throw gp::InputError(db + ": a results database already exists; choose another --out, remove it, or continue it with --resume");
-    if (m.config_hash != gp::ConfigHash(c))
-      throw gp::InputError(db + ": cannot resume: the database holds config hash " + m.config_hash +
-                           ", the campaign given now hashes to " + gp::ConfigHash(c));
-    if (!store->IsComplete())
-      throw gp::InputError(db + ": a partial single-process run; continue it without mpirun");
-    if (MpiRankFromEnv() == 0) PrintSummary(c.name, db, store->Totals(), 0.0);
-    return kExitOk;
+/// Rank 0's merge of the ranks' databases into `db` (removing them); returns the exit code and
+/// the campaign's fault coverage in *coverage.
+int MergeRanks(const std::string& db, const fs::path& shard_dir, int size, nlohmann::json* coverage) {
+  std::vector<std::string> shards;
+  for (int k = 0; k < size; ++k)
+    shards.push_back((shard_dir / ("rank-" + std::to_string(k) + "-of-" + std::to_string(size) + ".db")).string());
+  try {
+    *coverage = MergeInto(db, shards);
+    for (const auto& s : shards) {
+      fs::remove(s);
+      fs::remove(s + "-wal");
+      fs::remove(s + "-shm");
+    }
+    fs::remove(shard_dir);  // only if empty
+  } catch (const gp::InputError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kExitInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "runtime failure: %s\n", e.what());
+    return kExitRuntime;
   }
-  int provided = 0;
-  MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
-  int rank = 0, size = 1;
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  MPI_Comm_size(MPI_COMM_WORLD, &size);
-  char lib[MPI_MAX_LIBRARY_VERSION_STRING];
-  int lib_len = 0;
-  MPI_Get_library_version(lib, &lib_len);
-  std::string lib_version(lib, static_cast<std::size_t>(lib_len));
-  while (!lib_version.empty() && (lib_version.back() == '\n' || lib_version.back() == '\0')) lib_version.pop_back();
-  opt.extra_provenance["mpi_runtime"] = lib_version;
-  opt.extra_provenance["mpi_ranks"] = size;
+  return kExitOk;
+}
 
-  const fs::path shard_dir = fs::path(out_dir) / "shards";
-  opt.shard = {rank, size};
-  opt.db_path = (shard_dir / ("rank-" + std::to_string(rank) + "-of-" + std::to_string(size) + ".db")).string();
-  if (a.threads == 0) {
-    const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    opt.threads = std::max(1, hw / LocalProcessesFromEnv());
-  }
-  opt.progress = !a.quiet && rank == 0;
-  opt.progress_label = "rank 0/" + std::to_string(size) + ": ";
+/// This rank's shard of the campaign, run into its own database once rank 0 holds the folder.
+LocalRun RunRankShard(int rank, const std::string& db, const fs::path& shard_dir, const gp::Campaign& c,
+                      const gp::RunOptions& opt) {
   LocalRun r;
   // One writer here too: rank 0 takes the lock of the folder's results.db first and tells the
   // others; only then does each rank take the lock of its own database. A second job (MPI or
@@ -434,36 +432,61 @@ int CmdRun(const RunArgs& a) {
   // The rank's database is written; its lock file goes so that the shards folder can go.
   if (rank_lock) rank_lock->ReleaseAndRemove();
   if (!r.error.empty()) std::fprintf(stderr, "rank %d: %s\n", rank, r.error.c_str());
+  return r;
+}
+
+/// `run` under mpirun: rank r runs shard r of R into its own database under out/shards/, and
+/// rank 0 merges them into out/results.db once every rank has finished (the same code path and
+/// the same completeness check as --shard and `merge`; no results travel over MPI).
+int RunUnderMpi(const RunArgs& a, const gp::Campaign& c, const RunPlace& p, gp::RunOptions opt) {
+  const std::string& db = p.db;
+  if (fs::exists(db)) {
+    auto store = gp::ResultStore::Open(db, true);
+    const gp::Manifest m = store->ReadManifest();
+    if (!a.resume)
+      throw gp::InputError(db + ": a results database already exists; choose another --out, remove it, or continue it with --resume");
+    if (m.config_hash != gp::ConfigHash(c))
+      throw gp::InputError(db + ": cannot resume: the database holds config hash " + m.config_hash +
+                           ", the campaign given now hashes to " + gp::ConfigHash(c));
+    if (!store->IsComplete())
+      throw gp::InputError(db + ": a partial single-process run; continue it without mpirun");
+    if (MpiRankFromEnv() == 0) PrintSummary(c.name, db, store->Totals(), 0.0);
+    return kExitOk;
+  }
+  int provided = 0;
+  MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
+  int rank = 0, size = 1;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  char lib[MPI_MAX_LIBRARY_VERSION_STRING];
+  int lib_len = 0;
+  MPI_Get_library_version(lib, &lib_len);
+  std::string lib_version(lib, static_cast<std::size_t>(lib_len));
+  while (!lib_version.empty() && (lib_version.back() == '\n' || lib_version.back() == '\0')) lib_version.pop_back();
+  opt.extra_provenance["mpi_runtime"] = lib_version;
+  opt.extra_provenance["mpi_ranks"] = size;
+
+  const fs::path shard_dir = fs::path(p.out_dir) / "shards";
+  opt.shard = {rank, size};
+  opt.db_path = (shard_dir / ("rank-" + std::to_string(rank) + "-of-" + std::to_string(size) + ".db")).string();
+  if (a.threads == 0) {
+    const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    opt.threads = std::max(1, hw / LocalProcessesFromEnv());
+  }
+  opt.progress = !a.quiet && rank == 0;
+  opt.progress_label = "rank 0/" + std::to_string(size) + ": ";
+  const LocalRun r = RunRankShard(rank, db, shard_dir, c, opt);
   int worst = 0;
   MPI_Allreduce(&r.code, &worst, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
   int merged = worst;
   nlohmann::json coverage;
-  if (worst == kExitOk && rank == 0) {
-    std::vector<std::string> shards;
-    for (int k = 0; k < size; ++k)
-      shards.push_back((shard_dir / ("rank-" + std::to_string(k) + "-of-" + std::to_string(size) + ".db")).string());
-    try {
-      coverage = MergeInto(db, shards);
-      for (const auto& s : shards) {
-        fs::remove(s);
-        fs::remove(s + "-wal");
-        fs::remove(s + "-shm");
-      }
-      fs::remove(shard_dir);  // only if empty
-    } catch (const gp::InputError& e) {
-      std::fprintf(stderr, "error: %s\n", e.what());
-      merged = kExitInput;
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "runtime failure: %s\n", e.what());
-      merged = kExitRuntime;
-    }
-  }
+  if (worst == kExitOk && rank == 0) merged = MergeRanks(db, shard_dir, size, &coverage);
   MPI_Bcast(&merged, 1, MPI_INT, 0, MPI_COMM_WORLD);
   MPI_Finalize();
   if (rank != 0) return merged;
   if (worst == kExitInterrupted) {
     std::fprintf(stderr, "interrupted: the ranks' finished episodes are stored under %s; continue with:\n  mpirun -np %d %s\n",
-                 shard_dir.string().c_str(), size, ResumeCommand(a, out_dir).c_str());
+                 shard_dir.string().c_str(), size, ResumeCommand(a, p.out_dir).c_str());
     return kExitInterrupted;
   }
   if (merged != kExitOk) return merged;
@@ -472,10 +495,26 @@ int CmdRun(const RunArgs& a) {
     PrintSummary(c.name + " (" + std::to_string(size) + " MPI ranks)", db, store->Totals(), r.summary.wall_time_s);
   }
   WarnIneffective(coverage);
-  FinishOutputs(db, out_dir);
+  FinishOutputs(db, p.out_dir);
   return kExitOk;
+}
+#endif
+
+int CmdRun(const RunArgs& a) {
+  gp::Campaign c;
+  const RunPlace p = PlanRun(a, &c);
+  gp::RunOptions opt;
+  opt.threads = a.threads;
+  opt.progress = !a.quiet;
+  opt.resume = a.resume;
+  opt.isolate = a.isolate;
+  opt.stop = &g_stop;
+  opt.extra_provenance = CliProvenance();
+  if (p.world == 1) return RunInProcess(a, c, p, opt);
+#ifdef GAITPROOF_HAVE_MPI
+  return RunUnderMpi(a, c, p, opt);
 #else
-  return kExitInput;  // unreachable: refused above
+  return kExitInput;  // unreachable: refused by PlanRun
 #endif
 }
 

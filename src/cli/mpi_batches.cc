@@ -57,7 +57,7 @@ MpiBatches::~MpiBatches() {
 }
 
 std::vector<EpisodeResult> MpiBatches::Run(const Campaign& campaign, const std::vector<EpisodeRequest>& requests,
-                                           const SessionOptions::BatchRunner& local) {
+                                           const BatchRunner& local) {
   const std::string hash = ConfigHash(campaign);
   if (hash != campaign_hash_) {
     const std::string msg = nlohmann::json{{"campaign", ResolvedJson(campaign)}}.dump();

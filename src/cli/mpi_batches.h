@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "gaitproof/gaitproof.h"
+#include "engine/session.h"
 
 namespace gaitproof::cli {
 
@@ -23,9 +23,9 @@ class MpiBatches {
  public:
   MpiBatches();
   ~MpiBatches();
-  /// A SessionOptions::executor.
+  /// A ScenarioSessionOptions::executor (engine/session.h).
   std::vector<EpisodeResult> Run(const Campaign& campaign, const std::vector<EpisodeRequest>& requests,
-                                 const SessionOptions::BatchRunner& local);
+                                 const BatchRunner& local);
   /// Tells every other rank to stop, with the exit code the job ends with.
   void Finish(int exit_code);
   int ranks() const { return size_; }

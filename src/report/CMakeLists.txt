@@ -1,6 +1,7 @@
 # gaitproof_report: certification and comparison (on gaitproof_stats), the campaign summary, the
-# HTML, Markdown, JSON and JUnit reports, and the `report`, `certify` and `compare` commands.
-# Reads the results store; never runs a simulation (a replayed trace comes in through a hook).
+# HTML, Markdown, JSON and JUnit reports, what the `report`, `certify`, `compare`, `diff` and
+# `history` commands do (src/cli registers them). Reads the results store; never runs a
+# simulation (a replayed trace comes in through a hook).
 file(GLOB GP_REPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 if(NOT GP_REPORT_SOURCES)
   return()
@@ -13,5 +14,5 @@ else()
 endif()
 # gaitproof_plant_sections: the table of which config sections belong to which plant (the
 # protocol of a run, analysis.h ProtocolOf); the report links no plant and runs none.
-target_link_libraries(gaitproof_report PUBLIC gaitproof_store gaitproof_stats CLI11::CLI11
+target_link_libraries(gaitproof_report PUBLIC gaitproof_store gaitproof_stats
   nlohmann_json::nlohmann_json ${GP_BOOST_HEADERS} PRIVATE gaitproof_plant_sections gaitproof_warnings)

@@ -606,25 +606,4 @@ int RunHistoryReport(const HistoryReportOptions& options, std::ostream& out) {
   return latest_flagged ? 1 : 0;
 }
 
-void RegisterHistoryCommands(CLI::App& app, int& exit_code) {
-  auto* hist = app.add_subcommand("history", "the history of nightly runs across builds");
-  hist->require_subcommand(1);
-  auto append = std::make_shared<HistoryAppendOptions>();
-  auto* ap = hist->add_subcommand("append", "record runs (one build) in a history database, created if absent");
-  ap->add_option("history", append->history_db, "history database (HISTORY.db)")->required();
-  ap->add_option("results", append->results, "results databases of this build")->required();
-  ap->add_flag("--allow-incomplete", append->allow_incomplete, "record incomplete runs, saying so");
-  ap->callback([append, &exit_code] { exit_code = RunHistoryAppend(*append, std::cout); });
-
-  auto report = std::make_shared<HistoryReportOptions>();
-  auto* rp = hist->add_subcommand("report", "write nightly.html and nightly.json; exit 1 when a latest build regressed");
-  rp->add_option("history", report->history_db, "history database")->required();
-  rp->add_option("--out", report->out_dir, "output folder")->required();
-  rp->add_option("--alpha", report->alpha, "family-wise significance level of a build's flag (Holm over its rows)")
-      ->check(CLI::Range(1e-12, 0.999999))
-      ->capture_default_str();
-  rp->add_option("--builds", report->builds, "builds shown per campaign (all are analysed)")->capture_default_str();
-  rp->callback([report, &exit_code] { exit_code = RunHistoryReport(*report, std::cout); });
-}
-
 }  // namespace gaitproof

@@ -32,7 +32,6 @@
 #include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
 
 #include "report/analysis.h"
 #include "stats/stats.h"
@@ -104,8 +103,5 @@ struct HistoryReportOptions {
 /// Writes nightly.html and nightly.json. Returns 1 when the latest build of any campaign is
 /// flagged as a regression, 0 otherwise.
 int RunHistoryReport(const HistoryReportOptions& options, std::ostream& out);
-
-/// Adds `history append` and `history report` to `app`.
-void RegisterHistoryCommands(CLI::App& app, int& exit_code);
 
 }  // namespace gaitproof

@@ -88,9 +88,9 @@ TEST_CASE("A small LIPM envelope: one push per cell where asked, every episode s
   o.phases = 2;
   o.resolution_Ns = 0.05;
   o.max_impulse_Ns = 3.0;
-  o.progress = false;
-  o.threads = 2;
-  o.out_dir = dir.string();
+  o.run.progress = false;
+  o.run.threads = 2;
+  o.run.out_dir = dir.string();
   const EnvelopeResult r = RunEnvelope(c, o);
   REQUIRE(r.cells.size() == 8);
   std::ifstream csv(r.csv_path);

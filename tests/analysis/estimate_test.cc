@@ -177,9 +177,9 @@ TEST_CASE("An estimate on the smoke campaign: the campaign's distributions, ever
   EstimateOptions o;
   o.requirement = "any";
   o.settings = Settings("mc", 4, 40, 120);
-  o.threads = 2;
-  o.progress = false;
-  o.out_dir = (dir / "mc").string();
+  o.run.threads = 2;
+  o.run.progress = false;
+  o.run.out_dir = (dir / "mc").string();
   const EstimateResult r = RunEstimate(c, o);
   CHECK(r.dims.size() == 12);  // 4 pushes x (x, y, z)
   const auto store = ResultStore::Open(r.db_path, true);

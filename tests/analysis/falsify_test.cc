@@ -95,9 +95,9 @@ TEST_CASE("A small falsification on the LIPM finds a fall, stores every episode,
   o.requirement = "FALL-01";
   o.budget = 120;
   o.seed = 1;
-  o.progress = false;
-  o.threads = 2;
-  o.out_dir = dir.string();
+  o.run.progress = false;
+  o.run.threads = 2;
+  o.run.out_dir = dir.string();
   const FalsifyResult r = RunFalsify(c, o);
   REQUIRE(r.first_falsified > 0);
   CHECK(r.best_robustness < 0.0);
@@ -115,8 +115,8 @@ TEST_CASE("A small falsification on the LIPM finds a fall, stores every episode,
   CHECK(ResultToJson(EpisodeRunner(stored).Run(q)).dump() == ResultToJson(row).dump());
   // Same seed, same path, with one thread.
   const auto dir1 = gaitproof::testing::ScratchDir("falsify_small_1");
-  o.threads = 1;
-  o.out_dir = dir1.string();
+  o.run.threads = 1;
+  o.run.out_dir = dir1.string();
   const FalsifyResult r1 = RunFalsify(c, o);
   CHECK(r1.first_falsified == r.first_falsified);
   CHECK(r1.best_so_far == r.best_so_far);

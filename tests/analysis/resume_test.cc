@@ -53,9 +53,9 @@ EnvelopeOptions SmallEnvelope(const std::filesystem::path& dir, int threads) {
   o.phases = 2;
   o.resolution_Ns = 0.05;
   o.max_impulse_Ns = 3.0;
-  o.progress = false;
-  o.threads = threads;
-  o.out_dir = dir.string();
+  o.run.progress = false;
+  o.run.threads = threads;
+  o.run.out_dir = dir.string();
   return o;
 }
 
@@ -81,7 +81,7 @@ TEST_CASE("An envelope cut twice and resumed equals the uninterrupted envelope, 
   // Cut after 10 episodes (2 threads), again after 25 (1 thread), then to the end (2 threads).
   const auto cut = gaitproof::testing::ScratchDir("envelope_resume_cut");
   EnvelopeOptions o = SmallEnvelope(cut, 2);
-  o.stop_after_episodes = 10;
+  o.run.stop_after_episodes = 10;
   const EnvelopeResult r1 = RunEnvelope(c, o);
   CHECK(r1.interrupted);
   CHECK(r1.episodes >= 10);
@@ -92,15 +92,15 @@ TEST_CASE("An envelope cut twice and resumed equals the uninterrupted envelope, 
   CHECK_THROWS_WITH(RunEnvelope(c, SmallEnvelope(cut, 2)), Catch::Contains("--resume"));
 
   o = SmallEnvelope(cut, 1);
-  o.resume = true;
-  o.stop_after_episodes = 25;
+  o.run.resume = true;
+  o.run.stop_after_episodes = 25;
   const EnvelopeResult r2 = RunEnvelope(c, o);
   CHECK(r2.interrupted);
   CHECK(r2.resumed_episodes == r1.episodes);
   CHECK(r2.episodes >= 25);
 
   o = SmallEnvelope(cut, 2);
-  o.resume = true;
+  o.run.resume = true;
   const EnvelopeResult r3 = RunEnvelope(c, o);
   REQUIRE_FALSE(r3.interrupted);
   CHECK(r3.resumed_episodes == r2.episodes);
@@ -119,11 +119,11 @@ TEST_CASE("An envelope cut twice and resumed equals the uninterrupted envelope, 
 
   // Resuming with options that change the search is refused, naming what differs.
   EnvelopeOptions other = SmallEnvelope(cut, 2);
-  other.resume = true;
+  other.run.resume = true;
   other.directions = 5;
   CHECK_THROWS_WITH(RunEnvelope(c, other), Catch::Contains("cannot resume") && Catch::Contains("envelope_options"));
   other = SmallEnvelope(cut, 2);
-  other.resume = true;
+  other.run.resume = true;
   other.max_impulse_Ns = 2.5;
   CHECK_THROWS_WITH(RunEnvelope(c, other), Catch::Contains("cannot resume"));
 }
@@ -139,26 +139,26 @@ TEST_CASE("A falsification cut and resumed equals the uninterrupted one, for eac
     o.seed = 4;
     o.optimizer = optimizer;
     o.minimise_impulse = true;  // runs to the budget: the cut lands mid-search
-    o.progress = false;
-    o.threads = 2;
+    o.run.progress = false;
+    o.run.threads = 2;
     const auto whole = gaitproof::testing::ScratchDir(std::string("falsify_resume_whole_") + optimizer);
-    o.out_dir = whole.string();
+    o.run.out_dir = whole.string();
     const FalsifyResult a = RunFalsify(c, o);
     REQUIRE_FALSE(a.interrupted);
     CHECK(a.episodes == 60);
 
     const auto cut = gaitproof::testing::ScratchDir(std::string("falsify_resume_cut_") + optimizer);
-    o.out_dir = cut.string();
-    o.stop_after_episodes = 20;
-    o.threads = 1;
+    o.run.out_dir = cut.string();
+    o.run.stop_after_episodes = 20;
+    o.run.threads = 1;
     const FalsifyResult r1 = RunFalsify(c, o);
     CHECK(r1.interrupted);
     CHECK(r1.episodes >= 20);
     CHECK(r1.episodes < 60);
     CHECK_FALSE(std::filesystem::exists(r1.json_path));
-    o.stop_after_episodes = 0;
-    o.resume = true;
-    o.threads = 2;
+    o.run.stop_after_episodes = 0;
+    o.run.resume = true;
+    o.run.threads = 2;
     const FalsifyResult r2 = RunFalsify(c, o);
     REQUIRE_FALSE(r2.interrupted);
     CHECK(r2.resumed_episodes == r1.episodes);
@@ -189,9 +189,9 @@ TEST_CASE("An estimate cut and resumed equals the uninterrupted one, for each me
       o.settings.seed = 3;
       o.settings.per_level = 100;
       o.settings.budget = 400;
-      o.threads = threads;
-      o.progress = false;
-      o.out_dir = dir.string();
+      o.run.threads = threads;
+      o.run.progress = false;
+      o.run.out_dir = dir.string();
       return o;
     };
     const auto whole = gaitproof::testing::ScratchDir(std::string("estimate_resume_whole_") + method);
@@ -211,7 +211,7 @@ TEST_CASE("An estimate cut and resumed equals the uninterrupted one, for each me
     // Cut after the first batch (2 threads), then continued to the end on 1 thread.
     const auto cut = gaitproof::testing::ScratchDir(std::string("estimate_resume_cut_") + method);
     EstimateOptions o = options(cut, 2);
-    o.stop_after_episodes = 100;
+    o.run.stop_after_episodes = 100;
     const EstimateResult r1 = RunEstimate(c, o);
     CHECK(r1.interrupted);
     CHECK(r1.stored == 100);
@@ -220,7 +220,7 @@ TEST_CASE("An estimate cut and resumed equals the uninterrupted one, for each me
     CHECK_THROWS_WITH(RunEstimate(c, options(cut, 2)), Catch::Contains("--resume"));
 
     o = options(cut, 1);
-    o.resume = true;
+    o.run.resume = true;
     const EstimateResult r2 = RunEstimate(c, o);
     REQUIRE_FALSE(r2.interrupted);
     CHECK(r2.resumed_episodes == 100);
@@ -235,11 +235,11 @@ TEST_CASE("An estimate cut and resumed equals the uninterrupted one, for each me
 
     // Options that change the estimate's path are refused, naming what differs.
     EstimateOptions other = options(cut, 2);
-    other.resume = true;
+    other.run.resume = true;
     other.settings.seed = 4;
     CHECK_THROWS_WITH(RunEstimate(c, other), Catch::Contains("cannot resume") && Catch::Contains("estimate_options"));
     other = options(cut, 2);
-    other.resume = true;
+    other.run.resume = true;
     other.settings.per_level = 50;
     CHECK_THROWS_WITH(RunEstimate(c, other), Catch::Contains("cannot resume"));
   }

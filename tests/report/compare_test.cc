@@ -7,7 +7,6 @@
 #include <sstream>
 
 #include "core/error.h"
-#include "report/commands.h"
 #include "report/compare.h"
 #include "report/io.h"
 #include "report/report.h"
@@ -296,33 +295,4 @@ TEST_CASE("compare: paired margins show a shift when every episode fails on both
   const Comparison from_old = Compare(LoadBaseline(old_json), AnalyzeDatabase(worse), 0.05);
   CHECK_FALSE(from_old.rows[0].margin_shift);
   CHECK(CompareMarkdown(from_old, 20).find("| — | — |") != std::string::npos);
-}
-
-TEST_CASE("The report commands are wired into a CLI11 app and set the exit code") {
-  const std::string dir = FreshDir("commands");
-  const std::string db = BuildDb(dir, 3000, 5, Never, Never, SyntheticConfig(3000, 5, 1e-3, 1e-3));
-  auto run = [&](std::vector<std::string> args, const ReportHooks& hooks) {
-    CLI::App app{"test"};
-    app.require_subcommand(1);
-    int exit_code = -1;
-    RegisterReportCommands(app, hooks, exit_code);
-    std::vector<const char*> argv{"gaitproof"};
-    for (const auto& a : args) argv.push_back(a.c_str());
-    app.parse(static_cast<int>(argv.size()), const_cast<char**>(argv.data()));
-    return exit_code;
-  };
-  ReportHooks hooks;
-  std::string replayed_db;
-  hooks.replay_trace = [&](const std::string& path, std::int64_t) {
-    replayed_db = path;
-    return SyntheticTrace();
-  };
-  CHECK(run({"certify", db}, hooks) == 0);
-  CHECK(run({"certify", db, "--json"}, hooks) == 0);
-  CHECK(run({"report", db, "--out", dir + "/out"}, hooks) == 0);
-  CHECK(replayed_db == db);
-  CHECK(fs::exists(fs::path(dir) / "out" / "report.html"));
-  CHECK(run({"compare", db, db, "--alpha", "0.01"}, hooks) == 0);
-  CHECK_THROWS_AS(run({"compare", db, db, "--alpha", "2"}, hooks), CLI::ParseError);
-  CHECK_THROWS_AS(run({"certify", dir + "/missing.db"}, hooks), InputError);
 }

@@ -1,17 +1,18 @@
+// engine/session.h: chosen scenarios of one campaign through the episode loop, stored and resumed.
 #include <catch2/catch.hpp>
 
 #include "engine/engine_test_util.h"  // ScratchDir
 
 #include <filesystem>
 
-#include "gaitproof/gaitproof.h"
+#include "engine/session.h"
 #include "store/store.h"
 
 using namespace gaitproof;
 
 namespace {
 std::string Smoke() { return std::string(GAITPROOF_SOURCE_DIR) + "/campaigns/smoke_lipm.yaml"; }
-Scenario ChosenPush(const Session& s, double fy, double phase) {
+Scenario ChosenPush(const ScenarioSession& s, double fy, double phase) {
   Scenario sc = s.EmptyScenario();
   PushOccurrence o;
   o.values = {Vec3(0.0, fy, 0.0), 0.05, "rect"};
@@ -23,22 +24,22 @@ Scenario ChosenPush(const Session& s, double fy, double phase) {
 }  // namespace
 
 TEST_CASE("A resumed session serves the stored rows, runs only the rest, and refuses a row that is not the one asked for") {
-  const auto dir = gaitproof::testing::ScratchDir("api_session_resume");
-  SessionOptions o;
+  const auto dir = gaitproof::testing::ScratchDir("engine_session_resume");
+  ScenarioSessionOptions o;
   o.threads = 1;
   o.db_path = (dir / "chosen.db").string();
   o.kind = "test";
   o.info = {{"test_options", {{"k", 1}}}};
   std::vector<EpisodeResult> first;
   {
-    Session s = Session::Load(Smoke(), o);
+    ScenarioSession s = ScenarioSession::Load(Smoke(), o);
     first = s.Run({ChosenPush(s, 4.0, 0.2), ChosenPush(s, -6.0, 0.7)});
   }
   // Without resume the database is refused.
-  CHECK_THROWS_WITH(Session::Load(Smoke(), o), Catch::Contains("already exists"));
+  CHECK_THROWS_WITH(ScenarioSession::Load(Smoke(), o), Catch::Contains("already exists"));
   o.resume = true;
   {
-    Session s = Session::Load(Smoke(), o);
+    ScenarioSession s = ScenarioSession::Load(Smoke(), o);
     CHECK(s.stored_at_start() == 2);
     const auto again = s.Run({ChosenPush(s, 4.0, 0.2), ChosenPush(s, -6.0, 0.7), ChosenPush(s, 9.0, 0.1)});
     CHECK(s.resumed_episodes() == 2);
@@ -49,18 +50,18 @@ TEST_CASE("A resumed session serves the stored rows, runs only the rest, and ref
     CHECK(s.store()->Count() == 3);
   }
   {
-    Session s = Session::Load(Smoke(), o);
+    ScenarioSession s = ScenarioSession::Load(Smoke(), o);
     CHECK_THROWS_WITH(s.Run({ChosenPush(s, 4.5, 0.2)}), Catch::Contains("row 0") && Catch::Contains("not the episode"));
   }
-  SessionOptions other = o;
+  ScenarioSessionOptions other = o;
   other.info = {{"test_options", {{"k", 2}}}};
-  CHECK_THROWS_WITH(Session::Load(Smoke(), other), Catch::Contains("test_options"));
+  CHECK_THROWS_WITH(ScenarioSession::Load(Smoke(), other), Catch::Contains("test_options"));
   other = o;
   other.kind = "another";
-  CHECK_THROWS_WITH(Session::Load(Smoke(), other), Catch::Contains("cannot resume"));
+  CHECK_THROWS_WITH(ScenarioSession::Load(Smoke(), other), Catch::Contains("cannot resume"));
   Campaign changed = LoadCampaign(Smoke());
   changed.seed = 8;
-  CHECK_THROWS_WITH(Session(changed, o), Catch::Contains("config hash"));
+  CHECK_THROWS_WITH(ScenarioSession(changed, o), Catch::Contains("config hash"));
   CHECK(ResultStore::Open(o.db_path, true)->Count() == 3);
 }
 

@@ -1,7 +1,8 @@
 #pragma once
-/// The `report`, `certify` and `compare` subcommands of the gaitproof command line, and the
-/// summary files `run` writes at its end. The CLI owns main(); it registers these and maps
-/// exceptions to exit codes (InputError → 2, RuntimeFailure → 3).
+/// The report subcommands of the gaitproof command line over src/report, which knows no command
+/// line: `report`, `certify`, `compare`, `diff` and `history append|report`. The CLI owns
+/// main(); it registers these and maps exceptions to exit codes (InputError → 2,
+/// RuntimeFailure → 3).
 ///
 ///   gaitproof report  DB [--out DIR] [--baseline FILE]
 ///   gaitproof certify DB [--spec FILE] [--json]                exit 0 certified, 1 not
@@ -12,19 +13,18 @@
 #include <functional>
 #include <string>
 
-#include "report/summary.h"  // WriteSummaryFiles(const ResultStore&, const std::string&)
-#include "store/store.h"
 #include "store/trace.h"
 
 namespace gaitproof {
 
 struct ReportHooks {
   /// Replays episode `index` of the database at `db_path` and returns its trace (the report of
-  /// the worst episode). May be empty: the report then says the trace is unavailable.
+  /// the worst episode, the triage of `diff`). May be empty: the report then says the trace is
+  /// unavailable.
   std::function<Trace(const std::string& db_path, std::int64_t index)> replay_trace;
 };
 
-/// Adds the three subcommands to `app`. Their callbacks set `exit_code` (0 or 1) and let
+/// Adds the report subcommands to `app`. Their callbacks set `exit_code` (0 or 1) and let
 /// InputError / RuntimeFailure propagate out of app.parse().
 void RegisterReportCommands(CLI::App& app, const ReportHooks& hooks, int& exit_code);
 

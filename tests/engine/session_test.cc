@@ -1,3 +1,4 @@
+// engine/session.h: chosen scenarios of one campaign through the episode loop, stored and resumed.
 #include <catch2/catch.hpp>
 
 #include "store/record_codec.h"
@@ -5,14 +6,15 @@
 
 #include <filesystem>
 
-#include "gaitproof/gaitproof.h"
+#include "engine/session.h"
+#include "engine/sweep.h"
 #include "store/store.h"
 
 using namespace gaitproof;
 
 namespace {
 std::string Smoke() { return std::string(GAITPROOF_SOURCE_DIR) + "/campaigns/smoke_lipm.yaml"; }
-Scenario OnePush(const Session& s, double fy, double phase) {
+Scenario OnePush(const ScenarioSession& s, double fy, double phase) {
   Scenario sc = s.EmptyScenario();
   PushOccurrence o;
   o.values = {Vec3(0.0, fy, 0.0), 0.05, "rect"};
@@ -23,13 +25,13 @@ Scenario OnePush(const Session& s, double fy, double phase) {
 }
 }  // namespace
 
-TEST_CASE("Session runs chosen scenarios, returns verdicts in order and stores every episode") {
-  const auto dir = gaitproof::testing::ScratchDir("api_session");
-  SessionOptions o;
+TEST_CASE("A scenario session runs chosen scenarios, returns verdicts in order and stores every episode") {
+  const auto dir = gaitproof::testing::ScratchDir("engine_session");
+  ScenarioSessionOptions o;
   o.threads = 2;
   o.db_path = (dir / "chosen.db").string();
   o.kind = "test";
-  Session s = Session::Load(Smoke(), o);
+  ScenarioSession s = ScenarioSession::Load(Smoke(), o);
   const std::vector<Scenario> sc = {OnePush(s, 0.0, 0.0), OnePush(s, 10.0, 0.5), OnePush(s, -10.0, 0.9)};
   const std::vector<EpisodeResult> r = s.Run(sc);
   REQUIRE(r.size() == 3);
@@ -56,15 +58,15 @@ TEST_CASE("Session runs chosen scenarios, returns verdicts in order and stores e
   CHECK(s.store()->Count() == 4);
 }
 
-TEST_CASE("Session runs sampled episodes exactly as the campaign runner does") {
-  Session s = Session::Load(Smoke());
+TEST_CASE("A scenario session runs sampled episodes exactly as the campaign runner does") {
+  ScenarioSession s = ScenarioSession::Load(Smoke());
   const std::vector<EpisodeResult> r = s.RunSampled({2, 0});
   EpisodeRunner runner(s.campaign());
   CHECK(ResultToJson(r[0]).dump() == ResultToJson(runner.Run(2)).dump());
   CHECK(ResultToJson(r[1]).dump() == ResultToJson(runner.Run(0)).dump());
   CHECK_THROWS_AS(s.RunSampled({-1}), InputError);
   CHECK(s.store() == nullptr);
-  CHECK_THROWS_AS(Session::Load(Smoke() + ".missing"), InputError);
+  CHECK_THROWS_AS(ScenarioSession::Load(Smoke() + ".missing"), InputError);
 }
 
 TEST_CASE("A session refuses a sweep campaign and runs one of its points") {
@@ -74,11 +76,11 @@ TEST_CASE("A session refuses a sweep campaign and runs one of its points") {
   axis.paths = {"robot.mass_kg"};
   axis.values = {4.3, 5.3};
   c.sweep = {axis};
-  CHECK_THROWS_WITH(Session(c), Catch::Contains("key 'sweep'"));
+  CHECK_THROWS_WITH(ScenarioSession(c), Catch::Contains("key 'sweep'"));
   const Campaign point = CampaignAt(c, {5.3}, "test", "point");
   CHECK(point.sweep.empty());
   CHECK(point.robot.spec.mass_kg == 5.3);
-  Session s(point);
+  ScenarioSession s(point);
   const std::vector<EpisodeResult> r = s.RunSampled({0});
   REQUIRE(r.size() == 1);
   CHECK(r[0].status == EpisodeStatus::kOk);
