@@ -60,7 +60,7 @@ void RegisterReportCommands(CLI::App& app, const ReportHooks& hooks, int& exit_c
 
   auto certify = std::make_shared<CertifyOptions>();
   auto* cer = app.add_subcommand(
-      "certify", "one-sided Clopper-Pearson bound per requirement against the spec; exit 1 if any fails");
+      "certify", "one-sided Clopper-Pearson bounds per requirement against the spec: meets, fails or inconclusive; exit 0 certified, 1 a requirement shown to exceed its bound, 4 not yet decided");
   cer->add_option("db", certify->db_path, "results database")->required();
   cer->add_option("--spec", certify->spec_file,
                   "requirement set (spec/requirements/*.yaml) instead of the one stored in the run");

@@ -229,8 +229,13 @@ CampaignAnalysis Analyze(const ResultStore& store,
       s.median_violation_s = m % 2 == 1 ? times[m / 2] : 0.5 * (times[m / 2 - 1] + times[m / 2]);
     }
     s.upper_bound = stats::ClopperPearsonUpper(s.k, s.n, a.confidence);
+    s.lower_bound = stats::ClopperPearsonLower(s.k, s.n, a.confidence);
     if (s.target.max_failure_probability) {
-      s.meets = s.upper_bound <= *s.target.max_failure_probability;
+      const double p0 = *s.target.max_failure_probability;
+      s.meets = s.upper_bound <= p0;
+      s.decision = *s.meets ? stats::Decision::kMeets
+                            : (s.lower_bound > p0 ? stats::Decision::kFails : stats::Decision::kInconclusive);
+      s.failures_to_fail = stats::FailuresToExceed(s.n, p0, a.confidence);
       s.still_needed =
           stats::EpisodesStillNeeded(s.k, s.n, *s.target.max_failure_probability, a.confidence);
     }

@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "core/requirements.h"
+#include "stats/sequential.h"
 #include "stats/stats.h"
 #include "store/store.h"
 #include "store/stored_campaign.h"
@@ -100,8 +101,15 @@ struct RequirementSummary {
   std::optional<double> median_violation_s;
   std::int64_t n_violation_times{0};
   double upper_bound{1.0};    ///< one-sided Clopper-Pearson at the targets' confidence
+  double lower_bound{0.0};    ///< one-sided Clopper-Pearson lower bound, same confidence
   /// p_U ≤ bound; nullopt when the bound is unknown.
   std::optional<bool> meets;
+  /// meets (p_U ≤ bound), fails (p_L > bound: shown to exceed it) or inconclusive (neither);
+  /// nullopt when the bound is unknown (docs/monitors.md §5.1).
+  std::optional<stats::Decision> decision;
+  /// The fewest failures in these n episodes that would show the bound exceeded; nullopt when
+  /// the bound is unknown or no count would.
+  std::optional<std::int64_t> failures_to_fail;
   /// Further failure-free episodes that would meet the bound (lower bound); nullopt when the
   /// bound is unknown or unreachable.
   std::optional<std::int64_t> still_needed;

@@ -51,10 +51,42 @@ RequirementTargets LoadSpecTargets(const std::string& spec_file) {
   return TargetsFromSet(set, spec_file);
 }
 
-bool Certified(const CampaignAnalysis& a) {
-  if (a.requirements.empty()) return false;
-  return std::all_of(a.requirements.begin(), a.requirements.end(),
-                     [](const RequirementSummary& r) { return r.meets && *r.meets; });
+stats::Decision CertificationDecision(const CampaignAnalysis& a) {
+  if (a.requirements.empty()) return stats::Decision::kInconclusive;
+  bool all_meet = true;
+  for (const RequirementSummary& r : a.requirements) {
+    if (r.decision == stats::Decision::kFails) return stats::Decision::kFails;
+    all_meet = all_meet && r.decision == stats::Decision::kMeets;
+  }
+  return all_meet ? stats::Decision::kMeets : stats::Decision::kInconclusive;
+}
+
+bool Certified(const CampaignAnalysis& a) { return CertificationDecision(a) == stats::Decision::kMeets; }
+
+int CertifyExitCode(const CampaignAnalysis& a) {
+  switch (CertificationDecision(a)) {
+    case stats::Decision::kMeets: return 0;
+    case stats::Decision::kFails: return 1;
+    case stats::Decision::kInconclusive: return kExitInconclusive;
+  }
+  return kExitInconclusive;
+}
+
+std::string VerdictWord(const RequirementSummary& r) {
+  if (!r.decision) return "no bound";
+  switch (*r.decision) {
+    case stats::Decision::kMeets: return "meets";
+    case stats::Decision::kFails: return "FAILS";
+    case stats::Decision::kInconclusive: return "inconclusive";
+  }
+  return "inconclusive";
+}
+
+std::string FailsAtText(const RequirementSummary& r) {
+  if (!r.decision || r.n == 0) return "-";
+  if (!r.failures_to_fail) return "never";
+  return ">= " + std::to_string(*r.failures_to_fail) + " (" + FormatProbability(static_cast<double>(*r.failures_to_fail) /
+                                                                             static_cast<double>(r.n)) + ")";
 }
 
 std::string CertifyTable(const CampaignAnalysis& a) {
@@ -64,28 +96,40 @@ std::string CertifyTable(const CampaignAnalysis& a) {
   if (a.n != a.manifest.episodes) os << " (INCOMPLETE: " << a.manifest.episodes << " planned)";
   os << ", seed " << a.manifest.seed << ", config " << a.manifest.config_hash << "\n";
   os << "requirements from " << a.requirements_origin << "\n";
-  os << "bound: exact one-sided Clopper-Pearson upper bound on the failure probability at "
-     << FormatG(100.0 * a.confidence, 4) << " % confidence\n\n";
+  os << "bounds: exact one-sided Clopper-Pearson lower and upper bounds on the failure probability at "
+     << FormatG(100.0 * a.confidence, 4) << " % confidence each; meets: p_U <= allowed, FAILS: p_L > allowed "
+     << "(shown to exceed it), inconclusive: neither\n\n";
   std::vector<std::vector<std::string>> rows;
-  rows.push_back({"requirement", "monitor", "k / n", "p_U", "allowed", "verdict",
-                  "further failure-free episodes needed"});
+  rows.push_back({"requirement", "monitor", "k / n", "p_L", "p_U", "allowed", "verdict",
+                  "failure-free episodes to meet", "fails at k (rate)"});
   for (const auto& r : a.requirements) {
     std::string kn = std::to_string(r.k) + " / " + std::to_string(r.n);
     if (r.missing) kn += " (" + std::to_string(r.missing) + " w/o verdict)";
-    rows.push_back({r.target.id, r.target.monitor, kn, FormatProbability(r.upper_bound),
+    rows.push_back({r.target.id, r.target.monitor, kn, FormatProbability(r.lower_bound), FormatProbability(r.upper_bound),
                     r.target.max_failure_probability
                         ? FormatProbability(*r.target.max_failure_probability)
                         : "-",
-                    !r.meets ? "no bound" : (*r.meets ? "meets" : "FAILS"), NeededText(r)});
+                    VerdictWord(r), NeededText(r), FailsAtText(r)});
   }
   os << Columns(rows) << "\n";
-  const auto failing = std::count_if(a.requirements.begin(), a.requirements.end(),
-                                     [](const RequirementSummary& r) { return r.meets && !*r.meets; });
-  if (Certified(a))
-    os << "CERTIFIED: every requirement meets its bound.\n";
-  else
-    os << "NOT CERTIFIED: " << failing << " of " << a.requirements.size()
-       << " requirements exceed their bound.\n";
+  auto count = [&](stats::Decision d) {
+    return std::count_if(a.requirements.begin(), a.requirements.end(),
+                         [d](const RequirementSummary& r) { return r.decision == d; });
+  };
+  switch (CertificationDecision(a)) {
+    case stats::Decision::kMeets:
+      os << "CERTIFIED: every requirement meets its bound.\n";
+      break;
+    case stats::Decision::kFails:
+      os << "NOT CERTIFIED: " << count(stats::Decision::kFails) << " of " << a.requirements.size()
+         << " requirements are shown to exceed their bound.\n";
+      break;
+    case stats::Decision::kInconclusive:
+      os << "NOT YET DECIDED: " << count(stats::Decision::kInconclusive) << " of " << a.requirements.size()
+         << " requirements neither meet nor are shown to exceed their bound; run more episodes "
+         << "(exit " << kExitInconclusive << ").\n";
+      break;
+  }
   return os.str();
 }
 
@@ -101,6 +145,7 @@ nlohmann::json CertifyJson(const CampaignAnalysis& a) {
   j["method"] = "exact one-sided Clopper-Pearson upper bound";
   j["requirements_origin"] = a.requirements_origin;
   j["passed"] = Certified(a);
+  j["decision"] = stats::DecisionName(CertificationDecision(a));
   nlohmann::json reqs = nlohmann::json::array();
   for (const auto& r : a.requirements) {
     nlohmann::json o;
@@ -114,6 +159,9 @@ nlohmann::json CertifyJson(const CampaignAnalysis& a) {
                                        ? nlohmann::json(*r.target.max_failure_probability)
                                        : nlohmann::json(nullptr);
     o["meets"] = r.meets ? nlohmann::json(*r.meets) : nlohmann::json(nullptr);
+    o["lower_bound"] = r.lower_bound;
+    o["decision"] = r.decision ? nlohmann::json(stats::DecisionName(*r.decision)) : nlohmann::json(nullptr);
+    o["failures_to_fail"] = r.failures_to_fail ? nlohmann::json(*r.failures_to_fail) : nlohmann::json(nullptr);
     o["episodes_still_needed"] = r.still_needed ? nlohmann::json(*r.still_needed) : nlohmann::json(nullptr);
     reqs.push_back(std::move(o));
   }
@@ -211,7 +259,7 @@ int RunCertify(const CertifyOptions& options, std::ostream& out) {
   } else {
     out << CertifyTable(a) << EstimatesText(estimates, a.manifest.campaign_name);
   }
-  return Certified(a) ? 0 : 1;
+  return CertifyExitCode(a);
 }
 
 }  // namespace gaitproof

@@ -14,6 +14,7 @@
 #include "core/error.h"
 #include "core/robot_spec.h"
 #include "report/baseline.h"
+#include "report/certify.h"
 #include "report/io.h"
 #include "report/summary.h"
 #include "report/envelope_report.h"
@@ -418,6 +419,36 @@ std::string ReplayCommand(const std::string& db, std::int64_t i) {
 }
 
 
+/// The certification's overall decision, in words.
+std::string CertificationText(const CampaignAnalysis& a) {
+  std::int64_t fails = 0, open = 0;
+  for (const auto& r : a.requirements) {
+    fails += r.decision == stats::Decision::kFails;
+    open += r.decision == stats::Decision::kInconclusive || !r.decision;
+  }
+  switch (CertificationDecision(a)) {
+    case stats::Decision::kMeets:
+      return "<span class=\"pass\">CERTIFIED</span>: every requirement meets its bound.";
+    case stats::Decision::kFails:
+      return "<span class=\"fail\">NOT CERTIFIED</span>: " + std::to_string(fails) + " of " +
+             std::to_string(a.requirements.size()) + " requirements are shown to exceed their bound.";
+    case stats::Decision::kInconclusive: break;
+  }
+  return "<span class=\"open\">NOT YET DECIDED</span>: " + std::to_string(open) + " of " +
+         std::to_string(a.requirements.size()) +
+         " requirements neither meet nor are shown to exceed their bound; more episodes would decide.";
+}
+
+std::string VerdictHtml(const RequirementSummary& r) {
+  if (!r.decision) return "no bound";
+  switch (*r.decision) {
+    case stats::Decision::kMeets: return "<span class=\"pass\">meets</span>";
+    case stats::Decision::kFails: return "<span class=\"fail\">FAILS</span>";
+    case stats::Decision::kInconclusive: break;
+  }
+  return "<span class=\"open\">inconclusive</span>";
+}
+
 }  // namespace
 
 std::string ReportHtml(const CampaignAnalysis& a, const WorstTrace& worst) {
@@ -428,28 +459,35 @@ std::string ReportHtml(const CampaignAnalysis& a, const WorstTrace& worst) {
   h << "<h1>gaitproof report: " << Esc(m.campaign_name) << "</h1>\n";
   if (!a.campaign.description.empty()) h << "<p>" << Esc(a.campaign.description) << "</p>\n";
 
-  h << "<h2>Campaign and provenance</h2>\n<table>\n";
-  auto row = [&](const std::string& k, const std::string& v) {
-    h << "<tr><th>" << Esc(k) << "</th><td>" << v << "</td></tr>\n";
-  };
-  row("campaign", Esc(CampaignLine(a)));
-  row("database", "<code>" + Esc(a.db_path) + "</code>");
-  row("episodes", std::to_string(a.n) + " of " + std::to_string(m.episodes) + " planned" +
-                      (a.n == m.episodes ? "" : " <span class=\"fail\">(incomplete run)</span>"));
-  row("seed", std::to_string(m.seed));
-  const StoredCampaign& c = a.campaign;
-  if (!c.plant.empty()) row("plant", Esc(c.plant));
-  if (!c.duration_s.is_null()) row("duration_s", Esc(c.duration_s.is_string() ? c.duration_s.get<std::string>() : c.duration_s.dump()));
-  if (!c.controller.is_null()) row("controller", "<code>" + Esc(c.controller.dump()) + "</code>");
-  if (!c.faults.is_null()) row("faults", "<code>" + Esc(c.faults.dump()) + "</code>");
-  row("config hash", "<code>" + Esc(m.config_hash) + "</code>");
-  row("protocol hash", "<code>" + Esc(ProtocolHash(ProtocolOf(c))) + "</code>");
-  row("code version", "<code>" + Esc(m.code_version) + "</code>");
-  row("created (UTC)", Esc(m.created_utc));
-  if (m.provenance.is_object())
-    for (auto it = m.provenance.begin(); it != m.provenance.end(); ++it)
-      row("build: " + it.key(), Esc(it->is_string() ? it->get<std::string>() : it->dump()));
+  h << "<h2>Certification</h2>\n<p class=\"verdict\">" << CertificationText(a) << "</p>\n";
+  h << "<p>Exact one-sided Clopper-Pearson lower and upper bounds p_L, p_U on each failure "
+       "probability at "
+    << ConfidenceText(a.confidence) << " confidence each (requirements from " << Esc(a.requirements_origin)
+    << "): <b>meets</b> when p_U ≤ allowed, <b>FAILS</b> when p_L > allowed (shown to exceed it), "
+       "<b>inconclusive</b> when neither (more episodes would decide). An episode without a verdict for a "
+       "requirement counts as a failure of it.</p>\n";
+  h << "<table><tr><th>requirement</th><th>monitor</th><th>k / n</th><th>p_L</th><th>p_U</th><th>allowed</th>"
+       "<th>verdict</th><th>further failure-free episodes needed</th><th>worst margin</th>"
+       "<th>worst episode</th><th>first violation: earliest (episode) / median</th></tr>\n";
+  for (const auto& r : a.requirements) {
+    h << "<tr><td>" << Esc(r.target.id) << "</td><td>" << Esc(r.target.monitor) << "</td><td>" << r.k
+      << " / " << r.n << (r.missing ? " (" + std::to_string(r.missing) + " without verdict)" : "")
+      << "</td><td>" << FormatProbability(r.lower_bound) << "</td><td>" << FormatProbability(r.upper_bound) << "</td><td>"
+      << (r.target.max_failure_probability ? FormatProbability(*r.target.max_failure_probability) : "—")
+      << "</td><td>"
+      << VerdictHtml(r)
+      << "</td><td>" << (r.still_needed ? (*r.still_needed ? "≥ " + std::to_string(*r.still_needed) : std::string("0")) : "—") << "</td><td>"
+      << (std::isfinite(r.worst_margin) ? FormatG(r.worst_margin, 4) + " " + Esc(r.unit) : "—")
+      << "</td><td>" << (r.worst_episode ? std::to_string(*r.worst_episode) : "—") << "</td><td>";
+    if (r.earliest_violation_s)
+      h << FormatG(*r.earliest_violation_s, 4) << " s (" << *r.earliest_violation_episode << ") / "
+        << FormatG(*r.median_violation_s, 4) << " s";
+    else
+      h << "—";
+    h << "</td></tr>\n";
+  }
   h << "</table>\n";
+
 
   h << "<h2>Episodes</h2>\n<p>Status: ";
   bool first = true;
@@ -463,32 +501,6 @@ std::string ReportHtml(const CampaignAnalysis& a, const WorstTrace& worst) {
       << ConfidenceText(a.confidence) << " Clopper-Pearson interval [" << Pct(a.survival_interval.lo)
       << ", " << Pct(a.survival_interval.hi) << "]";
   h << ".</p>\n";
-
-  h << "<h2>Requirements</h2>\n<p>Exact one-sided Clopper-Pearson upper bound p_U on each failure "
-       "probability at "
-    << ConfidenceText(a.confidence) << " confidence (requirements from " << Esc(a.requirements_origin)
-    << "). An episode without a verdict for a requirement counts as a failure of it.</p>\n";
-  h << "<table><tr><th>requirement</th><th>monitor</th><th>k / n</th><th>p_U</th><th>allowed</th>"
-       "<th>verdict</th><th>further failure-free episodes needed</th><th>worst margin</th>"
-       "<th>worst episode</th><th>first violation: earliest (episode) / median</th></tr>\n";
-  for (const auto& r : a.requirements) {
-    h << "<tr><td>" << Esc(r.target.id) << "</td><td>" << Esc(r.target.monitor) << "</td><td>" << r.k
-      << " / " << r.n << (r.missing ? " (" + std::to_string(r.missing) + " without verdict)" : "")
-      << "</td><td>" << FormatProbability(r.upper_bound) << "</td><td>"
-      << (r.target.max_failure_probability ? FormatProbability(*r.target.max_failure_probability) : "—")
-      << "</td><td>"
-      << (!r.meets ? "no bound" : (*r.meets ? "<span class=\"pass\">meets</span>" : "<span class=\"fail\">FAILS</span>"))
-      << "</td><td>" << (r.still_needed ? (*r.still_needed ? "≥ " + std::to_string(*r.still_needed) : std::string("0")) : "—") << "</td><td>"
-      << (std::isfinite(r.worst_margin) ? FormatG(r.worst_margin, 4) + " " + Esc(r.unit) : "—")
-      << "</td><td>" << (r.worst_episode ? std::to_string(*r.worst_episode) : "—") << "</td><td>";
-    if (r.earliest_violation_s)
-      h << FormatG(*r.earliest_violation_s, 4) << " s (" << *r.earliest_violation_episode << ") / "
-        << FormatG(*r.median_violation_s, 4) << " s";
-    else
-      h << "—";
-    h << "</td></tr>\n";
-  }
-  h << "</table>\n";
 
   if (a.falls > 0) {
     const FallWarnings w = FallLeadTimes(a);
@@ -548,13 +560,36 @@ std::string ReportHtml(const CampaignAnalysis& a, const WorstTrace& worst) {
   if (!any) h << "<p>None.</p>\n";
 
   h << "<h2>Method</h2>\n<ul>\n"
-       "<li>Certification bounds: exact one-sided Clopper-Pearson (Boost.Math), never Wilson; "
+       "<li>Certification bounds: exact one-sided Clopper-Pearson lower and upper bounds (Boost.Math), never Wilson; "
        "“further episodes needed” assumes none of them fails, so it is a lower bound.</li>\n"
        "<li>Intervals in figures: two-sided exact Clopper-Pearson at the campaign's confidence.</li>\n"
        "<li>A fall is attributed to the last push that started before the fall time.</li>\n"
        "<li>Margins are signed distances in each requirement's unit; positive is satisfied and 0 "
        "passes. The worst episode is the one with the most negative margin divided by the "
        "monitor's characteristic scale.</li>\n</ul>\n";
+  h << "<h2>Campaign and provenance</h2>\n<table>\n";
+  auto row = [&](const std::string& k, const std::string& v) {
+    h << "<tr><th>" << Esc(k) << "</th><td>" << v << "</td></tr>\n";
+  };
+  row("campaign", Esc(CampaignLine(a)));
+  row("database", "<code>" + Esc(a.db_path) + "</code>");
+  row("episodes", std::to_string(a.n) + " of " + std::to_string(m.episodes) + " planned" +
+                      (a.n == m.episodes ? "" : " <span class=\"fail\">(incomplete run)</span>"));
+  row("seed", std::to_string(m.seed));
+  const StoredCampaign& c = a.campaign;
+  if (!c.plant.empty()) row("plant", Esc(c.plant));
+  if (!c.duration_s.is_null()) row("duration_s", Esc(c.duration_s.is_string() ? c.duration_s.get<std::string>() : c.duration_s.dump()));
+  if (!c.controller.is_null()) row("controller", "<code>" + Esc(c.controller.dump()) + "</code>");
+  if (!c.faults.is_null()) row("faults", "<code>" + Esc(c.faults.dump()) + "</code>");
+  row("config hash", "<code>" + Esc(m.config_hash) + "</code>");
+  row("protocol hash", "<code>" + Esc(ProtocolHash(ProtocolOf(c))) + "</code>");
+  row("code version", "<code>" + Esc(m.code_version) + "</code>");
+  row("created (UTC)", Esc(m.created_utc));
+  if (m.provenance.is_object())
+    for (auto it = m.provenance.begin(); it != m.provenance.end(); ++it)
+      row("build: " + it.key(), Esc(it->is_string() ? it->get<std::string>() : it->dump()));
+  h << "</table>\n";
+
   h << "</body></html>\n";
   return h.str();
 }

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "report/certify.h"
 #include "report/io.h"
 #include "report/sweep_report.h"
 
@@ -25,8 +26,13 @@ nlohmann::json OptionalJson(const std::optional<T>& v) {
 
 
 std::string VerdictWord(const RequirementSummary& r) {
-  if (!r.meets) return "no bound";
-  return *r.meets ? "meets" : "FAILS";
+  if (!r.decision) return "no bound";
+  switch (*r.decision) {
+    case stats::Decision::kMeets: return "meets";
+    case stats::Decision::kFails: return "FAILS";
+    case stats::Decision::kInconclusive: return "inconclusive";
+  }
+  return "inconclusive";
 }
 
 std::string IndexList(const std::vector<std::int64_t>& v, std::size_t limit) {
@@ -87,7 +93,8 @@ nlohmann::json SummaryJson(const CampaignAnalysis& a) {
 
   j["certification"] = {{"confidence", a.confidence},
                         {"method", "exact one-sided Clopper-Pearson upper bound"},
-                        {"requirements_origin", a.requirements_origin}};
+                        {"requirements_origin", a.requirements_origin},
+                        {"decision", stats::DecisionName(CertificationDecision(a))}};
   nlohmann::json reqs = nlohmann::json::array();
   for (const auto& r : a.requirements) {
     nlohmann::json o;
@@ -102,6 +109,9 @@ nlohmann::json SummaryJson(const CampaignAnalysis& a) {
     o["upper_bound"] = r.upper_bound;
     o["max_failure_probability"] = OptionalJson(r.target.max_failure_probability);
     o["meets"] = OptionalJson(r.meets);
+    o["lower_bound"] = r.lower_bound;
+    o["decision"] = r.decision ? nlohmann::json(stats::DecisionName(*r.decision)) : nlohmann::json(nullptr);
+    o["failures_to_fail"] = OptionalJson(r.failures_to_fail);
     o["episodes_still_needed"] = OptionalJson(r.still_needed);
     o["worst_margin"] = FiniteOrNull(r.worst_margin);
     o["worst_episode"] = OptionalJson(r.worst_episode);
@@ -170,16 +180,17 @@ std::string SummaryMarkdown(const CampaignAnalysis& a) {
   }
 
   md << "## Requirements\n\n";
-  md << "Failure bound: exact one-sided Clopper-Pearson upper bound p_U at "
-     << FormatG(100.0 * a.confidence, 3) << " % confidence (requirements from "
-     << a.requirements_origin << "). An episode with no verdict counts as a failure.\n\n";
-  md << "| requirement | monitor | k / n | p_U | allowed | verdict | further episodes needed | "
+  md << "Failure bounds: exact one-sided Clopper-Pearson lower and upper bounds p_L, p_U at "
+     << FormatG(100.0 * a.confidence, 3) << " % confidence each (requirements from "
+     << a.requirements_origin << "). Verdict: meets when p_U ≤ allowed, FAILS when p_L > allowed "
+     << "(shown to exceed it), inconclusive when neither. An episode with no verdict counts as a failure.\n\n";
+  md << "| requirement | monitor | k / n | p_L | p_U | allowed | verdict | further episodes needed | "
         "worst margin | worst episode | first violation (earliest / median) |\n";
-  md << "|---|---|---|---|---|---|---|---|---|---|\n";
+  md << "|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : a.requirements) {
     md << "| " << r.target.id << " | " << r.target.monitor << " | " << r.k << " / " << r.n
        << (r.missing ? " (" + std::to_string(r.missing) + " without verdict)" : "") << " | "
-       << FormatProbability(r.upper_bound) << " | "
+       << FormatProbability(r.lower_bound) << " | " << FormatProbability(r.upper_bound) << " | "
        << (r.target.max_failure_probability ? FormatProbability(*r.target.max_failure_probability) : "—")
        << " | " << VerdictWord(r) << " | "
        << (r.still_needed ? (*r.still_needed ? "≥ " + std::to_string(*r.still_needed) : std::string("0")) : "—") << " | "
@@ -222,8 +233,8 @@ std::string JunitXml(const CampaignAnalysis& a) {
   std::int64_t failures = 0;
   std::int64_t skipped = 0;
   for (const auto& r : a.requirements) {
-    if (!r.meets) ++skipped;
-    else if (!*r.meets) ++failures;
+    if (r.decision == stats::Decision::kFails) ++failures;
+    else if (r.decision != stats::Decision::kMeets) ++skipped;  // no bound, or not yet decided
   }
   const std::string tests = std::to_string(a.requirements.size());
   const std::string suite = XmlEscape(a.manifest.campaign_name);
@@ -248,18 +259,21 @@ std::string JunitXml(const CampaignAnalysis& a) {
   x << "    </properties>\n";
   for (const auto& r : a.requirements) {
     std::ostringstream detail;
-    detail << r.k << " failures in " << r.n << " episodes; one-sided Clopper-Pearson p_U = "
-           << FormatProbability(r.upper_bound) << " at " << FormatG(100.0 * a.confidence, 3)
-           << " %";
+    detail << r.k << " failures in " << r.n << " episodes; one-sided Clopper-Pearson p_L = "
+           << FormatProbability(r.lower_bound) << ", p_U = " << FormatProbability(r.upper_bound) << " at "
+           << FormatG(100.0 * a.confidence, 3) << " %";
     if (r.target.max_failure_probability)
       detail << ", allowed " << FormatProbability(*r.target.max_failure_probability);
     if (r.still_needed && *r.still_needed > 0)
       detail << "; at least " << *r.still_needed << " further failure-free episodes needed";
     x << "    <testcase name=\"" << XmlEscape(r.target.id) << "\" classname=\"gaitproof." << suite
       << "." << XmlEscape(r.target.monitor) << "\" time=\"0\"";
-    if (r.meets && *r.meets) {
+    if (r.decision == stats::Decision::kMeets) {
       x << ">\n      <system-out>" << XmlEscape(detail.str()) << "</system-out>\n    </testcase>\n";
-    } else if (!r.meets) {
+    } else if (r.decision == stats::Decision::kInconclusive) {
+      x << ">\n      <skipped message=\"inconclusive: " << XmlEscape(detail.str()) << "\"/>\n"
+        << "      <system-out>" << XmlEscape(detail.str()) << "</system-out>\n    </testcase>\n";
+    } else if (!r.decision) {
       x << ">\n      <skipped message=\"no max_failure_probability in the requirement set\"/>\n"
         << "      <system-out>" << XmlEscape(detail.str()) << "</system-out>\n    </testcase>\n";
     } else {

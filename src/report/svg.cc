@@ -301,7 +301,7 @@ h1 { font-size: 22px; } h2 { font-size: 18px; margin-top: 32px; border-bottom: 1
 table { border-collapse: collapse; margin: 8px 0; font-size: 13px; }
 td, th { border: 1px solid #ccc; padding: 3px 7px; text-align: left; vertical-align: top; }
 th { background: #f3f3f3; }
-.fail { color: #b00020; font-weight: bold; } .pass { color: #1b7f3b; font-weight: bold; }
+.fail { color: #b00020; font-weight: bold; } .pass { color: #1b7f3b; font-weight: bold; } .open { color: #8a5a00; font-weight: bold; }
 figure { margin: 12px 0 20px 0; } figcaption { font-size: 12px; color: #555; max-width: 900px; }
 code { background: #f5f5f5; padding: 1px 4px; font-size: 12px; }
 .note { color: #666; font-size: 13px; }

@@ -49,6 +49,26 @@ double ClopperPearsonUpper(std::int64_t k, std::int64_t n, double confidence) {
                                          Binomial::clopper_pearson_exact_interval);
 }
 
+double ClopperPearsonLower(std::int64_t k, std::int64_t n, double confidence) {
+  CheckCounts(k, n, "Clopper-Pearson bound");
+  const double alpha = AlphaOf(confidence, "Clopper-Pearson bound");
+  if (n == 0 || k == 0) return 0.0;
+  return Binomial::find_lower_bound_on_p(static_cast<double>(n), static_cast<double>(k), alpha,
+                                         Binomial::clopper_pearson_exact_interval);
+}
+
+std::optional<std::int64_t> FailuresToExceed(std::int64_t n, double p, double confidence) {
+  if (n <= 0 || !(p < 1.0)) return std::nullopt;
+  if (!(ClopperPearsonLower(n, n, confidence) > p)) return std::nullopt;
+  // The lower bound grows with k: bisect for the first k above p.
+  std::int64_t below = 0, above = n;
+  while (above - below > 1) {
+    const std::int64_t mid = below + (above - below) / 2;
+    (ClopperPearsonLower(mid, n, confidence) > p ? above : below) = mid;
+  }
+  return ClopperPearsonLower(below, n, confidence) > p ? below : above;
+}
+
 ProbabilityInterval ClopperPearsonInterval(std::int64_t k, std::int64_t n, double confidence) {
   CheckCounts(k, n, "Clopper-Pearson interval");
   const double half_alpha = 0.5 * AlphaOf(confidence, "Clopper-Pearson interval");

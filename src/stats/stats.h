@@ -33,6 +33,14 @@ struct ProbabilityInterval {
 /// `confidence` (e.g. 0.95 → α = 0.05). n = 0 gives 1 (nothing is known).
 double ClopperPearsonUpper(std::int64_t k, std::int64_t n, double confidence);
 
+/// One-sided exact Clopper-Pearson lower bound on p from `k` failures in `n` trials at one-sided
+/// `confidence`: p_L solves P(X ≥ k | n, p_L) = α. k = 0 (or n = 0) gives 0.
+double ClopperPearsonLower(std::int64_t k, std::int64_t n, double confidence);
+
+/// The fewest failures in `n` trials whose one-sided lower bound exceeds p (the count at which a
+/// fixed-n certification says "fails"); nullopt when even k = n does not (or n = 0, p ≥ 1).
+std::optional<std::int64_t> FailuresToExceed(std::int64_t n, double p, double confidence);
+
 /// Two-sided exact Clopper-Pearson interval at `confidence` (α/2 per tail). n = 0 gives [0, 1].
 ProbabilityInterval ClopperPearsonInterval(std::int64_t k, std::int64_t n, double confidence);
 

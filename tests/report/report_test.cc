@@ -134,6 +134,11 @@ TEST_CASE("report writes a self-contained HTML report with labelled figures and 
   CHECK(CountOf(junit, "<testcase ") == 2);
   CHECK(CountOf(junit, "<failure ") == 1);
   CHECK(junit.find("<testcase name=\"FALL-01\"") < junit.find("<failure "));
+  CHECK(junit.find("inconclusive") == std::string::npos);
+  // The page opens with the verdict; the provenance comes last.
+  CHECK(html.find("<h2>Certification</h2>") < html.find("<h2>Episodes</h2>"));
+  CHECK(html.find("<h2>Campaign and provenance</h2>") > html.find("<h2>Method</h2>"));
+  CHECK(html.find("NOT CERTIFIED") != std::string::npos);
   if (std::system("command -v xmllint >/dev/null 2>&1") == 0) {
     const std::string cmd = "xmllint --noout '" + (fs::path(out_dir) / "junit.xml").string() + "'";
     CHECK(std::system(cmd.c_str()) == 0);
@@ -169,4 +174,28 @@ TEST_CASE("report survives a failing replay and says why the trace is missing") 
   RunReport({db, "", ""}, [&](std::int64_t) { return bad; }, log);
   CHECK(ReadWholeFile((fs::path(dir) / "report.html").string()).find("cannot be drawn") != std::string::npos);
   CHECK_THROWS_AS(RunReport({(fs::path(dir) / "none.db").string(), "", ""}, nullptr, log), InputError);
+}
+
+TEST_CASE("An undecided requirement is inconclusive in the page and a skipped test case in JUnit, not a failure") {
+  const std::string dir = FreshDir("report_inconclusive");
+  // FALL-01: 1 in 3000 against 1e-3: p_U = 1.58e-3 > 1e-3, p_L = 1.7e-5 < 1e-3.
+  const std::string db = BuildDb(
+      dir, 3000, 5, [](std::int64_t i) { return i == 1234; }, [](std::int64_t) { return false; },
+      SyntheticConfig(3000, 5, 1e-3, 1e-3));
+  const std::string out_dir = (fs::path(dir) / "out").string();
+  std::ostringstream log;
+  RunReport({db, out_dir, ""}, [](std::int64_t) { return SyntheticTrace(5.5); }, log);
+  const std::string junit = ReadWholeFile((fs::path(out_dir) / "junit.xml").string());
+  CHECK(XmlProblem(junit).empty());
+  CHECK(CountOf(junit, "<failure ") == 0);
+  CHECK(CountOf(junit, "<skipped message=\"inconclusive: ") == 1);
+  CHECK(junit.find("failures=\"0\" errors=\"0\" skipped=\"1\"") != std::string::npos);
+  const std::string html = ReadWholeFile((fs::path(out_dir) / "report.html").string());
+  CHECK(html.find("NOT YET DECIDED") != std::string::npos);
+  CHECK(html.find("<span class=\"open\">inconclusive</span>") != std::string::npos);
+  const std::string md = ReadWholeFile((fs::path(out_dir) / "summary.md").string());
+  CHECK(md.find("| inconclusive |") != std::string::npos);
+  const auto j = nlohmann::json::parse(ReadWholeFile((fs::path(out_dir) / "summary.json").string()));
+  CHECK(j["certification"]["decision"] == "inconclusive");
+  CHECK(j["requirements"][1]["decision"] == "inconclusive");
 }

@@ -62,6 +62,8 @@ TEST_CASE("Analysis counts failures, worst margins, first violations and attribu
   CHECK(fall.k == 20);
   CHECK(fall.unit == "rad");
   CHECK_FALSE(fall.meets.value());
+  CHECK(fall.decision == stats::Decision::kFails);  // p_L(20, 200) = 0.067 > 0.01
+  CHECK(fall.lower_bound == stats::ClopperPearsonLower(20, 200, 0.95));
   CHECK(fall.still_needed.value() == stats::MinimumTrials(20, 0.01, 0.95).value() - 200);
   // The most negative normalised margin: the fall verdict (−0.2/0.785) of the first faller.
   CHECK(a.worst_episode.value() == 36);

@@ -8,7 +8,7 @@
 #include <random>
 
 #include "core/error.h"
-#include "report/stats.h"
+#include "stats/stats.h"
 #include "stats/sequential.h"
 
 using namespace gaitproof;

@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "report/stats.h"
+#include "stats/stats.h"
 #include "stats/sequential.h"
 
 using namespace gaitproof;
