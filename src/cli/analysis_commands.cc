@@ -16,6 +16,7 @@
 #ifdef GAITPROOF_HAVE_ESTIMATE
 #include "analysis/estimate.h"
 #include "analysis/sensitivity.h"
+#include "analysis/until_decided.h"
 #include "report/estimate_report.h"
 #include "report/sensitivity_report.h"
 #endif
@@ -570,6 +571,34 @@ void RegisterAnalysisCommands(CLI::App& app, int& exit_code) {
   sen->add_option("--confidence", sa->options.settings.confidence, "two-sided level of each interval (default 0.95)");
   sen->callback([sa, &exit_code] { exit_code = CmdSensitivity(*sa); });
 #endif
+}
+
+int CmdCertifyUntilDecided(const ReportHooks::UntilDecided& a) {
+  const Campaign c = LoadCampaign(a.campaign_file);
+  UntilDecidedOptions o;
+  o.look_episodes = a.look_episodes;
+  o.max_episodes = a.max_episodes;
+  o.run.threads = a.threads;
+  o.run.out_dir = a.out_dir;
+  o.run.resume = a.resume;
+  o.run.progress = !a.quiet;
+  cli::InstallStopHandlers();
+  o.run.stop = &cli::StopFlag();
+  std::filesystem::create_directories(a.out_dir);
+  const FolderLock lock = FolderLock::Acquire((std::filesystem::path(a.out_dir) / "results.db").string());
+  const UntilDecidedResult r = RunUntilDecided(c, o);
+  const nlohmann::json j = CertificateJson(c, o, r);
+  WriteFileAtomically((std::filesystem::path(a.out_dir) / "certificate.json").string(), j.dump(2) + "\n");
+  if (a.json)
+    std::printf("%s\n", j.dump(2).c_str());
+  else
+    std::printf("%s", CertificateTable(c, r).c_str());
+  if (r.interrupted) {
+    std::fprintf(stderr, "interrupted after %lld episodes; continue with the same command and --resume\n",
+                 static_cast<long long>(r.episodes));
+    return 130;
+  }
+  return UntilDecidedExitCode(r);
 }
 
 }  // namespace gaitproof

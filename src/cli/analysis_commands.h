@@ -8,8 +8,15 @@
 /// (exit 2 / 3).
 #include <CLI/CLI.hpp>
 
+#include "cli/report_commands.h"
+
 namespace gaitproof {
 
 void RegisterAnalysisCommands(CLI::App& app, int& exit_code);
+
+/// `certify CAMPAIGN.yaml --until-decided --out DIR` (analysis/until_decided.h): prints the
+/// certificate (or its JSON), writes DIR/certificate.json and returns the exit code (0, 1, 4;
+/// 130 when interrupted by SIGINT/SIGTERM).
+int CmdCertifyUntilDecided(const ReportHooks::UntilDecided& a);
 
 }  // namespace gaitproof

@@ -661,6 +661,9 @@ int main(int argc, char** argv) {
     ReplayEpisode(db, index, &t, nullptr);
     return t;
   };
+#ifdef GAITPROOF_HAVE_ANALYSIS
+  hooks.until_decided = gp::CmdCertifyUntilDecided;
+#endif
   gp::RegisterReportCommands(app, hooks, exit_code);
 #endif
 #ifdef GAITPROOF_HAVE_ANALYSIS

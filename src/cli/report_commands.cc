@@ -3,6 +3,7 @@
 #include <iostream>
 #include <memory>
 
+#include "core/error.h"
 #include "report/certify.h"
 #include "report/compare.h"
 #include "report/diff.h"
@@ -61,14 +62,41 @@ void RegisterReportCommands(CLI::App& app, const ReportHooks& hooks, int& exit_c
   auto certify = std::make_shared<CertifyOptions>();
   auto* cer = app.add_subcommand(
       "certify", "one-sided Clopper-Pearson bounds per requirement against the spec: meets, fails or inconclusive; exit 0 certified, 1 a requirement shown to exceed its bound, 4 not yet decided");
-  cer->add_option("db", certify->db_path, "results database")->required();
+  cer->add_option("db", certify->db_path, "results database (with --until-decided: the campaign file)")->required();
+  auto until = std::make_shared<ReportHooks::UntilDecided>();
+  auto* until_flag = cer->add_flag("--until-decided",
+                                   "run the campaign given as CAMPAIGN.yaml in looks until every requirement is decided "
+                                   "by an anytime-valid confidence sequence (docs/monitors.md §5.4), or --max-episodes");
+  cer->add_option("--out", until->out_dir, "with --until-decided: output folder (results.db, certificate.json)")
+      ->check(CLI::Validator([](std::string& v) { return v.empty() ? std::string("expected a folder") : std::string(); },
+                             "DIR", "non-empty"));
+  cer->add_option("--look", until->look_episodes, "with --until-decided: episodes between looks (default 100)")
+      ->check(CLI::Range(std::int64_t{1}, std::int64_t{1000000000}));
+  cer->add_option("--max-episodes", until->max_episodes, "with --until-decided: stop undecided here (default 100000)")
+      ->check(CLI::Range(std::int64_t{1}, std::int64_t{1000000000000}));
+  cer->add_option("--threads", until->threads, "with --until-decided: worker threads (default: all cores)")
+      ->check(CLI::Range(1, 1024));
+  cer->add_flag("--resume", until->resume, "with --until-decided: continue the run stored in --out");
+  cer->add_flag("--quiet", until->quiet, "with --until-decided: no progress lines");
   cer->add_option("--spec", certify->spec_file,
                   "requirement set (spec/requirements/*.yaml) instead of the one stored in the run");
   cer->add_flag("--json", certify->json, "print JSON instead of the table");
   cer->add_option("--estimate", certify->estimates,
                   "an estimate.json of `gaitproof estimate` to show beside the verdict, labelled as an estimate "
                   "(repeatable; never changes the verdict)");
-  cer->callback([certify, &exit_code] { exit_code = RunCertify(*certify, std::cout); });
+  cer->callback([certify, until, until_flag, hooks, &exit_code] {
+    if (until_flag->count() == 0) {
+      exit_code = RunCertify(*certify, std::cout);
+      return;
+    }
+    if (!hooks.until_decided) throw InputError("certify --until-decided: this build has no campaign runner");
+    if (until->out_dir.empty()) throw InputError("certify --until-decided: --out DIR is required");
+    if (!certify->spec_file.empty() || !certify->estimates.empty())
+      throw InputError("certify --until-decided: --spec and --estimate apply to a results database, not a campaign");
+    until->campaign_file = certify->db_path;
+    until->json = certify->json;
+    exit_code = hooks.until_decided(*until);
+  });
 
   auto compare = std::make_shared<CompareOptions>();
   auto* cmp = app.add_subcommand(

@@ -5,7 +5,8 @@
 /// RuntimeFailure → 3).
 ///
 ///   gaitproof report  DB [--out DIR] [--baseline FILE]
-///   gaitproof certify DB [--spec FILE] [--json]                exit 0 certified, 1 not
+///   gaitproof certify DB [--spec FILE] [--json]                exit 0 certified, 1 shown to fail, 4 undecided
+///   gaitproof certify CAMPAIGN.yaml --until-decided --out DIR [--look N] [--max-episodes N]
 ///   gaitproof compare BASELINE RESULTS.db [--alpha A] [--out DIR]   exit 1 on a regression
 #include <CLI/CLI.hpp>
 
@@ -22,6 +23,16 @@ struct ReportHooks {
   /// the worst episode, the triage of `diff`). May be empty: the report then says the trace is
   /// unavailable.
   std::function<Trace(const std::string& db_path, std::int64_t index)> replay_trace;
+  /// `certify CAMPAIGN.yaml --until-decided`: runs the campaign until decided and returns the
+  /// exit code (0 certified, 1 shown to fail, 4 undecided). Absent in a build without the
+  /// engine's analyses: the flag is then refused.
+  struct UntilDecided {
+    std::string campaign_file, out_dir;
+    std::int64_t look_episodes{100}, max_episodes{100000};
+    int threads{0};
+    bool resume{false}, json{false}, quiet{false};
+  };
+  std::function<int(const UntilDecided&)> until_decided;
 };
 
 /// Adds the report subcommands to `app`. Their callbacks set `exit_code` (0 or 1) and let

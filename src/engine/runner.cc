@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <algorithm>
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
@@ -137,10 +138,13 @@ RunSummary RunCampaign(const Campaign& campaign, const RunOptions& options) {
   // size needs no list of them).
   const std::vector<std::int64_t> have = store->Indices();
   const std::int64_t expected = options.shard.Size(total);
+  if (options.index_limit >= 0 && !points.empty())
+    throw InputError(campaign.name + ": a sweep cannot be run up to an index limit");
+  const std::int64_t limit = options.index_limit >= 0 ? std::min(options.index_limit, total) : total;
   std::int64_t have_in_shard = 0;
   for (std::int64_t i : have)
-    if (i >= 0 && i < total && options.shard.Contains(i)) ++have_in_shard;
-  const std::int64_t n_pending = expected - have_in_shard;
+    if (i >= 0 && i < limit && options.shard.Contains(i)) ++have_in_shard;
+  const std::int64_t n_pending = options.shard.Size(limit) - have_in_shard;
 
   int threads = options.threads > 0 ? options.threads
                                     : static_cast<int>(std::thread::hardware_concurrency());
@@ -155,7 +159,7 @@ RunSummary RunCampaign(const Campaign& campaign, const RunOptions& options) {
   const std::int64_t n_points = points.empty() ? 1 : static_cast<std::int64_t>(points.size());
   std::size_t h = 0;
   for (std::int64_t p = 0; p < n_points && n_pending > 0 && !stop_requested(); ++p) {
-    const std::int64_t lo = p * campaign.episodes, hi = lo + campaign.episodes;
+    const std::int64_t lo = p * campaign.episodes, hi = std::min(lo + campaign.episodes, limit);
     std::int64_t cursor = lo + ((options.shard.k - lo % options.shard.n) % options.shard.n + options.shard.n) % options.shard.n;
     std::int64_t pending_here = 0;
     for (std::int64_t g = cursor; g < hi; g += options.shard.n) {

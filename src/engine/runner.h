@@ -51,6 +51,9 @@ struct RunOptions {
   /// (status "crash", the signal in figures.error), an episode past HardTimeout(campaign) is
   /// killed (status "timeout"), and the run goes on. The rows are those of an in-process run.
   bool isolate{false};
+  /// Runs only the absent indices below this (−1: all): a run taken forward in steps, each a
+  /// prefix 0..index_limit−1 (certify --until-decided). Not for sweeps (InputError).
+  std::int64_t index_limit{-1};
   /// Merged into the manifest's provenance (e.g. the CLI's CLI11 and MPI versions).
   nlohmann::json extra_provenance = nlohmann::json::object();
 };
