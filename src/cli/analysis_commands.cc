@@ -574,7 +574,8 @@ void RegisterAnalysisCommands(CLI::App& app, int& exit_code) {
 }
 
 int CmdCertifyUntilDecided(const ReportHooks::UntilDecided& a) {
-  const Campaign c = LoadCampaign(a.campaign_file);
+  Campaign c = LoadCampaign(a.campaign_file);
+  if (a.seed >= 0) c.seed = static_cast<std::uint64_t>(a.seed);
   UntilDecidedOptions o;
   o.look_episodes = a.look_episodes;
   o.max_episodes = a.max_episodes;

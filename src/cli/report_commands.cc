@@ -76,6 +76,8 @@ void RegisterReportCommands(CLI::App& app, const ReportHooks& hooks, int& exit_c
       ->check(CLI::Range(std::int64_t{1}, std::int64_t{1000000000000}));
   cer->add_option("--threads", until->threads, "with --until-decided: worker threads (default: all cores)")
       ->check(CLI::Range(1, 1024));
+  cer->add_option("--seed", until->seed, "with --until-decided: override the campaign's seed")
+      ->check(CLI::Range(std::int64_t{0}, std::int64_t{9007199254740992}));
   cer->add_flag("--resume", until->resume, "with --until-decided: continue the run stored in --out");
   cer->add_flag("--quiet", until->quiet, "with --until-decided: no progress lines");
   cer->add_option("--spec", certify->spec_file,

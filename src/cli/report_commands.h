@@ -30,6 +30,7 @@ struct ReportHooks {
     std::string campaign_file, out_dir;
     std::int64_t look_episodes{100}, max_episodes{100000};
     int threads{0};
+    std::int64_t seed{-1};  ///< overrides the campaign's seed when >= 0
     bool resume{false}, json{false}, quiet{false};
   };
   std::function<int(const UntilDecided&)> until_decided;
