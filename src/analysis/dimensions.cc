@@ -103,7 +103,7 @@ Scenario ScenarioWithValues(const Campaign& c, const std::vector<SearchDimension
   }
   for (std::size_t i = 0; i < box.size(); ++i) {
     if (!box[i].push || !s.faults[i].present) continue;
-    const FaultSpec& f = c.faults[i];
+    const fault::Push& f = c.faults[i].push();
     for (std::size_t k = 0; k < push_vals[i].size(); ++k) {
       const std::vector<double>& v = push_vals[i][k];
       PushOccurrence o;
@@ -139,8 +139,8 @@ std::vector<std::int64_t> PushOccurrencesUnpushed(const Campaign& c) {
     if (!probe.faults[i].present) continue;
     if (box[i].push) {
       PushOccurrence zero;
-      zero.values.duration_s = std::max(c.faults[i].pulse_s.Min(), 1e-3);
-      zero.values.profile = c.faults[i].profile;
+      zero.values.duration_s = std::max(c.faults[i].push().pulse_s.Min(), 1e-3);
+      zero.values.profile = c.faults[i].push().profile;
       probe.faults[i].pushes.assign(4096, zero);
     } else {
       for (const auto& r : box[i].ranges) probe.faults[i].value.push_back(r.choices.empty() ? (std::isfinite(r.lo) ? r.lo : 0.0) : r.choices.front());

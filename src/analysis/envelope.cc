@@ -182,8 +182,8 @@ Campaign EnvelopeCampaign(const Campaign& c, const EnvelopeOptions& o, std::size
   if (o.duration_s) {
     if (!(*o.duration_s > 0.0) || !std::isfinite(*o.duration_s)) Bad("--duration", "expected a pulse length > 0 s");
     pulse = *o.duration_s;
-  } else if (push.pulse_s.Min() == push.pulse_s.Max()) {
-    pulse = push.pulse_s.Min();
+  } else if (push.push().pulse_s.Min() == push.push().pulse_s.Max()) {
+    pulse = push.push().pulse_s.Min();
   } else {
     Bad("--duration", "the campaign's push duration (faults[" + std::to_string(f0) +
                           "].pulse_s) is not fixed: give the pulse length with --duration");
@@ -192,22 +192,15 @@ Campaign EnvelopeCampaign(const Campaign& c, const EnvelopeOptions& o, std::size
   if (o.max_impulse_Ns > 0.0 && o.max_impulse_Ns <= o.resolution_Ns)
     Bad("--max-impulse", "expected more than the resolution (" + Num(o.resolution_Ns) + " N·s)");
   Campaign d = c;
-  FaultSpec& f = d.faults[f0];
+  FaultSpec& spec = d.faults[f0];
+  fault::Push& f = spec.push();
   f.force_N = Vec3Distribution{};
   f.magnitude_N.reset();
   f.elevation_deg.reset();
-  Distribution imp;
-  imp.kind = "uniform";
-  imp.a = 0.0;
-  imp.b = max_J;
-  f.impulse_Ns = imp;
-  Distribution dir;
-  dir.kind = "uniform";
-  dir.a = 0.0;
-  dir.b = 360.0;
-  f.direction_deg = dir;
+  f.impulse_Ns = Distribution::Uniform(0.0, max_J);
+  f.direction_deg = Distribution::Uniform(0.0, 360.0);
   f.pulse_s = Distribution::Fixed(pulse);
-  f.probability = 1.0;
+  spec.probability = 1.0;
   if (push_fault) *push_fault = f0;
   // Through the loader once more: the derived campaign is checked as any campaign is.
   return LoadResolvedCampaign(ResolvedJson(d), "envelope campaign derived from '" + c.name + "'");
@@ -395,8 +388,8 @@ EnvelopeResult RunEnvelope(const Campaign& c, const EnvelopeOptions& options) {
   if (options.run.out_dir.empty()) Bad("--out", "expected an output folder");
   EnvelopeResult res;
   res.options = options;
-  res.duration_s = d.faults[f0].pulse_s.Min();
-  res.max_impulse_Ns = d.faults[f0].impulse_Ns->Max();
+  res.duration_s = d.faults[f0].push().pulse_s.Min();
+  res.max_impulse_Ns = d.faults[f0].push().impulse_Ns->Max();
   res.db_path = (std::filesystem::path(options.run.out_dir) / "results.db").string();
   res.csv_path = (std::filesystem::path(options.run.out_dir) / "envelope.csv").string();
   res.json_path = (std::filesystem::path(options.run.out_dir) / "envelope.json").string();
@@ -406,7 +399,7 @@ EnvelopeResult RunEnvelope(const Campaign& c, const EnvelopeOptions& options) {
 
   ScenarioSession session(d, SessionOptionsFor(options.run, res.db_path, "envelope",
                                                {{"envelope_options", res.OptionsJson()}}));
-  const EnvelopeSearch search{d, f0, res.duration_s, d.faults[f0].profile, session};
+  const EnvelopeSearch search{d, f0, res.duration_s, d.faults[f0].push().profile, session};
   Trace ref_trace;
   const double t_exchange = ReferenceWalk(c, search, &ref_trace);
   LayOutCells(search, options, ref_trace, t_exchange, &res);

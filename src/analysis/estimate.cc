@@ -76,7 +76,7 @@ void CheckEstimateOptions(const Campaign& c, const EstimateOptions& o) {
   for (std::size_t i = 0; i < c.faults.size(); ++i) {
     const FaultSpec& f = c.faults[i];
     if (f.probability > 0.0 && f.probability < 1.0)
-      throw InputError("estimate: campaign '" + c.name + "': faults[" + std::to_string(i) + "] (" + f.channel + " " + f.type +
+      throw InputError("estimate: campaign '" + c.name + "': faults[" + std::to_string(i) + "] (" + f.channel + " " + f.TypeName() +
                        ") is present with probability " + std::to_string(f.probability) +
                        ": a fault's presence is discrete and is not estimated over (give it probability 1 or 0)");
   }

@@ -18,87 +18,94 @@ namespace gaitproof {
 // ---------------------------------------------------------------------------------------------
 // Distribution
 
+const char* Distribution::KindName() const {
+  return std::visit(Overloaded{[](const dist::Fixed&) { return "fixed"; }, [](const dist::Uniform&) { return "uniform"; },
+                               [](const dist::Normal&) { return "normal"; }, [](const dist::Choice&) { return "choice"; }},
+                    law);
+}
+
 double Distribution::Sample(RandomStream& rng) const {
-  if (kind == "fixed") return a;
-  if (kind == "uniform") return rng.Uniform(a, b);
-  if (kind == "normal") {
-    // Truncation by resampling; Load guarantees the window holds real mass (checked there).
-    for (int i = 0; i < 1000; ++i) {
-      const double v = a + b * rng.Normal();
-      if (v >= lo && v <= hi) return v;
-    }
-    return std::clamp(a, lo, hi);
-  }
-  if (kind == "choice") return choices[rng.UniformIndex(choices.size())];
-  GP_CHECK(false, "unknown distribution kind " << kind);
-  return 0.0;
+  return std::visit(Overloaded{[](const dist::Fixed& d) { return d.value; },
+                               [&](const dist::Uniform& d) { return rng.Uniform(d.lo, d.hi); },
+                               [&](const dist::Normal& d) {
+                                 // Truncation by resampling; Load guarantees the window holds
+                                 // real mass (checked there).
+                                 for (int i = 0; i < 1000; ++i) {
+                                   const double v = d.mean + d.std * rng.Normal();
+                                   if (v >= d.min && v <= d.max) return v;
+                                 }
+                                 return std::clamp(d.mean, d.min, d.max);
+                               },
+                               [&](const dist::Choice& d) { return d.values[rng.UniformIndex(d.values.size())]; }},
+                    law);
 }
 
 double Distribution::Min() const {
-  if (kind == "fixed") return a;
-  if (kind == "uniform") return a;
-  if (kind == "normal") return lo;
-  return *std::min_element(choices.begin(), choices.end());
+  return std::visit(Overloaded{[](const dist::Fixed& d) { return d.value; }, [](const dist::Uniform& d) { return d.lo; },
+                               [](const dist::Normal& d) { return d.min; },
+                               [](const dist::Choice& d) { return *std::min_element(d.values.begin(), d.values.end()); }},
+                    law);
 }
 
 double Distribution::Max() const {
-  if (kind == "fixed") return a;
-  if (kind == "uniform") return b;
-  if (kind == "normal") return hi;
-  return *std::max_element(choices.begin(), choices.end());
+  return std::visit(Overloaded{[](const dist::Fixed& d) { return d.value; }, [](const dist::Uniform& d) { return d.hi; },
+                               [](const dist::Normal& d) { return d.max; },
+                               [](const dist::Choice& d) { return *std::max_element(d.values.begin(), d.values.end()); }},
+                    law);
 }
 
 void Distribution::Load(const ConfigNode& n) {
-  *this = Distribution{};
   if (n.IsScalar()) {
-    kind = "fixed";
-    a = n.AsDouble();
+    law = dist::Fixed{n.AsDouble()};
     return;
   }
   n.ExpectMapWithKeys({"fixed", "uniform", "normal", "choice"});
   if (n.node().size() != 1)
     n.Fail("expected exactly one of fixed, uniform, normal, choice");
   if (n.node()["fixed"]) {
-    kind = "fixed";
-    a = n.Child("fixed").AsDouble();
+    law = dist::Fixed{n.Child("fixed").AsDouble()};
   } else if (n.node()["uniform"]) {
-    kind = "uniform";
     const ConfigNode u = n.Child("uniform");
     if (!u.IsSequence() || u.node().size() != 2) u.Fail("expected [lo, hi]");
-    a = u.Element(0).AsDouble();
-    b = u.Element(1).AsDouble();
-    if (!(a <= b)) u.Fail("expected lo <= hi");
+    dist::Uniform d;
+    d.lo = u.Element(0).AsDouble();
+    d.hi = u.Element(1).AsDouble();
+    if (!(d.lo <= d.hi)) u.Fail("expected lo <= hi");
+    law = d;
   } else if (n.node()["normal"]) {
-    kind = "normal";
     const ConfigNode m = n.Child("normal");
     m.ExpectMapWithKeys({"mean", "std", "min", "max"});
     if (!m.node()["mean"] || !m.node()["std"]) m.Fail("expected mean and std");
-    a = m.Child("mean").AsDouble();
-    b = m.Child("std").AsDouble(Range::NonNegative());
-    if (m.node()["min"]) lo = m.Child("min").AsDouble();
-    if (m.node()["max"]) hi = m.Child("max").AsDouble();
-    if (!(lo <= hi)) m.Fail("expected min <= max");
+    dist::Normal d;
+    d.mean = m.Child("mean").AsDouble();
+    d.std = m.Child("std").AsDouble(Range::NonNegative());
+    if (m.node()["min"]) d.min = m.Child("min").AsDouble();
+    if (m.node()["max"]) d.max = m.Child("max").AsDouble();
+    if (!(d.min <= d.max)) m.Fail("expected min <= max");
     // Resampling must terminate: the window must contain the mean or lie within 3 std of it.
-    const double dist = a < lo ? lo - a : (a > hi ? a - hi : 0.0);
-    if (dist > 3.0 * b) m.Fail("the [min, max] window lies more than 3 std from the mean");
+    const double gap = d.mean < d.min ? d.min - d.mean : (d.mean > d.max ? d.mean - d.max : 0.0);
+    if (gap > 3.0 * d.std) m.Fail("the [min, max] window lies more than 3 std from the mean");
+    law = d;
   } else {
-    kind = "choice";
     const ConfigNode c = n.Child("choice");
     if (!c.IsSequence() || c.node().size() == 0) c.Fail("expected a non-empty list of numbers");
-    for (std::size_t i = 0; i < c.node().size(); ++i) choices.push_back(c.Element(i).AsDouble());
+    dist::Choice d;
+    for (std::size_t i = 0; i < c.node().size(); ++i) d.values.push_back(c.Element(i).AsDouble());
+    law = d;
   }
 }
 
 nlohmann::json Distribution::ToJson() const {
-  if (kind == "fixed") return {{"fixed", a}};
-  if (kind == "uniform") return {{"uniform", {a, b}}};
-  if (kind == "normal") {
-    nlohmann::json j = {{"mean", a}, {"std", b}};
-    if (std::isfinite(lo)) j["min"] = lo;
-    if (std::isfinite(hi)) j["max"] = hi;
-    return {{"normal", j}};
-  }
-  return {{"choice", choices}};
+  return std::visit(Overloaded{[](const dist::Fixed& d) -> nlohmann::json { return {{"fixed", d.value}}; },
+                               [](const dist::Uniform& d) -> nlohmann::json { return {{"uniform", {d.lo, d.hi}}}; },
+                               [](const dist::Normal& d) -> nlohmann::json {
+                                 nlohmann::json j = {{"mean", d.mean}, {"std", d.std}};
+                                 if (std::isfinite(d.min)) j["min"] = d.min;
+                                 if (std::isfinite(d.max)) j["max"] = d.max;
+                                 return {{"normal", j}};
+                               },
+                               [](const dist::Choice& d) -> nlohmann::json { return {{"choice", d.values}}; }},
+                    law);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -137,6 +144,129 @@ nlohmann::json VectorDistribution::ToJson() const {
   nlohmann::json a = nlohmann::json::array();
   for (const auto& d : components) a.push_back(d.ToJson());
   return a;
+}
+
+// ---------------------------------------------------------------------------------------------
+// FaultSpec
+
+namespace {
+
+using WrittenFault = fault::Written;
+
+/// A fault type: its name, the parameter keys it takes and those it needs, and its parameters
+/// from what a file gave.
+struct FaultType {
+  const char* name;
+  std::vector<std::string> allowed;
+  std::vector<std::string> required;
+  fault::Params (*make)(const WrittenFault&);
+};
+
+/// Every fault type, in the order of the `type` choices.
+const std::vector<FaultType>& FaultTypes() {
+  static const std::vector<FaultType> kTypes = {
+      {"push", {"force_N", "pulse_s", "magnitude_N", "impulse_Ns", "direction_deg", "elevation_deg", "profile"}, {},
+       [](const WrittenFault& w) -> fault::Params { return w.push; }},
+      {"off", {}, {}, [](const WrittenFault&) -> fault::Params { return fault::Off{false}; }},
+      {"dropout", {}, {}, [](const WrittenFault&) -> fault::Params { return fault::Off{true}; }},
+      {"stuck", {}, {}, [](const WrittenFault&) -> fault::Params { return fault::Stuck{}; }},
+      {"bias", {"offset"}, {"offset"},
+       [](const WrittenFault& w) -> fault::Params { return fault::Bias{w.offset.value_or(VectorDistribution{})}; }},
+      {"scale", {"factor"}, {"factor"},
+       [](const WrittenFault& w) -> fault::Params { return fault::Scale{w.factor.value_or(VectorDistribution{})}; }},
+      {"noise", {"std"}, {"std"},
+       [](const WrittenFault& w) -> fault::Params { return fault::Noise{w.noise_std.value_or(VectorDistribution{})}; }},
+      {"delay", {"delay_s"}, {"delay_s"},
+       [](const WrittenFault& w) -> fault::Params { return fault::Delay{w.delay_s.value_or(Distribution{})}; }},
+      {"intermittent", {"period_s", "duty"}, {"period_s", "duty"},
+       [](const WrittenFault& w) -> fault::Params {
+         return fault::Intermittent{w.period_s.value_or(Distribution{}), w.duty.value_or(Distribution{})};
+       }},
+      {"non_finite", {}, {}, [](const WrittenFault&) -> fault::Params { return fault::NonFinite{}; }},
+  };
+  return kTypes;
+}
+
+/// The parameter keys a written fault gives (those that differ from absent), in the order
+/// ValidateFaults reports them.
+std::vector<std::string> GivenParameters(const WrittenFault& f) {
+  std::vector<std::string> g;
+  const WrittenFault d;
+  if (ToJson(f.push.force_N) != ToJson(d.push.force_N)) g.push_back("force_N");
+  if (ToJson(f.push.pulse_s) != ToJson(d.push.pulse_s)) g.push_back("pulse_s");
+  if (f.push.magnitude_N) g.push_back("magnitude_N");
+  if (f.push.impulse_Ns) g.push_back("impulse_Ns");
+  if (f.push.direction_deg) g.push_back("direction_deg");
+  if (f.push.elevation_deg) g.push_back("elevation_deg");
+  if (f.push.profile != d.push.profile) g.push_back("profile");
+  if (f.offset) g.push_back("offset");
+  if (f.factor) g.push_back("factor");
+  if (f.noise_std) g.push_back("std");
+  if (f.delay_s) g.push_back("delay_s");
+  if (f.period_s) g.push_back("period_s");
+  if (f.duty) g.push_back("duty");
+  return g;
+}
+
+bool Has(const std::vector<std::string>& v, const std::string& s) { return std::find(v.begin(), v.end(), s) != v.end(); }
+
+}  // namespace
+
+const fault::Push& FaultSpec::push() const {
+  const fault::Push* p = std::get_if<fault::Push>(&params);
+  GP_CHECK(p, "fault on " << channel << " is not a push");
+  return *p;
+}
+
+fault::Push& FaultSpec::push() { return const_cast<fault::Push&>(static_cast<const FaultSpec&>(*this).push()); }
+
+const char* FaultSpec::TypeName() const {
+  return std::visit(Overloaded{[](const fault::Push&) { return "push"; },
+                               [](const fault::Off& o) { return o.dropout ? "dropout" : "off"; },
+                               [](const fault::Stuck&) { return "stuck"; }, [](const fault::Bias&) { return "bias"; },
+                               [](const fault::Scale&) { return "scale"; }, [](const fault::Noise&) { return "noise"; },
+                               [](const fault::Delay&) { return "delay"; },
+                               [](const fault::Intermittent&) { return "intermittent"; },
+                               [](const fault::NonFinite&) { return "non_finite"; }},
+                    params);
+}
+
+fault::Written FaultSpec::ToWritten() const {
+  WrittenFault w;
+  w.channel = channel;
+  w.type = TypeName();
+  w.trigger = trigger;
+  w.probability = probability;
+  std::visit(Overloaded{[&](const fault::Push& p) { w.push = p; }, [&](const fault::Bias& b) { w.offset = b.offset; },
+                        [&](const fault::Scale& s) { w.factor = s.factor; },
+                        [&](const fault::Noise& n) { w.noise_std = n.std; },
+                        [&](const fault::Delay& d) { w.delay_s = d.delay_s; },
+                        [&](const fault::Intermittent& i) {
+                          w.period_s = i.period_s;
+                          w.duty = i.duty;
+                        },
+                        [](const auto&) {}},
+             params);
+  return w;
+}
+
+void FaultSpec::FromWritten(const fault::Written& w) {
+  channel = w.channel;
+  trigger = w.trigger;
+  probability = w.probability;
+  stray_keys.clear();
+  missing_keys.clear();
+  for (const FaultType& t : FaultTypes()) {
+    if (w.type != t.name) continue;
+    params = t.make(w);
+    const std::vector<std::string> given = GivenParameters(w);
+    for (const auto& g : given)
+      if (!Has(t.allowed, g)) stray_keys.push_back(g);
+    for (const auto& r : t.required)
+      if (!Has(given, r)) missing_keys.push_back(r);
+    return;
+  }
+  GP_CHECK(false, "unknown fault type " << w.type);
 }
 
 // ---------------------------------------------------------------------------------------------

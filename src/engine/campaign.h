@@ -3,11 +3,13 @@
 /// fault distributions, requirement set, episode count and seed. Loaded strictly and validated
 /// once; its fully resolved form (robot spec and requirement set inlined, defaults included)
 /// is what the results manifest stores and hashes, and what `replay` runs again.
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "control/controller.h"
@@ -19,21 +21,51 @@
 
 namespace gaitproof {
 
+/// A visitor of a std::variant made of one lambda per alternative.
+template <class... F>
+struct Overloaded : F... {
+  using F::operator()...;
+};
+template <class... F>
+Overloaded(F...) -> Overloaded<F...>;
+
 /// A scalar distribution written in a campaign file:
 ///   3.0                                   fixed value
 ///   {fixed: 3.0}
 ///   {uniform: [lo, hi]}
 ///   {normal: {mean: m, std: s, min: a, max: b}}   (truncated to [a, b] by resampling)
 ///   {choice: [v1, v2, ...]}
-struct Distribution {
-  std::string kind{"fixed"};
-  double a{0.0};     ///< fixed value, uniform lo, normal mean
-  double b{0.0};     ///< uniform hi, normal std
-  double lo{-std::numeric_limits<double>::infinity()};  ///< normal truncation
-  double hi{std::numeric_limits<double>::infinity()};
-  std::vector<double> choices;
+/// held as one of the laws of namespace dist.
+/// The laws a Distribution can have.
+namespace dist {
+struct Fixed {
+  double value{0.0};
+};
+struct Uniform {
+  double lo{0.0}, hi{0.0};
+};
+/// Truncated to [min, max] by resampling (an infinite bound: untruncated on that side).
+struct Normal {
+  double mean{0.0}, std{0.0};
+  double min{-std::numeric_limits<double>::infinity()};
+  double max{std::numeric_limits<double>::infinity()};
+};
+struct Choice {
+  std::vector<double> values;  ///< non-empty
+};
+using Law = std::variant<Fixed, Uniform, Normal, Choice>;
+}  // namespace dist
 
-  static Distribution Fixed(double v) { Distribution d; d.a = v; return d; }
+struct Distribution {
+  dist::Law law;
+
+  static Distribution Fixed(double v) { return Distribution{dist::Fixed{v}}; }
+  static Distribution Uniform(double lo, double hi) { return Distribution{dist::Uniform{lo, hi}}; }
+  template <class L>
+  bool Is() const { return std::holds_alternative<L>(law); }
+  /// The law's name as written: "fixed", "uniform", "normal" or "choice".
+  const char* KindName() const;
+
   double Sample(RandomStream& rng) const;
   /// The smallest and largest values the distribution can produce.
   double Min() const;
@@ -82,6 +114,49 @@ void FieldUnlessDefault(A& a, const char* key, T& value, const T& def, const Ran
   }
 }
 
+/// A written choice held as an enum: `names[e]` is the text of value e (loading refuses any
+/// other text with the archive's own message; writing gives the text back).
+template <class A, class E, std::size_t N>
+void EnumChoice(A& a, const char* key, E& value, const std::array<const char*, N>& names) {
+  std::string text = names[static_cast<std::size_t>(value)];
+  if constexpr (A::kLoading) {
+    a.Choice(key, text, std::vector<std::string>(names.begin(), names.end()));
+    for (std::size_t i = 0; i < N; ++i)
+      if (text == names[i]) value = static_cast<E>(i);
+  } else {
+    a.Choice(key, text, {});
+  }
+}
+
+/// The gait-state part of a trigger: step, support and phase (see TriggerSpec).
+struct GaitCondition {
+  enum class Support { kAny, kSingle, kDouble, kLeft, kRight };
+  static constexpr std::array<const char*, 5> kSupportNames = {"any", "single", "double", "left", "right"};
+
+  std::optional<std::int64_t> step;
+  Support support{Support::kAny};
+  std::vector<double> phase;  ///< empty: any phase; else [lo, hi)
+
+  /// Whether it constrains anything.
+  bool Any() const { return step.has_value() || support != Support::kAny || !phase.empty(); }
+  /// Whether the gait state `tr` meets it (phase: time since the exchange / nominal step time).
+  bool Holds(const Truth& tr, double nominal_step_s) const {
+    if (step && tr.step_count != *step) return false;
+    switch (support) {
+      case Support::kAny: break;
+      case Support::kSingle: if (tr.feet[0].in_contact && tr.feet[1].in_contact) return false; break;
+      case Support::kDouble: if (!(tr.feet[0].in_contact && tr.feet[1].in_contact)) return false; break;
+      case Support::kLeft: if (tr.support != Side::kLeft) return false; break;
+      case Support::kRight: if (tr.support != Side::kRight) return false; break;
+    }
+    if (!phase.empty()) {
+      const double p = tr.t_since_exchange_s / nominal_step_s;
+      if (p < phase[0] || p >= phase[1]) return false;
+    }
+    return true;
+  }
+};
+
 /// When a fault acts.
 ///
 /// Pushes (push.* channels) are events. Exactly one of:
@@ -99,22 +174,49 @@ void FieldUnlessDefault(A& a, const char* key, T& value, const T& def, const Ran
 ///   support: any | single | double | left | right — support state (truth: both feet in
 ///          contact is double support; the LIPM's exchange is instantaneous, so it never is);
 ///   phase: [lo, hi] — time since the last exchange over the nominal step time, in [lo, hi).
+///
+/// The written keys are kept as written (the resolved campaign holds every one of them, and a
+/// combination ValidateFaults refuses must still load to be refused there, with its message);
+/// a push's trigger is then one of the typed forms of Push(), decided once per episode.
 struct TriggerSpec {
+  enum class Every { kNone, kGaitCycle, kStep, kPeriod };
+  static constexpr std::array<const char*, 4> kEveryNames = {"none", "gait_cycle", "step", "period"};
+
+  /// The forms of a push's trigger.
+  struct Once { double at_s; };        ///< at_s
+  struct EveryStep {};                 ///< every: step
+  struct EveryGaitCycle {};            ///< every: gait_cycle
+  struct EveryPeriod { double period_s; };  ///< every: period
+  struct OnGaitState {};               ///< entering the gait condition
+  using PushForm = std::variant<Once, EveryStep, EveryGaitCycle, EveryPeriod, OnGaitState>;
+
   std::optional<double> at_s;
-  std::string every{"none"};
+  Every every{Every::kNone};
   double period_s{0.0};
   double from_s{0.0};
   double until_s{std::numeric_limits<double>::infinity()};
-  std::optional<std::int64_t> step;
-  std::string support{"any"};
-  std::vector<double> phase;  ///< empty: any phase
+  GaitCondition gait;
 
-  bool HasGaitCondition() const { return step.has_value() || support != "any" || !phase.empty(); }
+  bool HasGaitCondition() const { return gait.Any(); }
+  /// The form of a push's trigger (one that passed ValidateFaults: exactly one form given).
+  PushForm Form() const {
+    if (gait.Any()) return OnGaitState{};
+    switch (every) {
+      case Every::kStep: return EveryStep{};
+      case Every::kGaitCycle: return EveryGaitCycle{};
+      case Every::kPeriod: return EveryPeriod{period_s};
+      case Every::kNone: break;
+    }
+    return Once{at_s ? *at_s : from_s};
+  }
+  /// Start of a channel fault's window (at_s is a synonym of from_s there) and of a timed
+  /// push trigger's first firing.
+  double Start() const { return at_s ? *at_s : from_s; }
 
   template <class A>
   void Visit(A& a) {
     a.Field("at_s", at_s, Range::NonNegative());
-    a.Choice("every", every, {"none", "gait_cycle", "step", "period"});
+    EnumChoice(a, "every", every, kEveryNames);
     a.Field("period_s", period_s, Range::NonNegative());
     a.Field("from_s", from_s, Range::NonNegative());
     // JSON has no infinity: an open end is absent or null.
@@ -122,20 +224,104 @@ struct TriggerSpec {
     if (std::isfinite(until_s)) u = until_s;
     a.Field("until_s", u, Range::NonNegative());
     if constexpr (A::kLoading) until_s = u ? *u : std::numeric_limits<double>::infinity();
-    FieldUnlessDefault(a, "step", step, std::optional<std::int64_t>{}, Range::NonNegative());
-    if constexpr (A::kLoading) {
-      a.Choice("support", support, {"any", "single", "double", "left", "right"});
-    } else if (support != "any") {
-      a.Choice("support", support, {});
-    }
-    FieldUnlessDefault(a, "phase", phase, std::vector<double>{}, Range::Closed(0.0, 10.0));
+    FieldUnlessDefault(a, "step", gait.step, std::optional<std::int64_t>{}, Range::NonNegative());
+    if (A::kLoading || gait.support != GaitCondition::Support::kAny)
+      EnumChoice(a, "support", gait.support, GaitCondition::kSupportNames);
+    FieldUnlessDefault(a, "phase", gait.phase, std::vector<double>{}, Range::Closed(0.0, 10.0));
   }
 };
+
+/// The parameters of each fault type (see FaultSpec).
+namespace fault {
+struct Push {
+  Vec3Distribution force_N;  ///< force through the COM / on the torso [N]
+  /// Pulse length [s] (key `pulse_s`; `duration_s` is the episode's length, at the top level
+  /// of the campaign).
+  Distribution pulse_s{Distribution::Fixed(0.05)};
+  std::optional<Distribution> magnitude_N;
+  std::optional<Distribution> impulse_Ns;
+  std::optional<Distribution> direction_deg;
+  std::optional<Distribution> elevation_deg;
+  std::string profile{"rect"};
+};
+struct Off {
+  bool dropout{false};  ///< written as its synonym `dropout`
+};
+struct Stuck {};
+struct Bias {
+  VectorDistribution offset;
+};
+struct Scale {
+  VectorDistribution factor;
+};
+struct Noise {
+  VectorDistribution std;  ///< key "std"
+};
+struct Delay {
+  Distribution delay_s;
+};
+struct Intermittent {
+  Distribution period_s;
+  Distribution duty;
+};
+struct NonFinite {};
+using Params = std::variant<Push, Off, Stuck, Bias, Scale, Noise, Delay, Intermittent, NonFinite>;
+
+/// A fault as a campaign file writes it: every parameter key of every type, as given (the keys
+/// a type does not take are refused by ValidateFaults, after the channel is checked).
+struct Written {
+  std::string channel;
+  std::string type{"push"};
+  TriggerSpec trigger;
+  Push push;
+  std::optional<VectorDistribution> offset;
+  std::optional<VectorDistribution> factor;
+  std::optional<VectorDistribution> noise_std;  ///< key "std"
+  std::optional<Distribution> delay_s;
+  std::optional<Distribution> period_s;
+  std::optional<Distribution> duty;
+  double probability{1.0};
+
+  template <class A>
+  void Visit(A& a) {
+    a.Required("channel", channel);
+    if constexpr (A::kLoading) {
+      a.Choice("type", type, {"push", "off", "dropout", "stuck", "bias", "scale", "noise", "delay",
+                              "intermittent", "non_finite"});
+    } else if (type != "push") {
+      a.Choice("type", type, {});
+    }
+    a.Required("trigger", trigger);
+    a.Field("force_N", push.force_N);
+    if constexpr (A::kLoading) {
+      if (a.node().node()["duration_s"])
+        a.node().Child("duration_s").Fail("a push's length is 'pulse_s' (renamed); 'duration_s' is the episode's length, at the top level of the campaign");
+    }
+    a.Field("pulse_s", push.pulse_s);
+    FieldUnlessDefault(a, "magnitude_N", push.magnitude_N, std::optional<Distribution>{});
+    FieldUnlessDefault(a, "impulse_Ns", push.impulse_Ns, std::optional<Distribution>{});
+    FieldUnlessDefault(a, "direction_deg", push.direction_deg, std::optional<Distribution>{});
+    FieldUnlessDefault(a, "elevation_deg", push.elevation_deg, std::optional<Distribution>{});
+    if constexpr (A::kLoading) {
+      a.Choice("profile", push.profile, {"rect", "half_sine"});
+    } else if (push.profile != "rect") {
+      a.Choice("profile", push.profile, {});
+    }
+    FieldUnlessDefault(a, "offset", offset, std::optional<VectorDistribution>{});
+    FieldUnlessDefault(a, "factor", factor, std::optional<VectorDistribution>{});
+    FieldUnlessDefault(a, "std", noise_std, std::optional<VectorDistribution>{});
+    FieldUnlessDefault(a, "delay_s", delay_s, std::optional<Distribution>{});
+    FieldUnlessDefault(a, "period_s", period_s, std::optional<Distribution>{});
+    FieldUnlessDefault(a, "duty", duty, std::optional<Distribution>{});
+    FieldUnlessDefault(a, "probability", probability, 1.0, Range::Closed(0.0, 1.0));
+  }
+};
+}  // namespace fault
 
 /// One fault of the campaign, addressed to a channel the plant or the engine declares.
 ///
 /// `type` and its parameters (each a distribution, drawn once per episode from the stream
-/// (seed, episode, "fault/<i>/params")):
+/// (seed, episode, "fault/<i>/params")), held as the alternative of fault::Params of the type:
 ///   push (push.*)       force_N {x, y, z} [N], or magnitude_N (or impulse_Ns) with
 ///                       direction_deg (azimuth in {W}, 0 = +x, 90 = +y) and elevation_deg;
 ///                       pulse_s [s]; profile rect (constant force) or half_sine (peak
@@ -151,61 +337,35 @@ struct TriggerSpec {
 ///   non_finite          the signal reads NaN (a plant must turn it into solver_failure)
 /// `probability`: the fault is present in an episode with this probability (drawn from
 /// (seed, episode, "fault/<i>/present")); absent episodes record present: false.
+///
+/// A file's fault is read as fault::Written (every key of every type) and turned into its
+/// type's parameters; the keys the type does not take, and those it needs that were not
+/// given, are kept for ValidateFaults to refuse with the channel checked first. The resolved
+/// form is written back through fault::Written, as it always was.
 struct FaultSpec {
-  std::string channel;                    ///< e.g. "push.com", "feedback.com", "command.zmp"
-  std::string type{"push"};
+  std::string channel;  ///< e.g. "push.com", "feedback.com", "command.zmp"
   TriggerSpec trigger;
-  Vec3Distribution force_N;               ///< pushes: force through the COM / on the torso [N]
-  /// Pushes: pulse length [s] (key `pulse_s`; `duration_s` is the episode's length, at the top
-  /// level of the campaign).
-  Distribution pulse_s{Distribution::Fixed(0.05)};
-  std::optional<Distribution> magnitude_N;
-  std::optional<Distribution> impulse_Ns;
-  std::optional<Distribution> direction_deg;
-  std::optional<Distribution> elevation_deg;
-  std::string profile{"rect"};
-  std::optional<VectorDistribution> offset;
-  std::optional<VectorDistribution> factor;
-  std::optional<VectorDistribution> noise_std;  ///< key "std"
-  std::optional<Distribution> delay_s;
-  std::optional<Distribution> period_s;
-  std::optional<Distribution> duty;
+  fault::Params params;
   double probability{1.0};
+  /// Parameter keys given that the type does not take, and keys it needs that were not given,
+  /// in the order ValidateFaults reports them (both empty in a valid campaign).
+  std::vector<std::string> stray_keys, missing_keys;
 
-  bool IsPush() const { return type == "push"; }
+  bool IsPush() const { return std::holds_alternative<fault::Push>(params); }
+  /// A push's parameters (an internal error for a fault that is not a push).
+  const fault::Push& push() const;
+  fault::Push& push();
+  /// The type as written: "push", "off", "dropout", "stuck", ...
+  const char* TypeName() const;
+
+  fault::Written ToWritten() const;
+  void FromWritten(const fault::Written& w);
 
   template <class A>
   void Visit(A& a) {
-    a.Required("channel", channel);
-    if constexpr (A::kLoading) {
-      a.Choice("type", type, {"push", "off", "dropout", "stuck", "bias", "scale", "noise", "delay",
-                              "intermittent", "non_finite"});
-    } else if (type != "push") {
-      a.Choice("type", type, {});
-    }
-    a.Required("trigger", trigger);
-    a.Field("force_N", force_N);
-    if constexpr (A::kLoading) {
-      if (a.node().node()["duration_s"])
-        a.node().Child("duration_s").Fail("a push's length is 'pulse_s' (renamed); 'duration_s' is the episode's length, at the top level of the campaign");
-    }
-    a.Field("pulse_s", pulse_s);
-    FieldUnlessDefault(a, "magnitude_N", magnitude_N, std::optional<Distribution>{});
-    FieldUnlessDefault(a, "impulse_Ns", impulse_Ns, std::optional<Distribution>{});
-    FieldUnlessDefault(a, "direction_deg", direction_deg, std::optional<Distribution>{});
-    FieldUnlessDefault(a, "elevation_deg", elevation_deg, std::optional<Distribution>{});
-    if constexpr (A::kLoading) {
-      a.Choice("profile", profile, {"rect", "half_sine"});
-    } else if (profile != "rect") {
-      a.Choice("profile", profile, {});
-    }
-    FieldUnlessDefault(a, "offset", offset, std::optional<VectorDistribution>{});
-    FieldUnlessDefault(a, "factor", factor, std::optional<VectorDistribution>{});
-    FieldUnlessDefault(a, "std", noise_std, std::optional<VectorDistribution>{});
-    FieldUnlessDefault(a, "delay_s", delay_s, std::optional<Distribution>{});
-    FieldUnlessDefault(a, "period_s", period_s, std::optional<Distribution>{});
-    FieldUnlessDefault(a, "duty", duty, std::optional<Distribution>{});
-    FieldUnlessDefault(a, "probability", probability, 1.0, Range::Closed(0.0, 1.0));
+    fault::Written w = ToWritten();
+    w.Visit(a);
+    if constexpr (A::kLoading) FromWritten(w);
   }
 };
 

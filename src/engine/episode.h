@@ -2,13 +2,21 @@
 /// One episode (docs/architecture.md §2):
 ///
 ///   plant.Reset(nominal start, episode stream)
+///   faults addressed to their channels
 ///   every control period:
 ///     feedback = plant.GetFeedback()
 ///     triggers → pushes on the plant (values asked of the episode's fault source)
+///     feedback.com faults on the feedback
 ///     command  = controller.Update(feedback, velocity command)
+///     command.zmp / command.step faults on the command
 ///     plant.Advance(command, period)
 ///     monitors observe plant.GetTruth()
 ///   → EpisodeResult
+///
+/// Run orchestrates the pieces, each with one job: the trigger schedule
+/// (engine/trigger_schedule.h), the seam faults (engine/seam_faults.h), the trace recorder
+/// (engine/trace_recorder.h), the monitor bank (engine/monitor_bank.h) and the result builder
+/// (engine/result_builder.h).
 ///
 /// An episode is a pure function of (resolved campaign, index): every random number comes from
 /// RandomStream(seed, index, purpose), asked of a FaultSource (engine/scenario.h), so the same
@@ -24,11 +32,11 @@
 #include "engine/scenario.h"
 #include "store/result.h"
 #include "store/trace.h"
+#include "engine/trace_recorder.h"  // TraceColumns, MarginColumn, FormulaSignals
 
 namespace gaitproof {
 
-struct CompiledRequirementSet;  // monitors/registry.h
-class StlRequirementGroup;     // monitors/stl_requirement.h
+class MonitorBank;  // engine/monitor_bank.h
 
 /// One episode to run: a sampled index of the campaign, or an explicit scenario.
 struct EpisodeRequest {
@@ -65,16 +73,7 @@ class EpisodeRunner {
  private:
   const Campaign& campaign_;
   std::unique_ptr<Plant> plant_;
-  std::unique_ptr<CompiledRequirementSet> compiled_;  // the set's formulas, at the first Run
-  std::unique_ptr<StlRequirementGroup> formulas_;     // their monitors, reset at every Run
+  std::unique_ptr<MonitorBank> monitors_;  // made at the first Run (formulas compiled), started at every Run
 };
-
-/// The trace column names, in order. A trace then has one column per requirement of the
-/// campaign, MarginColumn(id), in the order of the requirement set: the monitor's margin at the
-/// end of the tick (NaN where undefined), whose minimum is the verdict's worst_margin.
-const std::vector<std::string>& TraceColumns();
-std::string MarginColumn(const std::string& requirement_id);
-/// The formula signals (monitors/stl_signals.h), which a trace carries as its last columns.
-const std::vector<stl::Signal>& FormulaSignals();
 
 }  // namespace gaitproof

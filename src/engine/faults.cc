@@ -13,9 +13,9 @@ namespace gaitproof {
 
 const std::vector<EngineChannel>& EngineChannels() {
   static const std::vector<EngineChannel> kChannels = {
-      {"feedback.com", 4, "(c_x, c_y, v_x, v_y) in {W}"},
-      {"command.zmp", 2, "(x_offset, y_offset) in {A}"},
-      {"command.step", 3, "(L_x, L_y, yaw) in {A}"},
+      {"feedback.com", 4, "(c_x, c_y, v_x, v_y) in {W}", Seam::kFeedbackCom},
+      {"command.zmp", 2, "(x_offset, y_offset) in {A}", Seam::kCommandZmp},
+      {"command.step", 3, "(L_x, L_y, yaw) in {A}", Seam::kCommandStep},
   };
   return kChannels;
 }
@@ -32,55 +32,70 @@ namespace {
   throw InputError(origin + ": key '" + key + "': " + what);
 }
 
-bool IsDefault(const nlohmann::json& a, const nlohmann::json& b) { return a == b; }
-
-/// The type-specific parameter keys a fault gives (those that differ from absent).
-std::vector<std::string> GivenParameters(const FaultSpec& f) {
-  std::vector<std::string> g;
-  const FaultSpec d;
-  if (!IsDefault(ToJson(f.force_N), ToJson(d.force_N))) g.push_back("force_N");
-  if (!IsDefault(ToJson(f.pulse_s), ToJson(d.pulse_s))) g.push_back("pulse_s");
-  if (f.magnitude_N) g.push_back("magnitude_N");
-  if (f.impulse_Ns) g.push_back("impulse_Ns");
-  if (f.direction_deg) g.push_back("direction_deg");
-  if (f.elevation_deg) g.push_back("elevation_deg");
-  if (f.profile != "rect") g.push_back("profile");
-  if (f.offset) g.push_back("offset");
-  if (f.factor) g.push_back("factor");
-  if (f.noise_std) g.push_back("std");
-  if (f.delay_s) g.push_back("delay_s");
-  if (f.period_s) g.push_back("period_s");
-  if (f.duty) g.push_back("duty");
-  return g;
-}
-
-/// The parameter keys a type needs (required) and accepts (allowed).
-void ParametersOf(const std::string& type, std::vector<std::string>* required,
-                  std::vector<std::string>* allowed) {
-  if (type == "push") {
-    *allowed = {"force_N", "pulse_s", "magnitude_N", "impulse_Ns", "direction_deg", "elevation_deg", "profile"};
-  } else if (type == "bias") {
-    *required = *allowed = {"offset"};
-  } else if (type == "scale") {
-    *required = *allowed = {"factor"};
-  } else if (type == "noise") {
-    *required = *allowed = {"std"};
-  } else if (type == "delay") {
-    *required = *allowed = {"delay_s"};
-  } else if (type == "intermittent") {
-    *required = *allowed = {"period_s", "duty"};
-  }
-}
-
 bool Contains(const std::vector<std::string>& v, const std::string& s) {
   return std::find(v.begin(), v.end(), s) != v.end();
 }
 
-void CheckVector(const std::optional<VectorDistribution>& v, const std::string& origin,
-                 const std::string& key, std::size_t dimension) {
-  if (!v || v->broadcast || dimension == 0) return;
-  if (v->components.size() != dimension)
+void CheckVector(const VectorDistribution& v, const std::string& origin, const std::string& key,
+                 std::size_t dimension) {
+  if (v.broadcast || dimension == 0) return;
+  if (v.components.size() != dimension)
     Fail(origin, key, "expected one value or a list of " + std::to_string(dimension) + " (the channel's components)");
+}
+
+/// A push fault's trigger form and parameters.
+void ValidatePush(const Campaign& c, const FaultSpec& fs, const std::string& origin, const std::string& key) {
+  const TriggerSpec& t = fs.trigger;
+  const fault::Push& f = fs.push();
+  const int forms = (t.at_s ? 1 : 0) + (t.every != TriggerSpec::Every::kNone ? 1 : 0) + (t.HasGaitCondition() ? 1 : 0);
+  if (forms != 1)
+    Fail(origin, key + ".trigger", "expected exactly one of at_s, every, or a gait state (step, support, phase)");
+  if (t.every == TriggerSpec::Every::kPeriod && !(t.period_s > 0.0))
+    Fail(origin, key + ".trigger.period_s", "expected a positive period with every: period");
+  if (!(f.pulse_s.Min() > 0.0)) Fail(origin, key + ".pulse_s", "expected a positive pulse length");
+  const bool polar = f.magnitude_N || f.impulse_Ns;
+  const bool force_given = ToJson(f.force_N) != ToJson(Vec3Distribution{});
+  if (f.magnitude_N && f.impulse_Ns) Fail(origin, key + ".impulse_Ns", "expected magnitude_N or impulse_Ns, not both");
+  if (polar && force_given) Fail(origin, key + ".force_N", "expected force_N or magnitude_N/impulse_Ns with direction_deg, not both");
+  if (polar && !f.direction_deg) Fail(origin, key, "magnitude_N / impulse_Ns need direction_deg");
+  if (!polar && (f.direction_deg || f.elevation_deg))
+    Fail(origin, key + ".direction_deg", "direction_deg needs magnitude_N or impulse_Ns");
+  if (f.magnitude_N && f.magnitude_N->Min() < 0) Fail(origin, key + ".magnitude_N", "expected a magnitude >= 0");
+  if (f.impulse_Ns && f.impulse_Ns->Min() < 0) Fail(origin, key + ".impulse_Ns", "expected an impulse >= 0");
+  // A push beyond kMaxPushBodyWeights body weights (20 m·g, 942 N on the 4.8 kg GTX-III) is
+  // a typo (a sign, a missing decimal point): a biped survives pushes of a fraction of its
+  // weight, and the paper's are 0.2 m·g. Refusing it keeps a campaign in which every episode
+  // falls for a trivial reason from passing as a robustness result.
+  const double limit = kMaxPushBodyWeights * c.robot.spec.mass_kg * c.robot.spec.gravity_mps2;
+  auto bound = [](const Distribution& d) {
+    // An untruncated normal: a draw beyond 6 std has probability 2e-9.
+    const auto* n = std::get_if<dist::Normal>(&d.law);
+    if (n && !(std::isfinite(n->min) && std::isfinite(n->max)))
+      return std::max(std::isfinite(n->min) ? std::abs(n->min) : std::abs(n->mean) + 6.0 * n->std,
+                      std::isfinite(n->max) ? std::abs(n->max) : std::abs(n->mean) + 6.0 * n->std);
+    return std::max(std::abs(d.Min()), std::abs(d.Max()));
+  };
+  auto refuse = [&](const std::string& k, double force, const std::string& what) {
+    std::ostringstream os;
+    os.precision(6);
+    os << "expected pushes of at most " << kMaxPushBodyWeights << " body weights (" << kMaxPushBodyWeights
+       << " x " << c.robot.spec.mass_kg << " kg x " << c.robot.spec.gravity_mps2 << " m/s^2 = " << limit
+       << " N), got " << what << " " << force << " N";
+    Fail(origin, k, os.str());
+  };
+  if (!polar) {
+    const double fx = bound(f.force_N.x), fy = bound(f.force_N.y), fz = bound(f.force_N.z);
+    for (const auto& [axis, v] : {std::make_pair("x", fx), std::make_pair("y", fy), std::make_pair("z", fz)})
+      if (!(v <= limit)) refuse(key + ".force_N." + axis, v, "a component bound of");
+    const double norm = std::sqrt(fx * fx + fy * fy + fz * fz);
+    if (!(norm <= limit)) refuse(key + ".force_N", norm, "a force of up to");
+  }
+  if (f.magnitude_N && !(bound(*f.magnitude_N) <= limit))
+    refuse(key + ".magnitude_N", bound(*f.magnitude_N), "a magnitude bound of");
+  if (f.impulse_Ns) {
+    const double peak = bound(*f.impulse_Ns) / f.pulse_s.Min() * (f.profile == "half_sine" ? 1.5707963267948966 : 1.0);
+    if (!(peak <= limit)) refuse(key + ".impulse_Ns", peak, "an impulse over the shortest pulse_s of");
+  }
 }
 
 }  // namespace
@@ -106,84 +121,41 @@ void ValidateFaults(const Campaign& c, const std::string& origin, Plant& probe) 
            push_channel ? "channel '" + f.channel + "' takes only type 'push'"
                         : "type 'push' applies to push.* channels, not '" + f.channel + "'");
     // Parameters: those of the type, and no other.
-    std::vector<std::string> required, allowed;
-    ParametersOf(f.type, &required, &allowed);
-    const std::vector<std::string> given = GivenParameters(f);
-    for (const auto& g : given)
-      if (!Contains(allowed, g)) Fail(origin, key + "." + g, "fault type '" + f.type + "' takes no '" + g + "'");
-    for (const auto& r : required)
-      if (!Contains(given, r)) Fail(origin, key, "fault type '" + f.type + "' needs '" + r + "'");
+    const std::string type = f.TypeName();
+    if (!f.stray_keys.empty())
+      Fail(origin, key + "." + f.stray_keys.front(), "fault type '" + type + "' takes no '" + f.stray_keys.front() + "'");
+    if (!f.missing_keys.empty()) Fail(origin, key, "fault type '" + type + "' needs '" + f.missing_keys.front() + "'");
 
     const TriggerSpec& t = f.trigger;
     if (!(t.until_s > t.from_s)) Fail(origin, key + ".trigger.until_s", "expected until_s > from_s");
-    if (!t.phase.empty() && (t.phase.size() != 2 || !(t.phase[0] < t.phase[1])))
+    if (!t.gait.phase.empty() && (t.gait.phase.size() != 2 || !(t.gait.phase[0] < t.gait.phase[1])))
       Fail(origin, key + ".trigger.phase", "expected [lo, hi] with lo < hi (fractions of the nominal step time)");
     if (f.IsPush()) {
-      const int forms = (t.at_s ? 1 : 0) + (t.every != "none" ? 1 : 0) + (t.HasGaitCondition() ? 1 : 0);
-      if (forms != 1)
-        Fail(origin, key + ".trigger", "expected exactly one of at_s, every, or a gait state (step, support, phase)");
-      if (t.every == "period" && !(t.period_s > 0.0))
-        Fail(origin, key + ".trigger.period_s", "expected a positive period with every: period");
-      if (!(f.pulse_s.Min() > 0.0)) Fail(origin, key + ".pulse_s", "expected a positive pulse length");
-      const bool polar = f.magnitude_N || f.impulse_Ns;
-      if (f.magnitude_N && f.impulse_Ns) Fail(origin, key + ".impulse_Ns", "expected magnitude_N or impulse_Ns, not both");
-      if (polar && Contains(given, "force_N")) Fail(origin, key + ".force_N", "expected force_N or magnitude_N/impulse_Ns with direction_deg, not both");
-      if (polar && !f.direction_deg) Fail(origin, key, "magnitude_N / impulse_Ns need direction_deg");
-      if (!polar && (f.direction_deg || f.elevation_deg))
-        Fail(origin, key + ".direction_deg", "direction_deg needs magnitude_N or impulse_Ns");
-      if (f.magnitude_N && f.magnitude_N->Min() < 0) Fail(origin, key + ".magnitude_N", "expected a magnitude >= 0");
-      if (f.impulse_Ns && f.impulse_Ns->Min() < 0) Fail(origin, key + ".impulse_Ns", "expected an impulse >= 0");
-      // A push beyond kMaxPushBodyWeights body weights (20 m·g, 942 N on the 4.8 kg GTX-III) is
-      // a typo (a sign, a missing decimal point): a biped survives pushes of a fraction of its
-      // weight, and the paper's are 0.2 m·g. Refusing it keeps a campaign in which every episode
-      // falls for a trivial reason from passing as a robustness result.
-      const double limit = kMaxPushBodyWeights * c.robot.spec.mass_kg * c.robot.spec.gravity_mps2;
-      auto bound = [](const Distribution& d) {
-        // An untruncated normal: a draw beyond 6 std has probability 2e-9.
-        if (d.kind == "normal" && !(std::isfinite(d.lo) && std::isfinite(d.hi)))
-          return std::max(std::isfinite(d.lo) ? std::abs(d.lo) : std::abs(d.a) + 6.0 * d.b,
-                          std::isfinite(d.hi) ? std::abs(d.hi) : std::abs(d.a) + 6.0 * d.b);
-        return std::max(std::abs(d.Min()), std::abs(d.Max()));
-      };
-      auto refuse = [&](const std::string& k, double force, const std::string& what) {
-        std::ostringstream os;
-        os.precision(6);
-        os << "expected pushes of at most " << kMaxPushBodyWeights << " body weights (" << kMaxPushBodyWeights
-           << " x " << c.robot.spec.mass_kg << " kg x " << c.robot.spec.gravity_mps2 << " m/s^2 = " << limit
-           << " N), got " << what << " " << force << " N";
-        Fail(origin, k, os.str());
-      };
-      if (!polar) {
-        const double fx = bound(f.force_N.x), fy = bound(f.force_N.y), fz = bound(f.force_N.z);
-        for (const auto& [axis, v] : {std::make_pair("x", fx), std::make_pair("y", fy), std::make_pair("z", fz)})
-          if (!(v <= limit)) refuse(key + ".force_N." + axis, v, "a component bound of");
-        const double norm = std::sqrt(fx * fx + fy * fy + fz * fz);
-        if (!(norm <= limit)) refuse(key + ".force_N", norm, "a force of up to");
-      }
-      if (f.magnitude_N && !(bound(*f.magnitude_N) <= limit))
-        refuse(key + ".magnitude_N", bound(*f.magnitude_N), "a magnitude bound of");
-      if (f.impulse_Ns) {
-        const double peak = bound(*f.impulse_Ns) / f.pulse_s.Min() *
-                            (f.profile == "half_sine" ? 1.5707963267948966 : 1.0);
-        if (!(peak <= limit)) refuse(key + ".impulse_Ns", peak, "an impulse over the shortest pulse_s of");
-      }
+      ValidatePush(c, f, origin, key);
       continue;
     }
-    if (t.every != "none")
+    if (t.every != TriggerSpec::Every::kNone)
       Fail(origin, key + ".trigger.every",
-           "'every' applies to pushes; a '" + f.type + "' fault acts over a window (from_s/at_s, until_s) "
+           "'every' applies to pushes; a '" + type + "' fault acts over a window (from_s/at_s, until_s) "
            "gated by step, support or phase (use intermittent for an on/off fault)");
     if (t.at_s && t.from_s != 0.0) Fail(origin, key + ".trigger.at_s", "expected at_s or from_s, not both");
-    if (f.delay_s && f.delay_s->Min() < 0) Fail(origin, key + ".delay_s", "expected a delay >= 0 s");
-    if (f.period_s && !(f.period_s->Min() > 0)) Fail(origin, key + ".period_s", "expected a period > 0 s");
-    if (f.duty && (f.duty->Min() < 0 || f.duty->Max() > 1)) Fail(origin, key + ".duty", "expected a duty in [0, 1]");
-    if (f.noise_std)
-      for (const auto& d : f.noise_std->components)
-        if (d.Min() < 0) Fail(origin, key + ".std", "expected std >= 0");
     const std::size_t dim = engine ? engine->dimension : 0;
-    CheckVector(f.offset, origin, key + ".offset", dim);
-    CheckVector(f.factor, origin, key + ".factor", dim);
-    CheckVector(f.noise_std, origin, key + ".std", dim);
+    std::visit(Overloaded{[&](const fault::Delay& d) {
+                            if (d.delay_s.Min() < 0) Fail(origin, key + ".delay_s", "expected a delay >= 0 s");
+                          },
+                          [&](const fault::Intermittent& m) {
+                            if (!(m.period_s.Min() > 0)) Fail(origin, key + ".period_s", "expected a period > 0 s");
+                            if (m.duty.Min() < 0 || m.duty.Max() > 1) Fail(origin, key + ".duty", "expected a duty in [0, 1]");
+                          },
+                          [&](const fault::Noise& n) {
+                            for (const auto& d : n.std.components)
+                              if (d.Min() < 0) Fail(origin, key + ".std", "expected std >= 0");
+                            CheckVector(n.std, origin, key + ".std", dim);
+                          },
+                          [&](const fault::Bias& b) { CheckVector(b.offset, origin, key + ".offset", dim); },
+                          [&](const fault::Scale& m) { CheckVector(m.factor, origin, key + ".factor", dim); },
+                          [](const auto&) {}},
+               f.params);
     if (engine) continue;
     // A plant channel: the window is all the Plant interface carries.
     if (t.HasGaitCondition())
@@ -204,8 +176,10 @@ ChannelFault ChannelFaultFor(const Campaign& c, std::size_t i, std::vector<doubl
   const FaultSpec& f = c.faults[i];
   ChannelFault cf;
   cf.channel = f.channel;
-  cf.type = f.type == "dropout" ? "off" : f.type;
-  cf.t_start_s = f.trigger.at_s ? *f.trigger.at_s : f.trigger.from_s;
+  // The plants know dropout as off.
+  const auto* off = std::get_if<fault::Off>(&f.params);
+  cf.type = off ? "off" : f.TypeName();
+  cf.t_start_s = f.trigger.Start();
   cf.t_end_s = f.trigger.until_s;
   cf.value = std::move(value);
   return cf;
@@ -224,7 +198,7 @@ nlohmann::json FaultCoverage(const Campaign& c, const ResultStore& store) {
     t.fault = static_cast<std::int64_t>(i);
     for (const auto& x : tallies)
       if (x.fault == t.fault) t = x;
-    const std::string key = "faults[" + std::to_string(i) + "]: " + c.faults[i].channel + " " + c.faults[i].type;
+    const std::string key = "faults[" + std::to_string(i) + "]: " + c.faults[i].channel + " " + c.faults[i].TypeName();
     faults.push_back({{"fault", i},
                       {"key", key},
                       {"episodes_present", t.present},

@@ -21,10 +21,15 @@ namespace gaitproof {
 
 class ResultStore;
 
+/// Where in the loop an engine channel acts: the feedback the controller reads, or the
+/// command it sends (its ZMP offset or its next foothold).
+enum class Seam { kFeedbackCom, kCommandZmp, kCommandStep };
+
 struct EngineChannel {
   std::string name;
   std::size_t dimension;
   std::string components;  ///< what the components are, for messages
+  Seam seam;
 };
 
 /// The engine's seam channels, in order.
@@ -33,7 +38,7 @@ const std::vector<EngineChannel>& EngineChannels();
 const EngineChannel* FindEngineChannel(const std::string& name);
 
 /// The largest push a campaign may give, in body weights of its robot (|F| <= 20 m·g; see
-/// ValidateFaults in faults.cc).
+/// ValidatePush in faults.cc).
 constexpr double kMaxPushBodyWeights = 20.0;
 
 /// Validates every fault of `c` (channel declared by the plant or the engine, type the channel

@@ -35,11 +35,11 @@ ParameterRange RangeOf(std::string key, const Distribution& d, std::string unit)
   r.lo = d.Min();
   r.hi = d.Max();
   r.unit = std::move(unit);
-  if (d.kind == "choice") r.choices = d.choices;
-  r.distribution = d.kind;
-  if (d.kind == "normal") {
-    r.mean = d.a;
-    r.std = d.b;
+  if (const auto* c = std::get_if<dist::Choice>(&d.law)) r.choices = c->values;
+  r.distribution = d.KindName();
+  if (const auto* n = std::get_if<dist::Normal>(&d.law)) {
+    r.mean = n->mean;
+    r.std = n->std;
   }
   return r;
 }
@@ -64,34 +64,29 @@ void CheckIn(const ParameterRange& r, double v, const std::string& origin, const
                           (r.Fixed() ? "value" : "distribution") + " for '" + r.key + "')");
 }
 
-/// The unit of a channel fault's values.
-std::string ValueUnit(const FaultSpec& f) {
-  if (f.type == "scale") return "1";
-  if (f.type == "delay") return "s";
-  return "channel units";
-}
-
 /// The campaign distributions of a channel fault's values, one per value (dimension as
-/// DrawChannelFault's).
+/// DrawChannelFault's), with their units.
 std::vector<ParameterRange> ChannelRanges(const FaultSpec& f, std::size_t i, std::size_t dimension) {
   const std::string base = "faults[" + std::to_string(i) + "].value";
   std::vector<ParameterRange> out;
-  auto vec = [&](const VectorDistribution& v) {
+  auto vec = [&](const VectorDistribution& v, const std::string& unit) {
     const std::size_t n = v.broadcast ? dimension : v.components.size();
     for (std::size_t j = 0; j < n; ++j) {
       out.push_back(RangeOf(base + "[" + std::to_string(j) + "]", v.broadcast ? v.components.front() : v.components[j],
-                            ValueUnit(f)));
+                            unit));
       out.back().broadcast = v.broadcast && n > 1;
     }
   };
-  if (f.type == "bias") vec(*f.offset);
-  if (f.type == "scale") vec(*f.factor);
-  if (f.type == "noise") vec(*f.noise_std);
-  if (f.type == "delay") out.push_back(RangeOf(base + "[0]", *f.delay_s, "s"));
-  if (f.type == "intermittent") {
-    out.push_back(RangeOf(base + "[0]", *f.period_s, "s"));
-    out.push_back(RangeOf(base + "[1]", *f.duty, "1"));
-  }
+  std::visit(Overloaded{[&](const fault::Bias& b) { vec(b.offset, "channel units"); },
+                        [&](const fault::Scale& m) { vec(m.factor, "1"); },
+                        [&](const fault::Noise& n) { vec(n.std, "channel units"); },
+                        [&](const fault::Delay& d) { out.push_back(RangeOf(base + "[0]", d.delay_s, "s")); },
+                        [&](const fault::Intermittent& m) {
+                          out.push_back(RangeOf(base + "[0]", m.period_s, "s"));
+                          out.push_back(RangeOf(base + "[1]", m.duty, "1"));
+                        },
+                        [](const auto&) {}},
+             f.params);
   return out;
 }
 
@@ -170,21 +165,21 @@ bool SampledFaults::Present(std::size_t i) {
 }
 
 std::vector<double> SampledFaults::ChannelValues(std::size_t i, std::size_t dimension) {
-  const FaultSpec& f = c_.faults[i];
   RandomStream rng(c_.seed, static_cast<std::uint64_t>(index_), "fault/" + std::to_string(i) + "/params");
-  if (f.type == "bias") return f.offset->Sample(rng, dimension);
-  if (f.type == "scale") return f.factor->Sample(rng, dimension);
-  if (f.type == "noise") return f.noise_std->Sample(rng, dimension);
-  if (f.type == "delay") return {f.delay_s->Sample(rng)};
-  if (f.type == "intermittent") {
-    const double period = f.period_s->Sample(rng);
-    return {period, f.duty->Sample(rng)};
-  }
-  return {};
+  return std::visit(Overloaded{[&](const fault::Bias& b) { return b.offset.Sample(rng, dimension); },
+                               [&](const fault::Scale& m) { return m.factor.Sample(rng, dimension); },
+                               [&](const fault::Noise& n) { return n.std.Sample(rng, dimension); },
+                               [&](const fault::Delay& d) { return std::vector<double>{d.delay_s.Sample(rng)}; },
+                               [&](const fault::Intermittent& m) {
+                                 const double period = m.period_s.Sample(rng);
+                                 return std::vector<double>{period, m.duty.Sample(rng)};
+                               },
+                               [](const auto&) { return std::vector<double>{}; }},
+                    c_.faults[i].params);
 }
 
 std::optional<PushOccurrence> SampledFaults::TriggeredPush(std::size_t i, std::int64_t k) {
-  const FaultSpec& f = c_.faults[i];
+  const fault::Push& f = c_.faults[i].push();
   // The draw order is that of the first campaign format: exports stay bit for bit.
   RandomStream rng(c_.seed, static_cast<std::uint64_t>(index_), "fault/" + std::to_string(i) + "/" + std::to_string(k));
   PushOccurrence o;
@@ -388,24 +383,25 @@ std::vector<FaultBox> SearchBox(const Campaign& c) {
     FaultBox b;
     b.fault = i;
     b.channel = f.channel;
-    b.type = f.type;
+    b.type = f.TypeName();
     b.optional = f.probability > 0.0 && f.probability < 1.0;
     b.push = f.IsPush();
     const std::string base = "faults[" + std::to_string(i) + "].pushes[k].";
     if (b.push) {
-      if (f.magnitude_N || f.impulse_Ns) {
+      const fault::Push& p = f.push();
+      if (p.magnitude_N || p.impulse_Ns) {
         b.push_form = "polar";
-        if (f.magnitude_N) b.ranges.push_back(RangeOf(base + "magnitude_N", *f.magnitude_N, "N"));
-        if (f.impulse_Ns) b.ranges.push_back(RangeOf(base + "impulse_Ns", *f.impulse_Ns, "Ns"));
-        b.ranges.push_back(RangeOf(base + "direction_deg", *f.direction_deg, "deg"));
-        b.ranges.push_back(RangeOf(base + "elevation_deg", f.elevation_deg ? *f.elevation_deg : Distribution::Fixed(0.0), "deg"));
+        if (p.magnitude_N) b.ranges.push_back(RangeOf(base + "magnitude_N", *p.magnitude_N, "N"));
+        if (p.impulse_Ns) b.ranges.push_back(RangeOf(base + "impulse_Ns", *p.impulse_Ns, "Ns"));
+        b.ranges.push_back(RangeOf(base + "direction_deg", *p.direction_deg, "deg"));
+        b.ranges.push_back(RangeOf(base + "elevation_deg", p.elevation_deg ? *p.elevation_deg : Distribution::Fixed(0.0), "deg"));
       } else {
         b.push_form = "cartesian";
-        b.ranges.push_back(RangeOf(base + "force_N.x", f.force_N.x, "N"));
-        b.ranges.push_back(RangeOf(base + "force_N.y", f.force_N.y, "N"));
-        b.ranges.push_back(RangeOf(base + "force_N.z", f.force_N.z, "N"));
+        b.ranges.push_back(RangeOf(base + "force_N.x", p.force_N.x, "N"));
+        b.ranges.push_back(RangeOf(base + "force_N.y", p.force_N.y, "N"));
+        b.ranges.push_back(RangeOf(base + "force_N.z", p.force_N.z, "N"));
       }
-      b.ranges.push_back(RangeOf(base + "duration_s", f.pulse_s, "s"));
+      b.ranges.push_back(RangeOf(base + "duration_s", p.pulse_s, "s"));
     } else {
       b.ranges = ChannelRanges(f, i, ChannelDimension(f));
     }
@@ -438,10 +434,10 @@ void ValidateScenario(const Campaign& c, const Scenario& s, const std::string& o
       continue;
     }
     if (!f.IsPush()) {
-      if (!d.pushes.empty()) Refuse(origin, key + ".pushes", "fault '" + f.channel + " " + f.type + "' is not a push");
+      if (!d.pushes.empty()) Refuse(origin, key + ".pushes", "fault '" + f.channel + " " + f.TypeName() + "' is not a push");
       const auto& ranges = box[i].ranges;
       if (d.value.size() != ranges.size())
-        Refuse(origin, key + ".value", "expected " + std::to_string(ranges.size()) + " values for a '" + f.type +
+        Refuse(origin, key + ".value", "expected " + std::to_string(ranges.size()) + " values for a '" + f.TypeName() +
                                            "' fault on '" + f.channel + "', got " + std::to_string(d.value.size()));
       for (std::size_t j = 0; j < ranges.size(); ++j)
         CheckIn(ranges[j], d.value[j], origin, key + ".value[" + std::to_string(j) + "]");
@@ -466,8 +462,8 @@ void ValidateScenario(const Campaign& c, const Scenario& s, const std::string& o
         CheckIn(r[2], F.z(), origin, pk + ".force_N.z");
       } else {
         const double peak = F.norm();
-        CheckIn(r[0], f.impulse_Ns ? PushImpulse(o.values) : peak, origin,
-                pk + (f.impulse_Ns ? ".impulse_Ns" : ".magnitude_N"));
+        CheckIn(r[0], f.push().impulse_Ns ? PushImpulse(o.values) : peak, origin,
+                pk + (f.push().impulse_Ns ? ".impulse_Ns" : ".magnitude_N"));
         if (peak > 0.0) {
           // Direction: the azimuth may be given in any turn of the campaign's range.
           const double az = std::atan2(F.y(), F.x()) * kDegPerRad;

@@ -27,11 +27,11 @@ TEST_CASE("The shipped campaigns load, validate and hash stably") {
   }
   const Campaign paper = LoadCampaign(root + "/campaigns/paper_lipm.yaml");
   CHECK(paper.faults.size() == 1);
-  CHECK(paper.faults[0].trigger.every == "gait_cycle");
+  CHECK(paper.faults[0].trigger.every == TriggerSpec::Every::kGaitCycle);
   CHECK(paper.faults[0].trigger.from_s == 4.8);
-  CHECK(paper.faults[0].force_N.x.kind == "uniform");
-  CHECK(paper.faults[0].force_N.z.Max() == 10.0);
-  CHECK(paper.faults[0].pulse_s.a == 0.05);
+  CHECK(paper.faults[0].push().force_N.x.Is<dist::Uniform>());
+  CHECK(paper.faults[0].push().force_N.z.Max() == 10.0);
+  CHECK(paper.faults[0].push().pulse_s.Min() == 0.05);
 }
 
 TEST_CASE("Campaign errors name the file, the key and what was expected") {
@@ -209,6 +209,6 @@ TEST_CASE("A push's length is pulse_s: duration_s on a fault is refused with the
   old["faults"][0]["duration_s"] = old["faults"][0]["pulse_s"];
   old["faults"][0].erase("pulse_s");
   const Campaign back = LoadResolvedCampaign(old, "old manifest");
-  CHECK(back.faults[0].pulse_s.a == 0.05);
+  CHECK(back.faults[0].push().pulse_s.Min() == 0.05);
   CHECK(ConfigHash(back) == ConfigHash(now));
 }

@@ -155,9 +155,9 @@ TEST_CASE("A scaled axis multiplies the campaign's own values, a range axis span
   CHECK(points[0].values == std::vector<double>{0.5, 4.0});
   CHECK(points[2].values == std::vector<double>{0.5, 5.0});
   CHECK(points[3].values == std::vector<double>{2.0, 4.0});
-  CHECK(points[3].campaign.faults[0].pulse_s.a == Approx(0.1).epsilon(1e-15));
-  CHECK(points[0].campaign.faults[0].pulse_s.a == Approx(0.025).epsilon(1e-15));
-  CHECK(points[0].campaign.faults[0].pulse_s.kind == "fixed");
+  CHECK(points[3].campaign.faults[0].push().pulse_s.Min() == Approx(0.1).epsilon(1e-15));
+  CHECK(points[0].campaign.faults[0].push().pulse_s.Min() == Approx(0.025).epsilon(1e-15));
+  CHECK(points[0].campaign.faults[0].push().pulse_s.Is<dist::Fixed>());
   CHECK(points[4].campaign.robot.spec.mass_kg == 4.5);
   CHECK(points[4].campaign.sweep.empty());
   CHECK(SweepValuesJson(c, points[4].values) == nlohmann::json{{"pulse", 2.0}, {"robot.mass_kg", 4.5}});
