@@ -14,7 +14,7 @@ nlohmann::json OptionalTime(const std::optional<double>& t) {
   return t ? nlohmann::json(*t) : nlohmann::json(nullptr);
 }
 
-nlohmann::json PushJson(const PushRecord& p) {
+nlohmann::json PushJson(const FiredPush& p) {
   const Vec3& F = p.values.force_W;
   nlohmann::json entry = {{"fault", p.fault},
                           {"t_s", p.t_s},
@@ -118,7 +118,7 @@ EpisodeResult BuildResult(const Campaign& c, const EpisodeFacts& facts, const Mo
     result.verdicts.push_back(std::move(v));
   }
   nlohmann::json pushed = nlohmann::json::array();
-  for (const PushRecord& p : pushes.records()) pushed.push_back(PushJson(p));
+  for (const FiredPush& p : pushes.records()) pushed.push_back(PushJson(p));
   result.params = {{"pushes", std::move(pushed)}};
   result.scenario = ScenarioToJson(facts.realised);
   if (!c.faults.empty()) result.params["faults"] = FaultEvidenceJson(c, facts, result.sim_time_s, pushes, seams, plant);

@@ -149,7 +149,7 @@ void TriggerSchedule::Fire(std::size_t fault, double t_start, const PushValues& 
   // LIPM, exactly) this is the plant's own exchange; while the plant's exchange lags behind
   // the controller's (a multibody plant's contact), the plant's side and step are recorded
   // beside it.
-  PushRecord r;
+  FiredPush r;
   r.fault = fault;
   r.t_s = t_start;
   r.values = values;

@@ -60,7 +60,7 @@ class ControllerStep {
 
 /// One push put on the plant, as the episode records it: its values and the gait event it met
 /// (the controller's support side, step count and phase; the plant's too while they differ).
-struct PushRecord {
+struct FiredPush {
   std::size_t fault{0};
   double t_s{0.0};
   PushValues values;
@@ -104,7 +104,7 @@ class TriggerSchedule {
     for (const auto& a : active_) any = any || (a.t0 < t_s + dt_s && a.t1 > t_s);
     return any;
   }
-  const std::vector<PushRecord>& records() const { return records_; }
+  const std::vector<FiredPush>& records() const { return records_; }
   /// Per fault of the campaign (empty for faults that are not pushes or not present).
   const std::vector<PushEvidence>& evidence() const { return evidence_; }
 
@@ -154,7 +154,7 @@ class TriggerSchedule {
   std::vector<Pending> pending_;
   std::vector<StepBound> step_bound_;
   std::vector<Active> active_;
-  std::vector<PushRecord> records_;
+  std::vector<FiredPush> records_;
   std::vector<PushEvidence> evidence_;
 };
 

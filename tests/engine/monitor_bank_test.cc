@@ -52,7 +52,11 @@ TEST_CASE("The bank holds one monitor per requirement, in the set's order, fresh
 
   // The next episode's monitors know nothing of it.
   bank.Start();
-  for (const Monitor* m : bank.monitors()) CHECK(m->GetVerdict().passed);
+  for (const Monitor* m : bank.monitors()) {
+    CHECK(m->GetVerdict().n_samples == 0);
+    CHECK(!m->GetVerdict().first_violation_s);
+    CHECK(!m->Terminal());
+  }
   CHECK(!bank.Observe(Standing(c.robot.spec, 0.008), StepCommand{}, c.controller.period_s));
 }
 

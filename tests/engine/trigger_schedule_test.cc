@@ -80,7 +80,7 @@ TEST_CASE("every: gait_cycle fires only at the exchanges onto the right foot") {
   Driven d;
   Drive(c, d);
   REQUIRE(d.schedule.records().size() >= 2);
-  for (const PushRecord& r : d.schedule.records()) {
+  for (const FiredPush& r : d.schedule.records()) {
     CHECK(r.support == Side::kRight);
     CHECK(r.step % 2 == 0);
   }
@@ -92,7 +92,7 @@ TEST_CASE("every: period fires every period_s from from_s, and not from until_s 
   Drive(c, d);
   REQUIRE(d.schedule.records().size() == 4);
   double next = 1.0;
-  for (const PushRecord& r : d.schedule.records()) {
+  for (const FiredPush& r : d.schedule.records()) {
     CHECK(r.t_s == Approx(next).margin(1e-12));
     next += 0.5;
   }
@@ -103,7 +103,7 @@ TEST_CASE("A gait-state trigger fires once on entering its condition, not while 
   Driven d;
   Drive(c, d);
   REQUIRE(d.schedule.records().size() == 1);
-  const PushRecord& r = d.schedule.records()[0];
+  const FiredPush& r = d.schedule.records()[0];
   CHECK(r.step == 3);
   CHECK(r.phase >= 0.25);
   CHECK(r.phase < 0.25 + c.controller.period_s / c.robot.spec.gait.step_time_s + 1e-9);
