@@ -168,8 +168,6 @@ TEST_CASE("Envelope options out of range are refused naming the option") {
   calm.faults.clear();
   CHECK_THROWS_WITH(EnvelopeCampaign(calm, EnvelopeOptions{}, nullptr), Catch::Contains("no push fault"));
   Campaign varied = c;
-  varied.faults[0].pulse_s.kind = "uniform";
-  varied.faults[0].pulse_s.a = 0.04;
-  varied.faults[0].pulse_s.b = 0.06;
+  varied.faults[0].push().pulse_s = Distribution::Uniform(0.04, 0.06);
   CHECK_THROWS_WITH(EnvelopeCampaign(varied, EnvelopeOptions{}, nullptr), Catch::Contains("--duration"));
 }

@@ -234,8 +234,7 @@ TEST_CASE("Campaigns an estimate cannot draw from are refused naming the fault")
   }
   {
     Campaign c = base;
-    c.faults[0].force_N.x.kind = "choice";
-    c.faults[0].force_N.x.choices = {-5.0, 5.0};
+    c.faults[0].push().force_N.x.law = dist::Choice{{-5.0, 5.0}};
     CHECK_THROWS_WITH(CheckEstimateOptions(c, o), Catch::Contains("force_N.x") && Catch::Contains("choice"));
   }
   o.requirement = "NOPE-01";

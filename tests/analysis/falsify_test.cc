@@ -137,9 +137,9 @@ TEST_CASE("Falsification options are checked, naming the option") {
   CHECK_NOTHROW(CheckFalsifyOptions(c, o));
   o.optimizer = "cmaes";
   Campaign fixed = c;
-  fixed.faults[0].force_N.x = Distribution::Fixed(1.0);
-  fixed.faults[0].force_N.y = Distribution::Fixed(1.0);
-  fixed.faults[0].force_N.z = Distribution::Fixed(1.0);
+  fixed.faults[0].push().force_N.x = Distribution::Fixed(1.0);
+  fixed.faults[0].push().force_N.y = Distribution::Fixed(1.0);
+  fixed.faults[0].push().force_N.z = Distribution::Fixed(1.0);
   CHECK_THROWS_WITH(CheckFalsifyOptions(fixed, o), Catch::Contains("no searchable parameter"));
   o.search_timing = true;
   CHECK_NOTHROW(CheckFalsifyOptions(fixed, o));
