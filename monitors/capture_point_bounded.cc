@@ -12,7 +12,7 @@ namespace gaitproof {
 CapturePointBoundedMonitor::CapturePointBoundedMonitor(const Requirement& requirement, const RobotSpec& spec)
     : requirement_id_(requirement.id),
       safety_margin_m_(requirement.safety_margin_m),
-      n_steps_(requirement.capture_steps),
+      n_steps_(requirement.params.Get<CaptureRegionParameters>().capture_steps),
       foot_(spec.foot),
       limits_(BoxCaptureLimits::FromSpec(spec)),
       char_scale_m_(IsotropicCaptureRadius(kInfiniteSteps, limits_.CopInscribedRadius(),

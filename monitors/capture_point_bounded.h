@@ -18,6 +18,8 @@
 /// N and safety_margin_m are in the reason text.
 #include <limits>
 
+#include <tuple>
+
 #include "core/monitor.h"
 #include "core/requirements.h"
 #include "core/robot_spec.h"
@@ -27,6 +29,8 @@ namespace gaitproof {
 
 class CapturePointBoundedMonitor final : public Monitor {
  public:
+  /// The parameter struct it reads (registered with its kind, monitors/registry.h).
+  using Parameters = std::tuple<CaptureRegionParameters>;
   CapturePointBoundedMonitor(const Requirement& requirement, const RobotSpec& spec);
   void Observe(const Truth& truth, const StepCommand& command, double dt_s) override;
   Verdict GetVerdict() const override;

@@ -5,11 +5,23 @@
 ///
 /// Frames: every region here is expressed in the stance-ankle frame {A} (x along the stance
 /// foot, y left). Times in s, lengths in m, ω0 in 1/s.
+#include "core/config.h"
 #include "core/polygon.h"
 #include "core/robot_spec.h"
 #include "core/types.h"
 
 namespace gaitproof {
+
+/// The requirement keys of the box capture region, for every monitor that uses it
+/// (capture_point_bounded, fall); the default is the docs/monitors.md recommendation.
+struct CaptureRegionParameters {
+  int capture_steps{8};  ///< N of the N-step box capture region (8 stands for ∞, docs/monitors.md §2.3)
+
+  template <class A>
+  void Visit(A& a) {
+    a.Field("capture_steps", capture_steps, Range::Closed(0.0, 64.0));
+  }
+};
 
 /// Pass as `n_steps` to IsotropicCaptureRadius for N = ∞ (closed form).
 constexpr int kInfiniteSteps = -1;

@@ -30,13 +30,13 @@ const char* FallMonitor::ReasonName(Reason r) {
 
 FallMonitor::FallMonitor(const Requirement& requirement, const RobotSpec& spec)
     : requirement_id_(requirement.id),
-      tilt_max_rad_(requirement.fall_tilt_max_rad),
-      height_fraction_(requirement.fall_com_height_fraction),
+      tilt_max_rad_(requirement.params.Get<FallParameters>().fall_tilt_max_rad),
+      height_fraction_(requirement.params.Get<FallParameters>().fall_com_height_fraction),
       z_nominal_m_(spec.com_height_m),
-      flight_time_max_s_(requirement.flight_time_max_s),
-      contact_min_samples_(requirement.non_foot_contact_min_samples),
-      contact_min_duration_s_(requirement.non_foot_contact_min_duration_s),
-      capture_steps_(requirement.capture_steps),
+      flight_time_max_s_(requirement.params.Get<FallParameters>().flight_time_max_s),
+      contact_min_samples_(requirement.params.Get<FallParameters>().non_foot_contact_min_samples),
+      contact_min_duration_s_(requirement.params.Get<FallParameters>().non_foot_contact_min_duration_s),
+      capture_steps_(requirement.params.Get<CaptureRegionParameters>().capture_steps),
       capture_limits_(BoxCaptureLimits::FromSpec(spec)),
       foot_(spec.foot) {}
 

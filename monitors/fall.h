@@ -26,6 +26,7 @@
 /// Samples with ω0 ≤ 0 make no prediction.
 #include <array>
 #include <optional>
+#include <tuple>
 
 #include "core/monitor.h"
 #include "core/requirements.h"
@@ -34,8 +35,30 @@
 
 namespace gaitproof {
 
+/// The fall monitor's requirement keys (docs/monitors.md §1.3, §3); the defaults are the
+/// docs/monitors.md recommendations for GTX-III.
+struct FallParameters {
+  double fall_tilt_max_rad{0.785398};   ///< θ_fall: tilt above this is a fall (45°, §3.2)
+  double fall_com_height_fraction{0.6}; ///< COM height below this fraction of z0 is a fall (§3.2)
+  double flight_time_max_s{0.05};       ///< t_flight: support lost for longer than this is a fall (§1.3)
+  int non_foot_contact_min_samples{2};  ///< debounce: consecutive samples of non-foot contact (§3.3)
+  double non_foot_contact_min_duration_s{0.005};  ///< debounce: and at least this long (§3.3)
+
+  template <class A>
+  void Visit(A& a) {
+    a.Field("fall_tilt_max_rad", fall_tilt_max_rad, Range::Open(0.0, 3.141592653589793));
+    a.Field("fall_com_height_fraction", fall_com_height_fraction, Range::Open(0.0, 1.0));
+    a.Field("flight_time_max_s", flight_time_max_s, Range::Positive());
+    a.Field("non_foot_contact_min_samples", non_foot_contact_min_samples, Range::AtLeast(1.0));
+    a.Field("non_foot_contact_min_duration_s", non_foot_contact_min_duration_s, Range::NonNegative());
+  }
+};
+
 class FallMonitor final : public Monitor {
  public:
+  /// The parameter structs it reads (registered with its kind, monitors/registry.h).
+  using Parameters = std::tuple<CaptureRegionParameters, FallParameters>;
+
   enum class Reason : int { kNone = 0, kTilt, kHeight, kSupportLost, kBodyContact, kNonFinite };
   static const char* ReasonName(Reason r);
 

@@ -17,6 +17,12 @@ const MonitorRegistry& Registry() {
   return registry;
 }
 
+const std::vector<ParameterBlockFactory>& RegisteredParameterBlocks() { return Registry().parameter_blocks(); }
+
+// Requirements read the registered parameter structs wherever this registry is linked (every
+// program that makes monitors: the engine calls MakeMonitors).
+[[maybe_unused]] const bool kParameterSourceSet = (SetParameterBlockSource(&RegisteredParameterBlocks), true);
+
 std::string KindList() {
   std::string known;
   for (const auto& e : Registry().entries()) known += (known.empty() ? "" : ", ") + e.kind;

@@ -6,8 +6,16 @@
 /// (monitors/CMakeLists.txt generates the list that runs those registrations). The kind is
 /// Requirement::monitor; the requirement supplies the id and the monitor's parameters, the robot
 /// spec the foot, z0 and the step limits.
+///
+/// A monitor with parameters declares their struct in its own header (a Visit of its keys,
+/// with their ranges and defaults, e.g. FallParameters in monitors/fall.h) and names it in its
+/// class as `using Parameters = std::tuple<...>;`; the registration line then registers it, and
+/// every requirement reads, range-checks and writes those keys (Requirement::params).
 #include <memory>
 #include <string>
+#include <tuple>
+#include <type_traits>
+#include <typeinfo>
 #include <utility>
 #include <vector>
 
@@ -21,6 +29,16 @@ namespace gaitproof {
 
 using MonitorFactory = std::unique_ptr<Monitor> (*)(const Requirement&, const RobotSpec&);
 
+/// The parameter structs a monitor class reads: its `Parameters` tuple, or none.
+template <class M, class = void>
+struct MonitorParametersOf {
+  using type = std::tuple<>;
+};
+template <class M>
+struct MonitorParametersOf<M, std::void_t<typename M::Parameters>> {
+  using type = typename M::Parameters;
+};
+
 template <class M>
 std::unique_ptr<Monitor> MakeMonitorOf(const Requirement& r, const RobotSpec& s) {
   return std::make_unique<M>(r, s);
@@ -31,6 +49,12 @@ class MonitorRegistry {
   void Add(const char* kind, MonitorFactory make, const char* signal, const char* unit) {
     entries_.push_back({kind, make, signal, unit});
   }
+  /// Registers the parameter structs of monitor class M (each once, in order of first
+  /// registration: every requirement reads and writes their keys in that order).
+  template <class M>
+  void AddParametersOf() {
+    AddParameters(static_cast<typename MonitorParametersOf<M>::type*>(nullptr));
+  }
   struct Entry {
     std::string kind;
     MonitorFactory make;
@@ -38,9 +62,22 @@ class MonitorRegistry {
     std::string unit;
   };
   const std::vector<Entry>& entries() const { return entries_; }
+  const std::vector<ParameterBlockFactory>& parameter_blocks() const { return blocks_; }
 
  private:
+  template <class... P>
+  void AddParameters(std::tuple<P...>*) {
+    (AddParameter(typeid(P), [] { return std::unique_ptr<ParameterBlock>(std::make_unique<ParameterBlockOf<P>>()); }), ...);
+  }
+  void AddParameter(const std::type_info& type, ParameterBlockFactory make) {
+    for (const std::type_info* t : block_types_)
+      if (*t == type) return;
+    block_types_.push_back(&type);
+    blocks_.push_back(make);
+  }
   std::vector<Entry> entries_;
+  std::vector<ParameterBlockFactory> blocks_;
+  std::vector<const std::type_info*> block_types_;
 };
 
 /// Generated (monitors/CMakeLists.txt): runs every GAITPROOF_REGISTER_MONITOR line.
@@ -50,6 +87,7 @@ void RegisterMonitorKinds(MonitorRegistry& registry);
 #define GAITPROOF_REGISTER_MONITOR(Class, kind, signal, unit)                        \
   void GaitproofRegisterMonitor_##Class(::gaitproof::MonitorRegistry& registry) {    \
     registry.Add(kind, &::gaitproof::MakeMonitorOf<Class>, signal, unit);            \
+    registry.AddParametersOf<Class>();                                               \
   }                                                                                  \
   static_assert(true, "")
 

@@ -293,7 +293,7 @@ void LayOutCells(const EnvelopeSearch& search, const EnvelopeOptions& options, c
   const Campaign& d = search.d;
   int n_steps = 8;
   for (const Requirement& r : d.requirements.set.requirements)
-    if (r.monitor == "capture_point_bounded") n_steps = r.capture_steps;
+    if (r.monitor == "capture_point_bounded") n_steps = r.params.Get<CaptureRegionParameters>().capture_steps;
   const PlantRegistration* plant = BuiltinPlants().Find(d.plant);
   const bool predict = plant && plant->exact_lipm_dynamics;
   const int nd = options.directions, np = options.phases;

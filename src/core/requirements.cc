@@ -2,8 +2,45 @@
 
 #include <cctype>
 #include <set>
+#include <stdexcept>
 
 namespace gaitproof {
+
+namespace {
+
+const std::vector<ParameterBlockFactory>& NoBlocks() {
+  static const std::vector<ParameterBlockFactory> kNone;
+  return kNone;
+}
+
+const std::vector<ParameterBlockFactory>& (*g_block_source)() = &NoBlocks;
+
+}  // namespace
+
+void SetParameterBlockSource(const std::vector<ParameterBlockFactory>& (*source)()) { g_block_source = source; }
+
+MonitorParameters::MonitorParameters() {
+  for (ParameterBlockFactory make : g_block_source()) blocks_.push_back(make());
+}
+
+MonitorParameters::MonitorParameters(const MonitorParameters& o) {
+  for (const auto& b : o.blocks_) blocks_.push_back(b->Clone());
+}
+
+MonitorParameters& MonitorParameters::operator=(const MonitorParameters& o) {
+  if (this != &o) {
+    std::vector<std::unique_ptr<ParameterBlock>> copy;
+    for (const auto& b : o.blocks_) copy.push_back(b->Clone());
+    blocks_ = std::move(copy);
+  }
+  return *this;
+}
+
+void* MonitorParameters::Find(const std::type_info& type) {
+  for (auto& b : blocks_)
+    if (b->Type() == type) return b->Data();
+  throw std::logic_error(std::string("monitor parameters ") + type.name() + " are not registered");
+}
 
 void NamedConstants::Load(const ConfigNode& n) {
   if (!n.IsMap()) n.Fail("expected a map of names to numbers");

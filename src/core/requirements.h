@@ -3,12 +3,82 @@
 /// requirement ties a monitor kind to an id, its parameters and the failure probability a
 /// certification run must bound at the set's one-sided confidence.
 #include <map>
+#include <memory>
+#include <typeinfo>
 #include <string>
 #include <vector>
 
 #include "core/config.h"
 
 namespace gaitproof {
+
+/// One monitor kind's parameter block, type-erased: the parameter struct a monitor declares in
+/// its own files (monitors/<kind>.h) with a Visit of its keys, registered by the monitor's
+/// registration line (monitors/registry.h). Every requirement carries every registered block,
+/// so that its keys are read (range-checked) and written with the requirement's own.
+class ParameterBlock {
+ public:
+  virtual ~ParameterBlock() = default;
+  virtual std::unique_ptr<ParameterBlock> Clone() const = 0;
+  virtual void Load(YamlLoader& a) = 0;
+  virtual void Write(JsonWriter& a) = 0;
+  virtual const std::type_info& Type() const = 0;
+  virtual void* Data() = 0;
+};
+
+template <class P>
+class ParameterBlockOf final : public ParameterBlock {
+ public:
+  std::unique_ptr<ParameterBlock> Clone() const override { return std::make_unique<ParameterBlockOf>(*this); }
+  void Load(YamlLoader& a) override { value_.Visit(a); }
+  void Write(JsonWriter& a) override { value_.Visit(a); }
+  const std::type_info& Type() const override { return typeid(P); }
+  void* Data() override { return &value_; }
+
+ private:
+  P value_{};
+};
+
+/// The registered blocks, in registration order, as factories of a default block.
+using ParameterBlockFactory = std::unique_ptr<ParameterBlock> (*)();
+/// Installed by the monitor registry (monitors/registry.cc) when it is linked; without it a
+/// requirement has no monitor parameters.
+void SetParameterBlockSource(const std::vector<ParameterBlockFactory>& (*source)());
+
+/// A requirement's monitor parameters: one block per registered parameter struct.
+class MonitorParameters {
+ public:
+  MonitorParameters();
+  MonitorParameters(const MonitorParameters& o);
+  MonitorParameters& operator=(const MonitorParameters& o);
+  MonitorParameters(MonitorParameters&&) noexcept = default;
+  MonitorParameters& operator=(MonitorParameters&&) noexcept = default;
+
+  /// The block of parameter struct P (an internal error when P is not registered).
+  template <class P>
+  P& Get() {
+    return *static_cast<P*>(Find(typeid(P)));
+  }
+  template <class P>
+  const P& Get() const {
+    return *static_cast<const P*>(const_cast<MonitorParameters*>(this)->Find(typeid(P)));
+  }
+  /// Every block's keys, in registration order.
+  template <class A>
+  void Visit(A& a) {
+    for (auto& b : blocks_) {
+      if constexpr (A::kLoading) {
+        b->Load(a);
+      } else {
+        b->Write(a);
+      }
+    }
+  }
+
+ private:
+  void* Find(const std::type_info& type);
+  std::vector<std::unique_ptr<ParameterBlock>> blocks_;
+};
 
 struct Requirement {
   std::string id;                       ///< e.g. "ZMP-01"
@@ -18,15 +88,9 @@ struct Requirement {
   double safety_margin_m{0.0};          ///< δ_safe subtracted from a distance margin
   double max_failure_probability{0.01}; ///< bound `certify` checks the Clopper-Pearson bound against
   std::string description;
-
-  // Monitor parameters (docs/monitors.md §2, §3). Each monitor reads only the fields of its kind;
-  // the defaults are the docs/monitors.md recommendations for GTX-III.
-  int capture_steps{8};                 ///< N of the N-step box capture region (8 stands for ∞, §2.3)
-  double fall_tilt_max_rad{0.785398};   ///< θ_fall: tilt above this is a fall (45°, §3.2)
-  double fall_com_height_fraction{0.6}; ///< COM height below this fraction of z0 is a fall (§3.2)
-  double flight_time_max_s{0.05};       ///< t_flight: support lost for longer than this is a fall (§1.3)
-  int non_foot_contact_min_samples{2};  ///< debounce: consecutive samples of non-foot contact (§3.3)
-  double non_foot_contact_min_duration_s{0.005};  ///< debounce: and at least this long (§3.3)
+  /// The monitor kinds' parameters (docs/monitors.md §2, §3), each kind's struct in its own
+  /// files under monitors/; each monitor reads only those of its kind.
+  MonitorParameters params;
 
   template <class A>
   void Visit(A& a) {
@@ -54,12 +118,7 @@ struct Requirement {
     a.Field("safety_margin_m", safety_margin_m, Range::NonNegative());
     a.Field("max_failure_probability", max_failure_probability, Range::Closed(0.0, 1.0));
     a.Field("description", description);
-    a.Field("capture_steps", capture_steps, Range::Closed(0.0, 64.0));
-    a.Field("fall_tilt_max_rad", fall_tilt_max_rad, Range::Open(0.0, 3.141592653589793));
-    a.Field("fall_com_height_fraction", fall_com_height_fraction, Range::Open(0.0, 1.0));
-    a.Field("flight_time_max_s", flight_time_max_s, Range::Positive());
-    a.Field("non_foot_contact_min_samples", non_foot_contact_min_samples, Range::AtLeast(1.0));
-    a.Field("non_foot_contact_min_duration_s", non_foot_contact_min_duration_s, Range::NonNegative());
+    params.Visit(a);
   }
 };
 

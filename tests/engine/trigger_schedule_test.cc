@@ -58,7 +58,7 @@ TEST_CASE("An at_s trigger fires once, at its exact time, inside the tick that c
   CHECK(*d.schedule.evidence()[0].t_first_s == 1.003);
 }
 
-TEST_CASE("every: step fires at each of the controller's exchanges inside [from_s, until_s)") {
+TEST_CASE("every: step fires at each of the controller's exchanges from from_s until until_s") {
   const Campaign c = PieceCampaign("every_step", PushFault("{every: step, from_s: 1.0, until_s: 3.0}"));
   Driven d;
   Drive(c, d);

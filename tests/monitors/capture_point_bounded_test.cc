@@ -192,7 +192,7 @@ TEST_CASE("capture_point_bounded with a safety margin gives the default monitor'
 
 TEST_CASE("The monitor's isotropic diagnostic is the trace's iso d_1 column when N = 1") {
   Requirement r = CaptureRequirement();
-  r.capture_steps = 1;
+  r.params.Get<CaptureRegionParameters>().capture_steps = 1;
   const CapturePointBoundedMonitor monitor(r, RobotSpec{});
   const double rows[][2] = {{0.0, 0.024301}, {0.2, 0.047079}, {0.4, 0.125640}, {0.6, 0.102719},
                             {0.8, 0.023663}};

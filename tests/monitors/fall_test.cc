@@ -179,7 +179,7 @@ TEST_CASE("fall_predicted is the first time the capture margin is negative, with
 
 TEST_CASE("Fall thresholds come from the requirement") {
   Requirement r = FallRequirement();
-  r.fall_tilt_max_rad = 0.5;
+  r.params.Get<FallParameters>().fall_tilt_max_rad = 0.5;
   FallMonitor m(r, RobotSpec{});
   Run(m, 3, 0.01, [](int k, Truth& tr) { tr.tilt_rad = k == 2 ? 0.6 : 0.0; });
   CHECK(m.reason() == FallMonitor::Reason::kTilt);

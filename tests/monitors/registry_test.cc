@@ -6,6 +6,7 @@
 
 #include "core/config.h"
 #include "core/robot_spec.h"
+#include "monitors/fall.h"
 #include "monitors/registry.h"
 #include "truth_builders.h"
 
@@ -79,16 +80,41 @@ TEST_CASE("Monitor parameters load from YAML with defaults and are range-checked
     return set.requirements.at(0);
   };
   const Requirement d = load("");
-  CHECK(d.fall_tilt_max_rad == Approx(0.785398));
-  CHECK(d.fall_com_height_fraction == Approx(0.6));
-  CHECK(d.flight_time_max_s == Approx(0.05));
-  CHECK(d.non_foot_contact_min_samples == 2);
-  CHECK(d.non_foot_contact_min_duration_s == Approx(0.005));
-  CHECK(d.capture_steps == 8);
+  CHECK(d.params.Get<FallParameters>().fall_tilt_max_rad == Approx(0.785398));
+  CHECK(d.params.Get<FallParameters>().fall_com_height_fraction == Approx(0.6));
+  CHECK(d.params.Get<FallParameters>().flight_time_max_s == Approx(0.05));
+  CHECK(d.params.Get<FallParameters>().non_foot_contact_min_samples == 2);
+  CHECK(d.params.Get<FallParameters>().non_foot_contact_min_duration_s == Approx(0.005));
+  CHECK(d.params.Get<CaptureRegionParameters>().capture_steps == 8);
   const Requirement c = load(", fall_tilt_max_rad: 0.5, capture_steps: 3");
-  CHECK(c.fall_tilt_max_rad == 0.5);
-  CHECK(c.capture_steps == 3);
+  CHECK(c.params.Get<FallParameters>().fall_tilt_max_rad == 0.5);
+  CHECK(c.params.Get<CaptureRegionParameters>().capture_steps == 3);
   CHECK_THROWS_AS(load(", fall_com_height_fraction: 1.5"), InputError);
   CHECK_THROWS_AS(load(", capture_steps: -1"), InputError);
   CHECK_THROWS_AS(load(", flight_time_max_s: 0"), InputError);
+}
+
+TEST_CASE("Every requirement reads and writes the keys of every registered parameter struct once") {
+  RequirementSet set;
+  LoadValue(ParseYamlText("requirements:\n  - {id: Z-01, monitor: zmp_in_support_polygon, flight_time_max_s: 0.1}\n",
+                          "req.yaml"),
+            set, Range::Any());
+  const Requirement& r = set.requirements.at(0);
+  // A key of another kind's struct is taken, as it always was (each monitor reads its own).
+  CHECK(r.params.Get<FallParameters>().flight_time_max_s == 0.1);
+  std::vector<std::string> keys;
+  const nlohmann::json written = ToJson(r);
+  for (const auto& kv : written.items()) keys.push_back(kv.key());
+  CHECK(keys == std::vector<std::string>{"capture_steps", "description", "fall_com_height_fraction",
+                                         "fall_tilt_max_rad", "flight_time_max_s", "id",
+                                         "max_failure_probability", "monitor", "non_foot_contact_min_duration_s",
+                                         "non_foot_contact_min_samples", "safety_margin_m"});
+  // A copy owns its parameters.
+  Requirement copy = r;
+  copy.params.Get<CaptureRegionParameters>().capture_steps = 2;
+  CHECK(r.params.Get<CaptureRegionParameters>().capture_steps == 8);
+  CHECK(ToJson(copy)["capture_steps"] == 2);
+  CHECK_THROWS_WITH(LoadValue(ParseYamlText("requirements:\n  - {id: F-01, monitor: fall, capture_steps: 65}\n", "r.yaml"),
+                              set, Range::Any()),
+                    Catch::Contains("r.yaml:2") && Catch::Contains("capture_steps"));
 }
