@@ -1,5 +1,7 @@
 #include "engine/episode.h"
 
+#include "store/record_codec.h"
+
 #include <chrono>
 #include <cmath>
 #include <exception>
@@ -152,7 +154,8 @@ EpisodeResult EpisodeRunner::Run(const EpisodeRequest& request, Trace* trace) {
   FaultSource& source = chosen ? static_cast<FaultSource&>(*chosen) : static_cast<FaultSource&>(*sampled);
   EpisodeFacts facts;
   facts.index = request.index;
-  facts.origin = request.origin.is_null() ? SampledOrigin(request.index) : request.origin;
+  facts.origin = request.origin.is_null() ? EpisodeOrigin::Sampled(request.index)
+                                          : OriginFromJson(request.origin, "episode request: origin");
   facts.realised.noise = source.Noise();
 
   std::unique_ptr<Controller> controller = MakeController(c.controller, spec);

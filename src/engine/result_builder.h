@@ -32,7 +32,7 @@ enum class EpisodeEnd {
 /// What an episode's result is made of besides its pieces.
 struct EpisodeFacts {
   std::int64_t index{0};
-  nlohmann::json origin;       ///< the request's (SampledOrigin when it gave none)
+  std::optional<EpisodeOrigin> origin;  ///< the request's (EpisodeOrigin::Sampled when it gave none)
   Scenario realised;           ///< what the fault source served, in the order it was asked
   std::vector<bool> present;   ///< per fault of the campaign
   /// Per fault: the plant-channel fault added to the plant, and its slot (the order of the
