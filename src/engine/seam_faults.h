@@ -7,7 +7,7 @@
 #include <cstddef>
 #include <vector>
 
-#include "core/fault_signal.h"
+#include "engine/fault_signal.h"
 #include "core/seam.h"
 #include "engine/campaign.h"
 #include "engine/faults.h"

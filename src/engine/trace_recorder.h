@@ -14,7 +14,7 @@
 #include "core/requirements.h"
 #include "core/robot_spec.h"
 #include "core/seam.h"
-#include "core/stl.h"
+#include "stl/stl.h"
 #include "store/trace.h"
 
 namespace gaitproof {

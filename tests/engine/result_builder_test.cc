@@ -9,6 +9,7 @@
 #include "engine/result_builder.h"
 #include "engine/seam_faults.h"
 #include "engine/trigger_schedule.h"
+#include "store/record_codec.h"
 
 using namespace gaitproof;
 using gaitproof::testing::PieceCampaign;
@@ -21,7 +22,7 @@ struct Pieces {
       : plant(MakePlant(c)), bank(c.requirements.set, c.robot.spec, c.controller.period_s), source(c, 0) {
     bank.Start();
     facts.index = 4;
-    facts.origin = {{"kind", "sampled"}, {"index", 4}};
+    facts.origin = EpisodeOrigin::Sampled(4);
     facts.realised.faults.resize(c.faults.size());
     facts.present.assign(c.faults.size(), false);
     facts.plant_faults.assign(c.faults.size(), std::nullopt);
@@ -47,14 +48,14 @@ TEST_CASE("The status and the early stop follow how the tick loop ended") {
   p.facts.ticks = n_ticks;
   p.facts.end = EpisodeEnd::kRan;
   EpisodeResult ran = BuildResult(c, p.facts, p.bank, p.pushes, p.step, p.seams, *p.plant);
-  CHECK(ran.status == "ok");
+  CHECK(ran.status == EpisodeStatus::kOk);
   CHECK(!ran.terminated_early);
   CHECK(ran.index == 4);
   CHECK(ran.seed == c.seed);
   CHECK(ran.sim_time_s == static_cast<double>(n_ticks) * c.controller.period_s);
   CHECK(ran.verdicts.size() == c.requirements.set.requirements.size());
-  CHECK(!ran.figures.contains("error"));
-  CHECK(!ran.params.contains("faults"));  // a campaign without faults has no evidence
+  CHECK(!ran.figures.error);
+  CHECK(!ParamsToJson(ran.params).contains("faults"));  // a campaign without faults has no evidence
 
   p.facts.ticks = 10;
   p.facts.end = EpisodeEnd::kTerminal;
@@ -63,9 +64,9 @@ TEST_CASE("The status and the early stop follow how the tick loop ended") {
   p.facts.end = EpisodeEnd::kSolverFailure;
   p.facts.error = "non-finite plant state";
   EpisodeResult failed = BuildResult(c, p.facts, p.bank, p.pushes, p.step, p.seams, *p.plant);
-  CHECK(failed.status == "solver_failure");
+  CHECK(failed.status == EpisodeStatus::kSolverFailure);
   CHECK(failed.terminated_early);
-  CHECK(failed.figures["error"] == "non-finite plant state");
+  CHECK(failed.figures.error == std::optional<std::string>("non-finite plant state"));
 }
 
 TEST_CASE("Every fault of the campaign has an evidence entry, present or not") {
@@ -77,31 +78,33 @@ TEST_CASE("Every fault of the campaign has an evidence entry, present or not") {
   Pieces p(c);
   p.facts.end = EpisodeEnd::kRan;
   const EpisodeResult r = BuildResult(c, p.facts, p.bank, p.pushes, p.step, p.seams, *p.plant);
-  REQUIRE(r.params["faults"].size() == 2);
-  CHECK(r.params["faults"][0]["type"] == "push");
-  CHECK(r.params["faults"][1]["type"] == "bias");
-  CHECK(r.params["faults"][1]["channel"] == "command.zmp");
-  for (const auto& e : r.params["faults"]) {
+  const nlohmann::json params = ParamsToJson(r.params);
+  REQUIRE(params["faults"].size() == 2);
+  CHECK(params["faults"][0]["type"] == "push");
+  CHECK(params["faults"][1]["type"] == "bias");
+  CHECK(params["faults"][1]["channel"] == "command.zmp");
+  for (const auto& e : params["faults"]) {
     CHECK(e["present"] == false);
     CHECK(e["t_active_s"].is_null());
   }
-  CHECK(r.params["pushes"].empty());
+  CHECK(params["pushes"].empty());
 }
 
 TEST_CASE("A timed-out episode keeps nothing of its partial run") {
   const Campaign c = PieceCampaign("builder_timeout", "episode_timeout_s: 0.5\n");
   EpisodeFacts facts;
   facts.index = 9;
-  facts.origin = {{"kind", "sampled"}, {"index", 9}};
+  facts.origin = EpisodeOrigin::Sampled(9);
   facts.ticks = 123;
   facts.end = EpisodeEnd::kTimeout;
   const EpisodeResult r = TimeoutResult(c, facts);
-  CHECK(r.status == "timeout");
+  CHECK(r.status == EpisodeStatus::kTimeout);
   CHECK(r.index == 9);
   CHECK(r.origin == facts.origin);
   CHECK(r.verdicts.empty());
   CHECK(r.sim_time_s == 0.0);
   CHECK(r.steps == 0);
-  REQUIRE(r.figures.size() == 1);
-  CHECK(r.figures["error"].get<std::string>().find("episode_timeout_s = 0.5") != std::string::npos);
+  const nlohmann::json figures = FiguresToJson(r.figures);
+  REQUIRE(figures.size() == 1);
+  CHECK(figures["error"].get<std::string>().find("episode_timeout_s = 0.5") != std::string::npos);
 }

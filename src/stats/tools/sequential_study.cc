@@ -58,10 +58,11 @@ struct Tally {
     for (std::int64_t x : d) mean += static_cast<double>(x);
     mean = d.empty() ? 0.0 : mean / static_cast<double>(d.size());
     const std::int64_t p95 = d.empty() ? 0 : d[static_cast<std::size_t>(0.95 * static_cast<double>(d.size() - 1))];
+    const double total = static_cast<double>(streams);
     std::printf("| %g | %g | %s | %.5f | %.5f | %.5f | %s %.5f [%.5f, %.5f] | %.0f | %lld |\n", p0, p, method,
-                static_cast<double>(meets) / streams, static_cast<double>(fails) / streams,
-                static_cast<double>(open) / streams, above ? "false meets" : "false fails",
-                static_cast<double>(wrong) / streams, ci.lo, ci.hi, mean, static_cast<long long>(p95));
+                static_cast<double>(meets) / total, static_cast<double>(fails) / total,
+                static_cast<double>(open) / total, above ? "false meets" : "false fails",
+                static_cast<double>(wrong) / total, ci.lo, ci.hi, mean, static_cast<long long>(p95));
   }
 };
 
