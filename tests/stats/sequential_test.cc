@@ -49,7 +49,7 @@ TEST_CASE("The interval holds k/n and its ends sit where the mixture ratio reach
   CHECK_THROWS_AS(BetaBinomialSequence::ForBound(0.0, 0.05), InputError);
 }
 
-TEST_CASE("Looked at after every episode, the sequence keeps its coverage; repeated Clopper-Pearson does not") {
+TEST_CASE("Looked at after every episode the sequence keeps its coverage and repeated Clopper-Pearson does not") {
   // 1000 streams of 500 episodes at p = 0.1, a look after each episode. A miss is a stream
   // in which the interval excludes the true p at any look.
   const double p = 0.1, alpha = 0.05;
