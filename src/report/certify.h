@@ -53,6 +53,8 @@ stats::Decision CertificationDecision(const CampaignAnalysis& a);
 bool Certified(const CampaignAnalysis& a);
 /// 0 certified, 1 a requirement shown to exceed its bound, kExitInconclusive otherwise.
 int CertifyExitCode(const CampaignAnalysis& a);
+/// A requirement's verdict in the tables: "meets", "FAILS", "inconclusive" or "no bound".
+std::string VerdictWord(const RequirementSummary& r);
 
 /// Runs the command: writes the table (or JSON) to `out`, returns CertifyExitCode. Throws InputError for a missing or foreign database, a bad spec, or a requirement
 /// set without bounds.

@@ -25,16 +25,6 @@ nlohmann::json OptionalJson(const std::optional<T>& v) {
 }
 
 
-std::string VerdictWord(const RequirementSummary& r) {
-  if (!r.decision) return "no bound";
-  switch (*r.decision) {
-    case stats::Decision::kMeets: return "meets";
-    case stats::Decision::kFails: return "FAILS";
-    case stats::Decision::kInconclusive: return "inconclusive";
-  }
-  return "inconclusive";
-}
-
 std::string IndexList(const std::vector<std::int64_t>& v, std::size_t limit) {
   std::ostringstream os;
   for (std::size_t i = 0; i < v.size() && i < limit; ++i) os << (i ? ", " : "") << v[i];
