@@ -148,6 +148,7 @@ nlohmann::json HistorySummary(const CampaignAnalysis& a, double episode_time_s) 
                                  {"n", r.n},
                                  {"worst_margin", std::isfinite(r.worst_margin) ? nlohmann::json(r.worst_margin) : nlohmann::json(nullptr)},
                                  {"worst_episode", r.worst_episode ? nlohmann::json(*r.worst_episode) : nlohmann::json(nullptr)},
+                                 {"decision", r.decision ? nlohmann::json(stats::DecisionName(*r.decision)) : nlohmann::json(nullptr)},
                                  {"failing", r.failing_episodes}});
   }
   return s;
@@ -390,6 +391,16 @@ void RuntimePlot(const SeriesView& v, std::ostream& h) {
   h << Figure(p.Render(), "The wall time of all of a build's episodes, summed (CPU seconds of simulation, not the run's elapsed time).");
 }
 
+/// A requirement's certification outcome in a build's cell: meets, FAILS (shown to exceed its
+/// bound) or inconclusive, each styled apart; nothing for builds recorded before it was kept.
+std::string DecisionCell(const nlohmann::json& req) {
+  const std::string d = req.contains("decision") && req["decision"].is_string() ? req["decision"].get<std::string>() : "";
+  if (d == "meets") return "; <span class=\"pass\">meets</span>";
+  if (d == "fails") return "; <span class=\"fail\">FAILS</span>";
+  if (d == "inconclusive") return "; <span class=\"open\">inconclusive</span>";
+  return "";
+}
+
 /// One build's row of the builds table (`columns`: survival plus the requirements shown).
 void BuildRow(const HistoryPoint& q, const std::vector<Counts>& c, std::size_t columns, std::ostream& h) {
   h << "<tr><td>" << q.entry.build << "</td><td><code>" << Esc(q.entry.code_version) << "</code></td><td>"
@@ -400,7 +411,8 @@ void BuildRow(const HistoryPoint& q, const std::vector<Counts>& c, std::size_t c
     if (r >= c.size()) { h << "<td>—</td>"; continue; }
     const auto& wm = reqs[r - 1].contains("worst_margin") ? reqs[r - 1]["worst_margin"] : nlohmann::json(nullptr);
     h << "<td>" << c[r].k << " / " << c[r].n << ", "
-      << (wm.is_number() ? FormatG(wm.get<double>(), 3) + " " + Esc(Str(reqs[r - 1], "unit")) : std::string("—")) << "</td>";
+      << (wm.is_number() ? FormatG(wm.get<double>(), 3) + " " + Esc(Str(reqs[r - 1], "unit")) : std::string("—"))
+      << DecisionCell(reqs[r - 1]) << "</td>";
   }
   const auto& et = q.entry.summary.contains("episode_time_s") ? q.entry.summary["episode_time_s"] : nlohmann::json(nullptr);
   h << "<td>" << (et.is_number() ? FormatG(et.get<double>(), 3) : "—") << "</td><td>";
@@ -424,7 +436,8 @@ void BuildRow(const HistoryPoint& q, const std::vector<Counts>& c, std::size_t c
 /// The builds table, newest first.
 void BuildsTable(const SeriesView& v, std::ostream& h) {
   h << "<table><tr><th>build</th><th>code version</th><th>run (UTC)</th><th>seed</th><th>survival</th>";
-  for (std::size_t r = 1; r < v.counts.back().size(); ++r) h << "<th>" << Esc(v.counts.back()[r].label) << " k/n, worst margin</th>";
+  for (std::size_t r = 1; r < v.counts.back().size(); ++r)
+    h << "<th>" << Esc(v.counts.back()[r].label) << " k/n, worst margin; certification</th>";
   h << "<th>episode time (s)</th><th>against the build before (Fisher p_&gt;, Holm over the rows)</th></tr>\n";
   for (std::size_t ii = v.pts.size(); ii-- > 0;) BuildRow(*v.pts[ii], v.counts[ii], v.counts.back().size(), h);
   h << "</table>\n";

@@ -219,3 +219,25 @@ TEST_CASE("history: a bad results database records nothing of the build") {
   CHECK(msg.find(dir + "/absent.db") != std::string::npos);
   CHECK_FALSE(fs::exists(hist));
 }
+
+TEST_CASE("history: the builds table shows each requirement's certification, inconclusive apart from FAILS") {
+  const std::string dir = FreshDir("history_decisions");
+  const std::string hist = (fs::path(dir) / "history.db").string();
+  std::ostringstream out;
+  // FALL-01 allowed 0.01: 20 falls in 200 fail it (p_L = 0.067); 1 in 200 neither meets it
+  // (p_U = 0.023) nor fails it (p_L = 2.6e-4).
+  const std::string a = Run(dir + "/a", "smoke", Created(1), 7, BaseFalls);
+  const std::string b = Run(dir + "/b", "smoke", Created(2), 8, [](std::int64_t i) { return i == 5; });
+  RunHistoryAppend({hist, {a}, false}, out);
+  RunHistoryAppend({hist, {b}, false}, out);
+  std::ostringstream rep;
+  RunHistoryReport({hist, dir + "/page", 0.01, 60}, rep);
+  const std::string html = Bytes(dir + "/page/nightly.html");
+  CHECK(html.find("<span class=\"fail\">FAILS</span>") != std::string::npos);
+  CHECK(html.find("<span class=\"open\">inconclusive</span>") != std::string::npos);
+  const auto store = HistoryStore::OpenReadOnly(hist);
+  const auto entries = store->ReadAll();
+  REQUIRE(entries.size() == 2);
+  CHECK(entries[1].summary["requirements"][1]["decision"] == "inconclusive");
+  CHECK(entries[0].summary["requirements"][1]["decision"] == "fails");
+}
