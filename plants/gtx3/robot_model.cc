@@ -195,8 +195,22 @@ double RobotModel::TotalMass() const {
   return m;
 }
 
+/// urdfdom links a link to its children by shared_ptr, so joints that close a loop make a
+/// cycle it never frees; clearing the children of every link when the model is dropped breaks it.
+struct BreakChildCycles {
+  urdf::ModelInterfaceSharedPtr model;
+  ~BreakChildCycles() {
+    for (auto& entry : model->links_)
+      if (entry.second) {
+        entry.second->child_links.clear();
+        entry.second->child_joints.clear();
+      }
+  }
+};
+
 RobotModel LoadRobotModel(const std::string& urdf_path) {
   const urdf::ModelInterfaceSharedPtr urdf_model = ParseUrdf(urdf_path, ReadUrdfText(urdf_path));
+  const BreakChildCycles break_cycles{urdf_model};
   RobotModel model;
   const std::function<void(const std::string&)> fail = [&](const std::string& what) {
     throw InputError(urdf_path + ": " + what);
