@@ -96,10 +96,10 @@ if(TARGET gaitproof)
     set_tests_properties("mpi: mpirun -np 2 gives one database whose export equals the 1-thread export"
                          PROPERTIES LABELS "mpi" TIMEOUT 300 RUN_SERIAL TRUE)
     if(TARGET gaitproof_analysis)
-      add_test(NAME "mpi: envelope and falsify under mpirun -np 2 write what one process writes, resumed too"
+      add_test(NAME "mpi: envelope falsify estimate and certify until decided under mpirun -np 2 write what one process writes"
                COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpirun_search_test.sh $<TARGET_FILE:gaitproof>
                        ${PROJECT_SOURCE_DIR} 2)
-      set_tests_properties("mpi: envelope and falsify under mpirun -np 2 write what one process writes, resumed too"
+      set_tests_properties("mpi: envelope falsify estimate and certify until decided under mpirun -np 2 write what one process writes"
                            PROPERTIES LABELS "mpi" TIMEOUT 300 RUN_SERIAL TRUE)
     endif()
   endif()

@@ -145,6 +145,163 @@ void CheckRareEventSettings(const RareEventSettings& s) {
   if (!(s.confidence > 0.0 && s.confidence < 1.0)) Bad("--confidence", "expected a level in (0, 1)");
 }
 
+namespace {
+
+/// Plain Monte Carlo: blocks of per_level standard normal points from OpenTURNS' generator; the
+/// exact Clopper-Pearson interval on the count.
+RareEventEstimate PlainMonteCarlo(const OT::Normal& input, const OT::Function& f, const Ledger& ledger,
+                                  const RareEventSettings& s, RareEventEstimate r) {
+  try {
+    while (ledger.evaluations < s.budget) {
+      const std::int64_t m = std::min(s.per_level, s.budget - ledger.evaluations);
+      f(input.getSample(static_cast<OT::UnsignedInteger>(m)));
+    }
+  } catch (const BudgetSpent&) {
+    r.converged = false;
+    r.note = "stopped after " + std::to_string(ledger.evaluations) + " of " + std::to_string(s.budget) + " episodes";
+  }
+  const double N = static_cast<double>(ledger.evaluations);
+  r.evaluations = ledger.evaluations;
+  r.failures = ledger.failures;
+  r.probability = N > 0 ? static_cast<double>(r.failures) / N : 0.0;
+  r.cov = r.failures > 0 ? std::sqrt((1.0 - r.probability) / (r.probability * N)) : std::numeric_limits<double>::infinity();
+  const stats::ProbabilityInterval ci = stats::ClopperPearsonInterval(r.failures, ledger.evaluations, s.confidence);
+  r.lo = ci.lo;
+  r.hi = ci.hi;
+  r.interval = "Clopper-Pearson exact binomial interval on the failure count";
+  r.ess = N;
+  r.mc_equivalent = N;
+  return r;
+}
+
+/// Runs an algorithm; the budget or a stop ends it early (BudgetSpent, from the limit state).
+void RunGuarded(OT::EventSimulation& algo, const Ledger& ledger, RareEventEstimate& r) {
+  try {
+    algo.run();
+  } catch (const BudgetSpent&) {
+    r.converged = false;
+  }
+  r.evaluations = ledger.evaluations;
+  r.failures = ledger.failures;
+}
+
+/// Why the levels stopped short of the failure domain, from their thresholds.
+std::string UnfinishedLevelsNote(const std::vector<double>& thresholds) {
+  std::string note = "the budget (or a stop) ended the levels before the failure domain was reached: no estimate";
+  const std::size_t L = thresholds.size();
+  if (L >= 3) {
+    // Thresholds that stopped falling: the robustness may have a positive minimum over the
+    // whole input space (no failure there at all), or a plateau the levels cannot descend.
+    const double a = thresholds[L - 3], b = thresholds[L - 1];
+    note += "; the level thresholds went from " + std::to_string(thresholds.front()) + " to " + std::to_string(b) +
+            " in " + std::to_string(L) + " levels" +
+            (a - b < 0.01 * std::max(std::abs(a), 1e-12)
+                 ? ", and barely moved over the last three: the robustness may be bounded away from 0 over the "
+                   "whole input distribution, or flat (a plateau the levels cannot descend)"
+                 : "");
+  }
+  return note;
+}
+
+/// Subset simulation; false when the budget or a stop ended it (r then holds the note).
+bool RunSubset(const OT::ThresholdEvent& event, const Ledger& ledger, const RareEventSettings& s,
+               RareEventEstimate& r) {
+  OT::SubsetSampling algo(event);
+  algo.setConditionalProbability(s.p0);
+  // A batch is one step of every Markov chain: p0·N points (the number of seeds), 1/p0
+  // batches per level. OpenTURNS moves point k of a level from point k - p0·N and writes the
+  // moves back only after the block holding them is evaluated, so a block larger than the
+  // number of seeds would restart each chain from its seed at every step: the level would be
+  // one-step children of the seeds, not chains (tests/analysis/estimate_test.cc measures it).
+  const auto seeds = static_cast<OT::UnsignedInteger>(
+      s.subset_block > 0 ? s.subset_block : std::llround(s.p0 * static_cast<double>(s.per_level)));
+  algo.setMaximumOuterSampling(static_cast<OT::UnsignedInteger>(s.per_level) / seeds);
+  algo.setBlockSize(seeds);
+  algo.setKeepEventSample(false);
+  RunGuarded(algo, ledger, r);
+  if (!r.converged) {
+    for (double t : algo.getThresholdPerStep()) r.level_thresholds.push_back(t);
+    r.note = UnfinishedLevelsNote(r.level_thresholds);
+    r.probability = std::numeric_limits<double>::quiet_NaN();
+    return false;
+  }
+  const OT::ProbabilitySimulationResult res = algo.getResult();
+  r.probability = res.getProbabilityEstimate();
+  r.cov = res.getCoefficientOfVariation();
+  for (double t : algo.getThresholdPerStep()) r.level_thresholds.push_back(t);
+  for (double p : algo.getProbabilityEstimatePerStep()) r.level_probabilities.push_back(p);
+  for (double gm : algo.getGammaPerStep()) r.level_gamma.push_back(gm);
+  // OpenTURNS' CoV is Au and Beck's with the levels taken as uncorrelated: sqrt(sum of d_k²),
+  // d_k² = (1 + γ_k)(1 - p_k)/(p_k N), p_k the conditional probability of level k. The levels
+  // are correlated (each level's seeds come from the one before), and that CoV runs low: on a
+  // linear limit state at 1e-4 in 10 dimensions 87 of 100 intervals covered the truth. The
+  // interval uses Au and Beck's other bound, fully correlated levels: sum of d_k.
+  double upper = 0.0, previous = 1.0;
+  for (std::size_t k = 0; k < r.level_probabilities.size(); ++k) {
+    const double pk = r.level_probabilities[k] / previous;
+    previous = r.level_probabilities[k];
+    const double gk = k < r.level_gamma.size() ? r.level_gamma[k] : 0.0;
+    if (pk > 0.0) upper += std::sqrt(std::max(0.0, (1.0 + gk) * (1.0 - pk) / (pk * static_cast<double>(s.per_level))));
+  }
+  r.cov_upper = upper;
+  return true;
+}
+
+/// NAIS; false when the budget or a stop ended it (r then holds the note).
+bool RunNais(const OT::ThresholdEvent& event, const OT::Normal& input, std::size_t n, const Ledger& ledger,
+             const RareEventSettings& s, RareEventEstimate& r) {
+  if (n > 10)
+    r.note = "NAIS in OpenTURNS 1.20 is unreliable beyond about 10 dimensions (measured on a linear limit state at "
+             "p = 1e-5 in 30 dimensions: 60 % too low, 3 of 20 intervals covering); prefer subset here";
+  OT::NAIS algo(event, s.p0);
+  algo.setMaximumOuterSampling(1);
+  algo.setBlockSize(static_cast<OT::UnsignedInteger>(s.per_level));
+  RunGuarded(algo, ledger, r);
+  if (!r.converged) {
+    r.note = "the budget (or a stop) ended the iterations before the failure domain was reached: no estimate" +
+             (r.note.empty() ? std::string() : "; " + r.note);
+    r.probability = std::numeric_limits<double>::quiet_NaN();
+    return false;
+  }
+  const OT::NAISResult res = algo.getResult();
+  r.probability = res.getProbabilityEstimate();
+  r.cov = res.getCoefficientOfVariation();
+  // NAISResult::getWeights() holds the weights of the adaptation step before the last in
+  // 1.20, so the final sample's importance weights are recomputed: w = 1{g < 0} f(u) / h(u),
+  // f the standard normal input, h the last auxiliary density.
+  const OT::Sample xs = res.getAuxiliaryInputSample();
+  const OT::Sample ys = res.getAuxiliaryOutputSample();
+  const OT::Sample lf = input.computeLogPDF(xs);
+  const OT::Sample lh = res.getAuxiliaryDistribution().computeLogPDF(xs);
+  double sw = 0.0, sw2 = 0.0;
+  for (OT::UnsignedInteger i = 0; i < xs.getSize(); ++i) {
+    if (!(ys(i, 0) < 0.0)) continue;
+    const double w = std::exp(lf(i, 0) - lh(i, 0));
+    sw += w;
+    sw2 += w * w;
+  }
+  r.ess = sw2 > 0.0 ? sw * sw / sw2 : 0.0;
+  return true;
+}
+
+/// The plain-MC equivalents and the interval of a converged subset or NAIS estimate.
+void ConcludeEstimate(const RareEventSettings& s, RareEventEstimate& r) {
+  if (r.probability > 0.0 && std::isfinite(r.cov) && r.cov > 0.0) {
+    r.mc_equivalent = (1.0 - r.probability) / (r.probability * r.cov * r.cov);
+    if (s.method == "subset") r.ess = r.mc_equivalent;
+  }
+  if (s.method == "subset" && r.probability > 0.0 && std::isfinite(r.cov_upper) && r.cov_upper > 0.0)
+    r.mc_equivalent_correlated = (1.0 - r.probability) / (r.probability * r.cov_upper * r.cov_upper);
+  std::tie(r.lo, r.hi) = LogNormalInterval(r.probability, s.method == "subset" ? r.cov_upper : r.cov, s.confidence);
+  r.interval = s.method == "subset"
+                   ? "log-normal interval p·exp(±z·sqrt(ln(1+CoV²))) with Au and Beck's CoV for fully correlated "
+                     "levels (the sum of the levels' CoVs, chain correlation included)"
+                   : "log-normal interval p·exp(±z·sqrt(ln(1+CoV²))) from OpenTURNS' importance-sampling "
+                     "coefficient of variation";
+}
+
+}  // namespace
+
 RareEventEstimate EstimateInStandardSpace(std::size_t n, const RareEventSettings& s, const BatchLimitState& g,
                                           const std::function<bool()>& stop) {
   CheckRareEventSettings(s);
@@ -168,138 +325,9 @@ RareEventEstimate EstimateInStandardSpace(std::size_t n, const RareEventSettings
   const OT::CompositeRandomVector Y(f, X);
   const OT::ThresholdEvent event(Y, OT::Less(), 0.0);
 
-  if (s.method == "mc") {
-    // Plain Monte Carlo: blocks of per_level standard normal points from OpenTURNS' generator;
-    // the exact Clopper-Pearson interval on the count.
-    try {
-      while (ledger->evaluations < s.budget) {
-        const std::int64_t m = std::min(s.per_level, s.budget - ledger->evaluations);
-        f(input.getSample(static_cast<OT::UnsignedInteger>(m)));
-      }
-    } catch (const BudgetSpent&) {
-      r.converged = false;
-      r.note = "stopped after " + std::to_string(ledger->evaluations) + " of " + std::to_string(s.budget) + " episodes";
-    }
-    const double N = static_cast<double>(ledger->evaluations);
-    r.evaluations = ledger->evaluations;
-    r.failures = ledger->failures;
-    r.probability = N > 0 ? static_cast<double>(r.failures) / N : 0.0;
-    r.cov = r.failures > 0 ? std::sqrt((1.0 - r.probability) / (r.probability * N)) : std::numeric_limits<double>::infinity();
-    const stats::ProbabilityInterval ci = stats::ClopperPearsonInterval(r.failures, ledger->evaluations, s.confidence);
-    r.lo = ci.lo;
-    r.hi = ci.hi;
-    r.interval = "Clopper-Pearson exact binomial interval on the failure count";
-    r.ess = N;
-    r.mc_equivalent = N;
-    return r;
-  }
-
-  // Runs an algorithm; the budget or a stop ends it early (BudgetSpent, from the limit state).
-  auto RunGuarded = [&](OT::EventSimulation& algo) {
-    try {
-      algo.run();
-    } catch (const BudgetSpent&) {
-      r.converged = false;
-    }
-    r.evaluations = ledger->evaluations;
-    r.failures = ledger->failures;
-  };
-  if (s.method == "subset") {
-    OT::SubsetSampling algo(event);
-    algo.setConditionalProbability(s.p0);
-    // A batch is one step of every Markov chain: p0·N points (the number of seeds), 1/p0
-    // batches per level. OpenTURNS moves point k of a level from point k - p0·N and writes the
-    // moves back only after the block holding them is evaluated, so a block larger than the
-    // number of seeds would restart each chain from its seed at every step: the level would be
-    // one-step children of the seeds, not chains (tests/analysis/estimate_test.cc measures it).
-    const auto seeds = static_cast<OT::UnsignedInteger>(
-        s.subset_block > 0 ? s.subset_block : std::llround(s.p0 * static_cast<double>(s.per_level)));
-    algo.setMaximumOuterSampling(static_cast<OT::UnsignedInteger>(s.per_level) / seeds);
-    algo.setBlockSize(seeds);
-    algo.setKeepEventSample(false);
-    RunGuarded(algo);
-    if (!r.converged) {
-      for (double t : algo.getThresholdPerStep()) r.level_thresholds.push_back(t);
-      r.note = "the budget (or a stop) ended the levels before the failure domain was reached: no estimate";
-      const std::size_t L = r.level_thresholds.size();
-      if (L >= 3) {
-        // Thresholds that stopped falling: the robustness may have a positive minimum over the
-        // whole input space (no failure there at all), or a plateau the levels cannot descend.
-        const double a = r.level_thresholds[L - 3], b = r.level_thresholds[L - 1];
-        r.note += "; the level thresholds went from " + std::to_string(r.level_thresholds.front()) + " to " +
-                  std::to_string(b) + " in " + std::to_string(L) + " levels" +
-                  (a - b < 0.01 * std::max(std::abs(a), 1e-12)
-                       ? ", and barely moved over the last three: the robustness may be bounded away from 0 over the "
-                         "whole input distribution, or flat (a plateau the levels cannot descend)"
-                       : "");
-      }
-      r.probability = std::numeric_limits<double>::quiet_NaN();
-      return r;
-    }
-    const OT::ProbabilitySimulationResult res = algo.getResult();
-    r.probability = res.getProbabilityEstimate();
-    r.cov = res.getCoefficientOfVariation();
-    for (double t : algo.getThresholdPerStep()) r.level_thresholds.push_back(t);
-    for (double p : algo.getProbabilityEstimatePerStep()) r.level_probabilities.push_back(p);
-    for (double gm : algo.getGammaPerStep()) r.level_gamma.push_back(gm);
-    // OpenTURNS' CoV is Au and Beck's with the levels taken as uncorrelated: sqrt(sum of d_k²),
-    // d_k² = (1 + γ_k)(1 - p_k)/(p_k N), p_k the conditional probability of level k. The levels
-    // are correlated (each level's seeds come from the one before), and that CoV runs low: on a
-    // linear limit state at 1e-4 in 10 dimensions 87 of 100 intervals covered the truth. The
-    // interval uses Au and Beck's other bound, fully correlated levels: sum of d_k.
-    double upper = 0.0, previous = 1.0;
-    for (std::size_t k = 0; k < r.level_probabilities.size(); ++k) {
-      const double pk = r.level_probabilities[k] / previous;
-      previous = r.level_probabilities[k];
-      const double gk = k < r.level_gamma.size() ? r.level_gamma[k] : 0.0;
-      if (pk > 0.0) upper += std::sqrt(std::max(0.0, (1.0 + gk) * (1.0 - pk) / (pk * static_cast<double>(s.per_level))));
-    }
-    r.cov_upper = upper;
-  } else {
-    if (n > 10)
-      r.note = "NAIS in OpenTURNS 1.20 is unreliable beyond about 10 dimensions (measured on a linear limit state at "
-               "p = 1e-5 in 30 dimensions: 60 % too low, 3 of 20 intervals covering); prefer subset here";
-    OT::NAIS algo(event, s.p0);
-    algo.setMaximumOuterSampling(1);
-    algo.setBlockSize(static_cast<OT::UnsignedInteger>(s.per_level));
-    RunGuarded(algo);
-    if (!r.converged) {
-      r.note = "the budget (or a stop) ended the iterations before the failure domain was reached: no estimate" +
-               (r.note.empty() ? std::string() : "; " + r.note);
-      r.probability = std::numeric_limits<double>::quiet_NaN();
-      return r;
-    }
-    const OT::NAISResult res = algo.getResult();
-    r.probability = res.getProbabilityEstimate();
-    r.cov = res.getCoefficientOfVariation();
-    // NAISResult::getWeights() holds the weights of the adaptation step before the last in
-    // 1.20, so the final sample's importance weights are recomputed: w = 1{g < 0} f(u) / h(u),
-    // f the standard normal input, h the last auxiliary density.
-    const OT::Sample xs = res.getAuxiliaryInputSample();
-    const OT::Sample ys = res.getAuxiliaryOutputSample();
-    const OT::Sample lf = input.computeLogPDF(xs);
-    const OT::Sample lh = res.getAuxiliaryDistribution().computeLogPDF(xs);
-    double sw = 0.0, sw2 = 0.0;
-    for (OT::UnsignedInteger i = 0; i < xs.getSize(); ++i) {
-      if (!(ys(i, 0) < 0.0)) continue;
-      const double w = std::exp(lf(i, 0) - lh(i, 0));
-      sw += w;
-      sw2 += w * w;
-    }
-    r.ess = sw2 > 0.0 ? sw * sw / sw2 : 0.0;
-  }
-  if (r.probability > 0.0 && std::isfinite(r.cov) && r.cov > 0.0) {
-    r.mc_equivalent = (1.0 - r.probability) / (r.probability * r.cov * r.cov);
-    if (s.method == "subset") r.ess = r.mc_equivalent;
-  }
-  if (s.method == "subset" && r.probability > 0.0 && std::isfinite(r.cov_upper) && r.cov_upper > 0.0)
-    r.mc_equivalent_correlated = (1.0 - r.probability) / (r.probability * r.cov_upper * r.cov_upper);
-  std::tie(r.lo, r.hi) = LogNormalInterval(r.probability, s.method == "subset" ? r.cov_upper : r.cov, s.confidence);
-  r.interval = s.method == "subset"
-                   ? "log-normal interval p·exp(±z·sqrt(ln(1+CoV²))) with Au and Beck's CoV for fully correlated "
-                     "levels (the sum of the levels' CoVs, chain correlation included)"
-                   : "log-normal interval p·exp(±z·sqrt(ln(1+CoV²))) from OpenTURNS' importance-sampling "
-                     "coefficient of variation";
+  if (s.method == "mc") return PlainMonteCarlo(input, f, *ledger, s, std::move(r));
+  const bool converged = s.method == "subset" ? RunSubset(event, *ledger, s, r) : RunNais(event, input, n, *ledger, s, r);
+  if (converged) ConcludeEstimate(s, r);
   return r;
 }
 

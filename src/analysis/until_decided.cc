@@ -63,6 +63,10 @@ UntilDecidedResult RunUntilDecided(const Campaign& campaign, const UntilDecidedO
     ro.resume = resume || n > 0;
     ro.stop = options.run.stop;
     ro.index_limit = next;
+    // Under an executor (the ranks of an MPI job) a look's episodes go out in batches that give
+    // every rank's threads work; the rows do not depend on the batching.
+    ro.executor = options.run.executor;
+    if (ro.executor) ro.batch_size = static_cast<std::size_t>(std::max<std::int64_t>(1, options.executor_batch));
     const RunSummary s = RunCampaign(c, ro);
     if (s.interrupted || (options.run.stop && options.run.stop->load())) {
       result.interrupted = true;

@@ -8,7 +8,9 @@
 /// the sampled indices 0..n−1 (a look decides on the whole prefix 0..n−1, never on whichever
 /// episodes finished first, so that the decisions do not depend on the thread count and long,
 /// surviving episodes are not under-represented), so it replays, merges and resumes like any
-/// run. A stopped run resumes with `--resume` and goes on with the looks it had taken.
+/// run. A stopped run resumes with `--resume` and goes on with the looks it had taken. Under
+/// `mpirun -np R` rank 0 takes the looks and writes every output, and each look's episodes are
+/// spread over the R ranks (run.executor); the database and the certificate are one process's.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -24,7 +26,9 @@ namespace gaitproof {
 struct UntilDecidedOptions {
   std::int64_t look_episodes{100};      ///< episodes between two looks
   std::int64_t max_episodes{100000};    ///< stop undecided here
-  AnalysisRun run;                      ///< threads, progress, out_dir, resume, stop
+  AnalysisRun run;                      ///< threads, progress, out_dir, resume, stop, executor
+  /// Episodes per batch handed to run.executor (when set; e.g. 64 per MPI rank).
+  std::int64_t executor_batch{64};
 };
 
 /// One requirement's sequential decision.

@@ -583,23 +583,29 @@ int CmdCertifyUntilDecided(const ReportHooks::UntilDecided& a) {
   o.run.out_dir = a.out_dir;
   o.run.resume = a.resume;
   o.run.progress = !a.quiet;
-  cli::InstallStopHandlers();
   o.run.stop = &cli::StopFlag();
-  std::filesystem::create_directories(a.out_dir);
-  const FolderLock lock = FolderLock::Acquire((std::filesystem::path(a.out_dir) / "results.db").string());
-  const UntilDecidedResult r = RunUntilDecided(c, o);
-  const nlohmann::json j = CertificateJson(c, o, r);
-  WriteFileAtomically((std::filesystem::path(a.out_dir) / "certificate.json").string(), j.dump(2) + "\n");
-  if (a.json)
-    std::printf("%s\n", j.dump(2).c_str());
-  else
-    std::printf("%s", CertificateTable(c, r).c_str());
-  if (r.interrupted) {
-    std::fprintf(stderr, "interrupted after %lld episodes; continue with the same command and --resume\n",
-                 static_cast<long long>(r.episodes));
-    return 130;
-  }
-  return UntilDecidedExitCode(r);
+  return InSearchJob(o.run.threads, [&](const SearchContext& ctx) {
+    o.run.threads = ctx.threads;
+    o.run.executor = ctx.executor;
+    o.executor_batch = 64 * static_cast<std::int64_t>(ctx.ranks);
+    if (ctx.ranks == 1) cli::InstallStopHandlers();
+    std::filesystem::create_directories(a.out_dir);
+    const FolderLock lock = FolderLock::Acquire((std::filesystem::path(a.out_dir) / "results.db").string());
+    const UntilDecidedResult r = RunUntilDecided(c, o);
+    const nlohmann::json j = CertificateJson(c, o, r);
+    WriteFileAtomically((std::filesystem::path(a.out_dir) / "certificate.json").string(), j.dump(2) + "\n");
+    if (a.json)
+      std::printf("%s\n", j.dump(2).c_str());
+    else
+      std::printf("%s", CertificateTable(c, r).c_str());
+    if (r.interrupted) {
+      std::fprintf(stderr, "interrupted after %lld episodes; continue with the same command and --resume%s\n",
+                   static_cast<long long>(r.episodes),
+                   ctx.ranks > 1 ? (" under mpirun -np " + std::to_string(ctx.ranks)).c_str() : "");
+      return kExitInterrupted;
+    }
+    return UntilDecidedExitCode(r);
+  });
 }
 
 }  // namespace gaitproof

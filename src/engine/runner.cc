@@ -14,7 +14,9 @@
 
 
 #include <filesystem>
+#include <functional>
 
+#include "core/error.h"
 #include "engine/episode.h"
 #include "engine/pool.h"
 #include "engine/faults.h"
@@ -121,6 +123,26 @@ std::unique_ptr<ResultStore> OpenRunStore(const Campaign& campaign, const RunOpt
   return store;
 }
 
+/// Hands the generator's requests to options.executor in batches of options.batch_size, each
+/// batch's results to `sink` in request order, until the generator ends or a stop is asked for.
+void RunInBatches(const Campaign& campaign, const EpisodePool::Generator& next, const RunOptions& options,
+                  EpisodePool& pool, const std::function<void(std::vector<EpisodeResult>&)>& sink) {
+  if (options.isolate) throw InputError(campaign.name + ": isolated episodes cannot run through a batch executor");
+  const BatchRunner local = [&pool](const std::vector<EpisodeRequest>& q) { return pool.RunBatch(q); };
+  const std::size_t size = std::max<std::size_t>(1, options.batch_size);
+  bool more = true;
+  while (more && !(options.stop && options.stop->load())) {
+    std::vector<EpisodeRequest> batch;
+    EpisodeRequest r;
+    while (batch.size() < size && (more = next(&r))) batch.push_back(r);
+    if (batch.empty()) break;
+    std::vector<EpisodeResult> results = options.executor(campaign, batch, local);
+    GP_CHECK(results.size() == batch.size(), "the batch executor returned " << results.size() << " results for "
+                                                                             << batch.size() << " requests");
+    sink(results);
+  }
+}
+
 }  // namespace
 
 RunSummary RunCampaign(const Campaign& campaign, const RunOptions& options) {
@@ -185,22 +207,25 @@ RunSummary RunCampaign(const Campaign& campaign, const RunOptions& options) {
     isolation.enabled = options.isolate;
     isolation.hard_timeout_s = HardTimeout(point_campaign);
     EpisodePool pool(point_campaign, threads, isolation);
+    const auto sink = [&](std::vector<EpisodeResult>& batch) {
+      if (!points.empty())
+        for (auto& r : batch) MarkSweepRow(campaign, points[static_cast<std::size_t>(p)], r.index, &r);
+      store->Write(batch);
+      for (const auto& r : batch) {
+        ++summary.ran;
+        ++totals.episodes;
+        if (r.fell) ++totals.falls;
+      }
+      progress.Update(totals.episodes, totals.falls);
+    };
+    if (options.executor) {
+      RunInBatches(point_campaign, next, options, pool, sink);
+      continue;
+    }
     EpisodePool::Options po;
     po.batch_size = options.batch_size;
     po.stop = options.stop;
-    pool.Run(next,
-             [&](std::vector<EpisodeResult>& batch, const std::vector<std::int64_t>&) {
-               if (!points.empty())
-                 for (auto& r : batch) MarkSweepRow(campaign, points[static_cast<std::size_t>(p)], r.index, &r);
-               store->Write(batch);
-               for (const auto& r : batch) {
-                 ++summary.ran;
-                 ++totals.episodes;
-                 if (r.fell) ++totals.falls;
-               }
-               progress.Update(totals.episodes, totals.falls);
-             },
-             po);
+    pool.Run(next, [&](std::vector<EpisodeResult>& batch, const std::vector<std::int64_t>&) { sink(batch); }, po);
   }
 
 

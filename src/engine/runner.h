@@ -21,6 +21,7 @@
 
 #include "engine/campaign.h"
 #include "engine/provenance.h"
+#include "engine/session.h"
 
 namespace gaitproof {
 
@@ -54,6 +55,10 @@ struct RunOptions {
   /// Runs only the absent indices below this (−1: all): a run taken forward in steps, each a
   /// prefix 0..index_limit−1 (certify --until-decided). Not for sweeps (InputError).
   std::int64_t index_limit{-1};
+  /// Where batches of `batch_size` episodes run instead of one streaming pool, e.g. spread
+  /// over the ranks of an MPI job (certify --until-decided under mpirun); `local` is this
+  /// process's pool. The rows are the same; only the batching differs. Not with `isolate`.
+  BatchExecutor executor;
   /// Merged into the manifest's provenance (e.g. the CLI's CLI11 and MPI versions).
   nlohmann::json extra_provenance = nlohmann::json::object();
 };

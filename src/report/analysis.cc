@@ -73,38 +73,43 @@ const EpisodeDigest* CampaignAnalysis::Find(std::int64_t index) const {
   return &*it;
 }
 
-CampaignAnalysis Analyze(const ResultStore& store,
-                         const std::optional<RequirementTargets>& targets) {
-  CampaignAnalysis a;
-  a.db_path = store.path();
-  a.manifest = store.ReadManifest();
-  a.campaign = DecodeStoredCampaign(a.manifest.config, store.path());
-  a.kind = store.Kind();
-  for (const char* s : {"ok", "solver_failure", "timeout"}) a.status_counts[s] = 0;
+namespace {
 
+/// The requirements the episodes' verdicts name, in order of first appearance, with the monitor
+/// and unit of each.
+struct SeenRequirements {
+  std::vector<std::string> ids;
+  std::map<std::string, std::pair<std::string, std::string>> meta;  // id -> (monitor, unit)
+};
+
+EpisodeDigest DigestEpisode(const EpisodeResult& r) {
+  EpisodeDigest d;
+  d.index = r.index;
+  d.status = r.status;
+  d.fell = r.fell;
+  d.survived = !r.fell && r.status == EpisodeStatus::kOk;
+  d.t_fall_s = r.t_fall_s;
+  d.fall_reason = ShortFallReason(r.fall_reason);
+  d.sim_time_s = r.sim_time_s;
+  for (const PushRecord& p : r.params.pushes) d.pushes.push_back(DigestPush(p));
+  if (r.fell && r.t_fall_s) {
+    for (std::size_t i = 0; i < d.pushes.size(); ++i)
+      if (d.pushes[i].t_s < *r.t_fall_s &&
+          (!d.fall_push || d.pushes[i].t_s >= d.pushes[*d.fall_push].t_s))
+        d.fall_push = i;
+  }
+  return d;
+}
+
+/// Every stored episode as a digest with its verdicts' numbers.
+std::vector<RawEpisode> ReadEpisodes(const ResultStore& store, SeenRequirements& seen) {
   std::vector<RawEpisode> raw;
-  std::vector<std::string> seen_ids;  // in order of first appearance
-  std::map<std::string, std::pair<std::string, std::string>> seen_meta;  // id -> (monitor, unit)
   store.ForEach([&](const EpisodeResult& r) {
     RawEpisode e;
-    EpisodeDigest& d = e.digest;
-    d.index = r.index;
-    d.status = r.status;
-    d.fell = r.fell;
-    d.survived = !r.fell && r.status == EpisodeStatus::kOk;
-    d.t_fall_s = r.t_fall_s;
-    d.fall_reason = ShortFallReason(r.fall_reason);
-    d.sim_time_s = r.sim_time_s;
-    for (const PushRecord& p : r.params.pushes) d.pushes.push_back(DigestPush(p));
-    if (r.fell && r.t_fall_s) {
-      for (std::size_t i = 0; i < d.pushes.size(); ++i)
-        if (d.pushes[i].t_s < *r.t_fall_s &&
-            (!d.fall_push || d.pushes[i].t_s >= d.pushes[*d.fall_push].t_s))
-          d.fall_push = i;
-    }
+    e.digest = DigestEpisode(r);
     for (const auto& v : r.verdicts) {
-      if (seen_meta.emplace(v.requirement_id, std::make_pair(v.monitor, v.unit)).second)
-        seen_ids.push_back(v.requirement_id);
+      if (seen.meta.emplace(v.requirement_id, std::make_pair(v.monitor, v.unit)).second)
+        seen.ids.push_back(v.requirement_id);
     }
     e.verdicts = r.verdicts;
     // Only the numbers and the id are read below; the reason texts (a few hundred bytes each)
@@ -115,47 +120,106 @@ CampaignAnalysis Analyze(const ResultStore& store,
     }
     raw.push_back(std::move(e));
   });
+  return raw;
+}
 
+/// The targets to judge against: the caller's, else the manifest's requirement set, else the
+/// requirements the monitors reported (bounds unknown).
+RequirementTargets SettleTargets(const ResultStore& store, const CampaignAnalysis& a,
+                                 const std::optional<RequirementTargets>& targets,
+                                 SeenRequirements& seen) {
+  if (targets) return *targets;
   RequirementTargets t;
-  if (targets) {
-    t = *targets;
-  } else {
-    if (a.campaign.requirements) {
-      t.origin = store.path() + " (manifest config.requirements)";
-      t.confidence = a.campaign.requirements->confidence;
-      t.requirements = a.campaign.requirements->requirements;
-    } else {
-      // No resolved requirement set stored: judge what the monitors reported, bounds unknown.
-      t.origin = store.path() + " (verdicts; no requirement set in the manifest)";
-      for (const auto& id : seen_ids) {
-        RequirementTarget rt;
-        rt.id = id;
-        rt.monitor = seen_meta[id].first;
-        rt.definition = {{"id", id}, {"monitor", rt.monitor}};
-        t.requirements.push_back(std::move(rt));
-      }
-    }
+  if (a.campaign.requirements) {
+    t.origin = store.path() + " (manifest config.requirements)";
+    t.confidence = a.campaign.requirements->confidence;
+    t.requirements = a.campaign.requirements->requirements;
+    return t;
   }
+  t.origin = store.path() + " (verdicts; no requirement set in the manifest)";
+  for (const auto& id : seen.ids) {
+    RequirementTarget rt;
+    rt.id = id;
+    rt.monitor = seen.meta[id].first;
+    rt.definition = {{"id", id}, {"monitor", rt.monitor}};
+    t.requirements.push_back(std::move(rt));
+  }
+  return t;
+}
+
+/// One empty summary per target, checked against what the episodes' verdicts name.
+void AddRequirements(const ResultStore& store, const RequirementTargets& t,
+                     const SeenRequirements& seen, bool any_episode, CampaignAnalysis& a) {
   a.confidence = t.confidence;
   a.requirements_origin = t.origin;
   for (const auto& rt : t.requirements) {
-    const auto m = seen_meta.find(rt.id);
-    if (!raw.empty() && m == seen_meta.end())
+    const auto m = seen.meta.find(rt.id);
+    if (any_episode && m == seen.meta.end())
       throw InputError(t.origin + ": requirement '" + rt.id + "' has no verdict in any episode of " +
                        store.path() + " (a requirement set for another campaign?)");
-    if (m != seen_meta.end() && !rt.monitor.empty() && m->second.first != rt.monitor)
+    if (m != seen.meta.end() && !rt.monitor.empty() && m->second.first != rt.monitor)
       throw InputError(t.origin + ": requirement '" + rt.id + "' names monitor '" + rt.monitor +
                        "' but " + store.path() + " judged it with '" + m->second.first + "'");
     RequirementSummary s;
     s.target = rt;
-    if (s.target.monitor.empty() && m != seen_meta.end()) s.target.monitor = m->second.first;
-    s.unit = m != seen_meta.end() ? m->second.second : "";
+    if (s.target.monitor.empty() && m != seen.meta.end()) s.target.monitor = m->second.first;
+    s.unit = m != seen.meta.end() ? m->second.second : "";
     s.worst_margin = kInf;
     a.requirements.push_back(std::move(s));
   }
+}
 
-  double worst_normalised = kInf;
-  std::map<std::size_t, std::vector<double>> violation_times;
+/// The running tallies across episodes that are not part of a summary.
+struct Tally {
+  double worst_normalised{kInf};
+  std::map<std::size_t, std::vector<double>> violation_times;  // requirement -> first violations
+};
+
+/// Judges requirement `s` (column j) on one episode's verdict `v` (null: no verdict).
+void JudgeOutcome(const Verdict* v, std::size_t j, std::int64_t index, RequirementSummary& s,
+                  RequirementOutcome& o, Tally& tally, CampaignAnalysis& a) {
+  ++s.n;
+  if (!v) {
+    o.present = false;
+    o.failed = true;
+    o.worst_margin = kInf;
+    ++s.missing;
+  } else {
+    o.present = true;
+    o.failed = !v->passed;
+    o.worst_margin = v->worst_margin;
+    o.t_worst_s = v->t_worst_s;
+    o.char_scale = v->char_scale;
+    o.first_violation_s = v->first_violation_s;
+    o.violation_duration_s = v->violation_duration_s;
+    if (v->worst_margin < s.worst_margin) {
+      s.worst_margin = v->worst_margin;
+      s.worst_episode = index;
+      s.t_worst_s = v->t_worst_s;
+    }
+    const double scale = v->char_scale > 0.0 ? v->char_scale : 1.0;
+    const double normalised = v->worst_margin / scale;
+    if (std::isfinite(normalised) && normalised < tally.worst_normalised) {
+      tally.worst_normalised = normalised;
+      a.worst_episode = index;
+    }
+    if (v->first_violation_s) {
+      tally.violation_times[j].push_back(*v->first_violation_s);
+      if (!s.earliest_violation_s || *v->first_violation_s < *s.earliest_violation_s) {
+        s.earliest_violation_s = v->first_violation_s;
+        s.earliest_violation_episode = index;
+      }
+    }
+  }
+  if (o.failed) {
+    ++s.k;
+    s.failing_episodes.push_back(index);
+  }
+}
+
+/// Counts every episode into the campaign's and the requirements' tallies.
+Tally TallyEpisodes(std::vector<RawEpisode>& raw, CampaignAnalysis& a) {
+  Tally tally;
   for (auto& e : raw) {
     EpisodeDigest& d = e.digest;
     ++a.n;
@@ -166,47 +230,10 @@ CampaignAnalysis Analyze(const ResultStore& store,
     d.outcomes.resize(a.requirements.size());
     for (std::size_t j = 0; j < a.requirements.size(); ++j) {
       RequirementSummary& s = a.requirements[j];
-      RequirementOutcome& o = d.outcomes[j];
       const auto v = std::find_if(e.verdicts.begin(), e.verdicts.end(), [&](const Verdict& x) {
         return x.requirement_id == s.target.id;
       });
-      ++s.n;
-      if (v == e.verdicts.end()) {
-        o.present = false;
-        o.failed = true;
-        o.worst_margin = kInf;
-        ++s.missing;
-      } else {
-        o.present = true;
-        o.failed = !v->passed;
-        o.worst_margin = v->worst_margin;
-        o.t_worst_s = v->t_worst_s;
-        o.char_scale = v->char_scale;
-        o.first_violation_s = v->first_violation_s;
-        o.violation_duration_s = v->violation_duration_s;
-        if (v->worst_margin < s.worst_margin) {
-          s.worst_margin = v->worst_margin;
-          s.worst_episode = d.index;
-          s.t_worst_s = v->t_worst_s;
-        }
-        const double scale = v->char_scale > 0.0 ? v->char_scale : 1.0;
-        const double normalised = v->worst_margin / scale;
-        if (std::isfinite(normalised) && normalised < worst_normalised) {
-          worst_normalised = normalised;
-          a.worst_episode = d.index;
-        }
-        if (v->first_violation_s) {
-          violation_times[j].push_back(*v->first_violation_s);
-          if (!s.earliest_violation_s || *v->first_violation_s < *s.earliest_violation_s) {
-            s.earliest_violation_s = v->first_violation_s;
-            s.earliest_violation_episode = d.index;
-          }
-        }
-      }
-      if (o.failed) {
-        ++s.k;
-        s.failing_episodes.push_back(d.index);
-      }
+      JudgeOutcome(v == e.verdicts.end() ? nullptr : &*v, j, d.index, s, d.outcomes[j], tally, a);
     }
     a.episodes.push_back(std::move(d));
   }
@@ -218,28 +245,47 @@ CampaignAnalysis Analyze(const ResultStore& store,
       }
   }
   if (!a.worst_episode && !a.episodes.empty()) a.worst_episode = a.episodes.front().index;
+  return tally;
+}
 
-  for (std::size_t j = 0; j < a.requirements.size(); ++j) {
-    RequirementSummary& s = a.requirements[j];
-    auto& times = violation_times[j];
-    s.n_violation_times = static_cast<std::int64_t>(times.size());
-    if (!times.empty()) {
-      std::sort(times.begin(), times.end());
-      const std::size_t m = times.size();
-      s.median_violation_s = m % 2 == 1 ? times[m / 2] : 0.5 * (times[m / 2 - 1] + times[m / 2]);
-    }
-    s.upper_bound = stats::ClopperPearsonUpper(s.k, s.n, a.confidence);
-    s.lower_bound = stats::ClopperPearsonLower(s.k, s.n, a.confidence);
-    if (s.target.max_failure_probability) {
-      const double p0 = *s.target.max_failure_probability;
-      s.meets = s.upper_bound <= p0;
-      s.decision = *s.meets ? stats::Decision::kMeets
-                            : (s.lower_bound > p0 ? stats::Decision::kFails : stats::Decision::kInconclusive);
-      s.failures_to_fail = stats::FailuresToExceed(s.n, p0, a.confidence);
-      s.still_needed =
-          stats::EpisodesStillNeeded(s.k, s.n, *s.target.max_failure_probability, a.confidence);
-    }
+/// A requirement's median first violation, confidence bounds and certification decision.
+void Conclude(RequirementSummary& s, std::vector<double>& times, double confidence) {
+  s.n_violation_times = static_cast<std::int64_t>(times.size());
+  if (!times.empty()) {
+    std::sort(times.begin(), times.end());
+    const std::size_t m = times.size();
+    s.median_violation_s = m % 2 == 1 ? times[m / 2] : 0.5 * (times[m / 2 - 1] + times[m / 2]);
   }
+  s.upper_bound = stats::ClopperPearsonUpper(s.k, s.n, confidence);
+  s.lower_bound = stats::ClopperPearsonLower(s.k, s.n, confidence);
+  if (s.target.max_failure_probability) {
+    const double p0 = *s.target.max_failure_probability;
+    s.meets = s.upper_bound <= p0;
+    s.decision = *s.meets ? stats::Decision::kMeets
+                          : (s.lower_bound > p0 ? stats::Decision::kFails : stats::Decision::kInconclusive);
+    s.failures_to_fail = stats::FailuresToExceed(s.n, p0, confidence);
+    s.still_needed = stats::EpisodesStillNeeded(s.k, s.n, p0, confidence);
+  }
+}
+
+}  // namespace
+
+CampaignAnalysis Analyze(const ResultStore& store,
+                         const std::optional<RequirementTargets>& targets) {
+  CampaignAnalysis a;
+  a.db_path = store.path();
+  a.manifest = store.ReadManifest();
+  a.campaign = DecodeStoredCampaign(a.manifest.config, store.path());
+  a.kind = store.Kind();
+  for (const char* s : {"ok", "solver_failure", "timeout"}) a.status_counts[s] = 0;
+
+  SeenRequirements seen;
+  std::vector<RawEpisode> raw = ReadEpisodes(store, seen);
+  const RequirementTargets t = SettleTargets(store, a, targets, seen);
+  AddRequirements(store, t, seen, !raw.empty(), a);
+  Tally tally = TallyEpisodes(raw, a);
+  for (std::size_t j = 0; j < a.requirements.size(); ++j)
+    Conclude(a.requirements[j], tally.violation_times[j], a.confidence);
   a.survival_interval = stats::ClopperPearsonInterval(a.survived, a.n, a.confidence);
   return a;
 }

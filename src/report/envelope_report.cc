@@ -17,6 +17,24 @@ namespace {
 
 double Num(const nlohmann::json& v, double def = std::nan("")) { return v.is_number() ? v.get<double>() : def; }
 
+/// The polar plane of one phase's envelope (impulse along x and y, equal aspect, out to ±rmax)
+/// with grey rings at round impulses.
+SvgPlot PolarImpulsePlot(double phase, double rmax) {
+  SvgPlot p("phase " + FormatG(phase, 3) + " of the step", {-rmax, rmax, "impulse along +x, walking direction (N·s)"},
+            {-rmax, rmax, "impulse along +y, left (N·s)"}, 460, 460);
+  p.EqualAspect();
+  for (double r : NiceTicks(0.0, rmax, 4)) {
+    if (!(r > 0)) continue;
+    std::vector<double> x, y;
+    for (int k = 0; k <= 72; ++k) {
+      x.push_back(r * std::cos(2 * M_PI * k / 72));
+      y.push_back(r * std::sin(2 * M_PI * k / 72));
+    }
+    p.Line(x, y, "#ddd", "", 0.8);
+  }
+  return p;
+}
+
 std::string PolarFigure(const nlohmann::json& env, double phase, double max_J) {
   std::vector<double> th, jmax, jfail, pred, nm_x, nm_y;
   for (const auto& c : env["cells"]) {
@@ -37,19 +55,7 @@ std::string PolarFigure(const nlohmann::json& env, double phase, double max_J) {
   }
   if (!(rmax > 0)) rmax = max_J;
   rmax *= 1.1;
-  SvgPlot p("phase " + FormatG(phase, 3) + " of the step", {-rmax, rmax, "impulse along +x, walking direction (N·s)"},
-            {-rmax, rmax, "impulse along +y, left (N·s)"}, 460, 460);
-  p.EqualAspect();
-  // Rings at round impulses.
-  for (double r : NiceTicks(0.0, rmax, 4)) {
-    if (!(r > 0)) continue;
-    std::vector<double> x, y;
-    for (int k = 0; k <= 72; ++k) {
-      x.push_back(r * std::cos(2 * M_PI * k / 72));
-      y.push_back(r * std::sin(2 * M_PI * k / 72));
-    }
-    p.Line(x, y, "#ddd", "", 0.8);
-  }
+  SvgPlot p = PolarImpulsePlot(phase, rmax);
   auto closed = [&](const std::vector<double>& r, std::vector<double>* x, std::vector<double>* y) {
     for (std::size_t i = 0; i <= th.size(); ++i) {
       const std::size_t k = i % th.size();
@@ -161,18 +167,7 @@ std::string CompareFigure(double phase, const Boundary& a, const std::string& la
     for (const auto& [k, v] : *m) rmax = std::max(rmax, v);
   if (!(rmax > 0)) rmax = 1.0;
   rmax *= 1.15;
-  SvgPlot p("phase " + FormatG(phase, 3) + " of the step", {-rmax, rmax, "impulse along +x, walking direction (N·s)"},
-            {-rmax, rmax, "impulse along +y, left (N·s)"}, 460, 460);
-  p.EqualAspect();
-  for (double r : NiceTicks(0.0, rmax, 4)) {
-    if (!(r > 0)) continue;
-    std::vector<double> x, y;
-    for (int k = 0; k <= 72; ++k) {
-      x.push_back(r * std::cos(2 * M_PI * k / 72));
-      y.push_back(r * std::sin(2 * M_PI * k / 72));
-    }
-    p.Line(x, y, "#ddd", "", 0.8);
-  }
+  SvgPlot p = PolarImpulsePlot(phase, rmax);
   auto draw = [&](const std::map<long, double>& m, const std::string& color, const std::string& legend, const char* dash) {
     std::vector<double> x, y;
     for (const auto& [k, v] : m) {

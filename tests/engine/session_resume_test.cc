@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include "engine/engine_test_util.h"  // ScratchDir
+#include "engine/session_test_util.h"  // SmokeCampaign, OnePush
 
 #include <filesystem>
 
@@ -10,18 +11,8 @@
 
 using namespace gaitproof;
 
-namespace {
-std::string Smoke() { return std::string(GAITPROOF_SOURCE_DIR) + "/campaigns/smoke_lipm.yaml"; }
-Scenario ChosenPush(const ScenarioSession& s, double fy, double phase) {
-  Scenario sc = s.EmptyScenario();
-  PushOccurrence o;
-  o.values = {Vec3(0.0, fy, 0.0), 0.05, "rect"};
-  o.start.kind = PushStart::Kind::kPhase;
-  o.start.phase = phase;
-  sc.faults[0].pushes = {o};
-  return sc;
-}
-}  // namespace
+using gaitproof::testing::OnePush;
+const auto Smoke = gaitproof::testing::SmokeCampaign;
 
 TEST_CASE("A resumed session serves the stored rows, runs only the rest, and refuses a row that is not the one asked for") {
   const auto dir = gaitproof::testing::ScratchDir("engine_session_resume");
@@ -33,7 +24,7 @@ TEST_CASE("A resumed session serves the stored rows, runs only the rest, and ref
   std::vector<EpisodeResult> first;
   {
     ScenarioSession s = ScenarioSession::Load(Smoke(), o);
-    first = s.Run({ChosenPush(s, 4.0, 0.2), ChosenPush(s, -6.0, 0.7)});
+    first = s.Run({OnePush(s, 4.0, 0.2), OnePush(s, -6.0, 0.7)});
   }
   // Without resume the database is refused.
   CHECK_THROWS_WITH(ScenarioSession::Load(Smoke(), o), Catch::Contains("already exists"));
@@ -41,7 +32,7 @@ TEST_CASE("A resumed session serves the stored rows, runs only the rest, and ref
   {
     ScenarioSession s = ScenarioSession::Load(Smoke(), o);
     CHECK(s.stored_at_start() == 2);
-    const auto again = s.Run({ChosenPush(s, 4.0, 0.2), ChosenPush(s, -6.0, 0.7), ChosenPush(s, 9.0, 0.1)});
+    const auto again = s.Run({OnePush(s, 4.0, 0.2), OnePush(s, -6.0, 0.7), OnePush(s, 9.0, 0.1)});
     CHECK(s.resumed_episodes() == 2);
     REQUIRE(again.size() == 3);
     CHECK(ResultToJson(again[0]).dump() == ResultToJson(first[0]).dump());
@@ -51,7 +42,7 @@ TEST_CASE("A resumed session serves the stored rows, runs only the rest, and ref
   }
   {
     ScenarioSession s = ScenarioSession::Load(Smoke(), o);
-    CHECK_THROWS_WITH(s.Run({ChosenPush(s, 4.5, 0.2)}), Catch::Contains("row 0") && Catch::Contains("not the episode"));
+    CHECK_THROWS_WITH(s.Run({OnePush(s, 4.5, 0.2)}), Catch::Contains("row 0") && Catch::Contains("not the episode"));
   }
   ScenarioSessionOptions other = o;
   other.info = {{"test_options", {{"k", 2}}}};

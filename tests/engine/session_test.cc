@@ -3,6 +3,7 @@
 
 #include "store/record_codec.h"
 #include "engine/engine_test_util.h"  // ScratchDir
+#include "engine/session_test_util.h"  // SmokeCampaign, OnePush
 
 #include <filesystem>
 
@@ -12,18 +13,8 @@
 
 using namespace gaitproof;
 
-namespace {
-std::string Smoke() { return std::string(GAITPROOF_SOURCE_DIR) + "/campaigns/smoke_lipm.yaml"; }
-Scenario OnePush(const ScenarioSession& s, double fy, double phase) {
-  Scenario sc = s.EmptyScenario();
-  PushOccurrence o;
-  o.values = {Vec3(0.0, fy, 0.0), 0.05, "rect"};
-  o.start.kind = PushStart::Kind::kPhase;
-  o.start.phase = phase;
-  sc.faults[0].pushes = {o};
-  return sc;
-}
-}  // namespace
+using gaitproof::testing::OnePush;
+const auto Smoke = gaitproof::testing::SmokeCampaign;
 
 TEST_CASE("A scenario session runs chosen scenarios, returns verdicts in order and stores every episode") {
   const auto dir = gaitproof::testing::ScratchDir("engine_session");

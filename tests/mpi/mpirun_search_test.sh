@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Searches under MPI: `mpirun -np NP gaitproof envelope|falsify|estimate` on the smoke campaign must write
+# Searches under MPI: `mpirun -np NP gaitproof envelope|falsify|estimate|certify --until-decided` on the smoke campaign must write
 # what one process with one thread writes (the same cells, the same falsify.json but for its wall
 # time and paths, an identical export of the results database), and a resumed MPI search too.
 #
@@ -56,4 +56,20 @@ cmp -s <(stable "$work/est1/estimate.json") <(stable "$work/estN/estimate.json")
 test -s "$work/est1.jsonl"
 cmp -s "$work/est1.jsonl" <("$exe" export "$work/estN/results.db") || fail "the estimate's export differs under -np $np"
 
-echo "mpirun_search_test: envelope, falsify and estimate under -np $np equal one process ($(wc -l <"$work/env1.jsonl") and $(wc -l <"$work/fal1.jsonl") episodes)"
+# certify --until-decided under MPI: the same looks, decisions and rows as one process.
+cert_args=(--until-decided --look 40 --max-episodes 160 --quiet --json)
+set +e
+"$exe" certify "$campaign" --out "$work/cert1" --threads 1 "${cert_args[@]}" >/dev/null
+code1=$?
+"${mpi[@]}" "$exe" certify "$campaign" --out "$work/certN" --threads 1 "${cert_args[@]}" >/dev/null
+codeN=$?
+set -e
+case "$code1" in 0|1|4) ;; *) fail "certify --until-decided exited $code1" ;; esac
+[ "$code1" -eq "$codeN" ] || fail "certify --until-decided exited $code1 in one process, $codeN under -np $np"
+cmp -s <(grep -v '"database"' "$work/cert1/certificate.json") <(grep -v '"database"' "$work/certN/certificate.json")  \
+  || fail "certificate.json differs under -np $np"
+"$exe" export "$work/cert1/results.db" >"$work/cert1.jsonl"
+test -s "$work/cert1.jsonl"
+cmp -s "$work/cert1.jsonl" <("$exe" export "$work/certN/results.db") || fail "the certification's export differs under -np $np"
+
+echo "mpirun_search_test: envelope, falsify, estimate and certify --until-decided under -np $np equal one process ($(wc -l <"$work/env1.jsonl") and $(wc -l <"$work/fal1.jsonl") episodes)"
