@@ -14,14 +14,16 @@
 #include "core/error.h"
 #include "report/io.h"
 #include "report/svg.h"
+#include "report/world.h"
 
 namespace gaitproof {
 
 namespace {
 
 constexpr const char* kProtocolKeys =
-    "plant, plant_options, gait, duration_s, faults, seed, the physical robot (robot without "
-    "limits) and the requirement ids, monitors and monitor parameters";
+    "the world must agree: plant, plant_options, gait, duration_s, faults, seed, the robot's "
+    "physics and hardware and the requirement ids, monitors and monitor parameters "
+    "(docs/nightly.md §4)";
 
 bool IsSqliteFile(const std::string& file) {
   std::error_code ec;
@@ -90,16 +92,72 @@ std::string ShiftText(const std::optional<PairedShift>& s, const std::string& un
   return (v > 0 ? "+" : "") + FormatG(v, 3) + " " + (pct ? "pp" : unit) + ", " + FormatProbability(s->test.p_greater);
 }
 
+/// The dotted paths of the changed system-under-test keys.
+std::vector<std::string> ChangedSystemUnderTestKeys(const RunSide& b, const RunSide& t) {
+  std::vector<std::string> keys;
+  auto add = [&](const std::string& prefix, const nlohmann::json& x, const nlohmann::json& y) {
+    for (const auto& line : DiffJson(x, y, 50)) {
+      std::string path = line.substr(0, line.find(": "));
+      if (path == "(root)") path = prefix;
+      else if (!prefix.empty()) path = prefix + "." + path;
+      keys.push_back(path);
+    }
+  };
+  add("controller", b.controller, t.controller);
+  add("robot.limits", b.robot_limits, t.robot_limits);
+  add("", SystemUnderTestOf(b.protocol), SystemUnderTestOf(t.protocol));
+  return keys;
+}
+
+/// The interquartile range of the finite values.
+double Iqr(std::vector<double> v) {
+  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
+  if (v.size() < 2) return 0.0;
+  std::sort(v.begin(), v.end());
+  auto q = [&](double f) {
+    const double pos = f * static_cast<double>(v.size() - 1);
+    const std::size_t lo = static_cast<std::size_t>(std::floor(pos));
+    const std::size_t hi = std::min(lo + 1, v.size() - 1);
+    return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
+  };
+  return q(0.75) - q(0.25);
+}
+
+/// The margin gate over the requirements with paired worst margins (Compare's rows).
+void MarginGate(Comparison& c) {
+  std::vector<std::size_t> gated;
+  std::vector<double> p;
+  for (std::size_t i = 0; i < c.rows.size(); ++i) {
+    CompareRow& r = c.rows[i];
+    if (r.kind != "requirement" || !r.margin_shift || r.margin_shift->pairs == 0) continue;
+    const double worsening = -r.margin_shift->median_change;  // margins: lower is worse
+    double iqr = 0.0;
+    for (const auto& req : c.baseline.requirements)
+      if (req.id == r.label) iqr = Iqr(req.episode_worst_margin);
+    r.margin_effect = iqr > 0.0 ? worsening / iqr : (worsening > 0.0 ? HUGE_VAL : 0.0);
+    gated.push_back(i);
+    p.push_back(r.margin_shift->test.p_greater);
+  }
+  const auto adjusted = stats::HolmAdjust(p);
+  for (std::size_t j = 0; j < gated.size(); ++j) {
+    CompareRow& r = c.rows[gated[j]];
+    r.p_holm_margin = adjusted[j];
+    r.margin_regression = adjusted[j] <= c.alpha && r.margin_effect > 0.0 && r.margin_effect >= c.margin_effect;
+    c.margin_regression = c.margin_regression || r.margin_regression;
+  }
+}
+
 }  // namespace
 
 void CheckSameProtocol(const RunSide& baseline, const RunSide& tonight) {
-  if (baseline.protocol == tonight.protocol) return;
-  const auto diffs = DiffJson(baseline.protocol, tonight.protocol, 20);
+  const nlohmann::json wb = WorldOf(baseline.protocol), wt = WorldOf(tonight.protocol);
+  if (wb == wt) return;
+  const auto diffs = DiffJson(wb, wt, 20);
   std::ostringstream os;
   os << "cannot compare " << tonight.source << " with " << baseline.source
      << ": the campaigns follow different protocols (" << kProtocolKeys
-     << " must agree; the controller and robot.limits may differ). Differences (baseline vs "
-        "tonight): ";
+     << "; the system under test may differ: the controller, robot.limits, robot.gait and the "
+        "robot's software). Differences of the world (baseline vs tonight): ";
   for (std::size_t i = 0; i < diffs.size(); ++i) os << (i ? "; " : "") << diffs[i];
   throw InputError(os.str());
 }
@@ -113,10 +171,14 @@ RunSide LoadBaseline(const std::string& file) {
   return LoadBaselineJson(file);
 }
 
-Comparison Compare(const RunSide& baseline, const CampaignAnalysis& tonight_analysis, double alpha) {
+Comparison Compare(const RunSide& baseline, const CampaignAnalysis& tonight_analysis, double alpha,
+                   double margin_effect) {
   if (!(alpha > 0.0 && alpha < 1.0))
     throw InputError("--alpha: expected a significance level in (0, 1), got " + FormatG(alpha, 6));
+  if (!(margin_effect >= 0.0) || !std::isfinite(margin_effect))
+    throw InputError("--margin-effect: expected a non-negative number, got " + FormatG(margin_effect, 6));
   Comparison c;
+  c.margin_effect = margin_effect;
   c.baseline = baseline;
   c.tonight = SideFromAnalysis(tonight_analysis);
   c.tonight_db = tonight_analysis.db_path;
@@ -134,6 +196,9 @@ Comparison Compare(const RunSide& baseline, const CampaignAnalysis& tonight_anal
     c.allowed_differences.push_back("controller " + line);
   for (const auto& line : DiffJson(c.baseline.robot_limits, c.tonight.robot_limits, 10))
     c.allowed_differences.push_back("robot.limits " + line);
+  for (const auto& line : SystemUnderTestChanges(c.baseline.protocol, c.tonight.protocol, 20))
+    c.allowed_differences.push_back(line);
+  c.changed_keys = ChangedSystemUnderTestKeys(c.baseline, c.tonight);
 
   std::vector<std::int64_t> shared;
   std::set_intersection(c.baseline.indices.begin(), c.baseline.indices.end(),
@@ -193,8 +258,10 @@ Comparison Compare(const RunSide& baseline, const CampaignAnalysis& tonight_anal
   for (std::size_t i = 0; i < c.rows.size(); ++i) {
     c.rows[i].p_holm = adjusted[i];
     c.rows[i].regression = adjusted[i] <= alpha;
-    c.regression = c.regression || c.rows[i].regression;
+    c.rate_regression = c.rate_regression || c.rows[i].regression;
   }
+  MarginGate(c);
+  c.regression = c.rate_regression || c.margin_regression;
   return c;
 }
 
@@ -208,8 +275,13 @@ std::string CompareMarkdown(const Comparison& c, std::size_t list_limit) {
   md << "| controller | `" << c.baseline.controller.dump() << "` | `" << c.tonight.controller.dump() << "` |\n";
   md << "| episodes | " << c.baseline.indices.size() << " | " << c.tonight.indices.size() << " |\n";
   md << "| falls | " << c.baseline.falls << " | " << c.tonight.falls << " |\n\n";
-  md << "Same protocol (`" << c.tonight.protocol_hash.substr(0, 16) << "…`); " << c.shared_episodes
+  md << "Same world (`" << WorldHash(c.tonight.protocol).substr(0, 16) << "…`); " << c.shared_episodes
      << " episodes share seed and index (paired).\n";
+  if (!c.changed_keys.empty()) {
+    md << "System under test changed in " << c.changed_keys.size() << " keys:";
+    for (std::size_t i = 0; i < c.changed_keys.size(); ++i) md << (i ? ", `" : " `") << c.changed_keys[i] << "`";
+    md << ".\n";
+  }
   if (!c.allowed_differences.empty()) {
     md << "Differences that are allowed (what is being compared):\n";
     for (const auto& d : c.allowed_differences) md << "- " << d << "\n";
@@ -222,7 +294,9 @@ std::string CompareMarkdown(const Comparison& c, std::size_t list_limit) {
         "episodes is reported for requirements, and so is Wilcoxon's signed-rank test on the paired "
         "per-episode worst margins and fractions of the episode in violation (median change tonight − "
         "baseline, in the margin's unit and in percentage points; one-sided p that tonight is worse): these show a shift even when every episode fails a "
-        "requirement on both sides, and are not part of the gate.\n\n";
+        "requirement on both sides. **Margin gate**: a requirement whose paired worst margins are lower tonight (Wilcoxon one-sided p, Holm over the "
+        "requirements, at α) by an effect (median worsening over the baseline's interquartile range of worst margins) of at least "
+     << FormatG(c.margin_effect, 3) << " is a regression too.\n\n";
   md << "| row | baseline k/n | tonight k/n | rate (base → tonight) | p_> | p two-sided | p_> Holm | "
         "verdict | worst margin (base → tonight) | Δ worst | McNemar b/c, p_> | paired worst margin: "
         "median Δ, p worse | paired share of the episode in violation: median Δ, p worse |\n";
@@ -247,6 +321,13 @@ std::string CompareMarkdown(const Comparison& c, std::size_t list_limit) {
   }
   md << "\n" << (c.regression ? "**REGRESSION** at α = " : "No significant regression at α = ")
      << FormatG(c.alpha, 4) << ".\n";
+  if (c.regression)
+    md << "Caught by: " << (c.rate_regression ? "the failure-rate gate" : "")
+       << (c.rate_regression && c.margin_regression ? " and " : "") << (c.margin_regression ? "the margin gate" : "") << ".\n";
+  for (const auto& r : c.rows)
+    if (r.margin_regression)
+      md << "- margin gate: " << r.label << ", median worst margin " << ShiftText(r.margin_shift, r.unit)
+         << ", effect " << FormatG(r.margin_effect, 3) << ", Holm p " << FormatProbability(r.p_holm_margin) << "\n";
   for (const auto& r : c.rows) {
     if (r.newly_failing.empty()) continue;
     md << "\n## " << r.label << ": " << r.newly_failing.size()
@@ -271,8 +352,9 @@ std::string CompareHtml(const Comparison& c) {
        "</style></head><body>\n";
   h << "<h1>gaitproof compare: " << XmlEscape(c.tonight.campaign) << "</h1>\n";
   h << "<p class=\"" << (c.regression ? "fail\">REGRESSION" : "pass\">No significant regression")
-    << " at α = " << FormatG(c.alpha, 4) << " (Fisher one-sided, Holm over " << c.rows.size()
-    << " rows).</p>\n";
+    << " at α = " << FormatG(c.alpha, 4) << " (failure-rate gate: Fisher one-sided, Holm over " << c.rows.size()
+    << " rows: " << (c.rate_regression ? "REGRESSION" : "ok") << "; margin gate: paired worst margins, Wilcoxon one-sided, Holm, effect ≥ "
+    << FormatG(c.margin_effect, 3) << ": " << (c.margin_regression ? "REGRESSION" : "ok") << ").</p>\n";
   h << "<table><tr><th></th><th>baseline</th><th>tonight</th></tr>\n";
   auto row2 = [&](const std::string& k, const std::string& a, const std::string& b) {
     h << "<tr><th>" << XmlEscape(k) << "</th><td>" << a << "</td><td>" << b << "</td></tr>\n";
@@ -286,8 +368,13 @@ std::string CompareHtml(const Comparison& c) {
        "<code>" + XmlEscape(c.tonight.robot_limits.dump()) + "</code>");
   row2("episodes", std::to_string(c.baseline.indices.size()), std::to_string(c.tonight.indices.size()));
   row2("falls", std::to_string(c.baseline.falls), std::to_string(c.tonight.falls));
-  h << "</table>\n<p>Same protocol <code>" << XmlEscape(c.tonight.protocol_hash) << "</code>; "
+  h << "</table>\n<p>Same world <code>" << XmlEscape(WorldHash(c.tonight.protocol)) << "</code>; "
     << c.shared_episodes << " paired episodes (same seed and index).</p>\n";
+  if (!c.allowed_differences.empty()) {
+    h << "<p>System under test changed (baseline vs tonight):</p><ul>\n";
+    for (const auto& d : c.allowed_differences) h << "<li><code>" << XmlEscape(d) << "</code></li>\n";
+    h << "</ul>\n";
+  }
 
   h << "<table><tr><th>row</th><th>baseline k/n</th><th>tonight k/n</th><th>p_&gt;</th><th>p two-sided</th>"
        "<th>p_&gt; Holm</th><th>verdict</th><th>worst margin base → tonight</th><th>McNemar b/c, p_&gt;</th>"
@@ -361,6 +448,35 @@ std::string CompareHtml(const Comparison& c) {
   return h.str();
 }
 
+nlohmann::json CompareJson(const Comparison& c) {
+  auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  nlohmann::json j = {{"format", "gaitproof-compare-1"},
+                      {"campaign", c.tonight.campaign},
+                      {"baseline", c.baseline.source},
+                      {"tonight", c.tonight.source},
+                      {"world_hash", WorldHash(c.tonight.protocol)},
+                      {"alpha", c.alpha},
+                      {"margin_effect", c.margin_effect},
+                      {"shared_episodes", c.shared_episodes},
+                      {"changed_keys", c.changed_keys},
+                      {"allowed_differences", c.allowed_differences},
+                      {"gates", {{"failure_rate", c.rate_regression}, {"margin", c.margin_regression}}},
+                      {"regression", c.regression},
+                      {"rows", nlohmann::json::array()}};
+  for (const auto& r : c.rows) {
+    nlohmann::json row = {{"kind", r.kind}, {"label", r.label}, {"k_base", r.k_base}, {"n_base", r.n_base},
+                          {"k_new", r.k_new}, {"n_new", r.n_new}, {"p_greater", num(r.fisher.p_greater)},
+                          {"p_holm", num(r.p_holm)}, {"regression", r.regression}};
+    if (r.margin_shift) {
+      row["margin"] = {{"pairs", r.margin_shift->pairs}, {"median_change", num(r.margin_shift->median_change)},
+                       {"p_worse", num(r.margin_shift->test.p_greater)}, {"p_holm", num(r.p_holm_margin)},
+                       {"effect", num(r.margin_effect)}, {"regression", r.margin_regression}};
+    }
+    j["rows"].push_back(std::move(row));
+  }
+  return j;
+}
+
 int RunCompare(const CompareOptions& options, std::ostream& out) {
   namespace fs = std::filesystem;
   const CompletenessPolicy policy{true, options.allow_incomplete, "compare"};
@@ -369,7 +485,7 @@ int RunCompare(const CompareOptions& options, std::ostream& out) {
   const RunSide baseline = LoadBaseline(options.baseline);
   const CampaignAnalysis tonight = AnalyzeDatabase(options.results_db);
   RefuseSweep(tonight, "compare");
-  const Comparison c = Compare(baseline, tonight, options.alpha);
+  const Comparison c = Compare(baseline, tonight, options.alpha, options.margin_effect);
   std::string dir = options.out_dir;
   if (dir.empty()) {
     const fs::path parent = fs::path(options.results_db).parent_path();
@@ -382,6 +498,7 @@ int RunCompare(const CompareOptions& options, std::ostream& out) {
   const std::string html = CompareHtml(c);
   WriteFileAtomically((fs::path(dir) / "compare.md").string(), md);
   WriteFileAtomically((fs::path(dir) / "compare.html").string(), html);
+  WriteFileAtomically((fs::path(dir) / "compare.json").string(), CompareJson(c).dump(1) + "\n");
   out << CompareMarkdown(c, 20);
   out << "\nwrote " << (fs::path(dir) / "compare.md").string() << " and "
       << (fs::path(dir) / "compare.html").string() << "\n";

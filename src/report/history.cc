@@ -14,6 +14,7 @@
 #include "report/sweep_report.h"
 #include "report/io.h"
 #include "report/svg.h"
+#include "report/world.h"
 
 namespace gaitproof {
 
@@ -118,6 +119,14 @@ std::string Figure(const std::string& svg, const std::string& caption) {
   return "<figure>" + svg + "<figcaption>" + caption + "</figcaption></figure>\n";
 }
 
+/// Both runs meet the same world (seed aside). Summaries recorded before the world hash compare
+/// their whole protocols, as they always did.
+bool SameWorld(const nlohmann::json& a, const nlohmann::json& b) {
+  const char* world = "world_hash_without_seed";
+  if (a.contains(world) && b.contains(world)) return Str(a, world) == Str(b, world);
+  return Str(a, "protocol_hash_without_seed") == Str(b, "protocol_hash_without_seed");
+}
+
 }  // namespace
 
 nlohmann::json HistorySummary(const CampaignAnalysis& a, double episode_time_s) {
@@ -132,6 +141,8 @@ nlohmann::json HistorySummary(const CampaignAnalysis& a, double episode_time_s) 
                       {"falls", a.falls},
                       {"status", a.status_counts},
                       {"protocol_hash_without_seed", ProtocolHash(protocol)},
+                      {"world_hash_without_seed", WorldHash(protocol)},
+                      {"system_under_test", SystemUnderTestOf(protocol)},
                       {"controller", a.campaign.controller},
                       {"robot_limits", a.campaign.robot_limits},
                       {"episode_time_s", episode_time_s},
@@ -176,7 +187,7 @@ std::vector<HistorySeries> AnalyzeHistory(const std::vector<HistoryEntry>& entri
       const HistoryEntry& prev = s.points[i - 1].entry;
       const auto& cp = counts[i - 1];
       const auto& cn = counts[i];
-      if (Str(prev.summary, "protocol_hash_without_seed") != Str(p.entry.summary, "protocol_hash_without_seed")) {
+      if (!SameWorld(prev.summary, p.entry.summary)) {
         p.not_comparable_reason = "the protocol changed (seed aside)";
         continue;
       }
@@ -320,6 +331,7 @@ void SurvivalPlot(const SeriesView& v, std::ostream& h) {
   const auto& counts = v.counts;
   const double lo = v.lo, hi = v.hi;
   SvgPlot p("Survival per build", {lo, hi, "build"}, {0.0, 105.0, "episodes surviving (%)"}, 900, 300);
+  p.WholeNumberX();
   std::vector<double> x, y, l, u;
   for (std::size_t i = 0; i < pts.size(); ++i) {
     const Counts& c = counts[i][0];
@@ -347,6 +359,7 @@ void RequirementRatePlot(const SeriesView& v, std::ostream& h) {
   const auto& counts = v.counts;
   const double lo = v.lo, hi = v.hi;
   SvgPlot p("Failure rate per requirement and build", {lo, hi, "build"}, {0.0, 105.0, "episodes failing the requirement (%)"}, 900, 320);
+  p.WholeNumberX();
   const std::size_t nreq = counts.front().size();
   for (std::size_t r = 1; r < nreq; ++r) {
     std::vector<double> x, y, l, u;
@@ -386,6 +399,7 @@ void RuntimePlot(const SeriesView& v, std::ostream& h) {
   ExpandToFit(y, &y0, &y1);
   y0 = std::min(0.0, y0);
   SvgPlot p("Runtime per build", {lo, hi, "build"}, {y0, y1, "summed episode wall time (s)"}, 900, 240);
+  p.WholeNumberX();
   p.Line(x, y, "#555555", "episode time");
   p.Points(x, y, "#555555", "", 2.5);
   h << Figure(p.Render(), "The wall time of all of a build's episodes, summed (CPU seconds of simulation, not the run's elapsed time).");
@@ -515,6 +529,57 @@ void FailureAges(const HistorySeries& s, std::ostream& h) {
   }
 }
 
+/// The dotted paths of the system-under-test keys that differ between two summaries.
+std::vector<std::string> ChangedKeys(const nlohmann::json& before, const nlohmann::json& now) {
+  std::vector<std::string> keys;
+  for (const char* section : {"controller", "robot_limits", "system_under_test"}) {
+    const nlohmann::json a = before.contains(section) ? before[section] : nlohmann::json(nullptr);
+    const nlohmann::json b = now.contains(section) ? now[section] : nlohmann::json(nullptr);
+    const std::string prefix = std::string(section) == "robot_limits" ? "robot.limits"
+                               : std::string(section) == "controller" ? "controller" : "";
+    for (const auto& line : DiffJson(a, b, 20)) {
+      std::string path = line.substr(0, line.find(": "));
+      if (path == "(root)") path = prefix;
+      else if (!prefix.empty()) path = prefix + "." + path;
+      keys.push_back(path);
+    }
+  }
+  return keys;
+}
+
+/// The page's first lines: every campaign whose latest build regressed, the gate that caught
+/// it, the rows it caught and what of the system under test changed.
+void VerdictLead(const std::vector<HistorySeries>& series, double alpha, std::ostream& h) {
+  std::size_t flagged = 0;
+  for (const auto& s : series) flagged += s.points.back().regression ? 1 : 0;
+  if (flagged == 0) {
+    h << "<p class=\"pass\" id=\"verdict\">Nothing regressed: the latest build of each of the " << series.size()
+      << " campaigns passes every gate against the build before it.</p>\n";
+    return;
+  }
+  h << "<div id=\"verdict\"><p class=\"fail\">REGRESSED in " << flagged << " of " << series.size()
+    << " campaigns (latest build against the build before):</p>\n<ul>\n";
+  for (const auto& s : series) {
+    const HistoryPoint& q = s.points.back();
+    if (!q.regression) continue;
+    h << "<li><b>" << Esc(s.campaign) << "</b>, build " << q.entry.build << ": caught by the failure-rate gate "
+         "(Fisher one-sided, Holm, α = " << FormatG(alpha, 3) << ") on ";
+    bool first = true;
+    for (const auto& r : q.rows)
+      if (r.p_holm_worse <= alpha) {
+        h << (first ? "" : ", ") << Esc(r.label) << " " << Rate(r.k_prev, r.n_prev) << " → " << Rate(r.k, r.n)
+          << " (Holm p " << FormatProbability(r.p_holm_worse) << ")";
+        first = false;
+      }
+    const auto keys = ChangedKeys(s.points[s.points.size() - 2].entry.summary, q.entry.summary);
+    h << ". System under test changed: ";
+    if (keys.empty()) h << "no configured key (a change of code: <code>" << Esc(q.entry.code_version) << "</code>)";
+    for (std::size_t i = 0; i < keys.size(); ++i) h << (i ? ", " : "") << "<code>" << Esc(keys[i]) << "</code>";
+    h << ".</li>\n";
+  }
+  h << "</ul></div>\n";
+}
+
 std::string SeriesHtml(const HistorySeries& s, double alpha, std::int64_t builds_shown) {
   std::ostringstream h;
   const SeriesView v = ViewOf(s, builds_shown);
@@ -536,6 +601,7 @@ std::string NightlyHtml(const std::vector<HistorySeries>& series, const std::str
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>gaitproof nightly</title>\n<style>"
     << PageCss() << "</style></head><body>\n<h1>gaitproof nightly</h1>\n";
+  VerdictLead(series, alpha, h);
   h << "<p>History <code>" << Esc(history_path) << "</code>: " << series.size() << " campaigns. Each build is compared "
        "with the build before it in its campaign: Fisher's exact one-sided test per row (survival and each requirement), "
        "Holm's adjustment over the rows, flagged at α = "
