@@ -245,7 +245,11 @@ std::string SvgPlot::Render() const {
   os << "<g transform=\"translate(" << left_ << "," << top_ << ")\">";
   os << "<rect x=\"0\" y=\"0\" width=\"" << Px(pw) << "\" height=\"" << Px(ph)
      << "\" fill=\"#fcfcfc\" stroke=\"#444\"/>";
-  const auto xt = NiceTicks(x_.lo, x_.hi);
+  std::vector<double> xt = NiceTicks(x_.lo, x_.hi);
+  if (whole_x_) {
+    xt = NiceTicks(x_.lo, x_.hi, std::max(1, std::min(6, static_cast<int>(x_.hi - x_.lo))));
+    xt.erase(std::remove_if(xt.begin(), xt.end(), [](double t) { return t != std::round(t); }), xt.end());
+  }
   const double xstep = xt.size() > 1 ? xt[1] - xt[0] : 1.0;
   for (double t : xt) {
     const double px = Sx(t);

@@ -57,6 +57,8 @@ class SvgPlot {
   }
   /// A free note in the bottom-right corner.
   void Note(const std::string& text) { note_ = text; }
+  /// Ticks of the x axis at whole numbers only (an axis of builds, of counts).
+  void WholeNumberX() { whole_x_ = true; }
 
   /// The <svg> element, with role="img", an aria-label and a <title>.
   std::string Render() const;
@@ -70,6 +72,7 @@ class SvgPlot {
   std::string note_;
   PlotAxis x_;
   PlotAxis y_;
+  bool whole_x_{false};
   int width_;
   int height_;
   int left_{70};
