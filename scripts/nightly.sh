@@ -7,13 +7,13 @@
 #
 #   scripts/nightly.sh [--budget small|full] [--out DIR] [--history FILE] [--threads N] [--campaigns A,B]
 #
-#   --budget small   100 episodes per LIPM campaign, 6 per GTX-III campaign (a quick signal)
-#   --budget full    every campaign's own episode count (the default; hours on two cores)
+#   --budget small   the small column of scripts/nightly.campaigns (at most 5 minutes on two cores)
+#   --budget full    its full column (at most 60 minutes on two cores; "own": the campaign's count)
 #   --out DIR        where the night's runs go (DIR/<UTC time>/<campaign>/) and where nightly.html,
 #                    nightly.json and junit.xml are written (default reports/out/nightly)
 #   --history FILE   the history database, kept across nights (default DIR/history.db)
 #   --threads N      worker threads per run (default: all cores)
-#   --campaigns A,B  campaign file names without .yaml (default: the four paper campaigns)
+#   --campaigns A,B  campaign file names without .yaml (default: every line of scripts/nightly.campaigns)
 #
 # The gaitproof binary is $GAITPROOF when set, else build/src/cli/gaitproof (built by
 # scripts/build.sh when absent); the baselines are read from $GAITPROOF_BASELINES when set, else
@@ -27,7 +27,10 @@ budget=full
 out="$root/reports/out/nightly"
 history=""
 threads=""
-campaign_list="paper_lipm,paper_lipm_open_loop,paper_gtx3,paper_gtx3_open_loop"
+campaign_list=""
+# The nightly's campaigns and their episode counts per budget, one line each (scripts/nightly.campaigns;
+# docs/nightly.md §5 says how the counts were chosen). A campaign joins the nightly by a line there.
+table="${GAITPROOF_NIGHTLY_CAMPAIGNS:-$root/scripts/nightly.campaigns}"
 while [ $# -gt 0 ]; do
   case "$1" in
     --budget) budget="${2:-}"; shift 2 ;;
@@ -40,10 +43,19 @@ while [ $# -gt 0 ]; do
   esac
 done
 case "$budget" in
-  small) lipm_episodes=100; gtx3_episodes=6 ;;
-  full) lipm_episodes=""; gtx3_episodes="" ;;
+  small) column=2 ;;
+  full) column=3 ;;
   *) echo "nightly: --budget: expected small or full, got '$budget'" >&2; exit 2 ;;
 esac
+[ -f "$table" ] || { echo "nightly: no campaign list $table" >&2; exit 2; }
+# episodes_of NAME: the budget's count from the list ("own": the campaign file's count; a campaign
+# --campaigns names that the list lacks runs its own count at full, and is an error at small).
+episodes_of() {
+  awk -v c="$1" -v k="$column" '$1 !~ /^#/ && $1 == c { print $k; found = 1 } END { if (!found) print "?" }' "$table"
+}
+if [ -z "$campaign_list" ]; then
+  campaign_list="$(awk '$1 !~ /^#/ && NF >= 3 { printf "%s%s", sep, $1; sep = "," }' "$table")"
+fi
 [ -n "$out" ] || { echo "nightly: --out: expected a folder, got an empty string" >&2; exit 2; }
 if [ -n "$threads" ] && ! [[ "$threads" =~ ^[1-9][0-9]*$ ]]; then
   echo "nightly: --threads: expected a positive integer, got '$threads'" >&2; exit 2
@@ -93,10 +105,13 @@ for c in "${campaigns[@]}"; do
   file="$root/campaigns/$c.yaml"
   dir="$night/$c"
   args=(run "$file" --out "$dir" --quiet)
-  case "$c" in
-    *gtx3*) [ -n "$gtx3_episodes" ] && args+=(--episodes "$gtx3_episodes") ;;
-    *) [ -n "$lipm_episodes" ] && args+=(--episodes "$lipm_episodes") ;;
-  esac
+  n="$(episodes_of "$c")"
+  if [ "$n" = "?" ] && [ "$budget" = small ]; then
+    add_case "$c: run" error "no line for $c in $table (a small budget needs its episode count)" ""
+    failed=1
+    continue
+  fi
+  case "$n" in own|"?") ;; *) args+=(--episodes "$n") ;; esac
   [ -n "$threads" ] && args+=(--threads "$threads")
   echo "nightly: $c: ${args[*]}"
   "$exe" "${args[@]}" >"$night/$c.run.log" 2>&1
