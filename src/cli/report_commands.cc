@@ -111,7 +111,7 @@ void RegisterReportCommands(CLI::App& app, const ReportHooks& hooks, int& exit_c
       ->capture_default_str();
   cmp->add_option("--out", compare->out_dir, "folder for compare.md and compare.html (default: the results' folder)");
   cmp->add_option("--margin-effect", compare->margin_effect,
-                  "smallest effect the margin gate flags (median worsening of paired worst margins over the "
+                  "smallest effect the margin gate flags (mean worsening of paired worst margins over the "
                   "baseline's interquartile range; docs/nightly.md §5)")
       ->capture_default_str();
   cmp->add_flag("--allow-incomplete", compare->allow_incomplete,

@@ -80,6 +80,10 @@ std::optional<PairedShift> Paired(const RunSide& base, const std::vector<double>
   p.pairs = static_cast<std::int64_t>(worse.size());
   p.test = stats::WilcoxonSignedRank(worse);
   p.median_change = higher_is_worse ? p.test.median : 0.0 - p.test.median;  // never -0
+  double sum = 0.0;
+  for (double w : worse) sum += w;
+  const double mean_worse = worse.empty() ? 0.0 : sum / static_cast<double>(worse.size());
+  p.mean_change = higher_is_worse ? mean_worse : 0.0 - mean_worse;
   return p;
 }
 
@@ -130,7 +134,7 @@ void MarginGate(Comparison& c) {
   for (std::size_t i = 0; i < c.rows.size(); ++i) {
     CompareRow& r = c.rows[i];
     if (r.kind != "requirement" || !r.margin_shift || r.margin_shift->pairs == 0) continue;
-    const double worsening = -r.margin_shift->median_change;  // margins: lower is worse
+    const double worsening = 0.0 - r.margin_shift->mean_change;  // margins: lower is worse (never -0)
     double iqr = 0.0;
     for (const auto& req : c.baseline.requirements)
       if (req.id == r.label) iqr = Iqr(req.episode_worst_margin);
@@ -295,7 +299,7 @@ std::string CompareMarkdown(const Comparison& c, std::size_t list_limit) {
         "per-episode worst margins and fractions of the episode in violation (median change tonight − "
         "baseline, in the margin's unit and in percentage points; one-sided p that tonight is worse): these show a shift even when every episode fails a "
         "requirement on both sides. **Margin gate**: a requirement whose paired worst margins are lower tonight (Wilcoxon one-sided p, Holm over the "
-        "requirements, at α) by an effect (median worsening over the baseline's interquartile range of worst margins) of at least "
+        "requirements, at α) by an effect (mean paired worsening over the baseline's interquartile range of worst margins) of at least "
      << FormatG(c.margin_effect, 3) << " is a regression too.\n\n";
   md << "| row | baseline k/n | tonight k/n | rate (base → tonight) | p_> | p two-sided | p_> Holm | "
         "verdict | worst margin (base → tonight) | Δ worst | McNemar b/c, p_> | paired worst margin: "
@@ -469,6 +473,7 @@ nlohmann::json CompareJson(const Comparison& c) {
                           {"p_holm", num(r.p_holm)}, {"regression", r.regression}};
     if (r.margin_shift) {
       row["margin"] = {{"pairs", r.margin_shift->pairs}, {"median_change", num(r.margin_shift->median_change)},
+                       {"mean_change", num(r.margin_shift->mean_change)},
                        {"p_worse", num(r.margin_shift->test.p_greater)}, {"p_holm", num(r.p_holm_margin)},
                        {"effect", num(r.margin_effect)}, {"regression", r.margin_regression}};
     }

@@ -30,6 +30,7 @@ namespace gaitproof {
 struct PairedShift {
   std::int64_t pairs{0};        ///< shared episodes with a finite value on both sides
   double median_change{0.0};    ///< median of (tonight − baseline), in the quantity's unit
+  double mean_change{0.0};      ///< mean of (tonight − baseline), in the quantity's unit
   stats::WilcoxonResult test;   ///< p_greater: tonight worse
 };
 
@@ -48,8 +49,9 @@ struct CompareRow {
   std::optional<PairedShift> margin_shift, violation_shift;
   /// The margin gate (requirements with paired worst margins): Holm-adjusted (over the
   /// requirements) one-sided Wilcoxon p that tonight's worst margins are lower, the effect (the
-  /// median worsening over the baseline's interquartile range of worst margins; 0 when that
-  /// range is 0 and nothing worsened) and the verdict: p_holm_margin ≤ α and effect ≥
+  /// mean paired worsening over the baseline's interquartile range of worst margins: a mean,
+  /// so that a regression confined to a few episodes, which leaves the median at 0, counts;
+  /// infinite when that range is 0 and something worsened) and the verdict: p_holm_margin ≤ α and effect ≥
   /// Comparison::margin_effect.
   double p_holm_margin{1.0};
   double margin_effect{0.0};

@@ -11,6 +11,11 @@ root="$2"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 export GAITPROOF="$exe"
+# The shipped campaign list at fewer episodes than scripts/nightly.campaigns' small budget (which
+# is sized for power, docs/nightly.md §5): the test checks the plumbing, not the power.
+printf '%s\n' "# test list" "paper_lipm 100 1000" "paper_lipm_open_loop 100 1000" \
+  "paper_gtx3 6 own" "paper_gtx3_open_loop 6 own" >"$work/campaigns.list"
+export GAITPROOF_NIGHTLY_CAMPAIGNS="$work/campaigns.list"
 
 fail() { echo "nightly_test: $*" >&2; exit 1; }
 
