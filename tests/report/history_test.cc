@@ -241,3 +241,30 @@ TEST_CASE("history: the builds table shows each requirement's certification, inc
   CHECK(entries[1].summary["requirements"][1]["decision"] == "inconclusive");
   CHECK(entries[0].summary["requirements"][1]["decision"] == "fails");
 }
+
+TEST_CASE("history: nightly.html leads with what regressed and which gate caught it, on build axes of whole builds") {
+  const std::string dir = FreshDir("history_lead");
+  const std::string hist = (fs::path(dir) / "history.db").string();
+  std::ostringstream out, rep;
+  RunHistoryAppend({hist, {Run(dir + "/a", "smoke", Created(1), 7, BaseFalls)}, false}, out);
+  CHECK(RunHistoryReport({hist, dir + "/one", 0.01, 60}, rep) == 0);
+  const std::string one = Bytes(dir + "/one/nightly.html");
+  CHECK(one.find("id=\"verdict\">Nothing regressed") != std::string::npos);
+  // One build: its axis ticks at 1 only, never at 0.6 … 1.4.
+  CHECK(one.find("text-anchor=\"middle\">1</text>") != std::string::npos);
+  CHECK(one.find("text-anchor=\"middle\">0.8</text>") == std::string::npos);
+  CHECK(one.find("text-anchor=\"middle\">1.2</text>") == std::string::npos);
+  RunHistoryAppend({hist, {Run(dir + "/b", "smoke", Created(2), 7, WeakFalls)}, false}, out);
+  CHECK(RunHistoryReport({hist, dir + "/two", 0.01, 60}, rep) == 1);
+  const std::string two = Bytes(dir + "/two/nightly.html");
+  const std::size_t lead = two.find("id=\"verdict\"");
+  const std::size_t first_series = two.find("<h2");
+  REQUIRE(lead != std::string::npos);
+  CHECK(lead < first_series);
+  const std::string verdict = two.substr(lead, first_series - lead);
+  CHECK(verdict.find("REGRESSED in 1 of 1") != std::string::npos);
+  CHECK(verdict.find("<b>smoke</b>, build 2: caught by the failure-rate gate") != std::string::npos);
+  CHECK(verdict.find("FALL-01") != std::string::npos);
+  CHECK(verdict.find("no configured key") != std::string::npos);  // the same configuration: a change of code
+  CHECK(two.find("text-anchor=\"middle\">1.5</text>") == std::string::npos);
+}
