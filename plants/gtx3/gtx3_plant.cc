@@ -255,6 +255,22 @@ class Gtx3Plant final : public Plant {
 
   PlantCounters Counters() const override { return mb_.counters(); }
 
+  /// The floating base (the torso, the URDF's root link) in {W} and the true joint angles.
+  void AppendTraceColumns(std::vector<std::string>* names, std::vector<double>* values) const override {
+    if (names) {
+      for (const char* n : {"base_x_W", "base_y_W", "base_z_W", "base_qw", "base_qx", "base_qy", "base_qz"})
+        names->emplace_back(n);
+      for (const auto& n : servo_names_) names->push_back("q_" + n);
+    }
+    if (!values) return;
+    const Iso3 T = mb_.TorsoPose();
+    const Eigen::Quaterniond r(T.linear());
+    values->insert(values->end(), {T.translation().x(), T.translation().y(), T.translation().z(), r.w(), r.x(),
+                                   r.y(), r.z()});
+    const JointVector q = mb_.q();
+    for (int i = 0; i < kNumServos; ++i) values->push_back(q[i]);
+  }
+
   void Internals(Gtx3Internals* out) const {
     out->pg_support = pg_.support();
     out->com_ref_A = pg_.com_ref_A();

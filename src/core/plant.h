@@ -88,6 +88,14 @@ class Plant {
   virtual const Truth& GetTruth() const = 0;
 
   virtual PlantCounters Counters() const { return {}; }
+
+  /// The plant's own per-tick trace columns (engine/trace_recorder.h appends them last, for the
+  /// replay page: docs/replay.md): appends their names to `names` when it is non-null and their
+  /// values at the current time to `values` when it is non-null, in the same order. Reads only.
+  virtual void AppendTraceColumns(std::vector<std::string>* names, std::vector<double>* values) const {
+    (void)names;
+    (void)values;
+  }
 };
 
 }  // namespace gaitproof

@@ -173,7 +173,7 @@ EpisodeResult EpisodeRunner::Run(const EpisodeRequest& request, Trace* trace) {
   controller->Reset(fb, v0);
   p.step.Reset(fb);
   facts.com_start = plant_->GetTruth().com_W;
-  p.trace.Start(trace, c.requirements.set, spec);
+  p.trace.Start(trace, c.requirements.set, spec, plant_.get());
 
   try {
     RunTicks(c, *plant_, *controller, *monitors_, p, wall_start, facts);

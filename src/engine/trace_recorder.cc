@@ -58,6 +58,22 @@ const std::array<TraceColumnSpec, kTraceBaseColumns>& TraceColumnSpecs() {
   return kSpecs;
 }
 
+const std::array<TraceColumnSpec, kTraceSceneColumns>& SceneColumnSpecs() {
+  using T = const TraceTick&;
+  static const std::array<TraceColumnSpec, kTraceSceneColumns> kSpecs = {{
+      {"com_z_W", [](T s) { return s.truth.com_W.z(); }},
+      {"foot_r_x_W", [](T s) { return s.truth.feet[0].pose.p_W.x(); }},
+      {"foot_r_y_W", [](T s) { return s.truth.feet[0].pose.p_W.y(); }},
+      {"foot_r_yaw_W", [](T s) { return s.truth.feet[0].pose.yaw_rad; }},
+      {"foot_r_contact", [](T s) { return s.truth.feet[0].in_contact ? 1.0 : 0.0; }},
+      {"foot_l_x_W", [](T s) { return s.truth.feet[1].pose.p_W.x(); }},
+      {"foot_l_y_W", [](T s) { return s.truth.feet[1].pose.p_W.y(); }},
+      {"foot_l_yaw_W", [](T s) { return s.truth.feet[1].pose.yaw_rad; }},
+      {"foot_l_contact", [](T s) { return s.truth.feet[1].in_contact ? 1.0 : 0.0; }},
+  }};
+  return kSpecs;
+}
+
 const std::vector<std::string>& TraceColumns() {
   static const std::vector<std::string> kColumns = [] {
     std::vector<std::string> names;
@@ -74,13 +90,16 @@ const std::vector<stl::Signal>& FormulaSignals() { return StlSignals(); }
 TraceRecorder::TraceRecorder() = default;
 TraceRecorder::~TraceRecorder() = default;
 
-void TraceRecorder::Start(Trace* trace, const RequirementSet& set, const RobotSpec& spec) {
+void TraceRecorder::Start(Trace* trace, const RequirementSet& set, const RobotSpec& spec, const Plant* plant) {
   trace_ = trace;
+  plant_ = plant;
   signals_.reset();
   if (!trace_) return;
   trace_->columns = TraceColumns();
   for (const Requirement& r : set.requirements) trace_->columns.push_back(MarginColumn(r.id));
   for (const stl::Signal& s : StlSignals()) trace_->columns.push_back(s.name);
+  for (const TraceColumnSpec& c : SceneColumnSpecs()) trace_->columns.emplace_back(c.name);
+  if (plant_) plant_->AppendTraceColumns(&trace_->columns, nullptr);
   trace_->rows.clear();
   width_ = trace_->columns.size();
   signals_ = std::make_unique<StlSignalSampler>(spec, std::vector<int>{});
@@ -91,6 +110,9 @@ void TraceRecorder::AddRow(const TraceTick& tick) {
   row.reserve(width_);
   for (const TraceColumnSpec& c : TraceColumnSpecs()) row.push_back(c.value(tick));
   trace_->rows.push_back(std::move(row));
+  tail_.clear();
+  for (const TraceColumnSpec& c : SceneColumnSpecs()) tail_.push_back(c.value(tick));
+  if (plant_) plant_->AppendTraceColumns(nullptr, &tail_);
 }
 
 void TraceRecorder::SetMargin(std::int64_t tick, std::size_t requirement, double margin) {
@@ -102,6 +124,7 @@ void TraceRecorder::AddSignals(const Truth& truth, const StepCommand& cmd, doubl
   signals_->Observe(truth, cmd, dt_s);
   std::vector<double>& row = trace_->rows.back();
   row.insert(row.end(), signals_->values(), signals_->values() + signals_->size());
+  row.insert(row.end(), tail_.begin(), tail_.end());
 }
 
 }  // namespace gaitproof

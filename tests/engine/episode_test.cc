@@ -123,7 +123,7 @@ TEST_CASE("An episode is a pure function of its index") {
   CHECK(std::equal(TraceColumns().begin(), TraceColumns().end(), trace.columns.begin()));
   CHECK(trace.columns[TraceColumns().size() + c.requirements.set.requirements.size() - 1] ==
         MarginColumn(c.requirements.set.requirements.back().id));
-  CHECK(trace.columns.back() == StlSignals().back().name);
+  CHECK(trace.columns.back() == SceneColumnSpecs().back().name);  // the LIPM adds no columns of its own
   CHECK(static_cast<double>(trace.rows.size()) == Approx(r5.sim_time_s / c.controller.period_s));
 }
 
@@ -136,7 +136,8 @@ TEST_CASE("The trace carries each monitor's margin per tick, its minimum is the 
     Trace trace;
     const EpisodeResult r = runner.Run(i, &trace);
     REQUIRE(trace.columns.size() ==
-            TraceColumns().size() + c.requirements.set.requirements.size() + StlSignals().size());
+            TraceColumns().size() + c.requirements.set.requirements.size() + StlSignals().size() +
+                kTraceSceneColumns);
     REQUIRE(r.verdicts.size() == c.requirements.set.requirements.size());
     const std::vector<double> t = trace.Values("t");
     for (const Verdict& v : r.verdicts) {

@@ -107,7 +107,7 @@ TEST_CASE("A recorded row has its base columns, one margin per requirement and e
   TraceRecorder rec;
   rec.Start(&trace, c.requirements.set, c.robot.spec);
   REQUIRE(rec.on());
-  REQUIRE(trace.columns.size() == kTraceBaseColumns + n_req + StlSignals().size());
+  REQUIRE(trace.columns.size() == kTraceBaseColumns + n_req + StlSignals().size() + kTraceSceneColumns);
   CHECK(trace.columns[kTraceBaseColumns] == MarginColumn(c.requirements.set.requirements[0].id));
   const DistinctTick s;
   for (int k = 0; k < 2; ++k) {
@@ -128,4 +128,61 @@ TEST_CASE("A recorded row has its base columns, one margin per requirement and e
   off.Start(nullptr, c.requirements.set, c.robot.spec);
   CHECK(!off.on());
   off.SetMargin(0, 0, 1.0);  // no trace: nothing to write, nothing written
+}
+
+namespace {
+
+/// A plant that offers two columns of its own, whose values count the rows taken.
+class ColumnPlant final : public Plant {
+ public:
+  std::string Name() const override { return "columns"; }
+  std::vector<std::string> FaultChannels() const override { return {}; }
+  void Reset(const InitialState&, const RandomStream&) override {}
+  Feedback GetFeedback() override { return {}; }
+  void AddPush(const Push&) override {}
+  void Advance(const StepCommand&, double) override {}
+  const Truth& GetTruth() const override { return truth_; }
+  void AppendTraceColumns(std::vector<std::string>* names, std::vector<double>* values) const override {
+    if (names) names->insert(names->end(), {"own_a", "own_b"});
+    if (values) values->insert(values->end(), {static_cast<double>(++reads_), -1.0});
+  }
+
+ private:
+  Truth truth_;
+  mutable int reads_{0};
+};
+
+}  // namespace
+
+TEST_CASE("The scene columns and the plant's own columns follow the formula signals") {
+  const Campaign c = PieceCampaign("trace_scene", "");
+  const std::size_t n_req = c.requirements.set.requirements.size();
+  Trace trace;
+  TraceRecorder rec;
+  ColumnPlant plant;
+  rec.Start(&trace, c.requirements.set, c.robot.spec, &plant);
+  const std::size_t scene = kTraceBaseColumns + n_req + StlSignals().size();
+  REQUIRE(trace.columns.size() == scene + kTraceSceneColumns + 2);
+  CHECK(trace.columns[scene] == "com_z_W");
+  CHECK(trace.columns[scene + kTraceSceneColumns] == "own_a");
+  CHECK(trace.columns.back() == "own_b");
+  DistinctTick s;
+  s.truth.feet[0].pose = Pose2{Vec2(-0.1, 0.2), 0.3};
+  s.truth.feet[0].in_contact = true;
+  for (int k = 0; k < 2; ++k) {
+    rec.AddRow(TraceTick(0.008 * k, s.fb, s.cmd, s.truth, Vec3::Zero()));
+    for (std::size_t i = 0; i < n_req; ++i) rec.AddMargin(0.0);
+    rec.AddSignals(s.truth, s.cmd, 0.008);
+  }
+  for (const auto& row : trace.rows) REQUIRE(row.size() == trace.columns.size());
+  CHECK(trace.Values("com_z_W")[1] == 0.28);
+  CHECK(trace.Values("foot_r_x_W")[1] == -0.1);
+  CHECK(trace.Values("foot_r_y_W")[1] == 0.2);
+  CHECK(trace.Values("foot_r_yaw_W")[1] == 0.3);
+  CHECK(trace.Values("foot_r_contact")[1] == 1.0);
+  CHECK(trace.Values("foot_l_x_W")[1] == 0.5);
+  CHECK(trace.Values("foot_l_y_W")[1] == 0.25);
+  CHECK(trace.Values("foot_l_contact")[1] == 0.0);
+  CHECK(trace.Values("own_a") == std::vector<double>{1.0, 2.0});  // read once per row, at AddRow
+  CHECK(trace.Values("own_b")[0] == -1.0);
 }
