@@ -13,6 +13,7 @@ PACKAGES=(
   libopenmpi-dev openmpi-bin
   libpagmo-dev libopenturns-dev
   chromium libxml2-utils
+  nodejs npm
   clang-14 libclang-rt-14-dev
 )
 if [ "${GAITPROOF_WITH_MUJOCO:-0}" = "1" ]; then
@@ -26,4 +27,9 @@ if [ "${#missing[@]}" -gt 0 ]; then
   SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO="sudo"
   $SUDO apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+# The replay page's libraries (three.js, urdf-loader, uPlot, the bundler and the browser-test
+# driver), pinned by web/package-lock.json: the build inlines them into the page (docs/replay.md).
+if command -v npm >/dev/null 2>&1; then
+  (cd "$(dirname "$0")/../web" && npm ci --no-audit --no-fund --loglevel=error)
 fi

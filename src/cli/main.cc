@@ -18,8 +18,10 @@
 #include <filesystem>
 #include <iostream>
 #include <optional>
+#include <set>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "cli/process.h"
 #include "core/error.h"
@@ -32,6 +34,7 @@
 #include "store/folder_lock.h"
 #include "store/store.h"
 #ifdef GAITPROOF_HAVE_REPORT
+#include "cli/replay_html.h"
 #include "cli/report_commands.h"
 #include "report/summary.h"
 #endif
@@ -560,10 +563,30 @@ int CmdExport(const std::string& db_path) {
   return kExitOk;
 }
 
-int CmdReplay(const std::string& db_path, std::int64_t index, const std::string& trace_file) {
+/// The replay page options of `replay` (cli/replay_html.h).
+struct ReplayPageArgs {
+  std::string html_file, against_db, html_dir;
+  std::vector<std::int64_t> episodes;
+};
+
+int CmdReplay(const std::string& db_path, std::int64_t index, const std::string& trace_file, const ReplayPageArgs& page) {
+#ifdef GAITPROOF_HAVE_REPORT
+  if (!page.episodes.empty()) {
+    const std::size_t ok = gp::WriteReplayPages(db_path, page.episodes, page.html_dir, ReplayEpisode);
+    std::printf("replay pages: %zu in %s (%zu of them reproduce their database row)\n",
+                std::set<std::int64_t>(page.episodes.begin(), page.episodes.end()).size(), page.html_dir.c_str(), ok);
+    return kExitOk;
+  }
+  if (!page.html_file.empty()) gp::CheckOutputFile(page.html_file);
+#endif
   gp::Trace trace;
   gp::EpisodeResult stored;
-  const gp::EpisodeResult again = ReplayEpisode(db_path, index, trace_file.empty() ? nullptr : &trace, &stored);
+  const bool traced = !trace_file.empty() || !page.html_file.empty();
+  const gp::EpisodeResult again = ReplayEpisode(db_path, index, traced ? &trace : nullptr, &stored);
+#ifdef GAITPROOF_HAVE_REPORT
+  if (!page.html_file.empty())
+    gp::WriteReplayPage(db_path, index, trace, again, page.against_db, ReplayEpisode, page.html_file);
+#endif
   if (!trace_file.empty()) trace.WriteCsv(trace_file);
   const auto a = gp::ResultToJson(again), b = gp::ResultToJson(stored);
   // A row that kept its scenario must also have been served the same values again.
@@ -577,6 +600,7 @@ int CmdReplay(const std::string& db_path, std::int64_t index, const std::string&
               gp::StatusName(again.status), again.fell ? "yes" : "no");
   if (!trace_file.empty())
     std::printf("trace: %s (%zu ticks)\n", trace_file.c_str(), trace.rows.size());
+  if (!page.html_file.empty()) std::printf("replay page: %s\n", page.html_file.c_str());
   return kExitOk;
 }
 
@@ -642,9 +666,23 @@ int main(int argc, char** argv) {
 
   auto* replay = app.add_subcommand("replay", "re-run one episode alone, check it reproduces its row, write its trace");
   replay->add_option("db", db_path, "results database")->required();
-  replay->add_option("--episode", episode, "episode index (a sampled index, or the row of a chosen episode)")->required()->check(non_empty);
+  ReplayPageArgs page_args;
+  auto* episode_opt = replay->add_option("--episode", episode, "episode index (a sampled index, or the row of a chosen episode)")->check(non_empty);
   replay->add_option("--trace", trace_file, "trace CSV to write (one row per control tick)")->check(non_empty);
-  replay->callback([&] { exit_code = CmdReplay(db_path, episode, trace_file); });
+#ifdef GAITPROOF_HAVE_REPORT
+  replay->add_option("--html", page_args.html_file, "replay page to write: the episode in 3D with its overlays and panels (docs/replay.md)")->check(non_empty);
+  replay->add_option("--against", page_args.against_db, "with --html: the same episode of this database beside it on one clock")->check(non_empty);
+  auto* episodes_opt = replay->add_option("--episodes", page_args.episodes, "episode indices I,J,... whose replay pages to write into --html-dir")->delimiter(',')->excludes(episode_opt);
+  auto* dir_opt = replay->add_option("--html-dir", page_args.html_dir, "folder for the pages of --episodes (created if absent)")->check(non_empty);
+  episodes_opt->needs(dir_opt);
+  dir_opt->needs(episodes_opt);
+  replay->get_option("--against")->needs(replay->get_option("--html"));
+#endif
+  replay->callback([&] {
+    if (episode_opt->count() == 0 && page_args.episodes.empty())
+      throw gp::InputError("replay: --episode is required (or --episodes with --html-dir)");
+    exit_code = CmdReplay(db_path, episode, trace_file, page_args);
+  });
 
   auto* exp = app.add_subcommand("export", "one JSON object per episode on stdout, ordered by index");
   exp->add_option("db", db_path, "results database")->required();

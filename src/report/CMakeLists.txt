@@ -16,3 +16,6 @@ endif()
 # protocol of a run, analysis.h ProtocolOf); the report links no plant and runs none.
 target_link_libraries(gaitproof_report PUBLIC gaitproof_store gaitproof_stats
   nlohmann_json::nlohmann_json ${GP_BOOST_HEADERS} PRIVATE gaitproof_plant_sections gaitproof_warnings)
+# The replay page's bundled script (cmake/replay_assets.cmake).
+include(${PROJECT_SOURCE_DIR}/cmake/replay_assets.cmake)
+target_link_libraries(gaitproof_report PRIVATE gaitproof_replay_assets)

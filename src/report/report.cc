@@ -16,6 +16,7 @@
 #include "report/baseline.h"
 #include "report/certify.h"
 #include "report/io.h"
+#include "report/replay_page.h"
 #include "report/summary.h"
 #include "report/envelope_report.h"
 #include "report/falsify_report.h"
@@ -451,7 +452,26 @@ std::string VerdictHtml(const RequirementSummary& r) {
 
 }  // namespace
 
-std::string ReportHtml(const CampaignAnalysis& a, const WorstTrace& worst) {
+/// Every fallen episode, the first kMaxLinkedFalls linked to their replay pages.
+std::string FallList(const CampaignAnalysis& a, ReplayLinks* links) {
+  std::ostringstream h;
+  h << "<p>Every fall (episode, time): ";
+  std::size_t n = 0;
+  for (const EpisodeDigest& e : a.episodes) {
+    if (!e.fell) continue;
+    const std::string text = std::to_string(e.index) + (e.t_fall_s ? " (" + FormatG(*e.t_fall_s, 4) + " s)" : "");
+    h << (n ? ", " : "") << (links && n < kMaxLinkedFalls ? links->Link(e.index, text) : text);
+    ++n;
+  }
+  h << ".";
+  if (links && n > kMaxLinkedFalls)
+    h << " The first " << kMaxLinkedFalls << " link their replay pages; <code>gaitproof replay DB --episode I --html FILE"
+      << "</code> makes any other.";
+  h << "</p>\n";
+  return h.str();
+}
+
+std::string ReportHtml(const CampaignAnalysis& a, const WorstTrace& worst, ReplayLinks* links, const std::string& page_dir) {
   const auto& m = a.manifest;
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>gaitproof report: "
@@ -514,7 +534,7 @@ std::string ReportHtml(const CampaignAnalysis& a, const WorstTrace& worst) {
       h << "<tr><td>" << Esc(a.requirements[r].target.id) << "</td><td>" << w.warned_by[r] << " / " << w.falls.size()
         << "</td><td>" << (std::isfinite(w.median_lead_s[r]) ? FormatG(w.median_lead_s[r], 4) + " s" : std::string("—"))
         << "</td></tr>\n";
-    h << "</table>\n";
+    h << "</table>\n" << FallList(a, links);
   }
   h << "<h2>Survival against push impulse</h2>\n" << SurvivalFigure(a);
   h << "<h2>Failure map by push direction and gait phase</h2>\n" << FailureMaps(a);
@@ -531,7 +551,9 @@ std::string ReportHtml(const CampaignAnalysis& a, const WorstTrace& worst) {
       << Esc(StatusName(we->status)) << ", " << (we->fell ? "fell" : "did not fall");
     if (we->fell && we->t_fall_s)
       h << " at t = " << FormatG(*we->t_fall_s, 5) << " s (" << Esc(we->fall_reason) << ")";
-    h << ". Replay: <code>" << Esc(ReplayCommand(a.db_path, we->index)) << "</code></p>\n";
+    h << ". Replay: <code>" << Esc(ReplayCommand(a.db_path, we->index)) << "</code>";
+    if (links) h << "; " << links->Link(we->index, "its replay page");
+    h << "</p>\n";
     h << PushTable(*we);
     if (worst.trace) {
       try {
@@ -552,12 +574,14 @@ std::string ReportHtml(const CampaignAnalysis& a, const WorstTrace& worst) {
     any = true;
     h << "<p><b>" << Esc(r.target.id) << "</b>: " << r.failing_episodes.size() << " episodes. Replay:</p><ul>\n";
     for (std::size_t i = 0; i < r.failing_episodes.size() && i < 20; ++i)
-      h << "<li><code>" << Esc(ReplayCommand(a.db_path, r.failing_episodes[i])) << "</code></li>\n";
+      h << "<li><code>" << Esc(ReplayCommand(a.db_path, r.failing_episodes[i])) << "</code>"
+        << (links ? " " + links->Link(r.failing_episodes[i], "replay page") : std::string()) << "</li>\n";
     if (r.failing_episodes.size() > 20)
       h << "<li>… and " << r.failing_episodes.size() - 20 << " more (summary.json lists all)</li>\n";
     h << "</ul>\n";
   }
   if (!any) h << "<p>None.</p>\n";
+  if (links) h << links->NoteHtml(page_dir);
 
   h << "<h2>Method</h2>\n<ul>\n"
        "<li>Certification bounds: exact one-sided Clopper-Pearson lower and upper bounds (Boost.Math), never Wilson; "
@@ -627,7 +651,8 @@ void RunReport(const ReportOptions& options, const TraceProvider& trace_provider
     }
   }
   // Everything is rendered before anything is written.
-  const std::string html = ReportHtml(a, worst);
+  ReplayLinks links(options.db_path);
+  std::string html = ReportHtml(a, worst, ReplayPagesAvailable() ? &links : nullptr, dir);
   const std::string summary_json = SummaryJson(a).dump(2) + "\n";
   const std::string summary_md = SummaryMarkdown(a);
   const std::string junit = JunitXml(a);
@@ -649,6 +674,7 @@ void RunReport(const ReportOptions& options, const TraceProvider& trace_provider
     out << "wrote baseline " << options.baseline_file << "\n";
   }
   if (!worst.trace) out << "note: worst episode trace unavailable: " << worst.unavailable_reason << "\n";
+  if (!links.empty()) out << "replay pages (linked from report.html): " << links.Command(dir) << "\n";
   // A push-recovery envelope's database also gets its polar figures.
   const std::string envelope = WriteEnvelopeReport(*ResultStore::Open(options.db_path, true), dir);
   if (!envelope.empty()) out << "wrote " << envelope << "\n";

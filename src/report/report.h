@@ -32,8 +32,14 @@ struct WorstTrace {
   std::string unavailable_reason;
 };
 
-/// report.html content.
-std::string ReportHtml(const CampaignAnalysis& a, const WorstTrace& worst);
+class ReplayLinks;  // report/replay_page.h
+
+/// report.html content. `links`, when given, links the worst episode, every fall (the first
+/// kMaxLinkedFalls) and the failing episodes listed to their replay pages and collects them.
+std::string ReportHtml(const CampaignAnalysis& a, const WorstTrace& worst, ReplayLinks* links = nullptr,
+                       const std::string& page_dir = ".");
+/// How many falls report.html links to a replay page (the others are listed by index).
+constexpr std::size_t kMaxLinkedFalls = 50;
 
 struct ReportOptions {
   std::string db_path;
