@@ -572,7 +572,7 @@ struct ReplayPageArgs {
 int CmdReplay(const std::string& db_path, std::int64_t index, const std::string& trace_file, const ReplayPageArgs& page) {
 #ifdef GAITPROOF_HAVE_REPORT
   if (!page.episodes.empty()) {
-    const std::size_t ok = gp::WriteReplayPages(db_path, page.episodes, page.html_dir, ReplayEpisode);
+    const std::size_t ok = gp::WriteReplayPages(db_path, page.episodes, page.html_dir, page.against_db, ReplayEpisode);
     std::printf("replay pages: %zu in %s (%zu of them reproduce their database row)\n",
                 std::set<std::int64_t>(page.episodes.begin(), page.episodes.end()).size(), page.html_dir.c_str(), ok);
     return kExitOk;
@@ -671,14 +671,15 @@ int main(int argc, char** argv) {
   replay->add_option("--trace", trace_file, "trace CSV to write (one row per control tick)")->check(non_empty);
 #ifdef GAITPROOF_HAVE_REPORT
   replay->add_option("--html", page_args.html_file, "replay page to write: the episode in 3D with its overlays and panels (docs/replay.md)")->check(non_empty);
-  replay->add_option("--against", page_args.against_db, "with --html: the same episode of this database beside it on one clock")->check(non_empty);
+  replay->add_option("--against", page_args.against_db, "with --html or --html-dir: the same episode of this database beside it on one clock")->check(non_empty);
   auto* episodes_opt = replay->add_option("--episodes", page_args.episodes, "episode indices I,J,... whose replay pages to write into --html-dir")->delimiter(',')->excludes(episode_opt);
   auto* dir_opt = replay->add_option("--html-dir", page_args.html_dir, "folder for the pages of --episodes (created if absent)")->check(non_empty);
   episodes_opt->needs(dir_opt);
   dir_opt->needs(episodes_opt);
-  replay->get_option("--against")->needs(replay->get_option("--html"));
 #endif
   replay->callback([&] {
+    if (!page_args.against_db.empty() && page_args.html_file.empty() && page_args.html_dir.empty())
+      throw gp::InputError("replay: --against needs --html or --html-dir");
     if (episode_opt->count() == 0 && page_args.episodes.empty())
       throw gp::InputError("replay: --episode is required (or --episodes with --html-dir)");
     exit_code = CmdReplay(db_path, episode, trace_file, page_args);

@@ -130,7 +130,7 @@ void WriteReplayPage(const std::string& db_path, std::int64_t index, const Trace
 }
 
 std::size_t WriteReplayPages(const std::string& db_path, const std::vector<std::int64_t>& episodes,
-                             const std::string& dir, const EpisodeReplayer& replay) {
+                             const std::string& dir, const std::string& against_db, const EpisodeReplayer& replay) {
   if (!ReplayPagesAvailable()) ReplayPageHtml(ReplayPageData{});  // throws, saying why
   if (episodes.empty()) throw InputError("--episodes: expected at least one episode index");
   std::error_code ec;
@@ -158,7 +158,7 @@ std::size_t WriteReplayPages(const std::string& db_path, const std::vector<std::
     EpisodeResult stored;
     const EpisodeResult again = replay(db_path, i, &trace, &stored);
     if (ResultToJson(again) == ResultToJson(stored)) ++reproduced;
-    WriteReplayPage(db_path, i, trace, again, "", replay, (d / ReplayPageFileName(i)).string());
+    WriteReplayPage(db_path, i, trace, again, against_db, replay, (d / ReplayPageFileName(i)).string());
   }
   return reproduced;
 }

@@ -32,6 +32,6 @@ void WriteReplayPage(const std::string& db_path, std::int64_t index, const Trace
 /// DIR/ReplayPageFileName(i) (DIR created if absent). Checks every index before replaying any.
 /// Returns how many of them reproduce their row.
 std::size_t WriteReplayPages(const std::string& db_path, const std::vector<std::int64_t>& episodes,
-                             const std::string& dir, const EpisodeReplayer& replay);
+                             const std::string& dir, const std::string& against_db, const EpisodeReplayer& replay);
 
 }  // namespace gaitproof

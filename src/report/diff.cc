@@ -16,6 +16,7 @@
 #include "report/completeness.h"
 #include "report/sweep_report.h"
 #include "report/io.h"
+#include "report/replay_page.h"
 #include "report/svg.h"
 
 namespace gaitproof {
@@ -508,7 +509,8 @@ std::string OnlyOneFellFigure(const Diff& d) {
 
 }  // namespace
 
-std::string DiffHtml(const Diff& d, const std::vector<DiffFigureTraces>& traces) {
+std::string DiffHtml(const Diff& d, const std::vector<DiffFigureTraces>& traces, ReplayLinks* links,
+                     const std::string& page_dir) {
   std::ostringstream h;
   const std::string title = "gaitproof diff: " + d.a.manifest.campaign_name + " (" + d.plant_a + ") vs " +
                             d.b.manifest.campaign_name + " (" + d.plant_b + ")";
@@ -593,7 +595,8 @@ std::string DiffHtml(const Diff& d, const std::vector<DiffFigureTraces>& traces)
     if (t->cp_divergence_s) h << "; capture points " << FormatG(d.thresholds.cp_threshold_m, 3) << " m apart at " << FormatF(*t->cp_divergence_s, 3) << " s";
     h << ". Disagreeing: " << Esc([&] { std::string s; for (const auto& x : t->disagreeing) s += (s.empty() ? "" : ", ") + x; return s; }())
       << ".</p>\n<ul><li>A: <code>" << Esc(ReplayCommand(d.a.db_path, t->index)) << "</code></li><li>B: <code>"
-      << Esc(ReplayCommand(d.b.db_path, t->index)) << "</code></li></ul>\n";
+      << Esc(ReplayCommand(d.b.db_path, t->index)) << "</code></li>"
+      << (links ? "<li>" + links->Link(t->index, "both on one page, in 3D") + "</li>" : std::string()) << "</ul>\n";
     for (const auto& ft : traces)
       if (ft.index == t->index) {
         try {
@@ -620,7 +623,7 @@ std::string DiffHtml(const Diff& d, const std::vector<DiffFigureTraces>& traces)
       << Esc(side(t.fell_a, t.t_fall_a, t.reason_a)) << "</td><td>" << Esc(side(t.fell_b, t.t_fall_b, t.reason_b))
       << "</td></tr>\n";
   }
-  h << "</table>\n</body></html>\n";
+  h << "</table>\n" << (links ? links->NoteHtml(page_dir) : std::string()) << "</body></html>\n";
   return h.str();
 }
 
@@ -707,8 +710,9 @@ int RunDiff(const DiffOptions& options, const DiffTraceProvider& provider, std::
   }
 
   const std::string json = DiffToJson(d).dump(2) + "\n";
-  const std::string html = DiffHtml(d, figure_traces);
   const std::string dir = options.out_dir.empty() ? "." : options.out_dir;
+  ReplayLinks links(d.a.db_path, d.b.db_path);
+  std::string html = DiffHtml(d, figure_traces, ReplayPagesAvailable() ? &links : nullptr, dir);
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw RuntimeFailure(dir + ": cannot create the output folder: " + ec.message());
@@ -729,6 +733,7 @@ int RunDiff(const DiffOptions& options, const DiffTraceProvider& provider, std::
   out << "\ntriage of " << d.triage.size() << " of " << d.disagreeing << " disagreeing episodes, by first differing event:";
   for (const auto& [k, n] : counts) out << " " << k << " " << n << ";";
   out << "\nwrote " << (fs::path(dir) / "diff.json").string() << " and " << (fs::path(dir) / "diff.html").string() << "\n";
+  if (!links.empty()) out << "replay pages (linked from diff.html): " << links.Command(dir) << "\n";
   return 0;
 }
 

@@ -121,7 +121,10 @@ struct DiffFigureTraces {
   std::int64_t index;
   Trace a, b;
 };
-std::string DiffHtml(const Diff& d, const std::vector<DiffFigureTraces>& traces);
+class ReplayLinks;  // report/replay_page.h
+/// `links`, when given: each triage group's episode links its two-plant replay page.
+std::string DiffHtml(const Diff& d, const std::vector<DiffFigureTraces>& traces, ReplayLinks* links = nullptr,
+                     const std::string& page_dir = ".");
 
 struct DiffOptions {
   std::string a_db, b_db;

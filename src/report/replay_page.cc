@@ -171,10 +171,11 @@ bool ReplayPagesAvailable() { return ReplayScriptAvailable(); }
 std::string ReplayPageFileName(std::int64_t index) { return "episode-" + std::to_string(index) + ".html"; }
 
 std::string ReplayPagesCommand(const std::string& db_path, const std::vector<std::int64_t>& episodes,
-                               const std::string& dir) {
+                               const std::string& dir, const std::string& against) {
   std::string list;
   for (std::int64_t i : episodes) list += (list.empty() ? "" : ",") + std::to_string(i);
-  return "gaitproof replay " + db_path + " --episodes " + list + " --html-dir " + dir;
+  return "gaitproof replay " + db_path + " --episodes " + list + (against.empty() ? "" : " --against " + against) +
+         " --html-dir " + dir;
 }
 
 nlohmann::json ReplayPageJson(const ReplayPageData& page) {
@@ -236,7 +237,7 @@ std::string ReplayLinks::Link(std::int64_t index, const std::string& text) {
 std::string ReplayLinks::Command(const std::string& page_dir) const {
   std::vector<std::int64_t> sorted = episodes_;
   std::sort(sorted.begin(), sorted.end());
-  return ReplayPagesCommand(db_, sorted, (std::filesystem::path(page_dir) / kReplayFolder).string());
+  return ReplayPagesCommand(db_, sorted, (std::filesystem::path(page_dir) / kReplayFolder).string(), against_);
 }
 
 std::string ReplayLinks::NoteHtml(const std::string& page_dir) const {

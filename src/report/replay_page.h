@@ -56,16 +56,19 @@ bool ReplayPagesAvailable();
 std::string ReplayPageFileName(std::int64_t index);
 /// The folder, beside a report's page, that its replay pages go to ("replay").
 constexpr const char* kReplayFolder = "replay";
-/// The command that writes the pages of `episodes` of `db_path` into `dir`.
+/// The command that writes the pages of `episodes` of `db_path` (beside `against`'s when not
+/// empty) into `dir`.
 std::string ReplayPagesCommand(const std::string& db_path, const std::vector<std::int64_t>& episodes,
-                               const std::string& dir);
+                               const std::string& dir, const std::string& against = "");
 
 /// The replay pages a report page links, made by one command (docs/replay.md §3): each linked
 /// episode is added once; the page's note and the report's output name the command, which
 /// writes them into the `replay` folder beside the page, where every link points.
 class ReplayLinks {
  public:
-  explicit ReplayLinks(std::string db_path) : db_(std::move(db_path)) {}
+  /// `against`: the pages show each episode of `db_path` beside the same episode of that database.
+  explicit ReplayLinks(std::string db_path, std::string against = "")
+      : db_(std::move(db_path)), against_(std::move(against)) {}
   /// An HTML link to episode `index`'s page with `text` (already HTML), adding the episode.
   std::string Link(std::int64_t index, const std::string& text);
   bool empty() const { return episodes_.empty(); }
@@ -76,7 +79,7 @@ class ReplayLinks {
   std::string NoteHtml(const std::string& page_dir) const;
 
  private:
-  std::string db_;
+  std::string db_, against_;
   std::vector<std::int64_t> episodes_;
 };
 

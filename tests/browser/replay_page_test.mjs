@@ -3,6 +3,7 @@
 // Checks: the page loads with no console error and requests nothing; the 3D view at the start,
 // at the first push and at the fall differs where the moving things are and agrees elsewhere;
 // the slider, a click on a panel and play move the robot; N views (2 on a diff page).
+// --load-only stops after the load (its time printed, errors and requests checked).
 // --shots DIR also writes screenshots of the page at those three moments.
 import { pathToFileURL, fileURLToPath } from 'node:url';
 import { resolve, join, dirname } from 'node:path';
@@ -15,6 +16,7 @@ const { chromium } = createRequire(join(webDir, 'package.json'))('playwright-cor
 const args = process.argv.slice(2);
 const pagePath = resolve(args[0]);
 const runsExpected = args.includes('--runs') ? Number(args[args.indexOf('--runs') + 1]) : 1;
+const loadOnly = args.includes('--load-only');  // measure the load, check only errors and requests
 const shots = args.includes('--shots') ? args[args.indexOf('--shots') + 1] : null;
 const url = pathToFileURL(pagePath).href;
 let failures = 0, passes = 0;
@@ -40,8 +42,14 @@ try {
   await page.goto(url, { waitUntil: 'load' });
   await page.waitForFunction(() => window.gpReplay && window.gpReplay.ready, null, { timeout: 20000 });
   stage('loaded');
+  console.log('page ready ' + (await page.evaluate(() => window.gpReplay.readyMs)).toFixed(0) + ' ms after navigation');
   check(errors.length === 0, 'no console error (got: ' + errors.join(' | ') + ')');
   check(requests.length === 0, 'no request (got: ' + requests.join(' ') + ')');
+  if (loadOnly) {
+    await browser.close();
+    console.log(`${passes} passed, ${failures} failed`);
+    process.exit(failures ? 1 : 0);
+  }
   const views = await page.$$('.view canvas');
   check(views.length === runsExpected, `${runsExpected} 3D views (got ${views.length})`);
 

@@ -78,6 +78,24 @@ case "$mode" in
     expect2 "--episodes 7" "$db" --episodes 0,7 --html-dir "$work/pages"
     [ ! -e "$work/pages" ] || fail "a refused --episodes list made its folder"
     echo "bad input: exit 2 naming it, nothing written"
+    # The trace CSV in PlotJuggler's CSV loader conventions: a header, the time column first and
+    # increasing, every row as wide as the header.
+    "$bin" replay "$db" --episode 0 --trace "$work/trace.csv" > /dev/null
+    node -e '
+      const rows = require("fs").readFileSync(process.argv[1], "utf8").trim().split("\n").map((l) => l.split(","));
+      const head = rows[0];
+      if (head[0] !== "t") throw new Error("first column " + head[0] + ", expected t");
+      for (const c of ["base_x_W", "q_r_knee"]) if (head.includes(c)) throw new Error("a LIPM trace has " + c);
+      for (const c of ["com_z_W", "foot_r_x_W", "foot_l_contact"]) if (!head.includes(c)) throw new Error("no column " + c);
+      let last = -Infinity;
+      for (const r of rows.slice(1)) {
+        if (r.length !== head.length) throw new Error("a row of " + r.length + " cells under " + head.length + " names");
+        const t = Number(r[0]);
+        if (!(t > last)) throw new Error("t not increasing at " + r[0]);
+        last = t;
+      }
+      console.log("trace CSV: " + (rows.length - 1) + " rows of " + head.length + " columns, t first and increasing");
+    ' "$work/trace.csv"
     ;;
   *) echo "unknown mode $mode"; exit 2 ;;
 esac

@@ -230,7 +230,8 @@ class View {
       this.controls.update();
     }
     const t = s.t[k];
-    const fallen = this.run.t_fall !== null && t >= this.run.t_fall - 1e-9;
+    // The fall is detected at the end of the last tick the trace has a row for.
+    const fallen = this.run.t_fall !== null && (t >= this.run.t_fall - 1e-9 || k === n - 1);
     const violated = (this.run.events || []).filter((e) => e.kind === 'violation' && e.t <= t + 1e-9).map((e) => e.label);
     this.status.textContent = (fallen ? 'FALL (' + this.run.fall_reason.split(' t_fall_s=')[0] + ')  ' : '') +
       (violated.length ? 'violated: ' + violated.join(', ') : '');
@@ -401,6 +402,7 @@ export function start(data) {
     bodies: () => runs.map((v) => [v.body.x, v.body.y, v.body.z]),
     rects: () => runs.map((v) => v.dynamicRect()),
     ready: true,
+    readyMs: performance.now(),  // from the navigation's start to the first frame drawn
   };
 }
 
