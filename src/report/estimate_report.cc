@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "report/io.h"
+#include "report/replay_page.h"
 #include "report/svg.h"
 
 namespace gaitproof {
@@ -31,6 +32,9 @@ std::string WriteEstimateReport(const ResultStore& store, const std::string& dir
   const nlohmann::json& j = *info;
   const nlohmann::json& e = j["estimate"];
   const Manifest m = store.ReadManifest();
+  // Replay pages for the episodes this page names (docs/replay.md §3).
+  ReplayLinks replay_links(store.path());
+  ReplayLinks* links = ReplayPagesAvailable() ? &replay_links : nullptr;
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>gaitproof estimate: "
     << XmlEscape(m.campaign_name) << "</title>\n<style>" << PageCss() << "</style></head><body>\n<h1>Estimate of P("
@@ -86,10 +90,12 @@ std::string WriteEstimateReport(const ResultStore& store, const std::string& dir
       for (const PushRecord& push : r.params.pushes)
         pushes << FormatG(push.t_s, 4) << ": " << PushToJson(push)["force_N"].dump() << "; ";
       h << "<tr><td>" << row << "</td><td>" << XmlEscape(pushes.str()) << "</td><td><code>"
-        << XmlEscape(f["replay"].get<std::string>()) << "</code></td></tr>\n";
+        << XmlEscape(f["replay"].get<std::string>()) << "</code>"
+        << (links ? " " + links->Link(row, "replay page") : std::string()) << "</td></tr>\n";
     }
     h << "</table>\n";
   }
+  if (links) h << links->NoteHtml(dir);
   h << "</body></html>\n";
   const std::string path = (std::filesystem::path(dir) / "estimate.html").string();
   WriteFileAtomically(path, h.str());

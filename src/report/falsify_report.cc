@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "report/io.h"
+#include "report/replay_page.h"
 #include "report/svg.h"
 
 namespace gaitproof {
@@ -27,6 +28,9 @@ std::string WriteFalsifyReport(const ResultStore& store, const std::string& dir)
             {std::min(lo, -0.05), hi, "robustness (worst margin / characteristic scale)"});
   p.HLine(0.0, "#c0392b");
   p.Line(x, y, "#1f5fa8", j["optimizer"].get<std::string>());
+  // Replay pages for the episodes this page names (docs/replay.md §3).
+  ReplayLinks replay_links(store.path());
+  ReplayLinks* links = ReplayPagesAvailable() ? &replay_links : nullptr;
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>gaitproof falsify: "
     << XmlEscape(m.campaign_name) << "</title>\n<style>body{font-family:sans-serif;max-width:900px;margin:2em auto;}"
@@ -38,6 +42,7 @@ std::string WriteFalsifyReport(const ResultStore& store, const std::string& dir)
     h << "Falsified at episode <b>" << j["episodes_to_first_falsification"].dump() << "</b>; best robustness "
       << FormatG(j["best_robustness"].get<double>(), 4) << " (row " << j["best_row"].dump() << "). Replay: <code>"
       << XmlEscape(j["replay"].get<std::string>()) << "</code>";
+    if (links) h << "; " << links->Link(j["best_row"].get<std::int64_t>(), "its replay page");
     if (j["minimise_impulse"].get<bool>())
       h << "; the smallest total impulse among falsifiers: " << FormatG(j["best_impulse_Ns"].get<double>(), 4)
         << " N·s (row " << j["smallest_impulse_row"].dump() << ")";
@@ -58,6 +63,7 @@ std::string WriteFalsifyReport(const ResultStore& store, const std::string& dir)
         << FormatG(push.phase, 3) << "</td></tr>\n";
     h << "</table>\n";
   }
+  if (links) h << links->NoteHtml(dir);
   h << "</body></html>\n";
   const std::string path = (std::filesystem::path(dir) / "falsify.html").string();
   WriteFileAtomically(path, h.str());
