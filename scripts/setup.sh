@@ -13,7 +13,6 @@ PACKAGES=(
   libopenmpi-dev openmpi-bin
   libpagmo-dev libopenturns-dev
   chromium libxml2-utils
-  nodejs npm
   clang-14 libclang-rt-14-dev
 )
 if [ "${GAITPROOF_WITH_MUJOCO:-0}" = "1" ]; then
@@ -28,8 +27,17 @@ if [ "${#missing[@]}" -gt 0 ]; then
   $SUDO apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
+# node and npm for the replay page (docs/replay.md): Debian's, unless a node with npm is there.
+if ! command -v npm > /dev/null 2>&1; then
+  SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO="sudo"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends nodejs npm
+fi
 # The replay page's libraries (three.js, urdf-loader, uPlot, the bundler and the browser-test
 # driver), pinned by web/package-lock.json: the build inlines them into the page (docs/replay.md).
-if command -v npm >/dev/null 2>&1; then
-  (cd "$(dirname "$0")/../web" && npm ci --no-audit --no-fund --loglevel=error)
+# Installed again only when the lock file changed since the last install.
+web="$(dirname "$0")/../web"
+if ! cmp -s "$web/package-lock.json" "$web/node_modules/.gaitproof-installed-lock" 2> /dev/null; then
+  (cd "$web" && npm ci --no-audit --no-fund --loglevel=error && cp package-lock.json node_modules/.gaitproof-installed-lock) ||
+    echo "WARNING: npm ci in web/ failed: the build goes on without the replay page (docs/replay.md §5)"
 fi
