@@ -111,7 +111,7 @@ Scenario ScenarioWithValues(const Campaign& c, const std::vector<SearchDimension
       o.values.duration_s = v.back();
       if (box[i].push_form == "polar") {
         const double m = v[0];
-        const double peak = f.impulse_Ns ? PeakForForImpulse(m, o.values.duration_s, f.profile) : m;
+        const double peak = f.ByImpulse() ? PeakForForImpulse(m, o.values.duration_s, f.profile) : m;
         o.values.force_W = PolarForce(peak, v[1] * M_PI / 180.0, v[2] * M_PI / 180.0);
       } else {
         o.values.force_W = Vec3(v[0], v[1], v[2]);

@@ -197,6 +197,7 @@ Campaign EnvelopeCampaign(const Campaign& c, const EnvelopeOptions& o, std::size
   f.force_N = Vec3Distribution{};
   f.magnitude_N.reset();
   f.elevation_deg.reset();
+  f.impulse_envelope.reset();
   f.impulse_Ns = Distribution::Uniform(0.0, max_J);
   f.direction_deg = Distribution::Uniform(0.0, 360.0);
   f.pulse_s = Distribution::Fixed(pulse);

@@ -89,19 +89,29 @@ StepOutputs ComputeCaptureStep(const ControlParams& p, const ControlInput& in,
   const NominalGait nominal = ComputeNominalGait(g, in.v, in.support);
   const AxisPair& s = nominal.exchange;
   const AxisPair& c = in.com_A;
+  const Compensations& on = p.compensation;
+  // A compensation switched off holds its output at the nominal gait's value.
+  const StepOutputs nominal_out = on.All() ? StepOutputs{} : NominalOutputs(p, in.v, in.support, in.nominal_remaining_s);
 
   // 1) Lateral ZMP offset Z_y (§5.1). Near T̆ = 0 the formula is singular: hold.
   const double T_nom_left = in.nominal_remaining_s;
-  if (T_nom_left > 0.0 && T_nom_left >= lim.t_eps_s) {
+  if (!on.zmp_y) {
+    out.zmp_raw_A.y() = out.zmp_A.y() = nominal_out.zmp_A.y();
+  } else if (T_nom_left > 0.0 && T_nom_left >= lim.t_eps_s) {
     out.zmp_raw_A.y() = lipm::ZmpToReach(c.y, C, s.y.x, T_nom_left);
     out.zmp_A.y() = lambda * lim.zmp_y_m.Clamp(lambda * out.zmp_raw_A.y());
   }
   const double z_y = out.zmp_A.y();
 
-  // 2) Support-switching time dT (§5.2).
+  // 2) Support-switching time dT (§5.2); switched off: the nominal remaining time T̆.
   double dT = prev.time_to_step_s;
-  out.timing = LateralStepTime(p, lambda * c.y.x, lambda * c.y.v, lambda * s.y.x, lambda * z_y,
-                               prev.time_to_step_s, &dT);
+  if (on.step_time) {
+    out.timing = LateralStepTime(p, lambda * c.y.x, lambda * c.y.v, lambda * s.y.x, lambda * z_y,
+                                 prev.time_to_step_s, &dT);
+  } else {
+    dT = nominal_out.time_to_step_s;
+    out.timing = TimingCase::kPlanned;
+  }
   if (out.timing == TimingCase::kCrossing) {
     // No lateral step of the swing leg can catch this; wait as long as allowed, keep the
     // footstep and sagittal outputs, and say so.
@@ -109,7 +119,7 @@ StepOutputs ComputeCaptureStep(const ControlParams& p, const ControlInput& in,
     out.time_to_step_s = ClampStepTime(p, in.t_elapsed_s, lim.step_time_s.hi - in.t_elapsed_s);
     return out;
   }
-  if (ApplySagittalBound(p, c.x, &dT)) out.timing = TimingCase::kSagittalBound;
+  if (on.step_time && ApplySagittalBound(p, c.x, &dT)) out.timing = TimingCase::kSagittalBound;
   dT = ClampStepTime(p, in.t_elapsed_s, dT);
   out.time_to_step_s = dT;
 
@@ -117,7 +127,9 @@ StepOutputs ComputeCaptureStep(const ControlParams& p, const ControlInput& in,
   out.end_state.y = lipm::Propagate(c.y, z_y, C, dT);
 
   // 4) Sagittal ZMP offset by the capture-point law, Eq. (S9) (§5.4); singular as dT → 0.
-  if (dT > 0.0 && dT >= lim.t_eps_s) {
+  if (!on.zmp_x) {
+    out.zmp_raw_A.x() = out.zmp_A.x() = nominal_out.zmp_A.x();
+  } else if (dT > 0.0 && dT >= lim.t_eps_s) {
     const double xi_desired = lipm::CapturePoint(s.x, C);
     const double xi = lipm::CapturePoint(c.x, C);
     out.zmp_raw_A.x() = lipm::CapturePointZmp(xi, xi_desired, C, dT);
@@ -128,8 +140,9 @@ StepOutputs ComputeCaptureStep(const ControlParams& p, const ControlInput& in,
   out.end_state.x = lipm::Propagate(c.x, out.zmp_A.x(), C, dT);
 
   const Vec2 step = FootPlacement(g, in.support, nominal.tau_s, out.end_state);
-  out.step_A.y() = lambda * lim.step_width_m.Clamp(lambda * step.y());
-  out.step_A.x() = std::clamp(step.x(), -lim.step_length_max_m, lim.step_length_max_m);
+  out.step_A.y() = on.step_width ? lambda * lim.step_width_m.Clamp(lambda * step.y()) : nominal_out.step_A.y();
+  out.step_A.x() = on.step_length ? std::clamp(step.x(), -lim.step_length_max_m, lim.step_length_max_m)
+                                  : nominal_out.step_A.x();
   out.foot_from_com_A = out.step_A - Vec2(out.end_state.x.x, out.end_state.y.x);
   out.step_yaw_rad = NominalStepYaw(g, in.v, in.support);
   return out;
@@ -159,6 +172,7 @@ CaptureStepController::CaptureStepController(const ControllerOptions& options,
                                              const RobotSpec& spec)
     : params_(MakeControlParams(spec, options.period_s)) {
   if (!(options.period_s > 0.0)) throw InputError("controller: period_s must be positive");
+  params_.compensation = options.compensation;
 }
 
 InitialState CaptureStepController::NominalStart(const VelocityCommand& v) const {

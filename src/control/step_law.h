@@ -4,6 +4,7 @@
 /// support-phase clock both use.
 #include <cstdint>
 
+#include "control/controller.h"
 #include "control/nominal_gait.h"
 #include "core/robot_spec.h"
 #include "core/seam.h"
@@ -16,6 +17,7 @@ struct ControlParams {
   GaitParameters gait;
   LimitsSpec limits;
   double period_s{0.008};
+  Compensations compensation;  ///< capture-step law: which outputs it computes (the others nominal)
 };
 
 ControlParams MakeControlParams(const RobotSpec& spec, double period_s);

@@ -7,6 +7,12 @@ if(NOT TARGET gaitproof_control OR NOT TARGET gaitproof_plants OR NOT TARGET gai
   return()
 endif()
 add_library(gaitproof_engine STATIC ${GP_ENGINE_SOURCES})
+# GCC 12 at -O3 reports the value-initialised trigger phase (a std::vector<double>) of the
+# FaultSpec the campaign loader reads each fault into as "maybe used uninitialized" once the
+# loading of a whole campaign is inlined into Campaign::Visit (the element is `T e{}`,
+# src/core/config.h): a false positive, which a #pragma cannot silence across the inlining.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/campaign.cc PROPERTIES
+  COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>")
 target_link_libraries(gaitproof_engine PUBLIC gaitproof_core gaitproof_control gaitproof_store
   gaitproof_plants gaitproof_monitors Threads::Threads PRIVATE gaitproof_warnings)
 add_dependencies(gaitproof_engine gaitproof_version)

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <set>
 #include <sstream>
 
@@ -165,7 +167,7 @@ struct FaultType {
 /// Every fault type, in the order of the `type` choices.
 const std::vector<FaultType>& FaultTypes() {
   static const std::vector<FaultType> kTypes = {
-      {"push", {"force_N", "pulse_s", "magnitude_N", "impulse_Ns", "direction_deg", "elevation_deg", "profile"}, {},
+      {"push", {"force_N", "pulse_s", "magnitude_N", "impulse_Ns", "direction_deg", "elevation_deg", "impulse_envelope", "profile"}, {},
        [](const WrittenFault& w) -> fault::Params { return w.push; }},
       {"off", {}, {}, [](const WrittenFault&) -> fault::Params { return fault::Off{false}; }},
       {"dropout", {}, {}, [](const WrittenFault&) -> fault::Params { return fault::Off{true}; }},
@@ -198,6 +200,7 @@ std::vector<std::string> GivenParameters(const WrittenFault& f) {
   if (f.push.impulse_Ns) g.push_back("impulse_Ns");
   if (f.push.direction_deg) g.push_back("direction_deg");
   if (f.push.elevation_deg) g.push_back("elevation_deg");
+  if (f.push.impulse_envelope) g.push_back("impulse_envelope");
   if (f.push.profile != d.push.profile) g.push_back("profile");
   if (f.offset) g.push_back("offset");
   if (f.factor) g.push_back("factor");
@@ -379,6 +382,52 @@ void RequirementsRef::Load(const ConfigNode& n) {
   s.Validate(n.file() + " (key '" + n.path() + "')");
   CheckFormulaSyntax(n, s);
   set = s;
+}
+
+// ---------------------------------------------------------------------------------------------
+// An envelope-relative push's impulse
+
+void EnvelopeImpulse::Load(const ConfigNode& n) {
+  if (!n.IsMap()) n.Fail("expected {file: PATH of an envelope.json, k: DISTRIBUTION, phase: DISTRIBUTION}");
+  n.ExpectMapWithKeys({"file", "grid", "k", "phase"});
+  const bool has_file = n.node()["file"].IsDefined(), has_grid = n.node()["grid"].IsDefined();
+  if (has_file == has_grid)
+    n.Fail("expected exactly one of 'file' (an envelope.json written by `gaitproof envelope`) or 'grid' (its cells, as a resolved campaign holds them)");
+  if (!n.node()["k"].IsDefined()) n.Fail("expected 'k', the multiple of the envelope's boundary (a distribution)");
+  if (has_file) {
+    const ConfigNode file = n.Child("file");
+    if (!file.IsScalar()) file.Fail("expected the path of an envelope.json");
+    const std::string path = ResolveRelative(n.file(), file.AsString());
+    if (!std::filesystem::is_regular_file(path)) file.Fail("'" + path + "' is not a readable file (expected an envelope.json)");
+    std::ifstream in(path);
+    std::stringstream text;
+    text << in.rdbuf();
+    if (!in) file.Fail("cannot read '" + path + "'");
+    nlohmann::json j;
+    try {
+      j = nlohmann::json::parse(text.str());
+    } catch (const nlohmann::json::exception& e) {
+      file.Fail("'" + path + "' is not JSON (" + e.what() + ")");
+    }
+    try {
+      grid = EnvelopeGrid::FromEnvelopeJson(j, path);
+    } catch (const InputError& e) {
+      file.Fail(std::string("in the file it names: ") + e.what());
+    }
+  } else {
+    LoadValue(n.Child("grid"), grid, Range::Any());
+  }
+  LoadValue(n.Child("k"), k, Range::Any());
+  phase.reset();
+  if (n.node()["phase"].IsDefined()) {
+    Distribution p;
+    LoadValue(n.Child("phase"), p, Range::Any());
+    phase = p;
+  }
+}
+
+nlohmann::json EnvelopeImpulse::ToJson() const {
+  return {{"grid", grid.ToJson()}, {"k", k.ToJson()}, {"phase", Phase().ToJson()}};
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -18,6 +18,7 @@
 #include "core/requirements.h"
 #include "core/robot_spec.h"
 #include "engine/plants.h"
+#include "engine/push_envelope.h"
 
 namespace gaitproof {
 
@@ -231,6 +232,29 @@ struct TriggerSpec {
   }
 };
 
+/// `impulse_envelope:` a push's impulse relative to a measured push-recovery envelope
+/// (docs/search.md §"Envelope-relative pushes"):
+///   {file: PATH, k: DIST, phase: DIST}
+/// PATH: an envelope.json written by `gaitproof envelope` (relative to the campaign file), read
+/// and checked at load; its cells' boundaries are what the resolved campaign holds (key `grid`,
+/// in place of `file`), so a changed envelope is a changed protocol and a replay needs no file.
+/// Per occurrence the push draws its direction (the push's direction_deg), then its phase
+/// (default: uniform over [0, the grid's last phase]) and k; its impulse is k times the
+/// envelope's boundary interpolated at (direction, phase) (EnvelopeGrid::Boundary), and it
+/// starts at that phase of the step its trigger fired in (the trigger must fire at exchanges,
+/// every: step or gait_cycle, as the envelope's own push does).
+struct EnvelopeImpulse {
+  EnvelopeGrid grid;
+  Distribution k;
+  std::optional<Distribution> phase;
+  /// The phase's distribution (the default when none was given).
+  Distribution Phase() const {
+    return phase ? *phase : Distribution::Uniform(0.0, grid.LastPhase());
+  }
+  void Load(const ConfigNode& n);
+  nlohmann::json ToJson() const;
+};
+
 /// The parameters of each fault type (see FaultSpec).
 namespace fault {
 struct Push {
@@ -242,7 +266,12 @@ struct Push {
   std::optional<Distribution> impulse_Ns;
   std::optional<Distribution> direction_deg;
   std::optional<Distribution> elevation_deg;
+  std::optional<EnvelopeImpulse> impulse_envelope;
   std::string profile{"rect"};
+  /// Whether the drawn magnitude is an impulse (impulse_Ns or impulse_envelope) rather than a force.
+  bool ByImpulse() const { return impulse_Ns.has_value() || impulse_envelope.has_value(); }
+  /// Whether the push is given in polar form (magnitude_N, impulse_Ns or impulse_envelope).
+  bool Polar() const { return magnitude_N.has_value() || ByImpulse(); }
 };
 struct Off {
   bool dropout{false};  ///< written as its synonym `dropout`
@@ -302,6 +331,7 @@ struct Written {
     FieldUnlessDefault(a, "impulse_Ns", push.impulse_Ns, std::optional<Distribution>{});
     FieldUnlessDefault(a, "direction_deg", push.direction_deg, std::optional<Distribution>{});
     FieldUnlessDefault(a, "elevation_deg", push.elevation_deg, std::optional<Distribution>{});
+    FieldUnlessDefault(a, "impulse_envelope", push.impulse_envelope, std::optional<EnvelopeImpulse>{});
     if constexpr (A::kLoading) {
       a.Choice("profile", push.profile, {"rect", "half_sine"});
     } else if (push.profile != "rect") {

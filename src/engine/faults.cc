@@ -43,6 +43,28 @@ void CheckVector(const VectorDistribution& v, const std::string& origin, const s
     Fail(origin, key, "expected one value or a list of " + std::to_string(dimension) + " (the channel's components)");
 }
 
+/// An envelope-relative push (EnvelopeImpulse): its k, its phase, its pulse and its trigger
+/// as the envelope's definition needs them.
+void ValidateEnvelopePush(const FaultSpec& fs, const std::string& origin, const std::string& key) {
+  const fault::Push& f = fs.push();
+  const EnvelopeImpulse& e = *f.impulse_envelope;
+  const std::string ek = key + ".impulse_envelope";
+  if (!(e.k.Min() >= 0.0)) Fail(origin, ek + ".k", "expected multiples k >= 0 of the envelope's boundary");
+  const Distribution phase = e.Phase();
+  if (!(phase.Min() >= 0.0 && phase.Max() < 1.0))
+    Fail(origin, ek + ".phase", "expected phases in [0, 1) (fractions of the nominal step time after the exchange)");
+  if (f.elevation_deg) Fail(origin, key + ".elevation_deg", "an envelope's pushes are horizontal: impulse_envelope takes no elevation_deg");
+  std::ostringstream os;
+  os.precision(10);
+  os << e.grid.duration_s;
+  if (!(f.pulse_s.Min() == f.pulse_s.Max() && std::abs(f.pulse_s.Min() - e.grid.duration_s) <= 1e-12))
+    Fail(origin, key + ".pulse_s", "expected the fixed pulse length the envelope was measured with, " + os.str() + " s");
+  const TriggerSpec& t = fs.trigger;
+  if (t.HasGaitCondition() || (t.every != TriggerSpec::Every::kStep && t.every != TriggerSpec::Every::kGaitCycle))
+    Fail(origin, key + ".trigger",
+         "an envelope-relative push starts at a phase of the step its trigger fires in: expected every: step or every: gait_cycle");
+}
+
 /// A push fault's trigger form and parameters.
 void ValidatePush(const Campaign& c, const FaultSpec& fs, const std::string& origin, const std::string& key) {
   const TriggerSpec& t = fs.trigger;
@@ -53,13 +75,17 @@ void ValidatePush(const Campaign& c, const FaultSpec& fs, const std::string& ori
   if (t.every == TriggerSpec::Every::kPeriod && !(t.period_s > 0.0))
     Fail(origin, key + ".trigger.period_s", "expected a positive period with every: period");
   if (!(f.pulse_s.Min() > 0.0)) Fail(origin, key + ".pulse_s", "expected a positive pulse length");
-  const bool polar = f.magnitude_N || f.impulse_Ns;
+  const bool polar = f.Polar();
   const bool force_given = ToJson(f.force_N) != ToJson(Vec3Distribution{});
   if (f.magnitude_N && f.impulse_Ns) Fail(origin, key + ".impulse_Ns", "expected magnitude_N or impulse_Ns, not both");
-  if (polar && force_given) Fail(origin, key + ".force_N", "expected force_N or magnitude_N/impulse_Ns with direction_deg, not both");
-  if (polar && !f.direction_deg) Fail(origin, key, "magnitude_N / impulse_Ns need direction_deg");
+  if (f.impulse_envelope && (f.magnitude_N || f.impulse_Ns))
+    Fail(origin, key + ".impulse_envelope", "expected one of magnitude_N, impulse_Ns or impulse_envelope");
+  if (polar && force_given)
+    Fail(origin, key + ".force_N", "expected force_N or magnitude_N/impulse_Ns/impulse_envelope with direction_deg, not both");
+  if (polar && !f.direction_deg) Fail(origin, key, "magnitude_N / impulse_Ns / impulse_envelope need direction_deg");
   if (!polar && (f.direction_deg || f.elevation_deg))
     Fail(origin, key + ".direction_deg", "direction_deg needs magnitude_N or impulse_Ns");
+  if (f.impulse_envelope) ValidateEnvelopePush(fs, origin, key);
   if (f.magnitude_N && f.magnitude_N->Min() < 0) Fail(origin, key + ".magnitude_N", "expected a magnitude >= 0");
   if (f.impulse_Ns && f.impulse_Ns->Min() < 0) Fail(origin, key + ".impulse_Ns", "expected an impulse >= 0");
   // A push beyond kMaxPushBodyWeights body weights (20 m·g, 942 N on the 4.8 kg GTX-III) is
@@ -95,6 +121,11 @@ void ValidatePush(const Campaign& c, const FaultSpec& fs, const std::string& ori
   if (f.impulse_Ns) {
     const double peak = bound(*f.impulse_Ns) / f.pulse_s.Min() * (f.profile == "half_sine" ? 1.5707963267948966 : 1.0);
     if (!(peak <= limit)) refuse(key + ".impulse_Ns", peak, "an impulse over the shortest pulse_s of");
+  }
+  if (f.impulse_envelope) {
+    const double J = bound(f.impulse_envelope->k) * f.impulse_envelope->grid.Max();
+    const double peak = J / f.pulse_s.Min() * (f.profile == "half_sine" ? 1.5707963267948966 : 1.0);
+    if (!(peak <= limit)) refuse(key + ".impulse_envelope.k", peak, "the largest k times the envelope's largest boundary over pulse_s:");
   }
 }
 

@@ -26,6 +26,7 @@ PushRecord ToRecord(const FiredPush& p) {
     entry.plant_step = p.plant_step;
   }
   if (p.values.profile != "rect") entry.profile = p.values.profile;
+  entry.envelope_k = p.values.envelope_k;
   return entry;
 }
 

@@ -184,7 +184,20 @@ std::optional<PushOccurrence> SampledFaults::TriggeredPush(std::size_t i, std::i
   RandomStream rng(c_.seed, static_cast<std::uint64_t>(index_), "fault/" + std::to_string(i) + "/" + std::to_string(k));
   PushOccurrence o;
   o.values.profile = f.profile;
-  if (f.magnitude_N || f.impulse_Ns) {
+  if (f.impulse_envelope) {
+    // Direction, phase, k, pulse: the impulse k times the envelope's boundary at that cell,
+    // starting at that phase of the step the trigger fired in (the envelope's own push).
+    const EnvelopeImpulse& e = *f.impulse_envelope;
+    const double dir_deg = f.direction_deg->Sample(rng);
+    const double phase = e.Phase().Sample(rng);
+    const double k_env = e.k.Sample(rng);
+    o.values.duration_s = f.pulse_s.Sample(rng);
+    const double J = k_env * e.grid.Boundary(dir_deg, phase);
+    o.values.force_W = PolarForce(PeakForForImpulse(J, o.values.duration_s, f.profile), dir_deg * M_PI / 180.0, 0.0);
+    o.values.envelope_k = k_env;
+    o.start.kind = PushStart::Kind::kPhase;
+    o.start.phase = phase;
+  } else if (f.magnitude_N || f.impulse_Ns) {
     const double m = f.magnitude_N ? f.magnitude_N->Sample(rng) : f.impulse_Ns->Sample(rng);
     const double az = f.direction_deg->Sample(rng) * M_PI / 180.0;
     const double el = f.elevation_deg ? f.elevation_deg->Sample(rng) * M_PI / 180.0 : 0.0;
@@ -234,6 +247,7 @@ nlohmann::json ScenarioToJson(const Scenario& s) {
         nlohmann::json p = {{"force_N", {o.values.force_W.x(), o.values.force_W.y(), o.values.force_W.z()}},
                             {"duration_s", o.values.duration_s},
                             {"profile", o.values.profile}};
+        if (o.values.envelope_k) p["envelope_k"] = *o.values.envelope_k;
         switch (o.start.kind) {
           case PushStart::Kind::kTrigger: break;
           case PushStart::Kind::kPhase: p["start"] = {{"phase", o.start.phase}}; break;
@@ -317,7 +331,7 @@ Scenario ScenarioFromJson(const nlohmann::json& j, const std::string& origin) {
       for (std::size_t k = 0; k < f["pushes"].size(); ++k) {
         const std::string pk = key + ".pushes[" + std::to_string(k) + "]";
         const auto& p = f["pushes"][k];
-        rd.OnlyKeys(p, pk, {"force_N", "duration_s", "profile", "start"});
+        rd.OnlyKeys(p, pk, {"force_N", "duration_s", "profile", "start", "envelope_k"});
         PushOccurrence o;
         if (!p.contains("force_N") || !p["force_N"].is_array() || p["force_N"].size() != 3)
           rd.Fail(pk + ".force_N", "expected [x, y, z] in newtons");
@@ -331,6 +345,7 @@ Scenario ScenarioFromJson(const nlohmann::json& j, const std::string& origin) {
           if (o.values.profile != "rect" && o.values.profile != "half_sine")
             rd.Fail(pk + ".profile", "expected rect or half_sine, got '" + o.values.profile + "'");
         }
+        if (p.contains("envelope_k")) o.values.envelope_k = rd.Number(p["envelope_k"], pk + ".envelope_k");
         if (p.contains("start")) {
           const auto& st = p["start"];
           const std::string sk = pk + ".start";
@@ -389,10 +404,17 @@ std::vector<FaultBox> SearchBox(const Campaign& c) {
     const std::string base = "faults[" + std::to_string(i) + "].pushes[k].";
     if (b.push) {
       const fault::Push& p = f.push();
-      if (p.magnitude_N || p.impulse_Ns) {
+      if (p.Polar()) {
         b.push_form = "polar";
         if (p.magnitude_N) b.ranges.push_back(RangeOf(base + "magnitude_N", *p.magnitude_N, "N"));
         if (p.impulse_Ns) b.ranges.push_back(RangeOf(base + "impulse_Ns", *p.impulse_Ns, "Ns"));
+        if (p.impulse_envelope) {
+          // Every impulse k·boundary can take: from the smallest k on the weakest cell to the
+          // largest on the strongest.
+          const EnvelopeImpulse& e = *p.impulse_envelope;
+          b.ranges.push_back(RangeOf(base + "impulse_Ns",
+                                     Distribution::Uniform(e.k.Min() * e.grid.Min(), e.k.Max() * e.grid.Max()), "Ns"));
+        }
         b.ranges.push_back(RangeOf(base + "direction_deg", *p.direction_deg, "deg"));
         b.ranges.push_back(RangeOf(base + "elevation_deg", p.elevation_deg ? *p.elevation_deg : Distribution::Fixed(0.0), "deg"));
       } else {
@@ -462,8 +484,8 @@ void ValidateScenario(const Campaign& c, const Scenario& s, const std::string& o
         CheckIn(r[2], F.z(), origin, pk + ".force_N.z");
       } else {
         const double peak = F.norm();
-        CheckIn(r[0], f.push().impulse_Ns ? PushImpulse(o.values) : peak, origin,
-                pk + (f.push().impulse_Ns ? ".impulse_Ns" : ".magnitude_N"));
+        CheckIn(r[0], f.push().ByImpulse() ? PushImpulse(o.values) : peak, origin,
+                pk + (f.push().ByImpulse() ? ".impulse_Ns" : ".magnitude_N"));
         if (peak > 0.0) {
           // Direction: the azimuth may be given in any turn of the campaign's range.
           const double az = std::atan2(F.y(), F.x()) * kDegPerRad;

@@ -45,6 +45,9 @@ struct PushValues {
   Vec3 force_W{0.0, 0.0, 0.0};  ///< peak force through the COM / on the torso, {W} [N]
   double duration_s{0.0};       ///< pulse length [s], > 0
   std::string profile{"rect"};  ///< "rect" or "half_sine"
+  /// An envelope-relative push's multiple of the envelope's boundary (impulse_envelope), kept
+  /// as a record of the draw (the force above is what acts).
+  std::optional<double> envelope_k;
 };
 
 /// When an occurrence starts (see the header comment).

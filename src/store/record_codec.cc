@@ -167,6 +167,7 @@ PushRecord PushFromJson(const Reader& r) {
   if (r.Has("plant_support")) p.plant_support = r.String("plant_support");
   if (r.Has("plant_step")) p.plant_step = r.Int("plant_step");
   if (r.Has("profile")) p.profile = r.String("profile");
+  if (r.Has("envelope_k")) p.envelope_k = r.Double("envelope_k");
   return p;
 }
 
@@ -223,6 +224,7 @@ json PushToJson(const PushRecord& p, Doubles d) {
   if (p.plant_support) e["plant_support"] = *p.plant_support;
   if (p.plant_step) e["plant_step"] = *p.plant_step;
   if (p.profile) e["profile"] = *p.profile;
+  if (p.envelope_k) e["envelope_k"] = Num(*p.envelope_k, d);
   return e;
 }
 

@@ -40,6 +40,7 @@ struct PushRecord {
   std::optional<std::string> plant_support;
   std::optional<std::int64_t> plant_step;
   std::optional<std::string> profile;  ///< the pulse shape when not "rect" (e.g. "half_sine")
+  std::optional<double> envelope_k;    ///< an envelope-relative push's multiple k of the boundary
 };
 
 /// What one fault of the campaign did in the episode (params.faults[]): whether it was drawn to
