@@ -47,7 +47,7 @@ struct PushValues {
   std::string profile{"rect"};  ///< "rect" or "half_sine"
   /// An envelope-relative push's multiple of the envelope's boundary (impulse_envelope), kept
   /// as a record of the draw (the force above is what acts).
-  std::optional<double> envelope_k;
+  std::optional<double> envelope_k{};
 };
 
 /// When an occurrence starts (see the header comment).
