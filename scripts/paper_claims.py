@@ -103,7 +103,7 @@ def main():
              "those of `scripts/paper_claims.py`: C1 holds when the 95 % interval of survival lies at or "
              "above 95 %, C2 and C4 when McNemar's one-sided exact p is below 0.05, C3 when a one-sided "
              "sign test over the episodes gives p below 0.05, C5 when the mean speed is within 5 % of the "
-             "command. Every figure is a row of [measurements.md](measurements.md) §11.", "",
+             "command. Every figure is a row of [measurements.md](measurements.md) §12.", "",
              "| claim | plant | campaign | statistic | verdict |", "|---|---|---|---|---|"]
     for p in plants:
         for cid, camp, stat, verdict in claims(out, abl, p):
