@@ -22,7 +22,7 @@ StepOutputs Disturbed(const Compensations& on) {
   ControlParams p = DefaultParams();
   p.compensation = on;
   AxisPair c = Tv4State();
-  c.x.v += 0.12;
+  c.x.v += 0.20;
   c.y.v += 0.15;
   const StepOutputs prev = NominalOutputs(p, kWalk, Side::kRight, 0.5);
   return ComputeCaptureStep(p, Input(c, Side::kRight, 0.5, 0.3, kWalk), prev);
