@@ -101,7 +101,7 @@ TEST_CASE("A compensation switched off holds its own output nominal and leaves t
   }
 }
 
-TEST_CASE("Compensation options load, write only when one is off, and are refused for the open loop") {
+TEST_CASE("Compensation options load and write only when one is off and are refused for the open loop") {
   const ControllerOptions def = LoadOptions("{kind: capture_step}");
   CHECK(def.compensation.All());
   CHECK_FALSE(ToJson(def).contains("compensation"));
