@@ -14,6 +14,8 @@ PACKAGES=(
   libpagmo-dev libopenturns-dev
   chromium libxml2-utils
   clang-14 libclang-rt-14-dev
+  pybind11-dev python3-pybind11 python3-dev python3-numpy python3-pandas python3-pytest
+  python3-matplotlib jupyter-nbconvert python3-ipykernel
 )
 if [ "${GAITPROOF_WITH_MUJOCO:-0}" = "1" ]; then
   PACKAGES+=(libmujoco-dev libqhull-dev)

@@ -41,6 +41,7 @@ endif()
 if(TARGET gaitproof_api)
   gaitproof_add_tests(tests_api api gaitproof_api gaitproof_engine)
 endif()
+add_subdirectory(python)  # pytest over the Python module, when it is built
 if(TARGET gaitproof_analysis)
   gaitproof_add_tests(tests_analysis analysis gaitproof_analysis gaitproof_stats)
 endif()

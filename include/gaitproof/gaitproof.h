@@ -26,6 +26,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace gaitproof::api {
@@ -143,24 +144,94 @@ enum class EpisodeStatus {
 struct Verdict {
   std::string requirement_id;  ///< e.g. "FALL-01"
   bool passed{true};
-  double worst_margin{0.0};    ///< in `unit`; below 0 when violated
+  double worst_margin{0.0};    ///< in `unit`; below 0 when violated; infinite when never sampled
   std::string unit;
   double t_worst_s{0.0};
   std::optional<double> first_violation_s;
   double violation_duration_s{0.0};
   std::string reason;          ///< for latched verdicts (a fall, a solver failure)
+  std::string monitor;         ///< e.g. "zmp_in_support_polygon", "stl"
+  double undefined_duration_s{0.0};  ///< time with no defined margin [s]
+  double char_scale{1.0};            ///< the margin's characteristic scale
+  std::int64_t n_samples{0};
 };
 
-/// What one episode did.
+/// One push an episode applied (the export's params.pushes[]).
+struct AppliedPush {
+  std::size_t fault{0};        ///< the campaign's fault that pushed
+  double t_s{0.0};             ///< start time [s]
+  double duration_s{0.0};
+  Vec3 force_N;                ///< peak force, {W} [N]
+  double impulse_Ns{0.0};
+  std::string support;         ///< the controller's stance side at the start ("right"/"left")
+  double phase{0.0};           ///< time since the controller's exchange / nominal step time
+  std::int64_t step{0};        ///< the controller's step count at the start
+  std::optional<std::string> plant_support;  ///< the plant's, while its exchange lags
+  std::optional<std::int64_t> plant_step;
+  std::optional<std::string> profile;        ///< the pulse shape when not rectangular
+};
+
+/// What one fault of the campaign did in an episode (the export's params.faults[]).
+struct FaultEffect {
+  std::size_t fault{0};
+  std::string channel;
+  std::string type;
+  bool present{false};
+  std::optional<std::vector<double>> value;  ///< a channel fault's parameters
+  std::optional<double> t_open_s;
+  std::optional<double> t_active_s;
+  double max_abs_effect{0.0};  ///< pushes: the largest force [N]; channels: max |faulted - clean|
+};
+
+/// A sweep row's place in its grid (the export's params.sweep).
+struct SweepPlace {
+  std::int64_t point{0};
+  std::int64_t episode{0};
+  std::vector<std::pair<std::string, double>> values;  ///< axis name and value, by name
+};
+
+/// What an episode measured (the export's figures); nothing when `measured` is false (a
+/// timed-out or crashed episode).
+struct EpisodeFigures {
+  bool measured{false};
+  std::optional<double> mean_step_time_s;
+  double com_displacement_x_W_m{0.0};
+  double com_displacement_y_W_m{0.0};
+  double mean_speed_mps{0.0};
+  double heading_change_rad{0.0};
+  std::int64_t integrator_steps{0};
+  std::int64_t rhs_evaluations{0};
+  std::optional<std::string> error;  ///< why the episode stopped when its status is not ok
+};
+
+/// Where a stored episode came from: "sampled" with its index, or what chose it.
+struct EpisodeOrigin {
+  std::string kind;
+  std::optional<std::int64_t> index;
+  std::string fields_json{"{}"};  ///< the chooser's own fields besides kind, a JSON object
+};
+
+/// What one episode did: every field of its `gaitproof export` line.
 struct EpisodeOutcome {
   std::int64_t index{0};  ///< its row in the session's database (or its sampled index)
+  std::uint64_t seed{0};  ///< the campaign's seed
   bool fell{false};
   std::optional<double> t_fall_s;
   std::string fall_reason;
   EpisodeStatus status{EpisodeStatus::kOk};
   std::int64_t steps{0};  ///< support exchanges
   double sim_time_s{0.0};
+  bool terminated_early{false};   ///< stopped at a fall before the campaign's duration
   std::vector<Verdict> verdicts;  ///< one per requirement, in the requirement set's order
+  /// Whether the episode recorded its draws (false for a timed-out or crashed row).
+  bool drawn{false};
+  std::vector<AppliedPush> pushes;  ///< in the order applied
+  std::vector<FaultEffect> faults;  ///< one per fault of the campaign (none without faults)
+  std::optional<SweepPlace> sweep;
+  EpisodeFigures figures;
+  /// A chosen episode's origin and scenario (exported for episodes that were not sampled).
+  std::optional<EpisodeOrigin> origin;
+  std::optional<Scenario> scenario;
   /// The verdict for requirement `id`, or null.
   const Verdict* Find(const std::string& id) const;
 };
@@ -201,6 +272,11 @@ class Session {
   std::vector<EpisodeOutcome> Run(const std::vector<Scenario>& scenarios);
   /// Runs sampled episodes of the campaign by index (as `gaitproof run` would); not stored.
   std::vector<EpisodeOutcome> RunSampled(const std::vector<std::int64_t>& indices);
+  /// Runs sampled episodes and writes them to `db_path`, a results database of the campaign's
+  /// sampled run (what `gaitproof run` writes, with only these indices): created when absent;
+  /// an existing one must hold this campaign (config hash) and none of these indices
+  /// (InputError naming the file). Marked complete once every index is stored.
+  std::vector<EpisodeOutcome> RunSampled(const std::vector<std::int64_t>& indices, const std::string& db_path);
   /// Episodes served from a resumed database's rows so far.
   std::int64_t ResumedEpisodes() const;
 
@@ -209,5 +285,71 @@ class Session {
   explicit Session(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
 };
+
+/// A results database's manifest: the campaign it ran and the build that ran it.
+struct Manifest {
+  std::string campaign_name;
+  std::string config_hash;
+  std::string code_version;
+  std::string created_utc;
+  std::int64_t episodes{0};     ///< the campaign's episode count (every sweep point's)
+  std::uint64_t seed{0};
+  std::string kind;             ///< "sampled" or what chose the episodes (e.g. "explicit")
+  bool complete{false};         ///< every episode of a sampled run is stored
+  std::int64_t stored{0};       ///< rows stored
+  std::string campaign_json;    ///< the fully resolved campaign, a JSON object
+  std::string provenance_json;  ///< the build's provenance, a JSON object
+};
+
+/// Reads a results database's manifest (InputError naming the file when it is not one).
+Manifest ReadManifest(const std::string& db_path);
+/// Reads every episode of a results database, by index, as `gaitproof export` lists them.
+std::vector<EpisodeOutcome> ReadEpisodes(const std::string& db_path);
+
+/// A per-tick trace (the columns of `gaitproof replay --trace`, docs/commands.md), by column.
+struct Trace {
+  std::vector<std::string> columns;
+  std::vector<std::vector<double>> values;  ///< values[c][k]: column c at tick k
+};
+
+/// Reads a trace CSV (as `gaitproof replay --trace` writes it; InputError naming the file).
+Trace ReadTrace(const std::string& csv_path);
+
+/// One episode of a results database run again, with its trace.
+struct Replay {
+  EpisodeOutcome stored;
+  EpisodeOutcome replayed;
+  bool reproduces{false};  ///< the replayed episode's export line is the stored one's
+  Trace trace;
+};
+
+/// Re-runs episode `episode` of the campaign stored in `db_path` (a sampled episode from its
+/// index, a chosen one from its stored scenario), as `gaitproof replay` does.
+Replay ReplayEpisode(const std::string& db_path, std::int64_t episode);
+
+/// A formula's robustness over a trace (as `gaitproof stl check`).
+struct StlResult {
+  std::string formula;
+  std::string unit;
+  std::string time_column;       ///< "time_s" or "t"
+  double period_s{0.0};
+  std::size_t samples{0};
+  /// The verdict as a monitor keeps it: over the body of an outermost `always`, else at t0.
+  bool over_always_body{false};
+  double robustness{0.0};        ///< the worst margin (an `always`), else the robustness at t0
+  bool passed{false};
+  std::optional<double> t_worst_s;
+  std::optional<double> first_violation_s;
+  double violation_duration_s{0.0};
+  double undefined_duration_s{0.0};
+  /// The robustness at every sample of the verdict's formula (the body of an outermost
+  /// `always`, else the whole formula).
+  std::vector<double> series;
+};
+
+/// The robustness of `formula` (docs/requirements.md) over `trace`, whose columns are its
+/// signals and which has a time column "time_s" or "t" sampled at a fixed period. InputError
+/// naming `origin` for a bad formula or trace.
+StlResult StlCheck(const Trace& trace, const std::string& formula, const std::string& origin = "trace");
 
 }  // namespace gaitproof::api
