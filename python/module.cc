@@ -186,6 +186,7 @@ const char* StatusName(api::EpisodeStatus s) {
 class Columns {
  public:
   void Add(const api::EpisodeOutcome& r, std::int64_t index_offset) {
+    next_ = 0;
     Put("index", r.index + index_offset);
     Put("seed", r.seed);
     Put("fell", r.fell);
@@ -225,39 +226,61 @@ class Columns {
   /// name → list; a column some outcome lacks holds None there.
   py::dict Done() {
     py::dict out;
-    for (const std::string& name : order_) {
-      py::list& c = columns_[name];
-      while (static_cast<std::size_t>(py::len(c)) < rows_) c.append(py::none());
-      out[py::str(name)] = c;
+    for (Column& c : columns_) {
+      while (static_cast<std::size_t>(py::len(c.values)) < rows_) c.values.append(py::none());
+      out[py::str(c.name)] = c.values;
     }
     return out;
   }
 
  private:
+  struct Column {
+    std::string name;
+    py::list values;
+  };
+
+  /// Appends `value` to column `name`. Every outcome puts its columns in the same order, so the
+  /// column after the previous one is tried first.
   template <class T>
   void Put(const std::string& name, T&& value) {
-    auto it = columns_.find(name);
-    if (it == columns_.end()) {
-      it = columns_.emplace(name, py::list()).first;
-      order_.push_back(name);
+    std::size_t at = next_;
+    if (at >= columns_.size() || columns_[at].name != name) {
+      at = 0;
+      while (at < columns_.size() && columns_[at].name != name) ++at;
+      if (at == columns_.size()) columns_.push_back({name, py::list()});
     }
-    while (static_cast<std::size_t>(py::len(it->second)) < rows_) it->second.append(py::none());
-    it->second.append(std::forward<T>(value));
+    next_ = at + 1;
+    py::list& c = columns_[at].values;
+    while (static_cast<std::size_t>(py::len(c)) < rows_) c.append(py::none());
+    c.append(std::forward<T>(value));
+  }
+
+  /// The verdict columns' names of requirement `id`, built once.
+  const std::vector<std::string>& VerdictNames(const std::string& id) {
+    auto it = verdict_names_.find(id);
+    if (it == verdict_names_.end()) {
+      std::vector<std::string> names;
+      for (const char* field : {"passed", "worst_margin", "unit", "monitor", "t_worst_s", "first_violation_s",
+                                "violation_duration_s", "undefined_duration_s", "char_scale", "n_samples", "reason"})
+        names.push_back(id + "." + field);
+      it = verdict_names_.emplace(id, std::move(names)).first;
+    }
+    return it->second;
   }
 
   void AddVerdict(const api::Verdict& v) {
-    const std::string p = v.requirement_id + ".";
-    Put(p + "passed", v.passed);
-    Put(p + "worst_margin", std::isfinite(v.worst_margin) ? v.worst_margin : Nan());
-    Put(p + "unit", v.unit);
-    Put(p + "monitor", v.monitor);
-    Put(p + "t_worst_s", v.t_worst_s);
-    Put(p + "first_violation_s", v.first_violation_s ? *v.first_violation_s : Nan());
-    Put(p + "violation_duration_s", v.violation_duration_s);
-    Put(p + "undefined_duration_s", v.undefined_duration_s);
-    Put(p + "char_scale", v.char_scale);
-    Put(p + "n_samples", v.n_samples);
-    Put(p + "reason", v.reason);
+    const std::vector<std::string>& n = VerdictNames(v.requirement_id);
+    Put(n[0], v.passed);
+    Put(n[1], std::isfinite(v.worst_margin) ? v.worst_margin : Nan());
+    Put(n[2], v.unit);
+    Put(n[3], v.monitor);
+    Put(n[4], v.t_worst_s);
+    Put(n[5], v.first_violation_s ? *v.first_violation_s : Nan());
+    Put(n[6], v.violation_duration_s);
+    Put(n[7], v.undefined_duration_s);
+    Put(n[8], v.char_scale);
+    Put(n[9], v.n_samples);
+    Put(n[10], v.reason);
   }
 
   static py::dict SweepDict(const api::SweepPlace& s) {
@@ -270,8 +293,9 @@ class Columns {
     return d;
   }
 
-  std::map<std::string, py::list> columns_;
-  std::vector<std::string> order_;
+  std::vector<Column> columns_;
+  std::size_t next_{0};
+  std::map<std::string, std::vector<std::string>> verdict_names_;
   std::size_t rows_{0};
 };
 

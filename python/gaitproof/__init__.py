@@ -126,12 +126,27 @@ def _frame(columns: dict) -> pd.DataFrame:
 
 
 def _concat(parts: List[dict]) -> pd.DataFrame:
-    frames = [_frame(p) for p in parts if p]
-    if not frames:
+    """One frame of the batches' columns (joined as lists first: one frame built, not one per
+    batch); a column some batch lacks holds None in its rows."""
+    parts = [p for p in parts if p]
+    if not parts:
         return pd.DataFrame()
-    if len(frames) == 1:
-        return frames[0]
-    return pd.concat(frames, ignore_index=True)
+    if len(parts) == 1:
+        return _frame(parts[0])
+    names, rows = [], 0
+    joined = {}
+    for part in parts:
+        n = len(next(iter(part.values())))
+        for name, values in part.items():
+            if name not in joined:
+                joined[name] = [None] * rows
+                names.append(name)
+            joined[name].extend(values)
+        rows += n
+        for name in names:
+            if len(joined[name]) < rows:
+                joined[name].extend([None] * (rows - len(joined[name])))
+    return _frame({name: joined[name] for name in names})
 
 
 class Session:

@@ -3,6 +3,7 @@
 // formula's robustness over a trace.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <string>

@@ -31,7 +31,8 @@ def test_envelope_notebook_executes(tmp_path, source_dir):
     for cell in committed["cells"]:
         if cell["cell_type"] == "code":
             assert cell["outputs"] == [] and cell["execution_count"] is None, "commit the notebook with outputs cleared"
-    env = dict(os.environ, GAITPROOF_SOURCE_DIR=str(source_dir), MPLBACKEND="Agg")
+    env = dict(os.environ, GAITPROOF_SOURCE_DIR=str(source_dir))
+    env.pop("MPLBACKEND", None)  # the kernel's inline backend puts the figures in the outputs
     subprocess.run(["/usr/bin/jupyter", "nbconvert", "--to", "notebook", "--execute", str(notebook),
                     "--output-dir", str(tmp_path), "--output", "executed.ipynb",
                     "--ExecutePreprocessor.timeout=600", "--ExecutePreprocessor.kernel_name=python3"],
