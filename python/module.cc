@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstddef>
 #include <cmath>
 #include <exception>
@@ -309,6 +310,9 @@ double Now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
+/// The process's CPU time over all its threads [s].
+double CpuNow() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+
 /// Runs `f` without the GIL; returns its result and the interval it ran in (steady clock, s).
 template <class F>
 auto WithoutGil(F f, std::pair<double, double>* interval) -> decltype(f()) {
@@ -401,30 +405,40 @@ PYBIND11_MODULE(_gaitproof, m) {
         return py::make_tuple(ColumnsOf(r), interval);
       }, py::arg("indices"), py::arg("db_path") = "");
 
-  // The C++ API's own cost, for the binding's overhead benchmark (python/bench_overhead.py):
+  // The C++ API's own cost, for the binding's overhead benchmark (tests/python/bench_overhead.py):
   // the same batches through the API alone, timed in C++, nothing converted to Python.
   m.def("_time_api_run", [](api::Session& s, const py::iterable& scenarios, std::size_t batch) {
     const std::vector<api::Scenario> sc = ScenariosFrom(scenarios);
-    py::gil_scoped_release release;
-    const double t0 = Now();
+    double seconds = 0.0, cpu_seconds = 0.0;
     std::size_t n = 0;
-    for (std::size_t i = 0; i < sc.size(); i += batch) {
-      const std::vector<api::Scenario> part(sc.begin() + static_cast<std::ptrdiff_t>(i),
-                                            sc.begin() + static_cast<std::ptrdiff_t>(std::min(sc.size(), i + batch)));
-      n += s.Run(part).size();
+    {
+      py::gil_scoped_release release;
+      const double t0 = Now(), c0 = CpuNow();
+      for (std::size_t i = 0; i < sc.size(); i += batch) {
+        const std::vector<api::Scenario> part(sc.begin() + static_cast<std::ptrdiff_t>(i),
+                                              sc.begin() + static_cast<std::ptrdiff_t>(std::min(sc.size(), i + batch)));
+        n += s.Run(part).size();
+      }
+      seconds = Now() - t0;
+      cpu_seconds = CpuNow() - c0;
     }
-    return py::make_tuple(Now() - t0, n);
+    return py::make_tuple(seconds, cpu_seconds, n);
   });
   m.def("_time_api_run_sampled", [](api::Session& s, const std::vector<std::int64_t>& indices, std::size_t batch) {
-    py::gil_scoped_release release;
-    const double t0 = Now();
+    double seconds = 0.0, cpu_seconds = 0.0;
     std::size_t n = 0;
-    for (std::size_t i = 0; i < indices.size(); i += batch) {
-      const std::vector<std::int64_t> part(indices.begin() + static_cast<std::ptrdiff_t>(i),
-                                           indices.begin() + static_cast<std::ptrdiff_t>(std::min(indices.size(), i + batch)));
-      n += s.RunSampled(part).size();
+    {
+      py::gil_scoped_release release;
+      const double t0 = Now(), c0 = CpuNow();
+      for (std::size_t i = 0; i < indices.size(); i += batch) {
+        const std::vector<std::int64_t> part(indices.begin() + static_cast<std::ptrdiff_t>(i),
+                                             indices.begin() + static_cast<std::ptrdiff_t>(std::min(indices.size(), i + batch)));
+        n += s.RunSampled(part).size();
+      }
+      seconds = Now() - t0;
+      cpu_seconds = CpuNow() - c0;
     }
-    return py::make_tuple(Now() - t0, n);
+    return py::make_tuple(seconds, cpu_seconds, n);
   });
 
   BindDatabase(m);

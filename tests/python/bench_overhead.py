@@ -9,10 +9,11 @@ batches of 64, two ways in the same process, interleaved:
   * Python: session.run_sampled(...) / session.run(...), which return a pandas.DataFrame of
     every export field (timed with time.perf_counter around the call).
 For chosen scenarios, the scenarios are the sampled episodes' own (read back from a first
-run), so both paths run the same episodes. Prints the median time per episode of each and the
-overhead (Python / C++ − 1), per repetition and overall.
+run), so both paths run the same episodes. Prints the median CPU time of the process (all its threads) per
+episode of each and the overhead (Python / C++ − 1), per repetition and overall; CPU time,
+because wall time on a shared machine varies more than the overhead measured.
 
-    PYTHONPATH=build/python /usr/bin/python3 python/bench_overhead.py [--episodes N] [--repetitions R]
+    PYTHONPATH=build/python /usr/bin/python3 tests/python/bench_overhead.py [--episodes N] [--repetitions R]
 """
 import argparse
 import pathlib
@@ -24,7 +25,7 @@ import time
 import gaitproof as gp
 from gaitproof import _gaitproof as core
 
-ROOT = pathlib.Path(__file__).resolve().parents[1]
+ROOT = pathlib.Path(__file__).resolve().parents[2]
 
 
 def closed_form_campaign(folder: pathlib.Path) -> str:
@@ -66,25 +67,24 @@ def main():
             for kind in ("sampled", "chosen"):
                 cpp_times, py_times = rows[kind]
                 if kind == "sampled":
-                    t_cpp, n = core._time_api_run_sampled(api, indices, a.batch)
-                    t0 = time.perf_counter()
+                    t_cpp, c_cpp, n = core._time_api_run_sampled(api, indices, a.batch)
+                    t0, c0 = time.perf_counter(), time.process_time()
                     frame = session.run_sampled(indices, batch=a.batch)
-                    t_py = time.perf_counter() - t0
                 else:
-                    t_cpp, n = core._time_api_run(api, scenarios, a.batch)
-                    t0 = time.perf_counter()
+                    t_cpp, c_cpp, n = core._time_api_run(api, scenarios, a.batch)
+                    t0, c0 = time.perf_counter(), time.process_time()
                     frame = session.run(scenarios, batch=a.batch)
-                    t_py = time.perf_counter() - t0
+                t_py, c_py = time.perf_counter() - t0, time.process_time() - c0
                 assert n == len(frame) == a.episodes
-                cpp_times.append(t_cpp / n)
-                py_times.append(t_py / n)
-                print(f"repetition {rep}, {kind}: C++ API {1e3 * t_cpp / n:.4f} ms/episode, "
-                      f"Python {1e3 * t_py / n:.4f} ms/episode, overhead {100 * (t_py / t_cpp - 1):+.2f} %",
-                      flush=True)
+                cpp_times.append(c_cpp / n)
+                py_times.append(c_py / n)
+                print(f"repetition {rep}, {kind}: CPU C++ API {1e3 * c_cpp / n:.4f} ms/episode, Python "
+                      f"{1e3 * c_py / n:.4f} ms/episode, overhead {100 * (c_py / c_cpp - 1):+.2f} % "
+                      f"(wall {1e3 * t_cpp / n:.4f} / {1e3 * t_py / n:.4f} ms)", flush=True)
         for kind, (cpp_times, py_times) in rows.items():
             c, p = statistics.median(cpp_times), statistics.median(py_times)
             per_rep = [100 * (y / x - 1) for x, y in zip(cpp_times, py_times)]
-            print(f"{kind}: median C++ API {1e3 * c:.4f} ms/episode, Python {1e3 * p:.4f} ms/episode, "
+            print(f"{kind}: median CPU time C++ API {1e3 * c:.4f} ms/episode, Python {1e3 * p:.4f} ms/episode, "
                   f"overhead {100 * (p / c - 1):+.2f} % (per repetition {min(per_rep):+.2f} .. {max(per_rep):+.2f} %, "
                   f"{a.repetitions} repetitions of {a.episodes} episodes)")
     return 0
