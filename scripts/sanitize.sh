@@ -22,7 +22,7 @@ cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
   -DCMAKE_C_FLAGS="$SAN" -DCMAKE_CXX_FLAGS="$SAN" \
   -DCMAKE_EXE_LINKER_FLAGS="$SAN" -DCMAKE_SHARED_LINKER_FLAGS="$SAN" \
-  -DGAITPROOF_WERROR=OFF -DGAITPROOF_BUILD_BENCH=OFF \
+  -DGAITPROOF_WERROR=OFF -DGAITPROOF_BUILD_BENCH=OFF -DGAITPROOF_PYTHON=OFF \
   > build-asan.configure.log 2>&1 || { cat build-asan.configure.log; exit 1; }
 rm -f build-asan.configure.log
 cmake --build build-asan -j"$(nproc)"
@@ -34,7 +34,7 @@ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
   -DCMAKE_C_FLAGS="$FUZZ" -DCMAKE_CXX_FLAGS="$FUZZ" \
   -DCMAKE_EXE_LINKER_FLAGS="$FUZZ" -DCMAKE_SHARED_LINKER_FLAGS="$FUZZ" \
-  -DGAITPROOF_WERROR=OFF -DGAITPROOF_BUILD_BENCH=OFF -DGAITPROOF_FUZZ=ON \
+  -DGAITPROOF_WERROR=OFF -DGAITPROOF_BUILD_BENCH=OFF -DGAITPROOF_FUZZ=ON -DGAITPROOF_PYTHON=OFF \
   > build-fuzz.configure.log 2>&1 || { cat build-fuzz.configure.log; exit 1; }
 rm -f build-fuzz.configure.log
 cmake --build build-fuzz -j"$(nproc)" --target fuzz_campaign fuzz_robot_spec fuzz_requirements fuzz_urdf \
@@ -48,7 +48,10 @@ export OMPI_MCA_btl="self,tcp"
 # Both runs always run; the script fails if either does.
 status=0
 (cd build-fuzz && ctest --output-on-failure -j"$(nproc)" -L fuzz) || status=1
-(cd build-asan && ctest --output-on-failure -j"$(nproc)" -LE mpi "$@") || status=1
+# The browser tests drive Chromium over pages the Release suite already checks (the page's
+# writer runs under the sanitizers in the report tests); the Python module is not built here (a
+# sanitized extension cannot load into an unsanitized interpreter).
+(cd build-asan && ctest --output-on-failure -j"$(nproc)" -LE 'mpi|browser' "$@") || status=1
 # The MPI tests without leak detection: Open MPI unloads its plugins at MPI_Finalize, so the
 # leak checker sees their allocations as "<unknown module>", which no suppression can name.
 # Memory errors are still reported.
