@@ -39,3 +39,18 @@ if(TARGET gaitproof_report)
   gaitproof_fuzz_target(baseline gaitproof_report)
 endif()
 gaitproof_fuzz_target(results_db gaitproof_store)
+gaitproof_fuzz_target(formula gaitproof_stl)
+if(TARGET gaitproof_cli)
+  gaitproof_fuzz_target(options gaitproof_cli)
+endif()
+if(GAITPROOF_FUZZ)
+  # The formula parser from its two seed formulas only (fuzz/seeds/formula: no reproducer in it),
+  # with the language's dictionary and inputs up to 128 kB: a fixed seed and count that found
+  # the deep-nesting crash of the parser before its depth limit (docs/fuzzing.md §4).
+  add_test(NAME "fuzz: formula from its seeds with the dictionary (seed 1) finds no deep-nesting crash"
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_for.sh $<TARGET_FILE:fuzz_formula>
+                   ${CMAKE_CURRENT_SOURCE_DIR}/seeds/formula ${GP_FUZZ_FORMULA_SECONDS} ${GP_FUZZ_FORMULA_RUNS} 1
+                   -dict=${CMAKE_CURRENT_SOURCE_DIR}/formula.dict -max_len=131072 -len_control=0)
+  set_tests_properties("fuzz: formula from its seeds with the dictionary (seed 1) finds no deep-nesting crash"
+                       PROPERTIES LABELS "fuzz" TIMEOUT 600)
+endif()

@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
-# fuzz_for.sh TARGET CORPUS SECONDS [RUNS SEED]: fuzzes TARGET for SECONDS from a copy of the
+# fuzz_for.sh TARGET CORPUS SECONDS [RUNS SEED [FLAGS...]]: fuzzes TARGET for SECONDS from a copy of the
 # committed CORPUS (new inputs go to the copy, never into the repository) and prints libFuzzer's
 # final statistics. With RUNS and SEED it stops after RUNS inputs from libFuzzer's seed SEED (or
 # at SECONDS): the same inputs on every machine, so the test suite's short run is repeatable.
+# FLAGS go to libFuzzer as they are (e.g. -dict=FILE -max_len=N).
 # Exits non-zero on a finding (crash, sanitizer report, escaped exception, leak); the
 # reproducer is kept in the copy's folder, whose path is printed.
 set -euo pipefail
 target=$1 corpus=$2 seconds=$3
 fixed=()
-[ $# -ge 5 ] && fixed=(-runs="$4" -seed="$5")
+[ $# -ge 5 ] && fixed=(-runs="$4" -seed="$5" "${@:6}")
 work=$(mktemp -d "${TMPDIR:-/tmp}/gaitproof-fuzz.XXXXXX")
 mkdir -p "$work/corpus" "$work/artifacts"
 if "$target" "${fixed[@]}" -max_total_time="$seconds" -print_final_stats=1 -timeout=10 -rss_limit_mb=4096 \

@@ -38,7 +38,7 @@ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   > build-fuzz.configure.log 2>&1 || { cat build-fuzz.configure.log; exit 1; }
 rm -f build-fuzz.configure.log
 cmake --build build-fuzz -j"$(nproc)" --target fuzz_campaign fuzz_robot_spec fuzz_requirements fuzz_urdf \
-  fuzz_baseline fuzz_results_db
+  fuzz_baseline fuzz_results_db fuzz_formula
 export ASAN_OPTIONS="halt_on_error=1:abort_on_error=0:detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
 export LSAN_OPTIONS="suppressions=$PWD/scripts/lsan.supp:print_suppressions=0"

@@ -63,6 +63,12 @@ if(TARGET gaitproof)
     target_link_libraries(tests_cli PRIVATE gaitproof_cli_report)
     target_compile_definitions(tests_cli PRIVATE GAITPROOF_TEST_REPORT_COMMANDS=1)
   endif()
+  # The bad-input trial (docs/fuzzing.md §6): minutes long, so it runs only when asked for,
+  # `GAITPROOF_TRIAL=1 ctest -L trial` (skipped otherwise).
+  add_test(NAME "trial: over 150 bad invocations of every command exit 2 naming the input and leave nothing"
+           COMMAND bash -c "[ -n \"$GAITPROOF_TRIAL\" ] || exit 77; exec bash ${PROJECT_SOURCE_DIR}/scripts/bad-input-trial.sh $<TARGET_FILE:gaitproof>")
+  set_tests_properties("trial: over 150 bad invocations of every command exit 2 naming the input and leave nothing"
+                       PROPERTIES LABELS "trial" SKIP_RETURN_CODE 77 TIMEOUT 1800)
   add_test(NAME "cli: two runs into one folder, 20 times: exactly one proceeds, the other exits 2"
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/concurrent_runs.sh $<TARGET_FILE:gaitproof>
                    ${PROJECT_SOURCE_DIR} 20 5)

@@ -168,6 +168,9 @@ double PredictCell(const Campaign& d, const Trace& tr, double t_exchange, double
   return lo;
 }
 
+/// The finest resolution, relative to the largest impulse searched: about 30 halvings.
+constexpr double kMinRelativeResolution = 1e-9;
+
 }  // namespace
 
 Campaign EnvelopeCampaign(const Campaign& c, const EnvelopeOptions& o, std::size_t* push_fault) {
@@ -188,9 +191,17 @@ Campaign EnvelopeCampaign(const Campaign& c, const EnvelopeOptions& o, std::size
     Bad("--duration", "the campaign's push duration (faults[" + std::to_string(f0) +
                           "].pulse_s) is not fixed: give the pulse length with --duration");
   }
+  if (!(pulse <= c.duration_s))
+    Bad("--duration", "expected a pulse length within the episode (the campaign's duration_s, " + Num(c.duration_s) +
+                          " s), got " + Num(pulse) + " s");
   const double max_J = o.max_impulse_Ns > 0.0 ? o.max_impulse_Ns : c.robot.spec.mass_kg * 1.0;
   if (o.max_impulse_Ns > 0.0 && o.max_impulse_Ns <= o.resolution_Ns)
     Bad("--max-impulse", "expected more than the resolution (" + Num(o.resolution_Ns) + " N·s)");
+  // The bisection halves a bracket of at most max_J until it is one resolution wide: a
+  // resolution below what a double holds at max_J would never be reached.
+  if (o.resolution_Ns < kMinRelativeResolution * max_J)
+    Bad("--resolution", "expected at least " + Num(kMinRelativeResolution * max_J) + " N·s (1e-9 of the largest impulse, " +
+                            Num(max_J) + " N·s), got " + Num(o.resolution_Ns) + " N·s");
   Campaign d = c;
   FaultSpec& spec = d.faults[f0];
   fault::Push& f = spec.push();

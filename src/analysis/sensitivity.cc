@@ -435,8 +435,23 @@ SensitivityResult RunSensitivity(const Campaign& c, const SensitivityOptions& op
   res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (res.interrupted) return res;
 
+  // The indices and their bootstrap are the last phase: a stop signal during it is honoured
+  // between the outputs (every episode is stored; --resume serves them and computes again).
+  auto stopped = [&] { return options.run.stop && options.run.stop->load(); };
+  if (stopped()) {
+    res.interrupted = true;
+    return res;
+  }
   res.outputs.push_back(SobolIndices(design.rows, failure, s, "failure"));
+  if (stopped()) {
+    res.interrupted = true;
+    return res;
+  }
   res.outputs.push_back(SobolIndices(design.rows, margin, s, "worst margin"));
+  if (stopped()) {
+    res.interrupted = true;
+    return res;
+  }
   res.json = SensitivityJson(design, options, ids, res);
   WriteFileAtomically(res.json_path, res.json.dump(1) + "\n");
   store->SetInfo("sensitivity", res.json);

@@ -1,5 +1,6 @@
 #include "cli/analysis_commands.h"
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -20,8 +21,10 @@
 #include "report/estimate_report.h"
 #include "report/sensitivity_report.h"
 #endif
+#include "cli/options.h"
 #include "cli/process.h"
 #include "core/files.h"
+#include "core/quote.h"
 #include "report/envelope_report.h"
 #include "report/falsify_report.h"
 #include "store/folder_lock.h"
@@ -190,11 +193,11 @@ struct AnalysisArgs {
 /// The flags every analysis command has, into its options' AnalysisRun (analysis/run_options.h).
 /// `what` names what --resume continues.
 void AddRunFlags(CLI::App* cmd, AnalysisRun* run, bool* quiet, const std::string& out_help, const std::string& what) {
-  cmd->add_option("--out", run->out_dir, out_help)->required();
-  cmd->add_option("--threads", run->threads, "worker threads (default: all cores)");
+  cli::AddOutput(cmd, "--out", &run->out_dir, out_help)->required();
+  cli::AddThreads(cmd, &run->threads, "worker threads (default: all cores)");
   cmd->add_flag("--resume", run->resume, "continue the " + what + " stored in --out (start it if absent)");
   // Not listed: stop as if interrupted once this many episodes are stored (tests of --resume).
-  cmd->add_option("--stop-after-episodes", run->stop_after_episodes)->group("");
+  cli::AddInteger(cmd, "--stop-after-episodes", &run->stop_after_episodes, 0, cli::kMaxEpisodes, "")->group("");
   cmd->add_flag("--quiet", *quiet, "no progress on stderr");
 }
 
@@ -412,7 +415,12 @@ int CmdSensitivity(const SensitivityArgs& a) {
   CheckSensitivityOptions(c, o);
   SearchFolder folder(o.run.out_dir, o.run.resume);
   cli::InstallStopHandlers();
-  const SensitivityResult r = InFolder(folder, [&] { return RunSensitivity(c, o); });
+  const SensitivityResult r = [&] {
+    // The indices' bootstrap runs inside OpenTURNS: a stop signal there ends the process
+    // within the watchdog's bound (every episode is stored by then).
+    cli::StopWatchdog watchdog;
+    return InFolder(folder, [&] { return RunSensitivity(c, o); });
+  }();
   if (r.interrupted) {
     PrintInterrupted(r.db_path, r.episodes, 1, SensitivityResumeCommand(a));
     return kExitInterrupted;
@@ -450,15 +458,56 @@ struct CompareArgs {
   std::vector<std::string> labels;
 };
 
+/// An envelope.json read back is at most this large (24 x 4 cells take about 40 kB; the
+/// largest grid, 3600 x 1000 cells, would not be compared in a browser anyway).
+constexpr std::uintmax_t kMaxEnvelopeJsonBytes = 256u << 20;
+
+/// A cell value read back: a finite number, >= 0 where `non_negative`. A hand-edited file is
+/// refused naming the cell and the key.
+void CheckCellNumber(const nlohmann::json& cell, const char* key, bool non_negative, bool optional,
+                     const std::string& where) {
+  if (!cell.contains(key)) {
+    if (optional) return;
+    throw InputError(where + "." + key + ": missing (expected a number)");
+  }
+  const nlohmann::json& v = cell[key];
+  if (optional && v.is_null()) return;
+  if (!v.is_number() || !std::isfinite(v.get<double>()) || (non_negative && v.get<double>() < 0.0))
+    throw InputError(where + "." + key + ": expected a finite number" + (non_negative ? " >= 0" : "") + ", got " +
+                     QuoteInput(v.dump()));
+}
+
+void CheckEnvelopeCells(const nlohmann::json& j, const std::string& path) {
+  if (!j.is_object() || !j.contains("cells") || !j["cells"].is_array())
+    throw InputError(path + ": not an envelope record (expected the envelope.json that gaitproof envelope writes)");
+  if (!j.contains("max_impulse_Ns") || !j["max_impulse_Ns"].is_number() || !(j["max_impulse_Ns"].get<double>() > 0.0) ||
+      !std::isfinite(j["max_impulse_Ns"].get<double>()))
+    throw InputError(path + ": key 'max_impulse_Ns': expected a finite number > 0");
+  const auto& cells = j["cells"];
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    const std::string where = path + ": cells[" + std::to_string(i) + "]";
+    if (!cells[i].is_object()) throw InputError(where + ": expected an object");
+    CheckCellNumber(cells[i], "direction_deg", false, false, where);
+    CheckCellNumber(cells[i], "phase", true, false, where);
+    CheckCellNumber(cells[i], "impulse_max_Ns", true, false, where);
+    CheckCellNumber(cells[i], "impulse_fail_Ns", true, true, where);
+  }
+}
+
 nlohmann::json ReadEnvelopeJson(const std::string& path) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) throw InputError(path + ": no such envelope file (expected DIR/envelope.json)");
+  if (fs::file_size(path, ec) > kMaxEnvelopeJsonBytes)
+    throw InputError(path + ": larger than " + std::to_string(kMaxEnvelopeJsonBytes) + " bytes (expected an envelope.json)");
   std::ifstream f(path);
+  nlohmann::json j;
   try {
-    return nlohmann::json::parse(f);
+    j = nlohmann::json::parse(f);
   } catch (const nlohmann::json::exception& e) {
-    throw InputError(path + ": not JSON (" + e.what() + ")");
+    throw InputError(path + ": not JSON (" + std::string(e.what()).substr(0, 200) + ")");
   }
+  CheckEnvelopeCells(j, path);
+  return j;
 }
 
 int CmdEnvelopeCompare(const CompareArgs& a) {
@@ -497,33 +546,36 @@ void RegisterAnalysisCommands(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<EnvelopeArgs>();
   auto* env = app.add_subcommand("envelope", "push-recovery envelope: the largest impulse survived per push direction and step phase");
   env->footer(footer);
-  env->add_option("campaign", args->campaign, "campaign file")->required();
+  cli::AddInput(env, "campaign", &args->campaign, "campaign file")->required();
   AddRunFlags(env, &args->options.run, &args->quiet, "output folder (results.db, envelope.csv, envelope.json, envelope.html)",
               "search");
-  env->add_option("--directions", args->options.directions, "push directions over 360 degrees (default 24)");
-  env->add_option("--phases", args->options.phases, "step phases in [0, 1) (default 4)");
-  env->add_option("--resolution", args->options.resolution_Ns, "impulse resolution in N·s (default 0.01)");
-  args->max_impulse =
-      env->add_option("--max-impulse", args->options.max_impulse_Ns, "largest impulse searched in N·s (default: mass x 1 m/s)");
-  args->duration = env->add_option("--duration", args->duration_s, "push length in s (default: the campaign push's, when fixed)");
+  cli::AddInteger(env, "--directions", &args->options.directions, 1, cli::kMaxDirections,
+                  "push directions over 360 degrees (default 24)");
+  cli::AddInteger(env, "--phases", &args->options.phases, 1, cli::kMaxPhases, "step phases in [0, 1) (default 4)");
+  cli::AddReal(env, "--resolution", &args->options.resolution_Ns, 0.0, cli::kMaxImpulseNs,
+               "impulse resolution in N·s (default 0.01)", true);
+  args->max_impulse = cli::AddReal(env, "--max-impulse", &args->options.max_impulse_Ns, 0.0, cli::kMaxImpulseNs,
+                                   "largest impulse searched in N·s (default: mass x 1 m/s)", true);
+  args->duration = cli::AddReal(env, "--duration", &args->duration_s, 0.0, cli::kMaxPulseS,
+                                "push length in s (default: the campaign push's, when fixed)", true);
   env->callback([args, &exit_code] { exit_code = CmdEnvelope(*args); });
   auto ca = std::make_shared<CompareArgs>();
   auto* cmp = app.add_subcommand("envelope-compare", "two envelopes side by side: polar figures overlaid per phase, ratios per cell");
-  cmp->add_option("a", ca->a, "the first envelope (DIR/envelope.json)")->required();
-  cmp->add_option("b", ca->b, "the second envelope (DIR/envelope.json)")->required();
-  cmp->add_option("--out", ca->out, "output folder (envelope_compare.html, envelope_compare.csv)")->required();
+  cli::AddInput(cmp, "a", &ca->a, "the first envelope (DIR/envelope.json)")->required();
+  cli::AddInput(cmp, "b", &ca->b, "the second envelope (DIR/envelope.json)")->required();
+  cli::AddOutput(cmp, "--out", &ca->out, "output folder (envelope_compare.html, envelope_compare.csv)")->required();
   cmp->add_option("--labels", ca->labels, "names of the two envelopes (default: their folders' names)")->delimiter(',');
   cmp->callback([ca, &exit_code] { exit_code = CmdEnvelopeCompare(*ca); });
 #ifdef GAITPROOF_HAVE_FALSIFY
   auto fa = std::make_shared<FalsifyArgs>();
   auto* fal = app.add_subcommand("falsify", "search the campaign's fault box for a scenario that violates a requirement");
   fal->footer(footer);
-  fal->add_option("campaign", fa->campaign, "campaign file")->required();
-  fal->add_option("--requirement", fa->options.requirement, "requirement id to violate (e.g. FALL-01)")->required();
-  fal->add_option("--budget", fa->options.budget, "episodes at most (default 200)");
+  cli::AddInput(fal, "campaign", &fa->campaign, "campaign file")->required();
+  cli::AddText(fal, "--requirement", &fa->options.requirement, "requirement id to violate (e.g. FALL-01)")->required();
+  cli::AddInteger(fal, "--budget", &fa->options.budget, 1, cli::kMaxEpisodes, "episodes at most (default 200)");
   AddRunFlags(fal, &fa->options.run, &fa->quiet, "output folder (results.db, falsify.json)", "search");
-  fal->add_option("--optimizer", fa->options.optimizer, "cmaes or xnes (pagmo 2), or random (default cmaes)");
-  fal->add_option("--seed", fa->options.seed, "seed of the search (default 0)");
+  cli::AddText(fal, "--optimizer", &fa->options.optimizer, "cmaes or xnes (pagmo 2), or random (default cmaes)");
+  cli::AddSeed(fal, &fa->options.seed, "seed of the search (default 0)");
   fal->add_flag("--minimise-impulse", fa->options.minimise_impulse, "after the first falsifier, search for the one of smallest total impulse");
   fal->add_flag("--search-timing", fa->options.search_timing, "also search each push's start phase in its step (beyond the campaign's distribution)");
   fal->callback([fa, &exit_code] { exit_code = CmdFalsify(*fa); });
@@ -539,14 +591,16 @@ void RegisterAnalysisCommands(CLI::App& app, int& exit_code) {
       "failure or the budget ran out before an estimate, 130 interrupted (continue it with --resume and the\n"
       "same options: the stored episodes are served, not run again). Under `mpirun -np R` rank 0 runs\n"
       "the method and each batch is spread over the R ranks.");
-  est->add_option("campaign", ea->campaign, "campaign file")->required();
-  est->add_option("--requirement", ea->options.requirement, "requirement id, or 'any' (the failure of any requirement)")->required();
-  est->add_option("--method", ea->options.settings.method, "subset, nais or mc (default subset)");
-  est->add_option("--budget", ea->options.settings.budget, "episodes at most (default 10000)");
-  est->add_option("--per-level", ea->options.settings.per_level,
+  cli::AddInput(est, "campaign", &ea->campaign, "campaign file")->required();
+  cli::AddText(est, "--requirement", &ea->options.requirement, "requirement id, or 'any' (the failure of any requirement)")
+      ->required();
+  cli::AddText(est, "--method", &ea->options.settings.method, "subset, nais or mc (default subset)");
+  cli::AddInteger(est, "--budget", &ea->options.settings.budget, 1, cli::kMaxEpisodes, "episodes at most (default 10000)");
+  cli::AddInteger(est, "--per-level", &ea->options.settings.per_level, 1, 1000000000,
                   "samples per subset level / NAIS iteration / MC batch (default 1000)");
-  est->add_option("--p0", ea->options.settings.p0, "subset: conditional probability per level; nais: quantile level (default 0.1)");
-  est->add_option("--seed", ea->options.settings.seed, "seed of the method (default 0)");
+  cli::AddReal(est, "--p0", &ea->options.settings.p0, 0.0, 1.0,
+               "subset: conditional probability per level; nais: quantile level (default 0.1)", true);
+  cli::AddSeed(est, &ea->options.settings.seed, "seed of the method (default 0)");
   AddRunFlags(est, &ea->options.run, &ea->quiet, "output folder (results.db, estimate.json, estimate.html)", "estimate");
   est->callback([ea, &exit_code] { exit_code = CmdEstimate(*ea); });
   auto sa = std::make_shared<SensitivityArgs>();
@@ -559,16 +613,19 @@ void RegisterAnalysisCommands(CLI::App& app, int& exit_code) {
       "--episode K). Exit codes: 0 done, 2 bad input (nothing written), 3 runtime failure, 130 interrupted\n"
       "(continue it with --resume and the same options).\n"
       "docs/sensitivity.md says how to read the indices.");
-  sen->add_option("campaign", sa->campaign, "campaign file with sweep: axes")->required();
+  cli::AddInput(sen, "campaign", &sa->campaign, "campaign file with sweep: axes")->required();
   AddRunFlags(sen, &sa->options.run, &sa->quiet, "output folder (results.db, sensitivity.json, sensitivity.html)",
               "study");
-  sen->add_option("--size", sa->options.settings.size, "base sample size N of the pick-freeze design (default 1000)");
-  sen->add_option("--seed", sa->options.settings.seed, "seed of the design and the bootstrap (default 0)");
-  sen->add_option("--requirement", sa->options.requirement,
-                  "requirement id, or 'any' (the failure of any requirement; default)");
-  sen->add_option("--estimator", sa->options.settings.estimator, "saltelli, jansen, martinez or mauntz (default saltelli)");
-  sen->add_option("--bootstrap", sa->options.settings.bootstrap, "bootstrap resamples of the intervals (default 200)");
-  sen->add_option("--confidence", sa->options.settings.confidence, "two-sided level of each interval (default 0.95)");
+  cli::AddInteger(sen, "--size", &sa->options.settings.size, 1, 1000000000,
+                  "base sample size N of the pick-freeze design (default 1000)");
+  cli::AddSeed(sen, &sa->options.settings.seed, "seed of the design and the bootstrap (default 0)");
+  cli::AddText(sen, "--requirement", &sa->options.requirement,
+               "requirement id, or 'any' (the failure of any requirement; default)");
+  cli::AddText(sen, "--estimator", &sa->options.settings.estimator, "saltelli, jansen, martinez or mauntz (default saltelli)");
+  cli::AddInteger(sen, "--bootstrap", &sa->options.settings.bootstrap, 1, cli::kMaxBootstrap,
+                  "bootstrap resamples of the intervals (default 200)");
+  cli::AddReal(sen, "--confidence", &sa->options.settings.confidence, 0.0, 1.0,
+               "two-sided level of each interval (default 0.95)", true);
   sen->callback([sa, &exit_code] { exit_code = CmdSensitivity(*sa); });
 #endif
 }

@@ -17,10 +17,14 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <limits>
+#include <memory>
 #include <optional>
 #include <string>
 #include <thread>
 
+#include "cli/commands.h"
+#include "cli/options.h"
 #include "cli/process.h"
 #include "core/error.h"
 #include "engine/campaign.h"
@@ -119,42 +123,7 @@ constexpr int kExitInterrupted = 130;
 std::atomic<bool>& g_stop = gp::cli::StopFlag();
 using gp::cli::InstallStopHandlers;
 
-/// Bounds the time from a stop signal to the end of the process, whatever an episode is doing.
-/// After SIGINT/SIGTERM the run normally ends within a batch (isolated: within the stop grace,
-/// its children killed); a plant stuck inside one step in-process never returns, so after
-/// kStopBoundS this thread ends the process with exit 130. What was committed stays committed
-/// (a batch is one transaction) and `--resume` continues the run.
-class StopWatchdog {
- public:
-  static constexpr double kStopBoundS = 10.0;
-  StopWatchdog()
-      : thread_([this] {
-          std::unique_lock<std::mutex> lock(mu_);
-          while (!done_ && !g_stop.load()) cv_.wait_for(lock, std::chrono::milliseconds(100));
-          if (done_) return;
-          if (cv_.wait_for(lock, std::chrono::duration<double>(kStopBoundS), [this] { return done_; })) return;
-          const char msg[] =
-              "gaitproof: the episodes in flight did not finish within 10 s of the stop signal: exiting now "
-              "(committed episodes are kept; continue with --resume)\n";
-          const ssize_t ignored = write(STDERR_FILENO, msg, sizeof msg - 1);
-          (void)ignored;
-          _exit(kExitInterrupted);
-        }) {}
-  ~StopWatchdog() {
-    {
-      std::lock_guard<std::mutex> lock(mu_);
-      done_ = true;
-    }
-    cv_.notify_all();
-    thread_.join();
-  }
-
- private:
-  std::mutex mu_;
-  std::condition_variable cv_;
-  bool done_{false};
-  std::thread thread_;
-};
+using gp::cli::StopWatchdog;
 
 
 struct RunArgs {
@@ -537,10 +506,19 @@ int CmdStatus(const std::string& db_path) {
   if (shard) s = {(*shard)["k"].get<std::int64_t>(), (*shard)["n"].get<std::int64_t>()};
   const gp::StoreTotals t = store->Totals();
   std::printf("%s: campaign '%s', config hash %s\n", db_path.c_str(), m.campaign_name.c_str(), m.config_hash.c_str());
-  std::printf("episodes: %lld of %lld stored%s, %s\n", static_cast<long long>(t.episodes),
-              static_cast<long long>(s.Size(m.episodes)),
-              shard ? (" (shard " + std::to_string(s.k) + "/" + std::to_string(s.n) + ")").c_str() : "",
-              store->IsComplete() ? "complete" : "incomplete");
+  const std::string kind = store->Kind();
+  if (kind != "sampled") {
+    // A search's or a study's episodes are chosen as it goes: their number is its own, not the
+    // campaign's episode count.
+    std::printf("episodes: %lld stored by %s (chosen episodes, not the campaign's %lld), %s\n",
+                static_cast<long long>(t.episodes), kind.c_str(), static_cast<long long>(m.episodes),
+                store->IsComplete() ? "complete" : "incomplete (interrupted or still running; continue it with --resume)");
+  } else {
+    std::printf("episodes: %lld of %lld stored%s, %s\n", static_cast<long long>(t.episodes),
+                static_cast<long long>(s.Size(m.episodes)),
+                shard ? (" (shard " + std::to_string(s.k) + "/" + std::to_string(s.n) + ")").c_str() : "",
+                store->IsComplete() ? "complete" : "incomplete");
+  }
   std::printf("falls: %lld, not ok: %lld (timeouts %lld)\n", static_cast<long long>(t.falls),
               static_cast<long long>(t.not_ok), static_cast<long long>(t.timeouts));
   if (const auto cov = store->GetInfo("fault_coverage"))
@@ -591,22 +569,30 @@ int CmdValidate(const std::string& campaign_file) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  // A file size limit (ulimit -f) makes a write fail with EFBIG, reported with the file's name
-  // and exit 3, instead of killing the process silently; what was committed stays.
-  signal(SIGXFSZ, SIG_IGN);
-  // An empty value is a mistake, never "the default" or "0".
-  const CLI::Validator non_empty(
-      [](std::string& v) { return v.empty() ? std::string("expected a value, got an empty string") : std::string(); },
-      "NON-EMPTY", "non-empty");
-  CLI::App app{"gaitproof: closed-loop verification of biped walking controllers"};
-  app.require_subcommand(1);
-  int exit_code = kExitOk;
+namespace gaitproof::cli {
 
+namespace {
+
+/// What the commands registered in RegisterAllCommands read from the command line.
+struct CoreArgs {
   std::string campaign_file, db_path, trace_file, merge_out;
   std::vector<std::string> merge_inputs;
   RunArgs ra;
-  std::int64_t episode = -1;
+  std::int64_t episode{-1};
+};
+
+}  // namespace
+
+std::shared_ptr<void> RegisterAllCommands(CLI::App& app, int& exit_code) {
+  app.require_subcommand(1);
+  auto args = std::make_shared<CoreArgs>();
+  std::string& campaign_file = args->campaign_file;
+  std::string& db_path = args->db_path;
+  std::string& trace_file = args->trace_file;
+  std::string& merge_out = args->merge_out;
+  std::vector<std::string>& merge_inputs = args->merge_inputs;
+  RunArgs& ra = args->ra;
+  std::int64_t& episode = args->episode;
 
   auto* run = app.add_subcommand("run", "run a campaign and write its results database and summary");
   run->footer(
@@ -619,12 +605,15 @@ int main(int argc, char** argv) {
       "split the campaign the same way and rank 0 merges into OUT/results.db.\n"
       "A fault that never took effect in any episode prints a WARNING line (exit code unchanged)\n"
       "and is listed in the database's run_info 'fault_coverage' entry, key 'ineffective'.");
-  run->add_option("campaign", ra.campaign_file, "campaign file (YAML)")->required()->check(non_empty);
-  run->add_option("--out", ra.out_dir, "output folder (default reports/out/<campaign name>/)")->check(non_empty);
-  run->add_option("--threads", ra.threads, "worker threads (default: all cores, shared among MPI ranks)")->check(CLI::Range(1, 1024));
-  run->add_option("--episodes", ra.episodes, "override the campaign's episode count")->check(CLI::Range(std::int64_t{1}, std::int64_t{1000000000000}));
-  run->add_option("--seed", ra.seed, "override the campaign's seed")->check(CLI::Range(std::int64_t{0}, std::int64_t{9007199254740992}));
-  run->add_option("--shard", ra.shard, "run only shard K of N (K/N, 0 <= K < N, strided: i mod N == K)")->check(non_empty);
+  // Every value goes through the shared option layer (cli/options.h): an empty value is a
+  // mistake, never "the default" or "0"; numbers are checked as written, within their bounds.
+  namespace opt = gp::cli;
+  opt::AddInput(run, "campaign", &ra.campaign_file, "campaign file (YAML)")->required();
+  opt::AddOutput(run, "--out", &ra.out_dir, "output folder (default reports/out/<campaign name>/)");
+  opt::AddThreads(run, &ra.threads, "worker threads (default: all cores, shared among MPI ranks)");
+  opt::AddInteger(run, "--episodes", &ra.episodes, 1, opt::kMaxEpisodes, "override the campaign's episode count");
+  opt::AddSeed(run, &ra.seed, "override the campaign's seed");
+  opt::AddText(run, "--shard", &ra.shard, "run only shard K of N (K/N, 0 <= K < N, strided: i mod N == K)");
   run->add_flag("--resume", ra.resume, "continue the run stored in --out (start it if absent)");
   run->add_flag("--isolate", ra.isolate, "run each episode in a worker process: a crash or a hung episode is that episode's row (status crash or timeout) and the run goes on");
   run->add_flag("--quiet", ra.quiet, "no progress output");
@@ -632,26 +621,27 @@ int main(int argc, char** argv) {
 
   auto* merge = app.add_subcommand("merge", "join shard databases into one, checking every episode is present exactly once");
   merge->footer("Refuses (exit 2, writing nothing) shards of different config hashes, a missing index or a doubled one.");
-  merge->add_option("out", merge_out, "merged results database to write (must not exist)")->required();
-  merge->add_option("shards", merge_inputs, "shard databases")->required();
+  opt::AddOutput(merge, "out", &merge_out, "merged results database to write (must not exist)")->required();
+  opt::AddInputs(merge, "shards", &merge_inputs, "shard databases")->required();
   merge->callback([&] { exit_code = CmdMerge(merge_out, merge_inputs); });
 
   auto* status = app.add_subcommand("status", "how far a (possibly running) results database is");
-  status->add_option("db", db_path, "results database")->required();
+  opt::AddInput(status, "db", &db_path, "results database")->required();
   status->callback([&] { exit_code = CmdStatus(db_path); });
 
   auto* replay = app.add_subcommand("replay", "re-run one episode alone, check it reproduces its row, write its trace");
-  replay->add_option("db", db_path, "results database")->required();
-  replay->add_option("--episode", episode, "episode index (a sampled index, or the row of a chosen episode)")->required()->check(non_empty);
-  replay->add_option("--trace", trace_file, "trace CSV to write (one row per control tick)")->check(non_empty);
+  opt::AddInput(replay, "db", &db_path, "results database")->required();
+  opt::AddInteger(replay, "--episode", &episode, 0, std::numeric_limits<std::int64_t>::max(),
+                  "episode index (a sampled index, or the row of a chosen episode)")->required();
+  opt::AddOutput(replay, "--trace", &trace_file, "trace CSV to write (one row per control tick)");
   replay->callback([&] { exit_code = CmdReplay(db_path, episode, trace_file); });
 
   auto* exp = app.add_subcommand("export", "one JSON object per episode on stdout, ordered by index");
-  exp->add_option("db", db_path, "results database")->required();
+  opt::AddInput(exp, "db", &db_path, "results database")->required();
   exp->callback([&] { exit_code = CmdExport(db_path); });
 
   auto* val = app.add_subcommand("validate", "check a campaign file and everything it references");
-  val->add_option("campaign", campaign_file, "campaign file (YAML)")->required();
+  opt::AddInput(val, "campaign", &campaign_file, "campaign file (YAML)")->required();
   val->callback([&] { exit_code = CmdValidate(campaign_file); });
 
 #ifdef GAITPROOF_HAVE_REPORT
@@ -671,6 +661,16 @@ int main(int argc, char** argv) {
 #endif
   gp::RegisterStlCommands(app, exit_code);
 
+  return args;
+}
+
+int Main(int argc, char** argv) {
+  // A file size limit (ulimit -f) makes a write fail with EFBIG, reported with the file's name
+  // and exit 3, instead of killing the process silently; what was committed stays.
+  signal(SIGXFSZ, SIG_IGN);
+  CLI::App app{"gaitproof: closed-loop verification of biped walking controllers"};
+  int exit_code = kExitOk;
+  const std::shared_ptr<void> args = RegisterAllCommands(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -689,3 +689,5 @@ int main(int argc, char** argv) {
   }
   return exit_code;
 }
+
+}  // namespace gaitproof::cli

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdlib>
 
 namespace gaitproof::cli {
@@ -31,6 +32,29 @@ void InstallStopHandlers() {
   sa.sa_flags = SA_RESETHAND;
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+}
+
+StopWatchdog::StopWatchdog()
+    : thread_([this] {
+        std::unique_lock<std::mutex> lock(mu_);
+        while (!done_ && !StopFlag().load()) cv_.wait_for(lock, std::chrono::milliseconds(100));
+        if (done_) return;
+        if (cv_.wait_for(lock, std::chrono::duration<double>(kStopBoundS), [this] { return done_; })) return;
+        const char msg[] =
+            "gaitproof: the episodes in flight did not finish within 10 s of the stop signal: exiting now "
+            "(committed episodes are kept; continue with --resume)\n";
+        const ssize_t ignored = write(STDERR_FILENO, msg, sizeof msg - 1);
+        (void)ignored;
+        _exit(130);
+      }) {}
+
+StopWatchdog::~StopWatchdog() {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    done_ = true;
+  }
+  cv_.notify_all();
+  thread_.join();
 }
 
 int MpiWorldSizeFromEnv() {

@@ -3,6 +3,7 @@
 #include <iostream>
 #include <memory>
 
+#include "cli/options.h"
 #include "core/error.h"
 #include "report/certify.h"
 #include "report/compare.h"
@@ -20,19 +21,21 @@ void RegisterHistoryCommands(CLI::App& app, int& exit_code) {
   hist->require_subcommand(1);
   auto append = std::make_shared<HistoryAppendOptions>();
   auto* ap = hist->add_subcommand("append", "record runs (one build) in a history database, created if absent");
-  ap->add_option("history", append->history_db, "history database (HISTORY.db)")->required();
-  ap->add_option("results", append->results, "results databases of this build")->required();
+  cli::AddOutput(ap, "history", &append->history_db, "history database (HISTORY.db)")->required();
+  cli::AddInputs(ap, "results", &append->results, "results databases of this build")->required();
   ap->add_flag("--allow-incomplete", append->allow_incomplete, "record incomplete runs, saying so");
   ap->callback([append, &exit_code] { exit_code = RunHistoryAppend(*append, std::cout); });
 
   auto report = std::make_shared<HistoryReportOptions>();
   auto* rp = hist->add_subcommand("report", "write nightly.html and nightly.json; exit 1 when a latest build regressed");
-  rp->add_option("history", report->history_db, "history database")->required();
-  rp->add_option("--out", report->out_dir, "output folder")->required();
-  rp->add_option("--alpha", report->alpha, "family-wise significance level of a build's flag (Holm over its rows)")
-      ->check(CLI::Range(1e-12, 0.999999))
+  cli::AddInput(rp, "history", &report->history_db, "history database")->required();
+  cli::AddOutput(rp, "--out", &report->out_dir, "output folder")->required();
+  cli::AddReal(rp, "--alpha", &report->alpha, 1e-12, 0.999999,
+               "family-wise significance level of a build's flag (Holm over its rows)")
       ->capture_default_str();
-  rp->add_option("--builds", report->builds, "builds shown per campaign (all are analysed)")->capture_default_str();
+  rp->add_option("--builds", report->builds, "builds shown per campaign (all are analysed)")
+      ->check(cli::IntegerIn(1, 1000000))
+      ->capture_default_str();
   rp->callback([report, &exit_code] { exit_code = RunHistoryReport(*report, std::cout); });
 }
 
@@ -42,10 +45,10 @@ void RegisterReportCommands(CLI::App& app, const ReportHooks& hooks, int& exit_c
   auto report = std::make_shared<ReportOptions>();
   auto* rep = app.add_subcommand(
       "report", "write report.html, summary.json, summary.md and junit.xml for a results database");
-  rep->add_option("db", report->db_path, "results database (DIR/results.db)")->required();
-  rep->add_option("--out", report->out_dir, "output folder (default: the database's folder)");
-  rep->add_option("--baseline", report->baseline_file,
-                  "also write a baseline JSON for `compare` (commit it under reports/baselines/)");
+  cli::AddInput(rep, "db", &report->db_path, "results database (DIR/results.db)")->required();
+  cli::AddOutput(rep, "--out", &report->out_dir, "output folder (default: the database's folder)");
+  cli::AddOutput(rep, "--baseline", &report->baseline_file,
+                 "also write a baseline JSON for `compare` (commit it under reports/baselines/)");
   rep->add_flag("--allow-incomplete", report->allow_incomplete,
                "report on a database that a run is still writing, or (with --baseline) an incomplete one");
   rep->callback([report, hooks, &exit_code] {
@@ -62,28 +65,24 @@ void RegisterReportCommands(CLI::App& app, const ReportHooks& hooks, int& exit_c
   auto certify = std::make_shared<CertifyOptions>();
   auto* cer = app.add_subcommand(
       "certify", "one-sided Clopper-Pearson bounds per requirement against the spec: meets, fails or inconclusive; exit 0 certified, 1 a requirement shown to exceed its bound, 4 not yet decided");
-  cer->add_option("db", certify->db_path, "results database (with --until-decided: the campaign file)")->required();
+  cli::AddInput(cer, "db", &certify->db_path, "results database (with --until-decided: the campaign file)")->required();
   auto until = std::make_shared<ReportHooks::UntilDecided>();
   auto* until_flag = cer->add_flag("--until-decided",
                                    "run the campaign given as CAMPAIGN.yaml in looks until every requirement is decided "
                                    "by an anytime-valid confidence sequence (docs/monitors.md §5.4), or --max-episodes");
-  cer->add_option("--out", until->out_dir, "with --until-decided: output folder (results.db, certificate.json)")
-      ->check(CLI::Validator([](std::string& v) { return v.empty() ? std::string("expected a folder") : std::string(); },
-                             "DIR", "non-empty"));
-  cer->add_option("--look", until->look_episodes, "with --until-decided: episodes between looks (default 100)")
-      ->check(CLI::Range(std::int64_t{1}, std::int64_t{1000000000}));
-  cer->add_option("--max-episodes", until->max_episodes, "with --until-decided: stop undecided here (default 100000)")
-      ->check(CLI::Range(std::int64_t{1}, std::int64_t{1000000000000}));
-  cer->add_option("--threads", until->threads, "with --until-decided: worker threads (default: all cores)")
-      ->check(CLI::Range(1, 1024));
-  cer->add_option("--seed", until->seed, "with --until-decided: override the campaign's seed")
-      ->check(CLI::Range(std::int64_t{0}, std::int64_t{9007199254740992}));
+  cli::AddOutput(cer, "--out", &until->out_dir, "with --until-decided: output folder (results.db, certificate.json)");
+  cli::AddInteger(cer, "--look", &until->look_episodes, 1, 1000000000,
+                  "with --until-decided: episodes between looks (default 100)");
+  cli::AddInteger(cer, "--max-episodes", &until->max_episodes, 1, cli::kMaxEpisodes,
+                  "with --until-decided: stop undecided here (default 100000)");
+  cli::AddThreads(cer, &until->threads, "with --until-decided: worker threads (default: all cores)");
+  cli::AddSeed(cer, &until->seed, "with --until-decided: override the campaign's seed");
   cer->add_flag("--resume", until->resume, "with --until-decided: continue the run stored in --out");
   cer->add_flag("--quiet", until->quiet, "with --until-decided: no progress lines");
-  cer->add_option("--spec", certify->spec_file,
+  cli::AddInput(cer, "--spec", &certify->spec_file,
                   "requirement set (spec/requirements/*.yaml) instead of the one stored in the run");
   cer->add_flag("--json", certify->json, "print JSON instead of the table");
-  cer->add_option("--estimate", certify->estimates,
+  cli::AddInputs(cer, "--estimate", &certify->estimates,
                   "an estimate.json of `gaitproof estimate` to show beside the verdict, labelled as an estimate "
                   "(repeatable; never changes the verdict)");
   cer->callback([certify, until, until_flag, hooks, &exit_code] {
@@ -103,13 +102,12 @@ void RegisterReportCommands(CLI::App& app, const ReportHooks& hooks, int& exit_c
   auto compare = std::make_shared<CompareOptions>();
   auto* cmp = app.add_subcommand(
       "compare", "compare a run against a baseline (database or baseline JSON); exit 1 on a regression");
-  cmp->add_option("baseline", compare->baseline, "baseline: results database or baseline JSON")->required();
-  cmp->add_option("results", compare->results_db, "tonight's results database")->required();
-  cmp->add_option("--alpha", compare->alpha,
-                  "family-wise significance level (Holm over requirements and impulse bins)")
-      ->check(CLI::Range(1e-12, 0.999999))
+  cli::AddInput(cmp, "baseline", &compare->baseline, "baseline: results database or baseline JSON")->required();
+  cli::AddInput(cmp, "results", &compare->results_db, "tonight's results database")->required();
+  cli::AddReal(cmp, "--alpha", &compare->alpha, 1e-12, 0.999999,
+               "family-wise significance level (Holm over requirements and impulse bins)")
       ->capture_default_str();
-  cmp->add_option("--out", compare->out_dir, "folder for compare.md and compare.html (default: the results' folder)");
+  cli::AddOutput(cmp, "--out", &compare->out_dir, "folder for compare.md and compare.html (default: the results' folder)");
   cmp->add_flag("--allow-incomplete", compare->allow_incomplete,
                "compare incomplete databases (killed, interrupted, still being written), saying so");
   cmp->callback([compare, &exit_code] { exit_code = RunCompare(*compare, std::cout); });
@@ -117,22 +115,23 @@ void RegisterReportCommands(CLI::App& app, const ReportHooks& hooks, int& exit_c
   auto diff = std::make_shared<DiffOptions>();
   auto* dif = app.add_subcommand(
       "diff", "pair two runs of the same scenarios (two plants or two builds): agreement, McNemar, triage");
-  dif->add_option("a", diff->a_db, "results database A")->required();
-  dif->add_option("b", diff->b_db, "results database B (the same scenarios)")->required();
-  dif->add_option("--out", diff->out_dir, "folder for diff.json and diff.html (default: the current folder)");
-  dif->add_option("--cp-threshold", diff->thresholds.cp_threshold_m,
-                  "capture points this far apart (m, world frame) count as diverged")
+  cli::AddInput(dif, "a", &diff->a_db, "results database A")->required();
+  cli::AddInput(dif, "b", &diff->b_db, "results database B (the same scenarios)")->required();
+  cli::AddOutput(dif, "--out", &diff->out_dir, "folder for diff.json and diff.html (default: the current folder)");
+  cli::AddReal(dif, "--cp-threshold", &diff->thresholds.cp_threshold_m, 0.0, 1000.0,
+               "capture points this far apart (m, world frame) count as diverged")
       ->capture_default_str();
-  dif->add_option("--step-time-tol", diff->thresholds.step_time_tol_s,
-                  "controller steps further apart than this (s) differ")
+  cli::AddReal(dif, "--step-time-tol", &diff->thresholds.step_time_tol_s, 0.0, 1000.0,
+               "controller steps further apart than this (s) differ")
       ->capture_default_str();
-  dif->add_option("--foothold-tol", diff->thresholds.foothold_tol_m,
-                  "footholds further apart than this (m) differ")
+  cli::AddReal(dif, "--foothold-tol", &diff->thresholds.foothold_tol_m, 0.0, 1000.0,
+               "footholds further apart than this (m) differ")
       ->capture_default_str();
   dif->add_option("--triage-limit", diff->triage_limit,
                   "replay at most this many disagreeing episodes (those disagreeing on a fall first)")
+      ->check(cli::IntegerIn(0, 1000000))
       ->capture_default_str();
-  dif->add_option("--threads", diff->threads, "replay threads (default: all cores)")->check(CLI::Range(1, 1024));
+  cli::AddThreads(dif, &diff->threads, "replay threads (default: all cores)");
   dif->add_flag("--allow-incomplete", diff->allow_incomplete, "diff incomplete databases, saying so");
   const auto replay = hooks.replay_trace;
   dif->callback([diff, replay, &exit_code] { exit_code = RunDiff(*diff, replay, std::cout); });

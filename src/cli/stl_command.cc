@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/options.h"
 #include "core/error.h"
 #include "core/monitor.h"
 #include "core/requirements.h"
@@ -69,6 +70,10 @@ int CmdStlCheck(const StlCheckArgs& a) {
   if (time_column.empty()) throw InputError(a.trace_file + ": expected a time column 'time_s' or 't'");
   if (n < 2) throw InputError(a.trace_file + ": expected at least 2 samples (the period comes from the time column)");
   const std::vector<double> t = trace.Values(time_column);
+  for (std::size_t k = 0; k < n; ++k)
+    if (!std::isfinite(t[k]))
+      throw InputError(a.trace_file + ":" + std::to_string(k + 2) + ": column '" + time_column +
+                       "': expected a finite time, got " + Fmt(t[k]));
   const double period = (t[n - 1] - t[0]) / static_cast<double>(n - 1);
   if (!(period > 0.0)) throw InputError(a.trace_file + ": column '" + time_column + "': expected increasing times");
   for (std::size_t k = 1; k < n; ++k)
@@ -123,10 +128,11 @@ void RegisterStlCommands(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<StlCheckArgs>();
   auto* check = stl->add_subcommand("check", "robustness of a formula over a trace CSV whose columns are its signals");
   check->footer("Exit codes: 0 satisfied (robustness >= 0), 1 violated, 2 bad input.");
-  check->add_option("trace", args->trace_file, "trace CSV (gaitproof replay --trace)")->required();
-  check->add_option("--formula", args->formula, "the formula");
-  check->add_option("--requirements", args->requirements_file, "requirement set: its named constants, and with --id its formula");
-  check->add_option("--id", args->id, "the formula requirement to check");
+  cli::AddInput(check, "trace", &args->trace_file, "trace CSV (gaitproof replay --trace)")->required();
+  cli::AddText(check, "--formula", &args->formula, "the formula");
+  cli::AddInput(check, "--requirements", &args->requirements_file,
+                "requirement set: its named constants, and with --id its formula");
+  cli::AddText(check, "--id", &args->id, "the formula requirement to check");
   check->callback([args, &exit_code] { exit_code = CmdStlCheck(*args); });
 }
 

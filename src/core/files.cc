@@ -7,6 +7,7 @@
 #include <cstring>
 #include <filesystem>
 
+#include "core/config.h"
 #include "core/error.h"
 
 namespace gaitproof {
@@ -34,6 +35,18 @@ void WriteFileAtomically(const std::string& path, const std::string& content) {
     fs::remove(tmp, ignored);
     throw RuntimeFailure(path + ": cannot replace the file: " + ec.message());
   }
+}
+
+std::string PathComponentProblem(const std::string& name) {
+  if (name.empty()) return "expected a non-empty name";
+  if (name == "." || name == "..") return "expected a name that is a folder of its own, not '" + name + "'";
+  if (name.find('/') != std::string::npos) return "expected one folder name, without '/'";
+  if (name.size() > 255) return "expected at most 255 characters, got " + std::to_string(name.size());
+  return "";
+}
+
+void ExpectNonEmptyMap(const ConfigNode& n, const ConfigNode& report_at, const std::string& what) {
+  if (!n.IsMap() || n.node().size() == 0) report_at.Fail(what);
 }
 
 }  // namespace gaitproof

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "control/controller.h"
+#include "core/files.h"
 #include "engine/faults.h"
 #include "engine/plants.h"
 #include "monitors/registry.h"
@@ -334,6 +335,9 @@ void RobotRef::Load(const ConfigNode& n) {
         file.Fail(std::string("in the file it names: ") + e.what());
       }
     }();
+    // The base is a robot spec: a map of its keys. Any other file (text, empty, a list) would
+    // leave the override alone and every other key silently at its default.
+    ExpectNonEmptyMap(base, file, "the file it names (" + path + ") is not a robot spec: expected a map of the robot spec's keys");
     const ConfigNode over = n.Child("override");
     if (!over.IsNull() && !over.IsMap()) over.Fail("expected a map of the robot spec's keys to change");
     // Errors in the merged spec name the file, the campaign's key and the spec's own key path.
@@ -346,6 +350,8 @@ void RobotRef::Load(const ConfigNode& n) {
     spec = s;
     return;
   }
+  if (n.IsMap())  // `robot: {}` names no spec: every key would silently take its default
+    ExpectNonEmptyMap(n, n, "expected a robot spec file, a map of the robot spec's keys or {file: ..., override: ...}, got an empty map");
   RobotSpec s;
   LoadValue(n, s, Range::Any());
   const std::string origin = n.file() + " (key '" + n.path() + "')";
@@ -402,6 +408,7 @@ void ValidateCampaign(const Campaign& c, const std::string& origin) {
   for (char ch : c.name)
     if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '-' || ch == '_' || ch == '.'))
       Fail(origin, "name", "expected letters, digits, '-', '_' or '.' (it names the output folder)");
+  if (const std::string why = PathComponentProblem(c.name); !why.empty()) Fail(origin, "name", why);
   c.plant_options.Validate(origin);
   if (c.gait.empty()) Fail(origin, "gait", "expected at least one velocity segment");
   const GaitParameters gp = DeriveGait(c.robot.spec);

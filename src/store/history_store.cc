@@ -113,6 +113,23 @@ sqlite3* OpenChecked(const std::string& path, bool read_only) {
 
 }  // namespace
 
+namespace {
+
+/// Removes a stale temporary file `part` of `path` left by a process of the same id. A path
+/// that cannot hold a file is refused with its real cause (the temporary name is ours, not the
+/// user's).
+void RemoveStalePart(const std::string& path, const std::string& part) {
+  std::error_code ec;
+  std::filesystem::remove(part, ec);
+  if (!ec) return;
+  const int e = ec.value();
+  const std::string why = path + ": cannot create the history database: " + ec.message();
+  if (e == ENOTDIR || e == ELOOP || e == ENOENT || e == ENAMETOOLONG) throw InputError(why);
+  throw RuntimeFailure(why);
+}
+
+}  // namespace
+
 std::unique_ptr<HistoryStore> HistoryStore::OpenReadOnly(const std::string& path) {
   if (!std::filesystem::exists(path)) throw InputError(path + ": no such history database");
   return std::unique_ptr<HistoryStore>(new HistoryStore(OpenChecked(path, true), path));
@@ -124,7 +141,7 @@ std::unique_ptr<HistoryStore> HistoryStore::Open(const std::string& path, bool c
   // A new history: written under a name of this process, then linked to `path` (never replacing
   // a file that appeared meanwhile).
   const std::string part = path + ".part-" + std::to_string(getpid());
-  std::filesystem::remove(part);
+  RemoveStalePart(path, part);
   sqlite3* db = nullptr;
   if (sqlite3_open_v2(part.c_str(), &db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) != SQLITE_OK) {
     const std::string msg = db ? sqlite3_errmsg(db) : "out of memory";

@@ -3,6 +3,7 @@
 #include <sqlite3.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -277,11 +278,24 @@ void PublishNoClobber(const std::string& from, const std::string& to) {
   unlink(from.c_str());
 }
 
+/// Removes a stale temporary file `part` of `path` left by a process of the same id. A path
+/// that cannot hold a file is refused with its real cause (the temporary name is ours, not the
+/// user's).
+void RemoveStalePart(const std::string& path, const std::string& part) {
+  std::error_code ec;
+  std::filesystem::remove(part, ec);
+  if (!ec) return;
+  const int e = ec.value();
+  const std::string why = path + ": cannot create the results database: " + ec.message();
+  if (e == ENOTDIR || e == ELOOP || e == ENOENT || e == ENAMETOOLONG) throw InputError(why);
+  throw RuntimeFailure(why);
+}
+
 /// Writes the schema, the manifest and `info` into a fresh database at `part`, then publishes it
 /// as `path`: a crash leaves either nothing at `path` or a database with its manifest.
 void CreateAtomically(const std::string& path, const std::string& part, const Manifest& m,
                       const nlohmann::json& info) {
-  std::filesystem::remove(part);
+  RemoveStalePart(path, part);
   sqlite3* db = OpenOrThrow(part, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
   try {
     Exec(db, "BEGIN", part);

@@ -17,6 +17,12 @@
 
 namespace gaitproof {
 
+/// Limits of a trace CSV read back (docs/fuzzing.md, "Limits of every parser").
+constexpr std::size_t kMaxTraceLineBytes = 1u << 20;
+constexpr std::size_t kMaxTraceFieldBytes = 256;
+constexpr std::size_t kMaxTraceColumns = 4096;
+constexpr std::size_t kMaxTraceRows = 10000000;
+
 struct Trace {
   std::vector<std::string> columns;
   std::vector<std::vector<double>> rows;
@@ -28,7 +34,10 @@ struct Trace {
 
   /// Writes CSV (header + rows, round-trip precision) to `path` atomically (temp file + rename).
   void WriteCsv(const std::string& path) const;
-  /// Reads a CSV written by WriteCsv. Throws InputError naming the file on malformed input.
+  /// Reads a CSV written by WriteCsv (LF or CRLF lines). Throws InputError naming the file on
+  /// malformed input: a line over kMaxTraceLineBytes, a field over kMaxTraceFieldBytes, more
+  /// than kMaxTraceColumns columns or kMaxTraceRows rows, a column name given twice, a cell
+  /// that is not a number (quoted at most kMaxQuotedChars characters, core/quote.h).
   static Trace ReadCsv(const std::string& path);
 };
 
