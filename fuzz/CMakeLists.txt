@@ -3,6 +3,9 @@
 # link libFuzzer and the suite fuzzes each for a few seconds from the committed corpus; in any
 # other build they link corpus_driver.cc and the suite runs each over the corpus once.
 set(GP_FUZZ_CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/corpus)
+# libFuzzer flags of a target's fixed-seed run: the formula parser gets the language's words
+# (formula.dict) and inputs as long as a formula may be (docs/fuzzing.md §4).
+set(GP_FUZZ_FLAGS_formula -dict=${CMAKE_CURRENT_SOURCE_DIR}/formula.dict -max_len=131072 -len_control=0)
 
 function(gaitproof_fuzz_target name)
   add_executable(fuzz_${name} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_${name}.cc)
@@ -17,7 +20,7 @@ function(gaitproof_fuzz_target name)
     # A fixed seed and count: the same 5000 inputs on every run of the suite (at most 60 s).
     add_test(NAME "fuzz: ${name}, 5000 inputs from its corpus (seed 1) without a finding"
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_for.sh $<TARGET_FILE:fuzz_${name}>
-                     ${GP_FUZZ_CORPUS}/${name} 60 5000 1)
+                     ${GP_FUZZ_CORPUS}/${name} 60 5000 1 ${GP_FUZZ_FLAGS_${name}})
     set_tests_properties("fuzz: ${name} replays its corpus" "fuzz: ${name}, 5000 inputs from its corpus (seed 1) without a finding"
                          PROPERTIES LABELS "fuzz" TIMEOUT 120)
   else()
@@ -43,14 +46,4 @@ gaitproof_fuzz_target(formula gaitproof_stl)
 if(TARGET gaitproof_cli)
   gaitproof_fuzz_target(options gaitproof_cli)
 endif()
-if(GAITPROOF_FUZZ)
-  # The formula parser from its two seed formulas only (fuzz/seeds/formula: no reproducer in it),
-  # with the language's dictionary and inputs up to 128 kB: a fixed seed and count that found
-  # the deep-nesting crash of the parser before its depth limit (docs/fuzzing.md §4).
-  add_test(NAME "fuzz: formula from its seeds with the dictionary (seed 1) finds no deep-nesting crash"
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_for.sh $<TARGET_FILE:fuzz_formula>
-                   ${CMAKE_CURRENT_SOURCE_DIR}/seeds/formula ${GP_FUZZ_FORMULA_SECONDS} ${GP_FUZZ_FORMULA_RUNS} 1
-                   -dict=${CMAKE_CURRENT_SOURCE_DIR}/formula.dict -max_len=131072 -len_control=0)
-  set_tests_properties("fuzz: formula from its seeds with the dictionary (seed 1) finds no deep-nesting crash"
-                       PROPERTIES LABELS "fuzz" TIMEOUT 600)
-endif()
+
