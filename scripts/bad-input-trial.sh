@@ -300,7 +300,7 @@ tcase 2 "trunc.db" - -- status "$W/trunc.db"
 tcase 2 "trunc.db" - -- report "$W/trunc.db" --out "$W/o"
 head -c 100000 /dev/urandom > "$W/random.db" 2>/dev/null
 tcase 2 "random.db" - -- export "$W/random.db"
-tcase 2 "env.json" - -- compare "$env" "$db"
+tcase 2 "envelope.json" - -- compare "$env" "$db"
 tcase 2 "$root/fuzz/corpus/baseline/number_overflow.json" - -- compare "$root/fuzz/corpus/baseline/number_overflow.json" "$db"
 tcase 2 "holds chosen episodes" "$W/m2.db" -- merge "$W/m2.db" "$W/env/results.db"
 tcase 0 "stored by envelope" - -- status "$W/env/results.db"

@@ -435,9 +435,10 @@ SensitivityResult RunSensitivity(const Campaign& c, const SensitivityOptions& op
   res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (res.interrupted) return res;
 
-  // The indices and their bootstrap are the last phase: a stop signal during it is honoured
-  // between the outputs (every episode is stored; --resume serves them and computes again).
-  auto stopped = [&] { return options.run.stop && options.run.stop->load(); };
+  // The indices and their bootstrap are the last phase: a stop requested during it (a signal,
+  // or --stop-after-episodes reached by the design's last batch) is honoured between the
+  // outputs (every episode is stored; --resume serves them and computes again).
+  auto stopped = [&] { return StopRequested(options.run, store->Count()); };
   if (stopped()) {
     res.interrupted = true;
     return res;

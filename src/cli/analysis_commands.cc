@@ -491,6 +491,11 @@ void CheckEnvelopeCells(const nlohmann::json& j, const std::string& path) {
     CheckCellNumber(cells[i], "phase", true, false, where);
     CheckCellNumber(cells[i], "impulse_max_Ns", true, false, where);
     CheckCellNumber(cells[i], "impulse_fail_Ns", true, true, where);
+    // A survived impulse lies inside the search's range [0, max_impulse_Ns].
+    const double survived = cells[i]["impulse_max_Ns"].get<double>();
+    if (survived > j["max_impulse_Ns"].get<double>() * (1.0 + 1e-9))
+      throw InputError(where + ".impulse_max_Ns: " + QuoteInput(cells[i]["impulse_max_Ns"].dump()) +
+                       " is beyond the search's max_impulse_Ns " + QuoteInput(j["max_impulse_Ns"].dump()));
   }
 }
 

@@ -208,7 +208,7 @@ TEST_CASE("envelope-compare refuses a hand-corrupted envelope.json naming the fi
   REQUIRE(at != std::string::npos);
   const auto colon = good.find(':', at);
   const auto end = good.find_first_of(",}", colon);
-  for (const std::string bad : {"-5.0", "null", "\"x\"", "1e999"}) {
+  for (const std::string bad : {"-5.0", "null", "\"x\"", "1e300"}) {
     std::string text = good;
     text.replace(colon + 1, end - colon - 1, " " + bad);
     const std::string file = Write(dir / "bad.json", text);

@@ -152,3 +152,25 @@ TEST_CASE("gaitproof sensitivity cut and resumed equals the uninterrupted study,
   REQUIRE(a.exit_code == 0);
   CHECK(a.output == b.output);
 }
+
+TEST_CASE("A stop requested once the design is stored interrupts sensitivity's last phase: exit 130, resumable") {
+  if (Run("sensitivity --help").exit_code != 0) {
+    WARN("this build has no sensitivity (OpenTURNS not found)");
+    return;
+  }
+  const auto dir = Scratch("gaitproof_cli_sensitivity", "last_phase");
+  const std::string swept = SweptSmoke(dir, "swept", kTwoAxes).string();
+  // N = 8: 40 rows, all in the first batch; the stop is requested once one episode is stored,
+  // so it is seen only after the design, in the phase that computes the indices.
+  const std::string args = "sensitivity " + swept + " --requirement CP-01 --size 8 --bootstrap 20 --seed 2 --quiet";
+  const auto cut = dir / "cut";
+  const auto r1 = Run(args + " --stop-after-episodes 1 --out " + cut.string());
+  INFO(r1.output);
+  CHECK(r1.exit_code == 130);
+  CHECK(r1.output.find("interrupted: 40 episodes stored") != std::string::npos);
+  CHECK_FALSE(std::filesystem::exists(cut / "sensitivity.json"));
+  const auto r2 = Run(args + " --resume --out " + cut.string());
+  INFO(r2.output);
+  CHECK(r2.exit_code == 0);
+  CHECK(std::filesystem::exists(cut / "sensitivity.json"));
+}
