@@ -1,8 +1,8 @@
 // Fuzz target: the option parsing of every command (src/cli/options.h, src/cli/commands.h).
 // The input is an argument vector, one argument per line; it is parsed by the command line's
-// own app with every callback removed, so no command runs. The contract: a bad vector is a
-// CLI11 parse error (exit 2 from the command line) or an InputError; nothing else escapes, and
-// nothing crashes.
+// own app, stopped once every option is parsed and checked, so no command runs. The contract:
+// a bad vector is a CLI11 parse error (exit 2 from the command line) or an InputError; nothing
+// else escapes, and nothing crashes.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -12,10 +12,9 @@
 
 namespace {
 
-void RemoveCallbacks(CLI::App* app) {
-  app->callback(std::function<void()>());
-  for (CLI::App* sub : app->get_subcommands([](CLI::App*) { return true; })) RemoveCallbacks(sub);
-}
+/// Thrown once every option is parsed and checked, before any command's callback runs (the
+/// callbacks also own what the options write into, so they stay registered).
+struct ParsedOnly {};
 
 }  // namespace
 
@@ -37,11 +36,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   CLI::App app{"gaitproof"};
   int exit_code = 0;
   const auto state = gaitproof::cli::RegisterAllCommands(app, exit_code);
-  RemoveCallbacks(&app);
+  app.parse_complete_callback([] { throw ParsedOnly{}; });
   return gaitproof::fuzzing::Expect([&] {
     try {
       app.parse(static_cast<int>(argv.size()), argv.data());
     } catch (const CLI::ParseError&) {
+    } catch (const ParsedOnly&) {
     }
   });
 }

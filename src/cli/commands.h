@@ -1,7 +1,7 @@
 #pragma once
 /// The command line as a library: every command registered on a CLI11 app, and the program's
 /// main. The executable is gaitproof_main.cc; the option fuzz target (fuzz/fuzz_options.cc)
-/// parses argument vectors with the same app and its callbacks removed.
+/// parses argument vectors with the same app, stopped before any command runs.
 #include <CLI/CLI.hpp>
 
 #include <memory>
