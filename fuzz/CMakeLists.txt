@@ -3,6 +3,9 @@
 # link libFuzzer and the suite fuzzes each for a few seconds from the committed corpus; in any
 # other build they link corpus_driver.cc and the suite runs each over the corpus once.
 set(GP_FUZZ_CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/corpus)
+# libFuzzer flags of a target's fixed-seed run: the formula parser gets the language's words
+# (formula.dict) and inputs as long as a formula may be (docs/fuzzing.md §4).
+set(GP_FUZZ_FLAGS_formula -dict=${CMAKE_CURRENT_SOURCE_DIR}/formula.dict -max_len=131072 -len_control=0)
 
 function(gaitproof_fuzz_target name)
   add_executable(fuzz_${name} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_${name}.cc)
@@ -17,7 +20,7 @@ function(gaitproof_fuzz_target name)
     # A fixed seed and count: the same 5000 inputs on every run of the suite (at most 60 s).
     add_test(NAME "fuzz: ${name}, 5000 inputs from its corpus (seed 1) without a finding"
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_for.sh $<TARGET_FILE:fuzz_${name}>
-                     ${GP_FUZZ_CORPUS}/${name} 60 5000 1)
+                     ${GP_FUZZ_CORPUS}/${name} 60 5000 1 ${GP_FUZZ_FLAGS_${name}})
     set_tests_properties("fuzz: ${name} replays its corpus" "fuzz: ${name}, 5000 inputs from its corpus (seed 1) without a finding"
                          PROPERTIES LABELS "fuzz" TIMEOUT 120)
   else()
@@ -39,3 +42,8 @@ if(TARGET gaitproof_report)
   gaitproof_fuzz_target(baseline gaitproof_report)
 endif()
 gaitproof_fuzz_target(results_db gaitproof_store)
+gaitproof_fuzz_target(formula gaitproof_stl)
+if(TARGET gaitproof_cli)
+  gaitproof_fuzz_target(options gaitproof_cli)
+endif()
+
