@@ -4,6 +4,7 @@
 #include <cmath>
 #include <deque>
 #include <limits>
+#include <utility>
 
 #include "core/error.h"
 #include "plants/gtx3/estimator.h"
@@ -65,11 +66,13 @@ struct Issued {
 
 class Gtx3Plant final : public Plant {
  public:
-  Gtx3Plant(const Gtx3RobotSpec& spec, const std::string& repo_root)
-      : spec_(spec),
+  Gtx3Plant(const Gtx3RobotSpec& spec, const std::string& repo_root, std::string name,
+            const Gtx3PhysicsFactory& physics)
+      : name_(std::move(name)),
+        spec_(spec),
         kin_(CheckedModel(spec, repo_root), spec.multibody.names,
              spec.multibody.pattern.knee_min_rad),
-        mb_(kin_, spec.multibody, spec.gravity_mps2),
+        mb_(physics(kin_, spec, UrdfPath(repo_root, spec.multibody.urdf))),
         pg_(kin_, spec),
         est_(kin_, spec),
         imu_(spec.multibody.imu),
@@ -81,7 +84,7 @@ class Gtx3Plant final : public Plant {
     Reset(InitialState{}, RandomStream(0, 0, "plant/gtx3/construct"));
   }
 
-  std::string Name() const override { return "gtx3"; }
+  std::string Name() const override { return name_; }
 
   std::vector<std::string> FaultChannels() const override {
     std::vector<std::string> ch{"push.com", "push.torso", "imu.gyro", "imu.accel", "model.mass", "model.com",
@@ -105,7 +108,7 @@ class Gtx3Plant final : public Plant {
     const JointVector q1 = ahead.PostureNow();
     const JointVector qdot = (q1 - q0) / kStartupDiffStep_s;
     const V3 v_T = (ahead.torso_A().translation() - X0.translation()) / kStartupDiffStep_s;
-    mb_.SetState(0.0, X0, V3::Zero(), v_T, q0, qdot);
+    mb_->SetState(0.0, X0, V3::Zero(), v_T, q0, qdot);
     imu_.Reset(rng.Derive("imu"));
     est_.Reset(X0.linear(), sup, Encoders(q0), initial.com_vel_A);
     heading_commanded_ = est_.heading_rad();
@@ -156,7 +159,7 @@ class Gtx3Plant final : public Plant {
     const std::size_t n = fault.value.size();
     auto need = [&](std::size_t k, bool ok) {
       if (n != k || !ok)
-        throw InputError("plant 'gtx3': fault on '" + fault.channel + "' of type '" + fault.type + "' needs " +
+        throw InputError("plant '" + name_ + "': fault on '" + fault.channel + "' of type '" + fault.type + "' needs " +
                          std::to_string(k) + " value(s) in range");
     };
     auto finite = [&]() {
@@ -223,16 +226,16 @@ class Gtx3Plant final : public Plant {
       const double hard = std::min(t_end, NextEdge(now));
       while (next_imu_t_ <= hard + kTimeEps && st == SolverStatus::kOk) {
         // The sample clock accumulates rounding: never ask for a report past the hard stop.
-        st = mb_.StepTo(std::min(next_imu_t_, hard), hard);
+        st = mb_->StepTo(std::min(next_imu_t_, hard), hard);
         if (st == SolverStatus::kOk) SampleImu(next_imu_t_);
         next_imu_t_ += imu_.period_s();
       }
-      if (st == SolverStatus::kOk && mb_.time_s() < hard - kTimeEps) st = mb_.StepTo(hard, hard);
+      if (st == SolverStatus::kOk && mb_->time_s() < hard - kTimeEps) st = mb_->StepTo(hard, hard);
       now = hard;
     }
     t_ = t_end;
     if (st == SolverStatus::kOk) {
-      const JointVector q_enc = Encoders(mb_.q());
+      const JointVector q_enc = Encoders(mb_->q());
       est_.Tick(q_enc, pg_.pivot_A(), dt_s);
       if (!fall_hold_ && (est_.TouchdownDetected(pg_.swing_phase()) || pg_.touchdown_time_reached())) {
         heading_commanded_ += pg_.commanded_step_yaw_rad();
@@ -253,7 +256,7 @@ class Gtx3Plant final : public Plant {
 
   const Truth& GetTruth() const override { return truth_; }
 
-  PlantCounters Counters() const override { return mb_.counters(); }
+  PlantCounters Counters() const override { return mb_->counters(); }
 
   /// The floating base (the torso, the URDF's root link) in {W} and the true joint angles.
   void AppendTraceColumns(std::vector<std::string>* names, std::vector<double>* values) const override {
@@ -286,12 +289,12 @@ class Gtx3Plant final : public Plant {
     out->est_swing_A = est_.swing_xy_A();
     out->fall_hold = fall_hold_;
     auto roll_pitch = [](const Mat3& R) { return Vec2(std::atan2(R(2, 1), R(2, 2)), std::asin(-R(2, 0))); };
-    out->torso_roll_pitch = roll_pitch(mb_.TorsoPose().linear());
+    out->torso_roll_pitch = roll_pitch(mb_->TorsoPose().linear());
     for (Side s : {Side::kRight, Side::kLeft}) {
-      const Mat3 R = mb_.LinkPose(kin_.foot_link(s)).linear();
+      const Mat3 R = mb_->LinkPose(kin_.foot_link(s)).linear();
       out->foot_roll_pitch[FootIndex(s)] = roll_pitch(R);
       out->foot_yaw_W[FootIndex(s)] = std::atan2(R(1, 0), R(0, 0));
-      const Eigen::Isometry3d X = mb_.LinkPose(kin_.foot_link(s));
+      const Eigen::Isometry3d X = mb_->LinkPose(kin_.foot_link(s));
       Vec3 sum = Vec3::Zero();
       for (const V3& p : kin_.sole_points_F()) sum += X * p;
       out->sole_centre_W[FootIndex(s)] = sum / static_cast<double>(kin_.sole_points_F().size());
@@ -301,7 +304,7 @@ class Gtx3Plant final : public Plant {
     out->heading_ready = est_.heading_ready();
     out->heading_commanded_rad = heading_commanded_;
     static_assert(kNumServos == 12, "Gtx3Internals holds 12 servos");
-    const JointVector q = mb_.q(), qdot = mb_.qdot();
+    const JointVector q = mb_->q(), qdot = mb_->qdot();
     for (int i = 0; i < kNumServos; ++i) {
       const std::size_t k = static_cast<std::size_t>(i);
       out->servo_command[k] = last_cmd_[i];
@@ -310,7 +313,7 @@ class Gtx3Plant final : public Plant {
       out->joint_qdot[k] = qdot[i];
     }
     out->push_W = applied_push_;
-    const Iso3 T = mb_.TorsoPose();
+    const Iso3 T = mb_->TorsoPose();
     out->torso_position_W = T.translation();
     out->torso_rotation_W = T.linear();
   }
@@ -408,31 +411,31 @@ class Gtx3Plant final : public Plant {
       if (t >= p.t_start_s - kTimeEps && t < p.t_start_s + p.duration_s - kTimeEps) push += p.force_W;
     if (q != applied_q_) {
       applied_q_ = q;
-      mb_.SetServoTargets(q);
+      mb_->SetServoTargets(q);
     }
     if (scale != applied_scale_) {
       applied_scale_ = scale;
-      mb_.SetServoTorqueScale(scale);
+      mb_->SetServoTorqueScale(scale);
     }
     if (push != applied_push_) {
       applied_push_ = push;
-      mb_.SetPushForce(push);
+      mb_->SetPushForce(push);
     }
     const V3 dm_at = dm != 0.0 ? V3(dm_moment / dm) : V3::Zero();
     if (dm != applied_dm_ || dm_at != applied_dm_at_ || com_shift != applied_com_shift_) {
       applied_dm_ = dm;
       applied_dm_at_ = dm_at;
       applied_com_shift_ = com_shift;
-      mb_.SetModelError(dm, dm_at, com_shift);
+      mb_->SetModelError(dm, dm_at, com_shift);
     }
     if (friction != applied_friction_) {
       applied_friction_ = friction;
-      mb_.SetFrictionScale(friction);
+      mb_->SetFrictionScale(friction);
     }
   }
 
   void SampleImu(double t) {
-    const ImuIdeal ideal = mb_.Imu();
+    const ImuIdeal ideal = mb_->Imu();
     ImuCorruption corr;
     for (ActiveFault& a : faults_) {
       if (!a.Active(t)) continue;
@@ -458,7 +461,7 @@ class Gtx3Plant final : public Plant {
     truth_.solver = st;
     if (st != SolverStatus::kOk) return;
     const ContactSpec& cs = spec_.multibody.contact;
-    mb_.Contacts(&contacts_);
+    mb_->Contacts(&contacts_);
     std::array<double, 2> fz{0.0, 0.0};
     double fz_all = 0.0;
     Vec2 moment(0.0, 0.0);
@@ -478,7 +481,7 @@ class Gtx3Plant final : public Plant {
       if (foot_contact_[ks] && fz[ks] < cs.foot_off_N) foot_contact_[ks] = false;
       if (!foot_contact_[ks] && fz[ks] > cs.foot_on_N) foot_contact_[ks] = true;
       const Side s = k == 0 ? Side::kRight : Side::kLeft;
-      const Iso3 X = mb_.LinkPose(kin_.foot_link(s));
+      const Iso3 X = mb_->LinkPose(kin_.foot_link(s));
       truth_.feet[ks].pose.p_W = X.translation().head<2>();
       truth_.feet[ks].pose.yaw_rad = std::atan2(X.linear()(1, 0), X.linear()(0, 0));
       truth_.feet[ks].in_contact = foot_contact_[ks];
@@ -501,19 +504,20 @@ class Gtx3Plant final : public Plant {
     truth_.support = truth_support_;
     truth_.step_count = truth_steps_;
     truth_.t_since_exchange_s = t_ - t_exchange_;
-    truth_.com_W = mb_.Com();
-    truth_.com_vel_W = mb_.ComVelocity();
+    truth_.com_W = mb_->Com();
+    truth_.com_vel_W = mb_->ComVelocity();
     truth_.omega0_radps = omega0_;
     truth_.g_eff_mps2 = spec_.gravity_mps2 - applied_push_.z() / spec_.mass_kg;
-    const Iso3 T = mb_.TorsoPose();
+    const Iso3 T = mb_->TorsoPose();
     truth_.tilt_rad = std::atan2(std::hypot(T.linear()(0, 2), T.linear()(1, 2)), T.linear()(2, 2));
     truth_.com_height_m = truth_.com_W.z();
     truth_.non_foot_contact = non_foot;
   }
 
+  std::string name_;
   Gtx3RobotSpec spec_;
   Kinematics kin_;
-  Multibody mb_;
+  std::unique_ptr<Physics> mb_;  ///< the engine below the robot software (physics.h)
   PatternGenerator pg_;
   Estimator est_;
   ImuModel imu_;
@@ -552,7 +556,15 @@ class Gtx3Plant final : public Plant {
 }  // namespace gtx3
 
 std::unique_ptr<Plant> MakeGtx3Plant(const Gtx3RobotSpec& spec, const std::string& repo_root) {
-  return std::make_unique<gtx3::Gtx3Plant>(spec, repo_root);
+  return MakeGtx3PlantOn(spec, repo_root, "gtx3",
+                         [](const gtx3::Kinematics& kin, const Gtx3RobotSpec& s, const std::string&) {
+                           return std::make_unique<gtx3::Multibody>(kin, s.multibody, s.gravity_mps2);
+                         });
+}
+
+std::unique_ptr<Plant> MakeGtx3PlantOn(const Gtx3RobotSpec& spec, const std::string& repo_root,
+                                       const std::string& name, const Gtx3PhysicsFactory& physics) {
+  return std::make_unique<gtx3::Gtx3Plant>(spec, repo_root, name, physics);
 }
 
 bool ReadGtx3Internals(const Plant& plant, Gtx3Internals* out) {

@@ -1,10 +1,13 @@
 #pragma once
 /// The GTX-III plant (registry name "gtx3"): the robot as built, in Simbody, with its own
-/// robot-side software, behind the one Plant interface. Per control tick, in order: pattern
+/// robot-side software, behind the one Plant interface. The software talks to its physics
+/// through gtx3::Physics only (plants/gtx3/physics.h), so other engines run the same lines
+/// (MakeGtx3PlantOn; plant gtx3_mujoco, plants/gtx3_mujoco). Per control tick, in order: pattern
 /// generator → whole-body-COM leg IK → servo commands (bus latency) → Simbody with compliant
 /// contact → IMU and encoders → estimator (IMU + encoders only) → Feedback. Truth is measured
 /// from the Simbody state and the contact forces (plants/gtx3/README.md).
 #include <array>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -17,6 +20,21 @@ namespace gaitproof {
 /// Creates the plant for `spec` (spec.multibody holds its parameters; spec.multibody.urdf is
 /// relative to `repo_root`). Throws InputError for an unreadable or unsuitable URDF.
 std::unique_ptr<Plant> MakeGtx3Plant(const Gtx3RobotSpec& spec, const std::string& repo_root);
+
+namespace gtx3 {
+class Kinematics;
+class Physics;
+}  // namespace gtx3
+
+/// Makes the engine below the robot software (plants/gtx3/physics.h) for the robot's
+/// kinematics, its spec and the URDF's resolved path.
+using Gtx3PhysicsFactory = std::function<std::unique_ptr<gtx3::Physics>(
+    const gtx3::Kinematics& kin, const Gtx3RobotSpec& spec, const std::string& urdf_path)>;
+
+/// The same robot software over another engine: the plant reports `name` (its registry
+/// name). MakeGtx3Plant is this with name "gtx3" and the Multibody engine (multibody.h).
+std::unique_ptr<Plant> MakeGtx3PlantOn(const Gtx3RobotSpec& spec, const std::string& repo_root,
+                                       const std::string& name, const Gtx3PhysicsFactory& physics);
 
 /// The robot-side software's internal state after the last tick, for diagnostics and the
 /// exploratory trace tool (plants/gtx3/tools). All planar quantities are in the plant's

@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "plants/gtx3/servo_law.h"
 #include "plants/gtx3/tree_dynamics.h"
 
 namespace gaitproof::gtx3 {
@@ -47,32 +48,9 @@ class ServoForce : public SimTK::Force::Custom::Implementation {
     scale_.setOnes();
   }
   /// Torque of servo i at joint angle q and rate u, with its own stiffness k = −∂τ/∂q and
-  /// damping d = −∂τ/∂u (both ≥ 0; what the semi-implicit integrator treats implicitly).
+  /// damping d = −∂τ/∂u (servo_law.h).
   double Torque(int i, double q, double u, double* k, double* d) const {
-    const double half_backlash = 0.5 * spec_.backlash_rad;
-    const double e_raw = target_[i] - q;
-    double e = e_raw;
-    double de_dq = -1.0;
-    if (half_backlash > 0.0) {
-      const double th = std::tanh(e_raw / half_backlash);
-      e -= half_backlash * th;
-      de_dq = -(th * th);  // −(1 − sech²)
-    }
-    const double tc = std::tanh(u / spec_.coulomb_velocity_radps);
-    double tau = spec_.kp_Nm_per_rad * e - spec_.kd_Nms_per_rad * u - spec_.coulomb_friction_Nm * tc;
-    double kk = -spec_.kp_Nm_per_rad * de_dq;
-    double dd = spec_.kd_Nms_per_rad + spec_.coulomb_friction_Nm / spec_.coulomb_velocity_radps * (1.0 - tc * tc);
-    const double sign = tau >= 0.0 ? 1.0 : -1.0;
-    const double line = 1.0 - sign * u / spec_.no_load_speed_radps;
-    const double tau_max = scale_[i] * spec_.stall_torque_Nm * std::clamp(line, 0.0, 1.0);
-    if (std::abs(tau) > tau_max) {
-      tau = sign * tau_max;
-      kk = 0.0;
-      dd = (line > 0.0 && line < 1.0) ? scale_[i] * spec_.stall_torque_Nm / spec_.no_load_speed_radps : 0.0;
-    }
-    if (k != nullptr) *k = kk;
-    if (d != nullptr) *d = dd;
-    return tau;
+    return ServoTorque(spec_, target_[i], scale_[i], q, u, k, d);
   }
 
   /// Caches each joint's coordinate and speed index (fixed once the model is realized).
@@ -296,6 +274,14 @@ struct Multibody::Impl {
 
   bool own_stepper() const { return integ == nullptr; }
 
+  // Construction (Multibody::Multibody, in this order).
+  SimTK::MobilizedBody AddRotor(SimTK::MobilizedBody& parent, const SimTK::Transform& X_PF,
+                                const SimTK::MobilizedBody::Pin& pin, const ServoSpec& sv);
+  void BuildBodies(const Kinematics& kin, const ServoSpec& sv, std::vector<TreeBody>* tree_bodies);
+  void AddForces(const Kinematics& kin, const MultibodySpec& spec);
+  void SetUpOwnStepper(const MultibodySpec& spec, const std::vector<TreeBody>& tree_bodies);
+  void SetUpSimbodyIntegrator(const IntegratorSpec& is);
+
   /// Copies a Simbody matrix into an Eigen one (column by column when it is not contiguous).
   static void CopyTo(const SimTK::Matrix& from, Eigen::MatrixXd* to) {
     const int rows = from.nrow(), cols = from.ncol();
@@ -481,42 +467,62 @@ struct Multibody::Impl {
   }
 };
 
-Multibody::Multibody(const Kinematics& kin, const MultibodySpec& spec, double gravity_mps2)
-    : impl_(std::make_unique<Impl>()) {
-  Impl& m = *impl_;
-  const RobotModel& model = kin.model();
-  const ServoSpec& sv = spec.servo;
-  m.gear_ratio = sv.gear_ratio;
-  m.gravity_mps2 = gravity_mps2;
-  m.has_rotors = sv.armature_model == "geared_rotor" && sv.armature_kgm2 > 0.0;
-  SimTK::Force::Gravity(m.forces, m.matter, -SimTK::ZAxis, gravity_mps2);
+namespace {
 
+/// Each rotor's mass taken out of the link that carries it (geared_rotor), so that mass and
+/// COM stay the URDF's; the model's links otherwise.
+std::vector<ModelLink> MassLinks(const RobotModel& model, const std::vector<bool>& is_servo_link, const ServoSpec& sv,
+                                 bool has_rotors) {
+  std::vector<ModelLink> mass_links = model.links;
+  if (!has_rotors) return mass_links;
+  for (std::size_t i = 0; i < model.links.size(); ++i) {
+    if (!is_servo_link[i]) continue;
+    ModelLink& P = mass_links[static_cast<std::size_t>(model.links[i].parent)];
+    const V3 at = model.links[i].X_PJ.translation();
+    const double m_new = P.mass_kg - sv.rotor_mass_kg;
+    if (!(m_new > 0.0)) throw InputError("multibody.servo.rotor_mass_kg exceeds a link's mass");
+    const V3 c_new = (P.mass_kg * P.com_L - sv.rotor_mass_kg * at) / m_new;
+    auto shift = [](double mm, const V3& d) { return Mat3(mm * (d.squaredNorm() * Mat3::Identity() - d * d.transpose())); };
+    // I about the new COM: old body about c_new minus the point mass about c_new.
+    P.inertia_com_L = P.inertia_com_L + shift(P.mass_kg, P.com_L - c_new) - shift(sv.rotor_mass_kg, at - c_new);
+    P.mass_kg = m_new;
+    P.com_L = c_new;
+  }
+  return mass_links;
+}
+
+}  // namespace
+
+/// The rotor of servo link `pin` (geared_rotor): inertia J_a/N² spinning at N·q̇ relative to
+/// the parent, kinetic energy ½·J_a·q̇², coupled to the pin by a constraint.
+SimTK::MobilizedBody Multibody::Impl::AddRotor(SimTK::MobilizedBody& parent, const SimTK::Transform& X_PF,
+                                               const SimTK::MobilizedBody::Pin& pin, const ServoSpec& sv) {
+  const double j_rotor = sv.armature_kgm2 / (sv.gear_ratio * sv.gear_ratio);
+  SimTK::Body::Rigid rotor_body(
+      SimTK::MassProperties(sv.rotor_mass_kg, SimTK::Vec3(0), SimTK::Inertia(0.5 * j_rotor, 0.5 * j_rotor, j_rotor)));
+  SimTK::MobilizedBody::Pin rotor(parent, X_PF, rotor_body, SimTK::Transform());
+  SimTK::Vector coefficients(3);
+  coefficients[0] = sv.gear_ratio;
+  coefficients[1] = -1.0;
+  coefficients[2] = 0.0;
+  SimTK::Array_<SimTK::MobilizedBodyIndex> bodies(2);
+  bodies[0] = pin.getMobilizedBodyIndex();
+  bodies[1] = rotor.getMobilizedBodyIndex();
+  SimTK::Array_<SimTK::MobilizerQIndex> coords(2, SimTK::MobilizerQIndex(0));
+  SimTK::Constraint::CoordinateCoupler(matter, new SimTK::Function::Linear(coefficients), bodies, coords);
+  return rotor;
+}
+
+/// One mobilized body per model link (a free base, a pin per joint, rotors per armature_model)
+/// and the same tree for the semi-implicit stepper (its bodies appended to `tree_bodies`).
+void Multibody::Impl::BuildBodies(const Kinematics& kin, const ServoSpec& sv, std::vector<TreeBody>* tree_bodies) {
+  const RobotModel& model = kin.model();
   std::vector<bool> is_servo_link(model.links.size(), false);
   for (int j : kin.servo_joints()) is_servo_link[static_cast<std::size_t>(model.joints[static_cast<std::size_t>(j)].link)] = true;
-  m.link_mobods.resize(model.links.size());
+  link_mobods.resize(model.links.size());
   std::vector<SimTK::MobilizedBody> by_joint(model.joints.size());
   std::vector<SimTK::MobilizedBody> rotor_by_joint(model.joints.size());
-  // Each rotor's mass is taken out of the link that carries it, so that mass and COM stay the
-  // URDF's.
-  std::vector<ModelLink> mass_links = model.links;
-  std::vector<TreeBody> tree_bodies;   // the same tree for the semi-implicit stepper
-  if (m.has_rotors) {
-    for (std::size_t i = 0; i < model.links.size(); ++i) {
-      if (!is_servo_link[i]) continue;
-      ModelLink& P = mass_links[static_cast<std::size_t>(model.links[i].parent)];
-      const V3 at = model.links[i].X_PJ.translation();
-      const double m_new = P.mass_kg - sv.rotor_mass_kg;
-      if (!(m_new > 0.0)) throw InputError("multibody.servo.rotor_mass_kg exceeds a link's mass");
-      const V3 c_new = (P.mass_kg * P.com_L - sv.rotor_mass_kg * at) / m_new;
-      auto shift = [](double mm, const V3& d) {
-        return Mat3(mm * (d.squaredNorm() * Mat3::Identity() - d * d.transpose()));
-      };
-      // I about the new COM: old body about c_new minus the point mass about c_new.
-      P.inertia_com_L = P.inertia_com_L + shift(P.mass_kg, P.com_L - c_new) - shift(sv.rotor_mass_kg, at - c_new);
-      P.mass_kg = m_new;
-      P.com_L = c_new;
-    }
-  }
+  const std::vector<ModelLink> mass_links = MassLinks(model, is_servo_link, sv, has_rotors);
   for (std::size_t i = 0; i < model.links.size(); ++i) {
     const ModelLink& L = mass_links[i];
     Mat3 I_com = L.inertia_com_L;
@@ -532,43 +538,32 @@ Multibody::Multibody(const Kinematics& kin, const MultibodySpec& spec, double gr
     tb.mass = L.mass_kg;
     tb.com_B = L.com_L;
     tb.inertia_com_B = I_com;
-    tree_bodies.push_back(tb);
-    m.total_mass += L.mass_kg;
+    tree_bodies->push_back(tb);
+    total_mass += L.mass_kg;
     if (L.parent < 0) {
-      m.base = SimTK::MobilizedBody::Free(m.matter.Ground(), SimTK::Transform(), body, SimTK::Transform());
-      m.link_mobods[i] = m.base;
+      base = SimTK::MobilizedBody::Free(matter.Ground(), SimTK::Transform(), body, SimTK::Transform());
+      link_mobods[i] = base;
       continue;
     }
     const SimTK::Rotation R_axis(SimTK::UnitVec3(ToSim(L.axis_L)), SimTK::ZAxis);
-    SimTK::MobilizedBody& parent = m.link_mobods[static_cast<std::size_t>(L.parent)];
+    SimTK::MobilizedBody& parent = link_mobods[static_cast<std::size_t>(L.parent)];
     const SimTK::Transform X_PF = ToSim(L.X_PJ) * SimTK::Transform(R_axis);
     SimTK::MobilizedBody::Pin pin(parent, X_PF, body, SimTK::Transform(R_axis));
-    m.link_mobods[i] = pin;
+    link_mobods[i] = pin;
     by_joint[static_cast<std::size_t>(L.joint)] = pin;
-    if (m.has_rotors && is_servo_link[i]) {
-      // Rotor of inertia J_a/N² spinning at N·q̇ relative to the parent: kinetic energy ½·J_a·q̇².
-      const double j_rotor = sv.armature_kgm2 / (sv.gear_ratio * sv.gear_ratio);
-      SimTK::Body::Rigid rotor_body(SimTK::MassProperties(sv.rotor_mass_kg, SimTK::Vec3(0),
-                                                          SimTK::Inertia(0.5 * j_rotor, 0.5 * j_rotor, j_rotor)));
-      SimTK::MobilizedBody::Pin rotor(parent, X_PF, rotor_body, SimTK::Transform());
-      rotor_by_joint[static_cast<std::size_t>(L.joint)] = rotor;
-      SimTK::Vector coefficients(3);
-      coefficients[0] = sv.gear_ratio;
-      coefficients[1] = -1.0;
-      coefficients[2] = 0.0;
-      SimTK::Array_<SimTK::MobilizedBodyIndex> bodies(2);
-      bodies[0] = pin.getMobilizedBodyIndex();
-      bodies[1] = rotor.getMobilizedBodyIndex();
-      SimTK::Array_<SimTK::MobilizerQIndex> coords(2, SimTK::MobilizerQIndex(0));
-      SimTK::Constraint::CoordinateCoupler(m.matter, new SimTK::Function::Linear(coefficients), bodies, coords);
-    }
+    if (has_rotors && is_servo_link[i]) rotor_by_joint[static_cast<std::size_t>(L.joint)] = AddRotor(parent, X_PF, pin, sv);
   }
   for (int j : kin.servo_joints()) {
-    m.servo_mobods.push_back(by_joint[static_cast<std::size_t>(j)]);
-    if (m.has_rotors) m.rotor_mobods.push_back(rotor_by_joint[static_cast<std::size_t>(j)]);
+    servo_mobods.push_back(by_joint[static_cast<std::size_t>(j)]);
+    if (has_rotors) rotor_mobods.push_back(rotor_by_joint[static_cast<std::size_t>(j)]);
   }
-  m.servo = new ServoForce(m.servo_mobods, sv);
-  SimTK::Force::Custom(m.forces, m.servo);
+}
+
+/// The force elements (servos, contact spheres, torso loads, in that order) and the IMU frame.
+void Multibody::Impl::AddForces(const Kinematics& kin, const MultibodySpec& spec) {
+  const RobotModel& model = kin.model();
+  servo = new ServoForce(servo_mobods, spec.servo);
+  SimTK::Force::Custom(forces, servo);
 
   const ContactSpec& cs = spec.contact;
   std::vector<SphereDef> spheres;
@@ -578,7 +573,7 @@ Multibody::Multibody(const Kinematics& kin, const MultibodySpec& spec, double gr
     if (static_cast<int>(i) == kin.foot_link(Side::kLeft)) foot = FootIndex(Side::kLeft);
     for (const ContactSphere& cs_i : model.links[i].spheres) {
       SphereDef d;
-      d.body = m.link_mobods[i];
+      d.body = link_mobods[i];
       d.link = static_cast<int>(i);
       d.centre_B = ToSim(cs_i.centre_L);
       d.centre_L = cs_i.centre_L;
@@ -588,25 +583,79 @@ Multibody::Multibody(const Kinematics& kin, const MultibodySpec& spec, double gr
       spheres.push_back(d);
     }
   }
-  m.contact = new ContactForce(std::move(spheres), cs);
-  SimTK::Force::Custom(m.forces, m.contact);
+  contact = new ContactForce(std::move(spheres), cs);
+  SimTK::Force::Custom(forces, contact);
 
   const ModelLink& torso = model.links[0];
-  m.load = new TorsoLoad(m.base, ToSim(torso.com_L), torso.mass_kg, gravity_mps2);
-  SimTK::Force::Custom(m.forces, m.load);
+  load = new TorsoLoad(base, ToSim(torso.com_L), torso.mass_kg, gravity_mps2);
+  SimTK::Force::Custom(forces, load);
 
   const ModelFrame& imu = model.Frame(spec.names.imu_link);
   if (imu.link != 0) throw InputError("multibody.names.imu_link must be fixed on the torso");
-  m.imu_station_B = ToSim(V3(imu.X_LF.translation()));
-  m.R_B_imu = ToSim(imu.X_LF).R();
-  m.R_B_imu_L = imu.X_LF.linear();
+  imu_station_B = ToSim(V3(imu.X_LF.translation()));
+  R_B_imu = ToSim(imu.X_LF).R();
+  R_B_imu_L = imu.X_LF.linear();
+}
+
+/// integrator.method semi_implicit: the own stepper over `tree_bodies` (Simbody's coordinate
+/// layout checked to be the one it assumes).
+void Multibody::Impl::SetUpOwnStepper(const MultibodySpec& spec, const std::vector<TreeBody>& tree_bodies) {
+  const IntegratorSpec& is = spec.integrator;
+  step_s = is.step_s;
+  max_velocity_change = is.max_velocity_change;
+  joint_armature = spec.servo.armature_model == "joint_space" ? spec.servo.armature_kgm2 : 0.0;
+  for (const SimTK::MobilizedBody& mb : link_mobods)
+    ranges.push_back({mb, mb.getFirstQIndex(state), mb.getNumQ(state), mb.getFirstUIndex(state), mb.getNumU(state)});
+  // The own stepper's coordinates are Simbody's: the base's seven and six, then one per pin in
+  // link order.
+  for (std::size_t i = 0; i < ranges.size(); ++i) {
+    const BodyRange& r = ranges[i];
+    const int q0 = i == 0 ? 0 : 6 + static_cast<int>(i);
+    const int u0 = i == 0 ? 0 : 5 + static_cast<int>(i);
+    if (r.q0 != q0 || r.u0 != u0 || r.nq != (i == 0 ? 7 : 1) || r.nu != (i == 0 ? 6 : 1))
+      throw std::logic_error("gtx3 multibody: unexpected Simbody coordinate layout");
+  }
+  tree = std::make_unique<TreeDynamics>(tree_bodies);
+  active.reserve(contact->spheres().size());
+  A.resize(tree->nu(), tree->nu());
+  lu = Eigen::PartialPivLU<TreeMatrix>(tree->nu());
+  if (base.getNumQ(state) != 7) throw std::logic_error("gtx3 multibody: the base must use a quaternion");
+}
+
+/// integrator.method cpodes, rkm, rk3 or see2: Simbody's error-controlled integrator.
+void Multibody::Impl::SetUpSimbodyIntegrator(const IntegratorSpec& is) {
+  if (is.method == "rkm") {
+    integ = std::make_unique<SimTK::RungeKuttaMersonIntegrator>(system);
+  } else if (is.method == "rk3") {
+    integ = std::make_unique<SimTK::RungeKutta3Integrator>(system);
+  } else if (is.method == "see2") {
+    integ = std::make_unique<SimTK::SemiExplicitEuler2Integrator>(system);
+  } else {
+    integ = std::make_unique<SimTK::CPodesIntegrator>(system, SimTK::CPodes::BDF, SimTK::CPodes::Newton);
+  }
+  integ->setAccuracy(is.accuracy);
+  integ->setAllowInterpolation(true);
+  if (is.max_step_s > 0.0) integ->setMaximumStepSize(is.max_step_s);
+  if (is.constraint_tolerance > 0.0) integ->setConstraintTolerance(is.constraint_tolerance);
+}
+
+Multibody::Multibody(const Kinematics& kin, const MultibodySpec& spec, double gravity_mps2)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  const ServoSpec& sv = spec.servo;
+  m.gear_ratio = sv.gear_ratio;
+  m.gravity_mps2 = gravity_mps2;
+  m.has_rotors = sv.armature_model == "geared_rotor" && sv.armature_kgm2 > 0.0;
+  SimTK::Force::Gravity(m.forces, m.matter, -SimTK::ZAxis, gravity_mps2);
+  std::vector<TreeBody> tree_bodies;   // the same tree for the semi-implicit stepper
+  m.BuildBodies(kin, sv, &tree_bodies);
+  m.AddForces(kin, spec);
 
   m.system.realizeTopology();
   m.state = m.system.getDefaultState();
   m.system.realizeModel(m.state);
   m.servo->SetIndices(m.state);
-  const IntegratorSpec& is = spec.integrator;
-  const bool semi_implicit = is.method == "semi_implicit";
+  const bool semi_implicit = spec.integrator.method == "semi_implicit";
   if (sv.armature_model == "joint_space" && !semi_implicit) {
     throw InputError(
         "multibody.servo.armature_model: joint_space needs multibody.integrator.method semi_implicit "
@@ -618,41 +667,10 @@ Multibody::Multibody(const Kinematics& kin, const MultibodySpec& spec, double gr
         "instead of geared_rotor");
   }
   if (semi_implicit) {
-    m.step_s = is.step_s;
-    m.max_velocity_change = is.max_velocity_change;
-    m.joint_armature = sv.armature_model == "joint_space" ? sv.armature_kgm2 : 0.0;
-    for (const SimTK::MobilizedBody& mb : m.link_mobods)
-      m.ranges.push_back({mb, mb.getFirstQIndex(m.state), mb.getNumQ(m.state), mb.getFirstUIndex(m.state),
-                          mb.getNumU(m.state)});
-    // The own stepper's coordinates are Simbody's: the base's seven and six, then one per pin in
-    // link order.
-    for (std::size_t i = 0; i < m.ranges.size(); ++i) {
-      const Impl::BodyRange& r = m.ranges[i];
-      const int q0 = i == 0 ? 0 : 6 + static_cast<int>(i);
-      const int u0 = i == 0 ? 0 : 5 + static_cast<int>(i);
-      if (r.q0 != q0 || r.u0 != u0 || r.nq != (i == 0 ? 7 : 1) || r.nu != (i == 0 ? 6 : 1))
-        throw std::logic_error("gtx3 multibody: unexpected Simbody coordinate layout");
-    }
-    m.tree = std::make_unique<TreeDynamics>(tree_bodies);
-    m.active.reserve(m.contact->spheres().size());
-    m.A.resize(m.tree->nu(), m.tree->nu());
-    m.lu = Eigen::PartialPivLU<TreeMatrix>(m.tree->nu());
-    if (m.base.getNumQ(m.state) != 7) throw std::logic_error("gtx3 multibody: the base must use a quaternion");
-    return;
-  }
-  if (is.method == "rkm") {
-    m.integ = std::make_unique<SimTK::RungeKuttaMersonIntegrator>(m.system);
-  } else if (is.method == "rk3") {
-    m.integ = std::make_unique<SimTK::RungeKutta3Integrator>(m.system);
-  } else if (is.method == "see2") {
-    m.integ = std::make_unique<SimTK::SemiExplicitEuler2Integrator>(m.system);
+    m.SetUpOwnStepper(spec, tree_bodies);
   } else {
-    m.integ = std::make_unique<SimTK::CPodesIntegrator>(m.system, SimTK::CPodes::BDF, SimTK::CPodes::Newton);
+    m.SetUpSimbodyIntegrator(spec.integrator);
   }
-  m.integ->setAccuracy(is.accuracy);
-  m.integ->setAllowInterpolation(true);
-  if (is.max_step_s > 0.0) m.integ->setMaximumStepSize(is.max_step_s);
-  if (is.constraint_tolerance > 0.0) m.integ->setConstraintTolerance(is.constraint_tolerance);
 }
 
 Multibody::~Multibody() = default;

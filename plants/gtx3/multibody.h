@@ -37,21 +37,9 @@
 #include "core/plant.h"
 #include "core/seam.h"
 #include "plants/gtx3/kinematics.h"
+#include "plants/gtx3/physics.h"
 
 namespace gaitproof::gtx3 {
-
-/// One contact sphere's ground force at the current state.
-struct SphereContact {
-  V3 point_W{V3::Zero()};   ///< contact point on the ground plane
-  V3 force_W{V3::Zero()};   ///< force of the ground on the body
-  int foot{-1};             ///< FootIndex of its foot, −1 for a non-foot body
-};
-
-/// IMU reading (ideal, before the sensor model): torso-frame angular velocity and specific force.
-struct ImuIdeal {
-  V3 gyro_radps{V3::Zero()};
-  V3 specific_force_mps2{V3::Zero()};
-};
 
 /// The semi-implicit stepper's own dynamics against Simbody's at the same state (a test
 /// oracle): largest absolute differences.
@@ -65,10 +53,10 @@ struct DynamicsMismatch {
   double com_velocity{0.0};             ///< whole-body COM velocity (m/s)
 };
 
-class Multibody {
+class Multibody final : public Physics {
  public:
   Multibody(const Kinematics& kin, const MultibodySpec& spec, double gravity_mps2);
-  ~Multibody();
+  ~Multibody() override;
   Multibody(const Multibody&) = delete;
   Multibody& operator=(const Multibody&) = delete;
 
@@ -76,34 +64,34 @@ class Multibody {
   /// sets the servo targets to q, clears push and model error, and (re)starts the integrator
   /// at time t_s.
   void SetState(double t_s, const Iso3& X_WT, const V3& omega_W, const V3& v_W, const JointVector& q,
-                const JointVector& qdot);
+                const JointVector& qdot) override;
 
   /// Integrates to the report time `report_s` without stepping past `hard_s` (the next input
   /// change): between them the state is interpolated (read-only); at `hard_s` it is exact.
   /// Returns kOk, kFailure (integrator error) or kNonFinite.
-  SolverStatus StepTo(double report_s, double hard_s);
+  SolverStatus StepTo(double report_s, double hard_s) override;
   SolverStatus StepTo(double t_s) { return StepTo(t_s, t_s); }
-  double time_s() const;
+  double time_s() const override;
 
-  void SetServoTargets(const JointVector& q_cmd);
-  void SetServoTorqueScale(const JointVector& scale);
-  void SetPushForce(const V3& force_W);
+  void SetServoTargets(const JointVector& q_cmd) override;
+  void SetServoTorqueScale(const JointVector& scale) override;
+  void SetPushForce(const V3& force_W) override;
   /// Extra mass `dm_kg` at torso-frame point `at_T` and a shift `com_shift_T` of the torso COM,
   /// both as static gravity loads on the torso (their inertia is not modelled).
-  void SetModelError(double dm_kg, const V3& at_T, const V3& com_shift_T);
-  void SetFrictionScale(double scale);
+  void SetModelError(double dm_kg, const V3& at_T, const V3& com_shift_T) override;
+  void SetFrictionScale(double scale) override;
 
   // Outputs at the current time.
-  JointVector q() const;
-  JointVector qdot() const;
-  Iso3 TorsoPose() const;
-  Iso3 LinkPose(int model_link) const;
-  V3 Com() const;
-  V3 ComVelocity() const;
-  double TotalMass() const;
-  ImuIdeal Imu() const;   ///< at the model frame MultibodyNames::imu_link
-  void Contacts(std::vector<SphereContact>* out) const;
-  const PlantCounters& counters() const { return counters_; }
+  JointVector q() const override;
+  JointVector qdot() const override;
+  Iso3 TorsoPose() const override;
+  Iso3 LinkPose(int model_link) const override;
+  V3 Com() const override;
+  V3 ComVelocity() const override;
+  double TotalMass() const override;
+  ImuIdeal Imu() const override;   ///< at the model frame MultibodyNames::imu_link
+  void Contacts(std::vector<SphereContact>* out) const override;
+  PlantCounters counters() const override { return counters_; }
   /// integrator.method semi_implicit only (a test oracle): the largest entry of the difference
   /// between the stepper's own mass matrix and Simbody's (calcM), and between its contact-point
   /// Jacobians and Simbody's (calcStationJacobian, at every contact sphere's centre), now.
