@@ -9,5 +9,6 @@ include(${PROJECT_SOURCE_DIR}/cmake/plants.cmake)
 
 add_subdirectory(lipm)
 add_subdirectory(gtx3)
+add_subdirectory(gtx3_mujoco)
 
 gaitproof_generate_plant_lists()

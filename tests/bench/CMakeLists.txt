@@ -26,50 +26,16 @@ foreach(src ${GP_BENCH_SOURCES})
   target_compile_definitions(${name} PRIVATE GAITPROOF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
 
-# Optional MuJoCo peer in bench_gtx3 (Debian libmujoco-dev; its CMake package also needs
-# libqhull-dev): the same GTX-III workload in MuJoCo, for comparison (bench_gtx3.cc). Off with
-# -DGAITPROOF_WITH_MUJOCO=OFF (or -DCMAKE_DISABLE_FIND_PACKAGE_mujoco=ON); without MuJoCo
-# bench_gtx3 is built as before.
-option(GAITPROOF_WITH_MUJOCO "Build the MuJoCo peer in bench_gtx3 when MuJoCo is found" ON)
+# With the MuJoCo plant built (plants/gtx3_mujoco/CMakeLists.txt finds MuJoCo), bench_gtx3 also
+# runs it in closed loop and the MuJoCo peer replaying the plant's joint targets (bench_gtx3.cc).
 set(GP_MUJOCO_TARGET "")
-if(TARGET bench_gtx3 AND GAITPROOF_WITH_MUJOCO AND NOT CMAKE_DISABLE_FIND_PACKAGE_mujoco)
-  find_package(mujoco CONFIG QUIET)
-  if(TARGET mujoco::mujoco)
-    # Debian's 2.2.2 package exports /usr/include/libqhull_r/ as an include directory (from
-    # libqhull-dev): a missing directory would stop the build at generation, so check first.
-    get_target_property(GP_MUJOCO_INC mujoco::mujoco INTERFACE_INCLUDE_DIRECTORIES)
-    set(GP_MUJOCO_CONFIG_OK TRUE)
-    foreach(dir ${GP_MUJOCO_INC})
-      if(NOT EXISTS "${dir}")
-        set(GP_MUJOCO_CONFIG_OK FALSE)
-        message(STATUS "MuJoCo CMake package names a missing directory ${dir} (install libqhull-dev); "
-                       "looking for the header and library directly")
-      endif()
-    endforeach()
-    if(GP_MUJOCO_CONFIG_OK)
-      set(GP_MUJOCO_TARGET mujoco::mujoco)
-      set(GP_MUJOCO_HOW "CMake package, version ${mujoco_VERSION}")
-    endif()
-  endif()
-  if(NOT GP_MUJOCO_TARGET)
-    # No usable CMake package: the header and the library are enough (the peer uses the C API).
-    find_path(GP_MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
-    find_library(GP_MUJOCO_LIBRARY mujoco)
-    if(GP_MUJOCO_INCLUDE_DIR AND GP_MUJOCO_LIBRARY)
-      add_library(gaitproof_mujoco INTERFACE IMPORTED)
-      set_target_properties(gaitproof_mujoco PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${GP_MUJOCO_INCLUDE_DIR}"
-                            INTERFACE_LINK_LIBRARIES "${GP_MUJOCO_LIBRARY}")
-      set(GP_MUJOCO_TARGET gaitproof_mujoco)
-      set(GP_MUJOCO_HOW "${GP_MUJOCO_LIBRARY}")
-    endif()
-  endif()
-endif()
-if(GP_MUJOCO_TARGET)
-  message(STATUS "MuJoCo found (${GP_MUJOCO_HOW}): bench_gtx3 includes the MuJoCo peer")
-  target_link_libraries(bench_gtx3 PRIVATE ${GP_MUJOCO_TARGET})
+if(TARGET bench_gtx3 AND TARGET gaitproof_plant_gtx3_mujoco)
+  set(GP_MUJOCO_TARGET gaitproof_plant_gtx3_mujoco)
+  message(STATUS "bench_gtx3 includes the MuJoCo plant and peer")
+  target_link_libraries(bench_gtx3 PRIVATE gaitproof_plant_gtx3_mujoco)
   target_compile_definitions(bench_gtx3 PRIVATE GAITPROOF_HAVE_MUJOCO=1)
 elseif(TARGET bench_gtx3)
-  message(STATUS "MuJoCo not used: bench_gtx3 is built without the MuJoCo peer")
+  message(STATUS "MuJoCo not used: bench_gtx3 is built without the MuJoCo plant and peer")
 endif()
 
 # The benchmarks start and run: one short iteration each of the CVODE paper episode and of the

@@ -29,17 +29,16 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <memory>
-#include <regex>
-#include <sstream>
 #include <stdexcept>
 
 #include <Eigen/Geometry>
 
+#include "plants/gtx3/kinematics.h"
 #include "plants/gtx3/robot_model.h"
+#include "plants/gtx3/servo_law.h"
+#include "plants/gtx3_mujoco/mujoco_physics.h"
 #endif
 
 namespace {
@@ -87,19 +86,16 @@ gaitproof::Gtx3RobotSpec LoadSpec() {
   return gaitproof::LoadGtx3RobotSpec(std::string(GAITPROOF_SOURCE_DIR) + "/spec/robots/gtx3.yaml");
 }
 
-void BM_Gtx3WalkWithPushes(benchmark::State& state, const char* method, const char* armature) {
+/// The closed-loop walk with pushes on `plant`; returns the real-time factor.
+double RunWalkWithPushes(benchmark::State& state, const gaitproof::Gtx3RobotSpec& spec, gaitproof::Plant* plant) {
   using namespace gaitproof;
-  Gtx3RobotSpec spec = LoadSpec();
-  if (method != nullptr) spec.multibody.integrator.method = method;
-  if (armature != nullptr) spec.multibody.servo.armature_model = armature;
-  auto plant = MakeGtx3Plant(spec, GAITPROOF_SOURCE_DIR);
   ControllerOptions opt;
   auto ctrl = MakeController(opt, spec);
   const VelocityCommand v = WalkCommand();
   double simulated = 0.0, wall = 0.0;
   std::uint64_t episode = 0;
   for (auto _ : state) {
-    Feedback fb = StartEpisode(spec, plant.get(), ctrl.get(), v, episode++, nullptr);
+    Feedback fb = StartEpisode(spec, plant, ctrl.get(), v, episode++, nullptr);
     const auto t0 = std::chrono::steady_clock::now();
     const int n = static_cast<int>(kEpisode_s / opt.period_s);
     for (int k = 0; k < n; ++k) {
@@ -112,13 +108,36 @@ void BM_Gtx3WalkWithPushes(benchmark::State& state, const char* method, const ch
   }
   state.counters["rtf"] = simulated / wall;
   state.counters["steps_per_s"] = static_cast<double>(plant->Counters().integrator_steps) / kEpisode_s;
-  if (method == nullptr && armature == nullptr) g_spec_rtf = simulated / wall;
+  state.counters["fell"] = plant->GetTruth().tilt_rad > 0.785 ? 1.0 : 0.0;
+  return simulated / wall;
+}
+
+void BM_Gtx3WalkWithPushes(benchmark::State& state, const char* method, const char* armature) {
+  using namespace gaitproof;
+  Gtx3RobotSpec spec = LoadSpec();
+  if (method != nullptr) spec.multibody.integrator.method = method;
+  if (armature != nullptr) spec.multibody.servo.armature_model = armature;
+  auto plant = MakeGtx3Plant(spec, GAITPROOF_SOURCE_DIR);
+  const double rtf = RunWalkWithPushes(state, spec, plant.get());
+  if (method == nullptr && armature == nullptr) g_spec_rtf = rtf;
 }
 BENCHMARK_CAPTURE(BM_Gtx3WalkWithPushes, spec, nullptr, nullptr)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK_CAPTURE(BM_Gtx3WalkWithPushes, cpodes_none, "cpodes", "none")->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK_CAPTURE(BM_Gtx3WalkWithPushes, cpodes_geared_rotor, "cpodes", "geared_rotor")
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
+
+#ifdef GAITPROOF_HAVE_MUJOCO
+// The same closed-loop workload on plant gtx3_mujoco: the robot software over MuJoCo's
+// dynamics and contact (plants/gtx3_mujoco/mujoco_physics.h).
+void BM_Gtx3MujocoPlantWalkWithPushes(benchmark::State& state) {
+  const gaitproof::Gtx3RobotSpec spec = LoadSpec();
+  auto plant = gaitproof::gtx3::MakeGtx3MujocoPlant(spec, GAITPROOF_SOURCE_DIR);
+  const double rtf = RunWalkWithPushes(state, spec, plant.get());
+  if (g_spec_rtf > 0.0) state.counters["ratio_spec_over_mujoco_plant"] = g_spec_rtf / rtf;
+}
+BENCHMARK(BM_Gtx3MujocoPlantWalkWithPushes)->Unit(benchmark::kMillisecond)->Iterations(3);
+#endif
 
 #ifdef GAITPROOF_HAVE_MUJOCO
 // ---------------------------------------------------------------------------------------------
@@ -251,100 +270,27 @@ const Gtx3Recording& Recording() {
   return rec;
 }
 
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot read " + path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-/// Inserts `what` after the first '>' at or after the first occurrence of `anchor`.
-void InsertAfterTag(std::string* xml, const std::string& anchor, const std::string& what) {
-  const std::size_t a = xml->find(anchor);
-  const std::size_t end = a == std::string::npos ? a : xml->find('>', a);
-  if (end == std::string::npos) throw std::runtime_error("MJCF: '" + anchor + "' not found");
-  xml->insert(end + 1, what);
-}
-
-/// Compiles `xml` from memory (as file `name`), for the URDF and the MJCF alike.
-mjModel* CompileFromMemory(const std::string& name, const std::string& xml) {
-  auto vfs = std::make_unique<mjVFS>();  // about 2 MB: not on the stack
-  mj_defaultVFS(vfs.get());
-  if (mj_makeEmptyFileVFS(vfs.get(), name.c_str(), static_cast<int>(xml.size())) != 0)
-    throw std::runtime_error("MuJoCo VFS: cannot add " + name);
-  const int i = mj_findFileVFS(vfs.get(), name.c_str());
-  std::memcpy(vfs->filedata[i], xml.data(), xml.size());
-  char err[1000] = "";
-  mjModel* m = mj_loadXML(name.c_str(), vfs.get(), err, sizeof err);
-  mj_deleteVFS(vfs.get());
-  if (m == nullptr) throw std::runtime_error("MuJoCo cannot load " + name + ": " + err);
-  return m;
-}
-
-/// The plant's servo law (multibody_spec.h ServoSpec), torque on the joint.
-double ServoTorque(const gaitproof::ServoSpec& s, double target, double q, double u) {
-  const double hb = 0.5 * s.backlash_rad;
-  double e = target - q;
-  if (hb > 0.0) e -= hb * std::tanh(e / hb);  // smoothed dead band
-  double tau = s.kp_Nm_per_rad * e - s.kd_Nms_per_rad * u -
-               s.coulomb_friction_Nm * std::tanh(u / s.coulomb_velocity_radps);
-  const double sign = tau >= 0.0 ? 1.0 : -1.0;
-  const double tau_max = s.stall_torque_Nm * std::clamp(1.0 - sign * u / s.no_load_speed_radps, 0.0, 1.0);
-  if (std::abs(tau) > tau_max) tau = sign * tau_max;
-  return tau;
-}
-
 class MujocoPeer {
  public:
   explicit MujocoPeer(const gaitproof::Gtx3RobotSpec& spec) : servo_(spec.multibody.servo) {
     const gaitproof::MultibodySpec& mb = spec.multibody;
-    std::string urdf = ReadText(std::string(GAITPROOF_SOURCE_DIR) + "/" + mb.urdf);
-    InsertAfterTag(&urdf, "<robot", "\n  <mujoco><compiler fusestatic=\"false\" discardvisual=\"true\"/></mujoco>");
-    mjModel* imported = CompileFromMemory("gtx3.urdf", urdf);
-    // mj_saveLastXML writes the last loaded model's MJCF to a file only.
-    std::string tmp = (std::filesystem::temp_directory_path() / "gaitproof_gtx3_mjcf_XXXXXX").string();
+    const std::string urdf_path = std::string(GAITPROOF_SOURCE_DIR) + "/" + mb.urdf;
+    const gaitproof::gtx3::Kinematics kin(gaitproof::gtx3::LoadRobotModel(urdf_path), mb.names,
+                                          mb.pattern.knee_min_rad);
+    // The MuJoCo plant's own model (plants/gtx3_mujoco/mujoco_physics.h).
+    const std::string xml = gaitproof::gtx3::MujocoModelXml(spec, kin, urdf_path);
+    std::string tmp = (std::filesystem::temp_directory_path() / "gaitproof_gtx3_peer_XXXXXX").string();
     const int fd = mkstemp(tmp.data());
     if (fd < 0) throw std::runtime_error("cannot create a temporary file");
+    if (write(fd, xml.data(), xml.size()) != static_cast<ssize_t>(xml.size())) throw std::runtime_error("cannot write MJCF");
     close(fd);
     char err[1000] = "";
-    const int saved = mj_saveLastXML(tmp.c_str(), imported, err, sizeof err);
-    mj_deleteModel(imported);
-    std::string xml = saved ? ReadText(tmp) : std::string();
+    m_ = mj_loadXML(tmp.c_str(), nullptr, err, sizeof err);
     std::filesystem::remove(tmp);
-    if (!saved) throw std::runtime_error(std::string("mj_saveLastXML: ") + err);
-
-    // Empty bodies (<body .../>: no mass, no geometry, no joint) have no effect on the dynamics.
-    xml = std::regex_replace(xml, std::regex("\\n *<body [^>]*/>"), "");
-    char buf[512];
-    std::snprintf(buf, sizeof buf,
-                  "\n  <option timestep=\"%.17g\" integrator=\"Euler\" gravity=\"0 0 %.17g\">"
-                  "<flag limit=\"disable\"/></option>",
-                  mb.integrator.step_s, -spec.gravity_mps2);
-    InsertAfterTag(&xml, "<mujoco", buf);
-    const std::size_t def = xml.find("<default/>");
-    if (def == std::string::npos) throw std::runtime_error("MJCF: expected an empty <default/>");
-    std::snprintf(buf, sizeof buf,
-                  "<default><joint armature=\"%.17g\" damping=\"0\" frictionloss=\"0\"/>"
-                  "<geom contype=\"1\" conaffinity=\"0\" condim=\"3\" friction=\"%.17g 0.005 0.0001\"/></default>",
-                  mb.servo.armature_kgm2, mb.contact.static_friction);
-    xml.replace(def, std::strlen("<default/>"), buf);
-    std::snprintf(buf, sizeof buf,
-                  "\n    <geom name=\"floor\" type=\"plane\" size=\"10 10 0.1\" contype=\"0\" conaffinity=\"1\""
-                  " friction=\"%.17g 0.005 0.0001\"/>",
-                  mb.contact.static_friction);
-    InsertAfterTag(&xml, "<worldbody", buf);
-    InsertAfterTag(&xml, "<body name=\"" + mb.names.torso_link + "\"", "\n      <freejoint name=\"base\"/>");
+    if (m_ == nullptr) throw std::runtime_error(std::string("MuJoCo peer: ") + err);
+    if (const char* out = std::getenv("GAITPROOF_MUJOCO_MJCF")) mj_saveLastXML(out, m_, err, sizeof err);
     std::vector<std::string> joints = mb.names.right_leg_joints;
     joints.insert(joints.end(), mb.names.left_leg_joints.begin(), mb.names.left_leg_joints.end());
-    std::string act = "  <actuator>\n";
-    for (const std::string& j : joints) act += "    <motor name=\"" + j + "\" joint=\"" + j + "\" gear=\"1\"/>\n";
-    act += "  </actuator>\n";
-    const std::size_t end = xml.rfind("</mujoco>");
-    if (end == std::string::npos) throw std::runtime_error("MJCF: no </mujoco>");
-    xml.insert(end, act);
-    m_ = CompileFromMemory("gtx3_peer.xml", xml);
-    if (const char* out = std::getenv("GAITPROOF_MUJOCO_MJCF")) mj_saveLastXML(out, m_, err, sizeof err);
     d_ = mj_makeData(m_);
     torso_ = mj_name2id(m_, mjOBJ_BODY, mb.names.torso_link.c_str());
     if (torso_ < 0 || joints.size() != 12 || m_->nu != 12)
@@ -406,7 +352,8 @@ class MujocoPeer {
   /// One step with servo targets `target` and push `push_W` on the torso COM.
   void Step(const std::array<double, 12>& target, const gaitproof::Vec3& push_W) {
     for (std::size_t i = 0; i < 12; ++i)
-      d_->ctrl[i] = ServoTorque(servo_, target[i], d_->qpos[qadr_[i]], d_->qvel[dadr_[i]]);
+      d_->ctrl[i] = gaitproof::gtx3::ServoTorque(servo_, target[i], 1.0, d_->qpos[qadr_[i]], d_->qvel[dadr_[i]],
+                                                 nullptr, nullptr);
     for (int k = 0; k < 3; ++k) d_->xfrc_applied[6 * torso_ + k] = push_W[k];  // at the body COM
     mj_step(m_, d_);
   }

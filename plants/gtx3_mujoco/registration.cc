@@ -1,0 +1,26 @@
+// The MuJoCo GTX-III plant's registration (plants/CMakeLists.txt calls RegisterGtx3MujocoPlant):
+// its name and provenance. It has no section of its own: it reads the robot spec's
+// `multibody:` section, which the gtx3 plant's registration owns and resolves. Built with or
+// without MuJoCo, so that every build knows the name; only making the plant needs
+// GAITPROOF_GTX3_MUJOCO_BUILT.
+#include "core/plant_registry.h"
+#ifdef GAITPROOF_GTX3_MUJOCO_BUILT
+#include "plants/gtx3/multibody_spec.h"
+#include "plants/gtx3_mujoco/mujoco_physics.h"
+#endif
+
+namespace gaitproof {
+
+void RegisterGtx3MujocoPlant(PlantRegistry& registry) {
+  PlantRegistration r;
+  r.name = "gtx3_mujoco";
+#ifdef GAITPROOF_GTX3_MUJOCO_BUILT
+  r.make = [](const PlantSetup& s) { return gtx3::MakeGtx3MujocoPlant(ToGtx3RobotSpec(s.spec), s.repo_root); };
+  r.provenance = [](nlohmann::json& p) { p["mujoco"] = gtx3::MujocoVersion(); };
+#else
+  r.provenance = [](nlohmann::json& p) { p["mujoco"] = "not built (MuJoCo not found)"; };
+#endif
+  registry.Add(std::move(r));
+}
+
+}  // namespace gaitproof
