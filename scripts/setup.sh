@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Installs every Debian package gaitproof needs to build, test and run.
 # The package list lives here and nowhere else.
-# Optional: GAITPROOF_WITH_MUJOCO=1 also installs MuJoCo (libmujoco-dev, with libqhull-dev that
-# its CMake package needs) for the MuJoCo peer in bench_gtx3 (plants/gtx3/README.md).
+# MuJoCo (libmujoco-dev, with libqhull-dev that its CMake package needs) is installed too, for
+# plant gtx3_mujoco and bench_gtx3's MuJoCo peer (docs/plants.md §3); GAITPROOF_WITH_MUJOCO=0
+# leaves it out (the build then says so and builds and tests everything else).
 set -euo pipefail
 PACKAGES=(
   build-essential cmake pkg-config git
@@ -17,7 +18,7 @@ PACKAGES=(
   pybind11-dev python3-pybind11 python3-dev python3-numpy python3-pandas python3-pytest
   python3-matplotlib jupyter-nbconvert python3-ipykernel
 )
-if [ "${GAITPROOF_WITH_MUJOCO:-0}" = "1" ]; then
+if [ "${GAITPROOF_WITH_MUJOCO:-1}" = "1" ]; then
   PACKAGES+=(libmujoco-dev libqhull-dev)
 fi
 missing=()

@@ -56,10 +56,11 @@ else()
 endif()
 
 add_library(gaitproof_plant_gtx3_mujoco_registration STATIC ${CMAKE_CURRENT_SOURCE_DIR}/registration.cc)
-target_link_libraries(gaitproof_plant_gtx3_mujoco_registration PUBLIC gaitproof_core PRIVATE gaitproof_warnings)
+target_link_libraries(gaitproof_plant_gtx3_mujoco_registration PUBLIC gaitproof_plant_gtx3_spec
+  PRIVATE gaitproof_warnings)
 if(TARGET gaitproof_plant_gtx3_mujoco)
-  target_link_libraries(gaitproof_plant_gtx3_mujoco_registration PUBLIC gaitproof_plant_gtx3_mujoco
-    gaitproof_plant_gtx3_spec)
+  target_link_libraries(gaitproof_plant_gtx3_mujoco_registration PUBLIC gaitproof_plant_gtx3_mujoco)
   target_compile_definitions(gaitproof_plant_gtx3_mujoco_registration PRIVATE GAITPROOF_GTX3_MUJOCO_BUILT=1)
 endif()
-gaitproof_register_plant(RegisterGtx3MujocoPlant gaitproof_plant_gtx3_mujoco_registration NAME gtx3_mujoco)
+gaitproof_register_plant(RegisterGtx3MujocoPlant gaitproof_plant_gtx3_mujoco_registration NAME gtx3_mujoco
+  ROBOT_SECTION multibody)

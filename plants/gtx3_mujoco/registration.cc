@@ -1,11 +1,11 @@
 // The MuJoCo GTX-III plant's registration (plants/CMakeLists.txt calls RegisterGtx3MujocoPlant):
-// its name and provenance. It has no section of its own: it reads the robot spec's
-// `multibody:` section, which the gtx3 plant's registration owns and resolves. Built with or
-// without MuJoCo, so that every build knows the name; only making the plant needs
+// its name, its robot spec section and its provenance. It reads the same `multibody:` section
+// as the gtx3 plant (the same robot), so that section is part of its protocol too. Built with
+// or without MuJoCo, so that every build knows the name; only making the plant needs
 // GAITPROOF_GTX3_MUJOCO_BUILT.
 #include "core/plant_registry.h"
-#ifdef GAITPROOF_GTX3_MUJOCO_BUILT
 #include "plants/gtx3/multibody_spec.h"
+#ifdef GAITPROOF_GTX3_MUJOCO_BUILT
 #include "plants/gtx3_mujoco/mujoco_physics.h"
 #endif
 
@@ -20,6 +20,10 @@ void RegisterGtx3MujocoPlant(PlantRegistry& registry) {
 #else
   r.provenance = [](nlohmann::json& p) { p["mujoco"] = "not built (MuJoCo not found)"; };
 #endif
+  r.robot_section = kMultibodySection;
+  r.resolve_robot_section = [](const ConfigNode& section, const std::string& origin) {
+    return ToJson(LoadMultibodySpec(section, origin));
+  };
   registry.Add(std::move(r));
 }
 

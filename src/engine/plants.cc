@@ -60,7 +60,8 @@ nlohmann::json ResolveRobotSpec(const RobotSpec& spec, const std::string& origin
     for (const auto& p : BuiltinPlants().entries()) owned = owned || p.robot_section == key;
     if (!owned) {
       for (const auto& p : BuiltinPlants().entries())
-        if (!p.robot_section.empty()) known += (known.empty() ? "" : ", ") + p.robot_section;
+        if (!p.robot_section.empty() && (", " + known + ", ").find(", " + p.robot_section + ", ") == std::string::npos)
+          known += (known.empty() ? "" : ", ") + p.robot_section;  // once, when two plants read one section
       node.Fail("unknown key '" + key + "' (not a robot spec key, nor the section of a plant of this build: " +
                 (known.empty() ? std::string("none has one") : known) + ")");
     }

@@ -413,9 +413,15 @@ nlohmann::json ProtocolOf(const StoredCampaign& campaign) {
       const auto it = campaign.sections.find(ran.options_key);
       p[ran.options_key] = it == campaign.sections.end() ? nlohmann::json(nullptr) : it->second;
     }
+  // A section the running plant reads itself stays (two plants may read one section: gtx3 and
+  // gtx3_mujoco both read `multibody:`).
+  std::string ran_section;
+  for (const PlantSectionNames& ran : plants)
+    if (ran.name == campaign.plant) ran_section = ran.robot_section;
   if (p["plant"].is_string() && p["robot"].is_object())
     for (const auto& other : plants)
-      if (other.name != campaign.plant && !other.robot_section.empty()) p["robot"].erase(other.robot_section);
+      if (other.name != campaign.plant && !other.robot_section.empty() && other.robot_section != ran_section)
+        p["robot"].erase(other.robot_section);
   return p;
 }
 
