@@ -10,6 +10,7 @@
 #include <benchmark/benchmark.h>
 
 #include <chrono>
+#include <ctime>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -51,6 +52,7 @@ constexpr double kPushAmplitude_N = 10.0;
 /// Real-time factor of BM_Gtx3WalkWithPushes/spec when it ran earlier in this process (Google
 /// Benchmark runs the cases in registration order); 0 otherwise.
 double g_spec_rtf = 0.0;
+double g_spec_rtf_cpu = 0.0;  ///< the same, per second of CPU time
 
 /// Resets `plant` and `ctrl` to the start of benchmark episode `episode`: the nominal start,
 /// one random push per gait cycle (appended to `pushes` if given). Returns the first feedback.
@@ -76,6 +78,13 @@ gaitproof::Feedback StartEpisode(const gaitproof::Gtx3RobotSpec& spec, gaitproof
   return fb;
 }
 
+/// CPU time this thread has used [s].
+double ThreadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
 gaitproof::VelocityCommand WalkCommand() {
   gaitproof::VelocityCommand v;
   v.vx_mps = 0.0625;
@@ -92,21 +101,25 @@ double RunWalkWithPushes(benchmark::State& state, const gaitproof::Gtx3RobotSpec
   ControllerOptions opt;
   auto ctrl = MakeController(opt, spec);
   const VelocityCommand v = WalkCommand();
-  double simulated = 0.0, wall = 0.0;
+  double simulated = 0.0, wall = 0.0, cpu = 0.0;
   std::uint64_t episode = 0;
   for (auto _ : state) {
     Feedback fb = StartEpisode(spec, plant, ctrl.get(), v, episode++, nullptr);
     const auto t0 = std::chrono::steady_clock::now();
+    const double c0 = ThreadCpuSeconds();
     const int n = static_cast<int>(kEpisode_s / opt.period_s);
     for (int k = 0; k < n; ++k) {
       plant->Advance(ctrl->Update(fb, v), opt.period_s);
       fb = plant->GetFeedback();
     }
+    cpu += ThreadCpuSeconds() - c0;
     wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     simulated += kEpisode_s;
     benchmark::DoNotOptimize(fb);
   }
   state.counters["rtf"] = simulated / wall;
+  // Per second of this thread's CPU time: the real-time factor per core even on a shared machine.
+  state.counters["rtf_cpu"] = simulated / cpu;
   state.counters["steps_per_s"] = static_cast<double>(plant->Counters().integrator_steps) / kEpisode_s;
   state.counters["fell"] = plant->GetTruth().tilt_rad > 0.785 ? 1.0 : 0.0;
   return simulated / wall;
@@ -120,6 +133,7 @@ void BM_Gtx3WalkWithPushes(benchmark::State& state, const char* method, const ch
   auto plant = MakeGtx3Plant(spec, GAITPROOF_SOURCE_DIR);
   const double rtf = RunWalkWithPushes(state, spec, plant.get());
   if (method == nullptr && armature == nullptr) g_spec_rtf = rtf;
+  if (method == nullptr && armature == nullptr) g_spec_rtf_cpu = state.counters["rtf_cpu"];
 }
 BENCHMARK_CAPTURE(BM_Gtx3WalkWithPushes, spec, nullptr, nullptr)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK_CAPTURE(BM_Gtx3WalkWithPushes, cpodes_none, "cpodes", "none")->Unit(benchmark::kMillisecond)->Iterations(1);
@@ -135,6 +149,8 @@ void BM_Gtx3MujocoPlantWalkWithPushes(benchmark::State& state) {
   auto plant = gaitproof::gtx3::MakeGtx3MujocoPlant(spec, GAITPROOF_SOURCE_DIR);
   const double rtf = RunWalkWithPushes(state, spec, plant.get());
   if (g_spec_rtf > 0.0) state.counters["ratio_spec_over_mujoco_plant"] = g_spec_rtf / rtf;
+  if (g_spec_rtf_cpu > 0.0)
+    state.counters["ratio_spec_over_mujoco_plant_cpu"] = g_spec_rtf_cpu / state.counters["rtf_cpu"];
 }
 BENCHMARK(BM_Gtx3MujocoPlantWalkWithPushes)->Unit(benchmark::kMillisecond)->Iterations(3);
 #endif

@@ -2,9 +2,14 @@
 // contact mapping, standing, walking, a push, determinism and the fault channels, with the
 // robot software of plants/gtx3 unchanged.
 #include <catch2/catch.hpp>
+#include <mujoco/mujoco.h>
 
+#include <unistd.h>
+
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <memory>
 
 #include "control/controller.h"
@@ -62,6 +67,39 @@ TEST_CASE("gtx3_mujoco model: the URDF's mass, 18 degrees of freedom, the contac
   CHECK(c.mujoco_static_depth_m < c.static_depth_m);
 }
 
+// MuJoCo's URDF importer has had defects in inertial handling (rotated inertial origins lost,
+// inertia summed in the wrong frame when fusing static bodies; docs/plants.md §3.1): every
+// moving body must carry the plant model's mass, COM and principal inertias.
+TEST_CASE("gtx3_mujoco model: every body has the plant model's mass, COM and inertia", "[gtx3_mujoco]") {
+  const Gtx3RobotSpec spec = gtx3_test::Spec();
+  const Kinematics kin = MakeKinematics(spec);
+  const std::string xml = MujocoModelXml(spec, kin, UrdfPath(spec));
+  std::string tmp = (std::filesystem::temp_directory_path() / "gaitproof_mujoco_test_XXXXXX").string();
+  const int fd = mkstemp(tmp.data());
+  REQUIRE(fd >= 0);
+  REQUIRE(write(fd, xml.data(), xml.size()) == static_cast<ssize_t>(xml.size()));
+  close(fd);
+  char err[1000] = "";
+  mjModel* m = mj_loadXML(tmp.c_str(), nullptr, err, sizeof err);
+  std::filesystem::remove(tmp);
+  INFO(err);
+  REQUIRE(m != nullptr);
+  CHECK(m->nv == 18);
+  CHECK(m->nbody - 1 == static_cast<int>(kin.model().links.size()));
+  for (const ModelLink& L : kin.model().links) {
+    INFO(L.name);
+    const int b = mj_name2id(m, mjOBJ_BODY, L.name.c_str());
+    REQUIRE(b > 0);
+    CHECK(m->body_mass[b] == Approx(L.mass_kg).epsilon(1e-9));
+    for (int k = 0; k < 3; ++k) CHECK(m->body_ipos[3 * b + k] == Approx(L.com_L[k]).margin(1e-9));
+    Eigen::Vector3d ours = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(L.inertia_com_L).eigenvalues();
+    Eigen::Vector3d theirs(m->body_inertia[3 * b], m->body_inertia[3 * b + 1], m->body_inertia[3 * b + 2]);
+    std::sort(theirs.data(), theirs.data() + 3);
+    for (int k = 0; k < 3; ++k) CHECK(theirs[k] == Approx(ours[k]).epsilon(1e-6));
+  }
+  mj_deleteModel(m);
+}
+
 TEST_CASE("gtx3_mujoco a URDF MuJoCo cannot load is an InputError naming it", "[gtx3_mujoco]") {
   const Gtx3RobotSpec spec = gtx3_test::Spec();
   const Kinematics kin = MakeKinematics(spec);
@@ -83,8 +121,21 @@ TEST_CASE("gtx3_mujoco stands: the feet carry the weight, the COM stays, the IMU
   for (const SphereContact& c : contacts) (c.foot >= 0 ? fz_feet : fz_other) += c.force_W.z();
   const double weight = s.physics->TotalMass() * s.spec.gravity_mps2;
   const ImuIdeal imu = s.physics->Imu();
+  // Each sole sphere's penetration: MuJoCo's soft contact sinks (1 − d)·g/ω² (docs/plants.md
+  // §3.2), far less than the spec's Hertz law.
+  double depth_max = 0.0;
+  for (Side side : {Side::kRight, Side::kLeft}) {
+    const int link = s.kin.foot_link(side);
+    const Iso3 X = s.physics->LinkPose(link);
+    for (const ContactSphere& c : s.kin.model().links[static_cast<std::size_t>(link)].spheres)
+      depth_max = std::max(depth_max, c.radius_m - (X * c.centre_L).z());
+  }
+  const MujocoContactMapping map = MapContact(s.spec, s.kin.model().TotalMass(), 0.005);
   INFO("COM " << c0.transpose() << ", drift " << drift << " m, feet " << fz_feet << " N of " << weight << " N, "
-              << contacts.size() << " contacts, specific force " << imu.specific_force_mps2.transpose());
+              << contacts.size() << " contacts, specific force " << imu.specific_force_mps2.transpose()
+              << ", deepest sole sphere " << depth_max << " m (mapping " << map.mujoco_static_depth_m << " m)");
+  CHECK(depth_max > 0.0);
+  CHECK(depth_max < 0.25 * map.static_depth_m);
   CHECK(drift < 0.005);
   CHECK(c0.z() > 0.2);
   CHECK(fz_feet == Approx(weight).epsilon(0.05));
