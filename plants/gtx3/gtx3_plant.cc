@@ -266,11 +266,11 @@ class Gtx3Plant final : public Plant {
       for (const auto& n : servo_names_) names->push_back("q_" + n);
     }
     if (!values) return;
-    const Iso3 T = mb_.TorsoPose();
+    const Iso3 T = mb_->TorsoPose();
     const Eigen::Quaterniond r(T.linear());
     values->insert(values->end(), {T.translation().x(), T.translation().y(), T.translation().z(), r.w(), r.x(),
                                    r.y(), r.z()});
-    const JointVector q = mb_.q();
+    const JointVector q = mb_->q();
     for (int i = 0; i < kNumServos; ++i) values->push_back(q[i]);
   }
 
