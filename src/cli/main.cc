@@ -603,6 +603,7 @@ struct CoreArgs {
   std::vector<std::string> merge_inputs;
   RunArgs ra;
   std::int64_t episode{-1};
+  ReplayPageArgs page;
 };
 
 }  // namespace
@@ -655,7 +656,7 @@ std::shared_ptr<void> RegisterAllCommands(CLI::App& app, int& exit_code) {
 
   auto* replay = app.add_subcommand("replay", "re-run one episode alone, check it reproduces its row, write its trace");
   opt::AddInput(replay, "db", &db_path, "results database")->required();
-  ReplayPageArgs page_args;
+  ReplayPageArgs& page_args = args->page;
   auto* episode_opt = opt::AddInteger(replay, "--episode", &episode, 0, std::numeric_limits<std::int64_t>::max(),
                                       "episode index (a sampled index, or the row of a chosen episode)");
   opt::AddOutput(replay, "--trace", &trace_file, "trace CSV to write (one row per control tick)");
@@ -667,7 +668,7 @@ std::shared_ptr<void> RegisterAllCommands(CLI::App& app, int& exit_code) {
   episodes_opt->needs(dir_opt);
   dir_opt->needs(episodes_opt);
 #endif
-  replay->callback([&] {
+  replay->callback([&, episode_opt] {
     if (!page_args.against_db.empty() && page_args.html_file.empty() && page_args.html_dir.empty())
       throw gp::InputError("replay: --against needs --html or --html-dir");
     if (episode_opt->count() == 0 && page_args.episodes.empty())

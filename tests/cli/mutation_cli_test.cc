@@ -63,9 +63,11 @@ std::vector<Mutant> Mutants(const std::string& text, const std::string& file) {
 
 TEST_CASE("Every shipped campaign, mutated, is refused with exit 2, the key or file named, nothing written") {
   const fs::path work = gaitproof::cli_testing::Scratch("gaitproof_cli_mutation", "trial");
-  // Relative references (../spec/..., the robot's URDF) resolve as from campaigns/.
+  // Relative references (../spec/..., the robot's URDF, envelopes/...) resolve as from campaigns/.
   for (const char* entry : {"spec", "plants"}) fs::create_directory_symlink(fs::path(Root()) / entry, work / entry);
   fs::create_directories(work / "campaigns");
+  // The measured envelopes the stress campaigns draw from (campaigns/envelopes/).
+  fs::create_directory_symlink(fs::path(Root()) / "campaigns" / "envelopes", work / "campaigns" / "envelopes");
   std::vector<fs::path> campaigns;
   for (const auto& e : fs::directory_iterator(fs::path(Root()) / "campaigns"))
     if (e.path().extension() == ".yaml") campaigns.push_back(e.path());
