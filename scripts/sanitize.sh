@@ -10,7 +10,12 @@
 # inside Open MPI's own libraries are suppressed (scripts/lsan.supp); none of ours are.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# The wall time of each stage, printed last (a log's tail then says where the time went).
+marks=()
+mark() { marks+=("$(printf '%5d s  %s' "$SECONDS" "$1")"); }
+trap 'echo "== scripts/sanitize.sh, seconds since start at the end of each stage"; for m in "${marks[@]+"${marks[@]}"}"; do echo "$m"; done' EXIT
 bash scripts/setup.sh
+mark "setup"
 # The suite: gcc (the compiler of the default build), -O1 with AddressSanitizer and
 # UndefinedBehaviorSanitizer, in build-asan/.
 # EIGEN_MALLOC_ALREADY_ALIGNED=1: under __SANITIZE_ADDRESS__ Eigen stops trusting glibc's
@@ -26,6 +31,7 @@ cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   > build-asan.configure.log 2>&1 || { cat build-asan.configure.log; exit 1; }
 rm -f build-asan.configure.log
 cmake --build build-asan -j"$(nproc)"
+mark "sanitized build"
 # The fuzz targets: clang with libFuzzer, the same sanitizers and coverage instrumentation of
 # every library they call, in build-fuzz/ (only the fuzz targets and what they link are built).
 FUZZ="-fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=all -fno-omit-frame-pointer"
@@ -38,7 +44,8 @@ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   > build-fuzz.configure.log 2>&1 || { cat build-fuzz.configure.log; exit 1; }
 rm -f build-fuzz.configure.log
 cmake --build build-fuzz -j"$(nproc)" --target fuzz_campaign fuzz_robot_spec fuzz_requirements fuzz_urdf \
-  fuzz_baseline fuzz_results_db fuzz_formula
+  fuzz_baseline fuzz_results_db fuzz_formula fuzz_options
+mark "fuzz build"
 export ASAN_OPTIONS="halt_on_error=1:abort_on_error=0:detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
 export LSAN_OPTIONS="suppressions=$PWD/scripts/lsan.supp:print_suppressions=0"
@@ -48,12 +55,20 @@ export OMPI_MCA_btl="self,tcp"
 # Both runs always run; the script fails if either does.
 status=0
 (cd build-fuzz && ctest --output-on-failure -j"$(nproc)" -L fuzz) || status=1
+mark "fuzz tests"
 # The browser tests drive Chromium over pages the Release suite already checks (the page's
 # writer runs under the sanitizers in the report tests); the Python module is not built here (a
 # sanitized extension cannot load into an unsanitized interpreter).
-(cd build-asan && ctest --output-on-failure -j"$(nproc)" -LE 'mpi|browser' "$@") || status=1
+# Three end-to-end tests repeat, many times over, commands the rest of the sanitized suite runs
+# once each; they are the Release suite's and stay out of this run (nightly.sh alone took 102 s of
+# it in CI): the shipped campaigns each mutated (every refusal path is also fuzzed), twenty runs
+# racing for one folder, and two nights of scripts/nightly.sh.
+LONG_E2E='shipped campaign, mutated|two runs into one folder, 20 times|nightly.sh at its smallest budget'
+(cd build-asan && ctest --output-on-failure -j"$(nproc)" -LE 'mpi|browser' -E "$LONG_E2E" "$@") || status=1
+mark "sanitized suite"
 # The MPI tests without leak detection: Open MPI unloads its plugins at MPI_Finalize, so the
 # leak checker sees their allocations as "<unknown module>", which no suppression can name.
 # Memory errors are still reported.
 (cd build-asan && ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0" ctest --output-on-failure -j"$(nproc)" -L mpi "$@") || status=1
+mark "sanitized MPI tests"
 exit "$status"

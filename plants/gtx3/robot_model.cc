@@ -78,8 +78,24 @@ class ParseLog final : public console_bridge::OutputHandler {
   std::string first_error_;
 };
 
+/// urdfdom links a link to its children by shared_ptr, so joints that close a loop make a
+/// cycle it never frees; clearing the children of every link when the model is dropped breaks it.
+struct BreakChildCycles {
+  urdf::ModelInterfaceSharedPtr model;
+  ~BreakChildCycles() {
+    if (!model) return;
+    for (auto& entry : model->links_)
+      if (entry.second) {
+        entry.second->child_links.clear();
+        entry.second->child_joints.clear();
+      }
+  }
+};
+
 /// urdf::parseURDF with its log captured: any error it reports is an InputError naming the file.
-urdf::ModelInterfaceSharedPtr ParseUrdf(const std::string& path, const std::string& text) {
+/// `guard` breaks the returned model's child cycles when it goes, also when an error urdfdom
+/// logged with a model returned is thrown here (a loop then leaked; found by fuzz_urdf).
+urdf::ModelInterfaceSharedPtr ParseUrdf(const std::string& path, const std::string& text, BreakChildCycles& guard) {
   static std::mutex mutex;  // the log handler is process-wide
   const std::lock_guard<std::mutex> lock(mutex);
   ParseLog log;
@@ -93,6 +109,7 @@ urdf::ModelInterfaceSharedPtr ParseUrdf(const std::string& path, const std::stri
     throw InputError(path + ": cannot parse the URDF");
   }
   console_bridge::useOutputHandler(previous);
+  guard.model = model;
   if (!log.first_error().empty()) throw InputError(path + ": " + BoundedText(log.first_error()));
   if (!model) throw InputError(path + ": cannot parse the URDF");
   return model;
@@ -195,22 +212,9 @@ double RobotModel::TotalMass() const {
   return m;
 }
 
-/// urdfdom links a link to its children by shared_ptr, so joints that close a loop make a
-/// cycle it never frees; clearing the children of every link when the model is dropped breaks it.
-struct BreakChildCycles {
-  urdf::ModelInterfaceSharedPtr model;
-  ~BreakChildCycles() {
-    for (auto& entry : model->links_)
-      if (entry.second) {
-        entry.second->child_links.clear();
-        entry.second->child_joints.clear();
-      }
-  }
-};
-
 RobotModel LoadRobotModel(const std::string& urdf_path) {
-  const urdf::ModelInterfaceSharedPtr urdf_model = ParseUrdf(urdf_path, ReadUrdfText(urdf_path));
-  const BreakChildCycles break_cycles{urdf_model};
+  BreakChildCycles break_cycles;
+  const urdf::ModelInterfaceSharedPtr urdf_model = ParseUrdf(urdf_path, ReadUrdfText(urdf_path), break_cycles);
   RobotModel model;
   const std::function<void(const std::string&)> fail = [&](const std::string& what) {
     throw InputError(urdf_path + ": " + what);

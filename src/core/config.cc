@@ -196,18 +196,23 @@ void YamlLoader::CheckNoUnknownKeys() const {
 namespace {
 
 /// Counts the nodes of `n` as a reader walking it meets them (an alias once per reference, as a
-/// merge or a conversion expands it), and stops at kMaxYamlNodes.
-void CountYamlNodes(const YAML::Node& n, std::size_t& count, const std::string& origin) {
+/// merge or a conversion expands it), and stops at kMaxYamlNodes or at a nesting deeper than
+/// kMaxYamlDepth. The depth bound also ends an alias inside the node it names (`&a [*a]`), which
+/// yaml-cpp loads as a cycle that every later reader would follow forever.
+void CountYamlNodes(const YAML::Node& n, std::size_t& count, std::size_t depth, const std::string& origin) {
   if (++count > kMaxYamlNodes)
     throw InputError(origin + ": expands to more than " + std::to_string(kMaxYamlNodes) +
                      " YAML nodes (aliases repeat what they name)");
+  if (depth > kMaxYamlDepth)
+    throw InputError(origin + ": nests deeper than " + std::to_string(kMaxYamlDepth) +
+                     " levels (or an alias names a node that contains it)");
   if (n.IsMap()) {
     for (const auto& kv : n) {
-      CountYamlNodes(kv.first, count, origin);
-      CountYamlNodes(kv.second, count, origin);
+      CountYamlNodes(kv.first, count, depth + 1, origin);
+      CountYamlNodes(kv.second, count, depth + 1, origin);
     }
   } else if (n.IsSequence()) {
-    for (const auto& e : n) CountYamlNodes(e, count, origin);
+    for (const auto& e : n) CountYamlNodes(e, count, depth + 1, origin);
   }
 }
 
@@ -234,7 +239,7 @@ ConfigNode ParseYamlText(const std::string& text, const std::string& origin) {
       throw InputError(origin + ": is larger than " + std::to_string(kMaxYamlBytes) + " bytes");
     YAML::Node n = YAML::Load(text);
     std::size_t count = 0;
-    CountYamlNodes(n, count, origin);
+    CountYamlNodes(n, count, 0, origin);
     return ConfigNode(n, origin, "");
   } catch (const YAML::Exception& e) {
     std::ostringstream os;

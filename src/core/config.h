@@ -236,12 +236,16 @@ void LoadValue(const ConfigNode& n, T& value, const Range& range) {
 
 /// Limits of every YAML input (campaigns, robot specs, requirement sets): a file of at most
 /// kMaxYamlBytes, and at most kMaxYamlNodes nodes as a reader meets them (an alias counted at
-/// each reference, so that a small file of nested aliases cannot expand without bound).
+/// each reference, so that a small file of nested aliases cannot expand without bound), nested at
+/// most kMaxYamlDepth levels (the deepest shipped input nests under 10; the bound keeps every
+/// recursive reader's stack small and ends alias cycles).
 constexpr std::size_t kMaxYamlBytes = 16u << 20;
 constexpr std::size_t kMaxYamlNodes = 100000;
+constexpr std::size_t kMaxYamlDepth = 200;
 
 /// Loads a YAML file: InputError naming it for a directory, a special file (a device, a FIFO),
-/// a file over kMaxYamlBytes, invalid YAML or more than kMaxYamlNodes nodes. A missing or
+/// a file over kMaxYamlBytes, invalid YAML, more than kMaxYamlNodes nodes or a nesting deeper than
+/// kMaxYamlDepth. A missing or
 /// unparsable file is an InputError naming the file.
 ConfigNode LoadYamlNode(const std::string& file);
 /// Parses YAML text; `origin` names it in error messages.

@@ -88,6 +88,18 @@ TEST_CASE("A YAML alias bomb is refused before it expands, naming the file") {
   CHECK_NOTHROW(ParseYamlText("a0: &a0 [x, x]\na1: [*a0, *a0]\n", "small.yaml"));
 }
 
+TEST_CASE("An alias inside the node it names, or a deep nesting, is refused naming the file") {
+  // yaml-cpp loads `&a [*a]` as a cycle: without a bound every reader recursed until the stack
+  // overflowed (found by fuzz_campaign).
+  for (const char* text : {"&a [*a]\n", "&a {x: *a}\n", "robot: &b [1, *b]\n"})
+    CHECK_THROWS_WITH(ParseYamlText(text, "cycle.yaml"),
+                      Catch::Contains("cycle.yaml") && Catch::Contains("nests deeper than 200"));
+  const std::string deep = std::string(300, '[') + std::string(300, ']');
+  CHECK_THROWS_WITH(ParseYamlText(deep, "deep.yaml"), Catch::Contains("deep.yaml") && Catch::Contains("nests deeper"));
+  const std::string fine = std::string(150, '[') + std::string(150, ']');
+  CHECK_NOTHROW(ParseYamlText(fine, "fine.yaml"));
+}
+
 TEST_CASE("A special file or an oversized text is refused as YAML, naming it") {
   CHECK_THROWS_WITH(LoadYamlNode("/dev/zero"), Catch::Contains("/dev/zero") && Catch::Contains("not a regular file"));
   CHECK_THROWS_WITH(LoadYamlNode("/dev/null"), Catch::Contains("/dev/null") && Catch::Contains("not a regular file"));
