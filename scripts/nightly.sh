@@ -147,7 +147,7 @@ if [ ${#dbs[@]} -gt 0 ]; then
     add_case "history: append" error "gaitproof history append exited $rc" "$night/history.log"
     failed=1
   else
-    "$exe" history report "$history" --out "$out" >>"$night/history.log" 2>&1
+    "$exe" history report "$history" --out "$out" --replay-pages >>"$night/history.log" 2>&1
     rc=$?
     case $rc in
       0) add_case "history: latest build against the build before" pass "" "" ;;

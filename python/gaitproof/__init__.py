@@ -102,27 +102,29 @@ _VERDICT_FLOATS = ("worst_margin", "t_worst_s", "first_violation_s", "violation_
                    "undefined_duration_s", "char_scale")
 
 
+def _typed(name: str, values: list):
+    """A column's values (a list from the compiled module, None where a row has none) as the
+    array of its fixed dtype; a column of no fixed dtype stays a list, its dtype inferred."""
+    kind = name.rsplit(".", 1)[-1] if "." in name and not name.startswith("figures.") else None
+    if name in _INT_COLUMNS or kind == "n_samples":
+        return pd.array(values, dtype="Int64") if None in values else np.array(values, dtype="int64")
+    if name == "seed":
+        return np.array(values, dtype="uint64")
+    if name in _NULLABLE_INT_COLUMNS:
+        return pd.array(values, dtype="Int64")
+    if name in _FLOAT_COLUMNS or kind in _VERDICT_FLOATS:
+        return np.array(values, dtype="float64")
+    if name in ("fell", "terminated_early") or kind == "passed":
+        return pd.array(values, dtype="boolean") if None in values else np.array(values, dtype="bool")
+    return values
+
+
 def _frame(columns: dict) -> pd.DataFrame:
-    """The data frame of the columns the compiled module returns, with fixed dtypes."""
-    frame = pd.DataFrame(columns)
-    if frame.empty and not columns:
-        return frame
-    for name in frame.columns:
-        kind = name.rsplit(".", 1)[-1] if "." in name and not name.startswith("figures.") else None
-        if name in _INT_COLUMNS or kind == "n_samples":
-            if frame[name].notna().all():
-                frame[name] = frame[name].astype("int64")
-            else:
-                frame[name] = frame[name].astype("Int64")
-        elif name == "seed":
-            frame[name] = frame[name].astype("uint64")
-        elif name in _NULLABLE_INT_COLUMNS:
-            frame[name] = frame[name].astype("Int64")
-        elif name in _FLOAT_COLUMNS or kind in _VERDICT_FLOATS:
-            frame[name] = frame[name].astype("float64")
-        elif name in ("fell", "terminated_early") or kind == "passed":
-            frame[name] = frame[name].astype("bool") if frame[name].notna().all() else frame[name].astype("boolean")
-    return frame
+    """The data frame of the columns the compiled module returns, with fixed dtypes (each column
+    converted once, then one frame built: no column is set on a frame)."""
+    if not columns:
+        return pd.DataFrame()
+    return pd.DataFrame({name: _typed(name, values) for name, values in columns.items()})
 
 
 def _concat(parts: List[dict]) -> pd.DataFrame:

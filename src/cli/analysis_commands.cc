@@ -258,7 +258,8 @@ int CmdEnvelope(const EnvelopeArgs& a) {
       PrintInterrupted(r.db_path, r.episodes, ctx.ranks, EnvelopeResumeCommand(a));
       return kExitInterrupted;
     }
-    const std::string html = WriteEnvelopeReport(*ResultStore::Open(r.db_path, true), a.out());
+    std::string replay_pages;
+    const std::string html = WriteEnvelopeReport(*ResultStore::Open(r.db_path, true), a.out(), &replay_pages);
     std::int64_t nonmono = 0;
     double weakest = r.max_impulse_Ns;
     const EnvelopeCell* weak = nullptr;
@@ -282,6 +283,7 @@ int CmdEnvelope(const EnvelopeArgs& a) {
     std::printf("non-monotone cells: %lld\n", static_cast<long long>(nonmono));
     std::printf("wrote %s\nwrote %s\nwrote %s\nresults: %s\n", r.csv_path.c_str(), r.json_path.c_str(), html.c_str(),
                 r.db_path.c_str());
+    if (!replay_pages.empty()) std::printf("replay pages (linked from envelope.html): %s\n", replay_pages.c_str());
     return 0;
   });
 }

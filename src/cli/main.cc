@@ -32,6 +32,7 @@
 #include "engine/campaign.h"
 #include "engine/episode.h"
 #include "engine/faults.h"
+#include "engine/replay.h"
 #include "engine/runner.h"
 #include "engine/sweep.h"
 #include "cli/stl_command.h"
@@ -58,67 +59,6 @@ constexpr int kExitOk = 0;
 constexpr int kExitVerdict = 1;
 constexpr int kExitInput = 2;
 constexpr int kExitRuntime = 3;
-
-/// Re-runs episode `index` of the campaign stored in `db_path`, with a trace: a sampled episode
-/// from its index, a chosen one from the scenario stored with its row.
-gp::EpisodeResult ReplayEpisode(const std::string& db_path, std::int64_t index, gp::Trace* trace,
-                                gp::EpisodeResult* stored) {
-  auto store = gp::ResultStore::Open(db_path, true);
-  const gp::Manifest m = store->ReadManifest();
-  const gp::Campaign c = gp::LoadResolvedCampaign(m.config, db_path + " (manifest)");
-  // The stored campaign is what hashed to config_hash (a manifest written before a key was
-  // renamed loads into today's form, whose hash differs; the stored text is what is checked).
-  if (gp::Sha256Hex(gp::CanonicalJson(m.config)) != m.config_hash)
-    throw gp::RuntimeFailure(db_path + ": the stored campaign does not hash to its config_hash");
-  const std::string kind = store->Kind();
-  gp::EpisodeRequest request;
-  request.index = index;
-  if (kind == "sampled") {
-    const std::int64_t rows = gp::TotalEpisodes(c);
-    if (index < 0 || index >= rows)
-      throw gp::InputError(db_path + ": --episode " + std::to_string(index) + " is outside [0, " +
-                           std::to_string(rows) + ")");
-    if (stored) *stored = store->Read(index);
-    if (!c.sweep.empty()) {
-      // Row p·E + i of a sweep: episode i of point p (engine/sweep.h).
-      const std::vector<gp::SweepPoint> points = gp::SweepPoints(c, db_path + " (manifest)");
-      const gp::SweepPoint& point = points[static_cast<std::size_t>(index / c.episodes)];
-      request.index = index % c.episodes;
-      gp::EpisodeRunner runner(point.campaign);
-      gp::EpisodeResult r = runner.Run(request, trace);
-      gp::MarkSweepRow(c, point, request.index, &r);
-      return r;
-    }
-  } else {
-    const gp::EpisodeResult row = store->Read(index);  // InputError naming the index if absent
-    if (row.scenario.is_null())
-      throw gp::InputError(db_path + ": episode " + std::to_string(index) + " has no stored scenario to replay");
-    const std::string origin = db_path + ": episode " + std::to_string(index);
-    request.scenario = gp::ScenarioFromJson(row.scenario, origin);
-    request.origin = gp::OriginToJson(row.origin);
-    if (stored) *stored = row;
-    if (!c.sweep.empty() && row.origin && row.origin->fields.contains("axis_values")) {
-      // A row run at its own values of the sweep's axes (a sensitivity design row): its campaign
-      // is the stored one with each axis set to them (engine/sweep.h CampaignAt).
-      std::vector<double> values;
-      try {
-        values = row.origin->fields.at("axis_values").get<std::vector<double>>();
-      } catch (const nlohmann::json::exception&) {
-        throw gp::InputError(origin + ": origin.axis_values: expected a list of numbers");
-      }
-      if (values.size() != c.sweep.size())
-        throw gp::InputError(origin + ": origin.axis_values: " + std::to_string(values.size()) + " values for " +
-                             std::to_string(c.sweep.size()) + " sweep axes");
-      const gp::Campaign at = gp::CampaignAt(c, values, db_path + " (manifest)", "episode " + std::to_string(index));
-      gp::ValidateScenario(at, *request.scenario, origin);
-      gp::EpisodeRunner runner(at);
-      return runner.Run(request, trace);
-    }
-    gp::ValidateScenario(c, *request.scenario, origin);
-  }
-  gp::EpisodeRunner runner(c);
-  return runner.Run(request, trace);
-}
 
 constexpr int kExitInterrupted = 130;
 
@@ -550,7 +490,7 @@ struct ReplayPageArgs {
 int CmdReplay(const std::string& db_path, std::int64_t index, const std::string& trace_file, const ReplayPageArgs& page) {
 #ifdef GAITPROOF_HAVE_REPORT
   if (!page.episodes.empty()) {
-    const std::size_t ok = gp::WriteReplayPages(db_path, page.episodes, page.html_dir, page.against_db, ReplayEpisode);
+    const std::size_t ok = gp::WriteReplayPages(db_path, page.episodes, page.html_dir, page.against_db, gp::ReplayStoredEpisode);
     std::printf("replay pages: %zu in %s (%zu of them reproduce their database row)\n",
                 std::set<std::int64_t>(page.episodes.begin(), page.episodes.end()).size(), page.html_dir.c_str(), ok);
     return kExitOk;
@@ -560,18 +500,16 @@ int CmdReplay(const std::string& db_path, std::int64_t index, const std::string&
   gp::Trace trace;
   gp::EpisodeResult stored;
   const bool traced = !trace_file.empty() || !page.html_file.empty();
-  const gp::EpisodeResult again = ReplayEpisode(db_path, index, traced ? &trace : nullptr, &stored);
+  const gp::EpisodeResult again = gp::ReplayStoredEpisode(db_path, index, traced ? &trace : nullptr, &stored);
 #ifdef GAITPROOF_HAVE_REPORT
   if (!page.html_file.empty())
-    gp::WriteReplayPage(db_path, index, trace, again, page.against_db, ReplayEpisode, page.html_file);
+    gp::WriteReplayPage(db_path, index, trace, again, page.against_db, gp::ReplayStoredEpisode, page.html_file);
 #endif
   if (!trace_file.empty()) trace.WriteCsv(trace_file);
-  const auto a = gp::ResultToJson(again), b = gp::ResultToJson(stored);
-  // A row that kept its scenario must also have been served the same values again.
-  const bool same_scenario = stored.scenario.is_null() || stored.scenario == again.scenario;
-  if (a != b || !same_scenario) {
+  if (!gp::Reproduces(stored, again)) {
     std::fprintf(stderr, "episode %lld does NOT reproduce its database row\nstored:   %s\nreplayed: %s\n",
-                 static_cast<long long>(index), b.dump().c_str(), a.dump().c_str());
+                 static_cast<long long>(index), gp::ResultToJson(stored).dump().c_str(),
+                 gp::ResultToJson(again).dump().c_str());
     return kExitVerdict;
   }
   std::printf("episode %lld reproduces its database row (%s, fell: %s)\n", static_cast<long long>(index),
@@ -688,8 +626,12 @@ std::shared_ptr<void> RegisterAllCommands(CLI::App& app, int& exit_code) {
   gp::ReportHooks hooks;
   hooks.replay_trace = [](const std::string& db, std::int64_t index) {
     gp::Trace t;
-    ReplayEpisode(db, index, &t, nullptr);
+    gp::ReplayStoredEpisode(db, index, &t, nullptr);
     return t;
+  };
+  hooks.write_replay_pages = [](const std::string& db, const std::vector<std::int64_t>& episodes,
+                                const std::string& dir, const std::string& against) {
+    return gp::WriteReplayPages(db, episodes, dir, against, gp::ReplayStoredEpisode);
   };
 #ifdef GAITPROOF_HAVE_ANALYSIS
   hooks.until_decided = gp::CmdCertifyUntilDecided;

@@ -14,6 +14,7 @@
 #include "core/files.h"
 #include "engine/campaign.h"
 #include "engine/plants.h"
+#include "engine/replay.h"
 #include "engine/sweep.h"
 #include "report/analysis.h"
 #include "report/diff.h"
@@ -157,7 +158,7 @@ std::size_t WriteReplayPages(const std::string& db_path, const std::vector<std::
     Trace trace;
     EpisodeResult stored;
     const EpisodeResult again = replay(db_path, i, &trace, &stored);
-    if (ResultToJson(again) == ResultToJson(stored)) ++reproduced;
+    if (Reproduces(stored, again)) ++reproduced;
     WriteReplayPage(db_path, i, trace, again, against_db, replay, (d / ReplayPageFileName(i)).string());
   }
   return reproduced;

@@ -16,7 +16,7 @@ namespace gaitproof {
 namespace {
 
 /// `history append` and `history report`.
-void RegisterHistoryCommands(CLI::App& app, int& exit_code) {
+void RegisterHistoryCommands(CLI::App& app, const ReportHooks& hooks, int& exit_code) {
   auto* hist = app.add_subcommand("history", "the history of nightly runs across builds");
   hist->require_subcommand(1);
   auto append = std::make_shared<HistoryAppendOptions>();
@@ -36,7 +36,19 @@ void RegisterHistoryCommands(CLI::App& app, int& exit_code) {
   rp->add_option("--builds", report->builds, "builds shown per campaign (all are analysed)")
       ->check(cli::IntegerIn(1, 1000000))
       ->capture_default_str();
-  rp->callback([report, &exit_code] { exit_code = RunHistoryReport(*report, std::cout); });
+  auto replay_pages = std::make_shared<bool>(false);
+  rp->add_flag("--replay-pages", *replay_pages,
+               "also write the replay pages nightly.html links (the latest build's newly failing episodes and "
+               "failure ages, at most 20 per campaign) into OUT/replay/<campaign>/");
+  rp->callback([report, replay_pages, write = hooks.write_replay_pages, &exit_code] {
+    if (*replay_pages && write)
+      report->write_replay_pages = [write](const ReplayLinks& links, const std::string& folder) {
+        const std::size_t ok = write(links.db(), links.episodes(), folder, links.against());
+        std::cout << "replay pages: " << links.episodes().size() << " in " << folder << " (" << ok
+                  << " of them reproduce their database row)\n";
+      };
+    exit_code = RunHistoryReport(*report, std::cout);
+  });
 }
 
 }  // namespace
@@ -140,7 +152,7 @@ void RegisterReportCommands(CLI::App& app, const ReportHooks& hooks, int& exit_c
   const auto replay = hooks.replay_trace;
   dif->callback([diff, replay, &exit_code] { exit_code = RunDiff(*diff, replay, std::cout); });
 
-  RegisterHistoryCommands(app, exit_code);
+  RegisterHistoryCommands(app, hooks, exit_code);
 }
 
 }  // namespace gaitproof

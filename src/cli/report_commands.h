@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "store/trace.h"
 
@@ -34,6 +35,12 @@ struct ReportHooks {
     bool resume{false}, json{false}, quiet{false};
   };
   std::function<int(const UntilDecided&)> until_decided;
+  /// Replays `episodes` of `db` and writes their replay pages into `dir` (beside the same
+  /// episodes of `against` when not empty); returns how many reproduce their row
+  /// (`history report --replay-pages`).
+  std::function<std::size_t(const std::string& db, const std::vector<std::int64_t>& episodes, const std::string& dir,
+                            const std::string& against)>
+      write_replay_pages;
 };
 
 /// Adds the report subcommands to `app`. Their callbacks set `exit_code` (0 or 1) and let

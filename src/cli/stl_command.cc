@@ -11,7 +11,7 @@
 #include "core/monitor.h"
 #include "core/requirements.h"
 #include "stl/stl.h"
-#include "engine/episode.h"
+#include "engine/formula_check.h"
 #include "store/trace.h"
 
 namespace gaitproof {
@@ -53,67 +53,22 @@ int CmdStlCheck(const StlCheckArgs& a) {
     }
   }
 
-  const Trace trace = Trace::ReadCsv(a.trace_file);
-  const std::size_t n = trace.rows.size();
-  // The signals are the trace's columns; a known signal keeps its unit.
-  std::vector<stl::Signal> signals;
-  for (const std::string& c : trace.columns) {
-    std::string unit = "?";
-    for (const stl::Signal& s : FormulaSignals())
-      if (s.name == c) unit = s.unit;
-    signals.push_back({c, unit});
-  }
-  std::string time_column;
-  for (const char* name : {"time_s", "t"})
-    for (const std::string& c : trace.columns)
-      if (time_column.empty() && c == name) time_column = name;
-  if (time_column.empty()) throw InputError(a.trace_file + ": expected a time column 'time_s' or 't'");
-  if (n < 2) throw InputError(a.trace_file + ": expected at least 2 samples (the period comes from the time column)");
-  const std::vector<double> t = trace.Values(time_column);
-  for (std::size_t k = 0; k < n; ++k)
-    if (!std::isfinite(t[k]))
-      throw InputError(a.trace_file + ":" + std::to_string(k + 2) + ": column '" + time_column +
-                       "': expected a finite time, got " + Fmt(t[k]));
-  const double period = (t[n - 1] - t[0]) / static_cast<double>(n - 1);
-  if (!(period > 0.0)) throw InputError(a.trace_file + ": column '" + time_column + "': expected increasing times");
-  for (std::size_t k = 1; k < n; ++k)
-    if (std::abs(t[k] - t[k - 1] - period) > 1e-6 * period)
-      throw InputError(a.trace_file + ":" + std::to_string(k + 2) + ": column '" + time_column +
-                       "': expected samples every " + Fmt(period) + " s, got a step of " + Fmt(t[k] - t[k - 1]) + " s");
-
-  stl::Formula f;
-  try {
-    f = stl::Parse(text, signals, set.constants.values);
-    stl::Discretise(f, period);
-  } catch (const InputError& e) {
-    throw InputError(origin + ": " + e.what());
-  }
-  std::vector<std::vector<double>> columns(trace.columns.size());
-  std::vector<const double*> ptrs(trace.columns.size(), nullptr);
-  for (int s : f.signals_used) {
-    columns[static_cast<std::size_t>(s)] = trace.Values(trace.columns[static_cast<std::size_t>(s)]);
-    ptrs[static_cast<std::size_t>(s)] = columns[static_cast<std::size_t>(s)].data();
-  }
-  const auto rho = stl::EvaluateOffline(f, ptrs, n);
-  // The verdict as a monitor keeps it: over the body of an outermost always, else ρ at t0.
-  MarginTracker tracker;
-  const int body = f.VerdictBody();
-  if (body >= 0) {
-    for (std::size_t k = 0; k < n; ++k) tracker.Observe(t[k], rho[static_cast<std::size_t>(body)][k], period);
-  } else {
-    tracker.Observe(t[0], rho[static_cast<std::size_t>(f.root)][0], period);
-  }
-  Verdict v;
-  tracker.FillVerdict(&v);
-  const std::string unit = stl::UnitOf(f, signals);
+  const FormulaCheck check =
+      CheckFormula(Trace::ReadCsv(a.trace_file), text, set.constants.values, a.trace_file, origin);
+  const Verdict& v = check.verdict;
+  const bool body = check.over_always_body;
+  const std::size_t n = check.samples;
+  const double period = check.period_s;
+  const std::string& time_column = check.time_column;
+  const std::string& unit = check.unit;
   std::printf("formula: %s\n", text.c_str());
   std::printf("trace: %s (%zu samples every %s s, time column %s)\n", a.trace_file.c_str(), n, Fmt(period).c_str(),
               time_column.c_str());
   std::printf("robustness at the first sample: %s %s%s\n", Fmt(v.worst_margin).c_str(), unit.c_str(),
-              body >= 0 ? " (the worst margin over the defined samples)" : "");
+              body ? " (the worst margin over the defined samples)" : "");
   std::printf("time of the worst point: %s s\n", v.n_samples ? Fmt(v.t_worst_s).c_str() : "none");
   std::printf("first violation: %s\n", v.first_violation_s ? (Fmt(*v.first_violation_s) + " s").c_str() : "none");
-  if (body >= 0)
+  if (body)
     std::printf("time in violation: %s s; undefined samples: %s s\n", Fmt(v.violation_duration_s).c_str(),
                 Fmt(v.undefined_duration_s).c_str());
   std::printf("verdict: %s\n", v.passed ? "passes" : "fails");

@@ -81,9 +81,28 @@ std::string PolarFigure(const nlohmann::json& env, double phase, double max_J) {
   return p.Render();
 }
 
+/// The row of a cell's evaluation at `impulse` with outcome `survived` (-1 when none).
+std::int64_t DecidingRow(const nlohmann::json& cell, const nlohmann::json& impulse, bool survived) {
+  if (impulse.is_null()) return -1;
+  for (const auto& e : cell["evaluations"])
+    if (e[1].get<bool>() == survived && std::abs(e[0].get<double>() - impulse.get<double>()) <= 1e-12 * (1.0 + std::abs(impulse.get<double>())))
+      return e[2].get<std::int64_t>();
+  return -1;
+}
+
+std::string DecidingLinks(const nlohmann::json& cell, ReplayLinks* links) {
+  std::string out;
+  const std::int64_t survived = DecidingRow(cell, cell["impulse_max_Ns"], true);
+  const std::int64_t fell = DecidingRow(cell, cell["impulse_fail_Ns"], false);
+  if (survived >= 0) out += links->Link(survived, "survived");
+  if (fell >= 0) out += std::string(out.empty() ? "" : " ") + links->Link(fell, "fell");
+  return out;
+}
+
 }  // namespace
 
-std::string EnvelopeHtml(const Manifest& m, const nlohmann::json& env, const std::string& db_path) {
+std::string EnvelopeHtml(const Manifest& m, const nlohmann::json& env, const std::string& db_path, ReplayLinks* links,
+                         const std::string& page_dir) {
   std::ostringstream h;
   const double max_J = Num(env["max_impulse_Ns"], 1.0);
   h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>gaitproof envelope: "
@@ -112,7 +131,8 @@ std::string EnvelopeHtml(const Manifest& m, const nlohmann::json& env, const std
       << ": the largest impulse survived (blue) and the smallest that fell (red, dashed) against push direction;"
          " green, dotted: the LIPM capture-region prediction, where the plant is the LIPM.</figcaption></figure>\n";
   h << "<h2>Cells</h2>\n<table><tr><th>direction (°)</th><th>phase</th><th>survived (N·s)</th><th>fell (N·s)</th>"
-       "<th>prediction (N·s)</th><th>episodes</th><th>monotone</th><th>rows</th></tr>\n";
+       "<th>prediction (N·s)</th><th>episodes</th><th>monotone</th><th>rows</th>"
+    << (links ? "<th>replay</th>" : "") << "</tr>\n";
   for (const auto& c : env["cells"]) {
     std::string rows;
     for (const auto& e : c["evaluations"]) rows += (rows.empty() ? "" : " ") + std::to_string(e[2].get<std::int64_t>());
@@ -121,17 +141,21 @@ std::string EnvelopeHtml(const Manifest& m, const nlohmann::json& env, const std
       << (c["impulse_fail_Ns"].is_null() ? std::string("none") : FormatG(Num(c["impulse_fail_Ns"]), 4)) << "</td><td>"
       << (c["predicted_Ns"].is_null() ? std::string("") : FormatG(Num(c["predicted_Ns"]), 4)) << "</td><td>"
       << c["episodes"].get<std::int64_t>() << "</td><td>" << (c["monotone"].get<bool>() ? "yes" : "<b>no</b>")
-      << "</td><td>" << rows << "</td></tr>\n";
+      << "</td><td>" << rows << "</td>" << (links ? "<td>" + DecidingLinks(c, links) + "</td>" : "") << "</tr>\n";
   }
-  h << "</table>\n</body></html>\n";
+  h << "</table>\n";
+  if (links) h << links->NoteHtml(page_dir);
+  h << "</body></html>\n";
   return h.str();
 }
 
-std::string WriteEnvelopeReport(const ResultStore& store, const std::string& dir) {
+std::string WriteEnvelopeReport(const ResultStore& store, const std::string& dir, std::string* replay_command) {
   const auto env = store.GetInfo("envelope");
   if (!env) return {};
   const std::string path = (std::filesystem::path(dir) / "envelope.html").string();
-  WriteFileAtomically(path, EnvelopeHtml(store.ReadManifest(), *env, store.path()));
+  ReplayLinks links(store.path());
+  WriteFileAtomically(path, EnvelopeHtml(store.ReadManifest(), *env, store.path(), ReplayPagesAvailable() ? &links : nullptr, dir));
+  if (replay_command) *replay_command = links.empty() ? std::string() : links.Command(dir);
   return path;
 }
 

@@ -6,16 +6,21 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "report/replay_page.h"
 #include "store/store.h"
 
 namespace gaitproof {
 
 /// The page, self-contained (inline SVG). `db_path` names the database for the replay commands.
-std::string EnvelopeHtml(const Manifest& manifest, const nlohmann::json& envelope, const std::string& db_path);
+/// With `links`, each cell's deciding episodes (the largest impulse survived, the smallest that
+/// fell) link their replay pages (docs/replay.md §3).
+std::string EnvelopeHtml(const Manifest& manifest, const nlohmann::json& envelope, const std::string& db_path,
+                         ReplayLinks* links = nullptr, const std::string& page_dir = ".");
 
 /// Writes `dir`/envelope.html for a database holding an envelope; returns its path, or an
-/// empty string when the database holds none.
-std::string WriteEnvelopeReport(const ResultStore& store, const std::string& dir);
+/// empty string when the database holds none. `replay_command`, when given, is set to the
+/// command that writes the replay pages the page links (empty when it links none).
+std::string WriteEnvelopeReport(const ResultStore& store, const std::string& dir, std::string* replay_command = nullptr);
 
 /// Two envelopes side by side (e.g. one controller on two plants): for every phase both have,
 /// one polar figure with both boundaries overlaid, and per direction both have, the two

@@ -1,6 +1,7 @@
 #include "report/history.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -27,6 +28,19 @@ constexpr const char* kReqColors[] = {"#ff7f0e", "#9467bd", "#8c564b", "#17becf"
 constexpr std::size_t kListLimit = 50;
 
 std::string Esc(const std::string& s) { return XmlEscape(s); }
+
+/// At most this many replay pages per campaign and night: the newly failing episodes first, then
+/// the failure-age table's (oldest first). A page costs a replay and about 1.2 MB.
+constexpr std::size_t kMaxLinkedPages = 20;
+
+/// " <a>replay page</a>" for `episode` while the campaign's pages are under kMaxLinkedPages (or
+/// the episode is linked already), else nothing.
+std::string PageLink(ReplayLinks* links, std::int64_t episode) {
+  if (!links) return {};
+  const auto& e = links->episodes();
+  if (e.size() >= kMaxLinkedPages && std::find(e.begin(), e.end(), episode) == e.end()) return {};
+  return " " + links->Link(episode, "replay page");
+}
 
 std::string ReplayCommand(const std::string& db, std::int64_t i) {
   return "gaitproof replay " + db + " --episode " + std::to_string(i) + " --trace episode_" +
@@ -483,7 +497,7 @@ void RegressionList(const HistorySeries& s, double alpha, std::ostream& h) {
 }
 
 /// The latest build's newly failing and passing episodes.
-void LatestChanges(const HistorySeries& s, std::ostream& h) {
+void LatestChanges(const HistorySeries& s, ReplayLinks* links, std::ostream& h) {
   const HistoryPoint& last = s.points.back();
   h << "<h3>Latest build against the one before</h3>\n";
   const std::string db = Str(last.entry.summary, "database");
@@ -500,8 +514,11 @@ void LatestChanges(const HistorySeries& s, std::ostream& h) {
         any = true;
         h << "<p><b>" << Esc(r.label) << "</b>: " << list->size() << " episodes newly "
           << (list == &r.newly_failing ? "failing" : "passing") << ":</p><ul>\n";
-        for (std::size_t i = 0; i < list->size() && i < kListLimit; ++i)
-          h << "<li><code>" << Esc(ReplayCommand(db, (*list)[i])) << "</code></li>\n";
+        for (std::size_t i = 0; i < list->size() && i < kListLimit; ++i) {
+          h << "<li><code>" << Esc(ReplayCommand(db, (*list)[i])) << "</code>";
+          if (list == &r.newly_failing) h << PageLink(links, (*list)[i]);
+          h << "</li>\n";
+        }
         if (list->size() > kListLimit) h << "<li>… and " << list->size() - kListLimit << " more (nightly.json)</li>\n";
         h << "</ul>\n";
       }
@@ -510,7 +527,7 @@ void LatestChanges(const HistorySeries& s, std::ostream& h) {
   }
 }
 
-void FailureAges(const HistorySeries& s, std::ostream& h) {
+void FailureAges(const HistorySeries& s, ReplayLinks* links, std::ostream& h) {
   const std::string db = Str(s.points.back().entry.summary, "database");
   h << "<h3>Failure age</h3>\n";
   if (s.ages.empty()) {
@@ -522,7 +539,8 @@ void FailureAges(const HistorySeries& s, std::ostream& h) {
     for (std::size_t i = 0; i < s.ages.size() && i < kListLimit; ++i) {
       const auto& a = s.ages[i];
       h << "<tr><td>" << Esc(a.requirement) << "</td><td>" << a.episode << "</td><td>" << a.since_build << "</td><td>"
-        << a.builds << "</td><td><code>" << Esc(ReplayCommand(db, a.episode)) << "</code></td></tr>\n";
+        << a.builds << "</td><td><code>" << Esc(ReplayCommand(db, a.episode)) << "</code>"
+        << PageLink(links, a.episode) << "</td></tr>\n";
     }
     h << "</table>\n";
     if (s.ages.size() > kListLimit) h << "<p class=\"note\">… and " << s.ages.size() - kListLimit << " more (nightly.json).</p>\n";
@@ -580,7 +598,16 @@ void VerdictLead(const std::vector<HistorySeries>& series, double alpha, std::os
   h << "</ul></div>\n";
 }
 
-std::string SeriesHtml(const HistorySeries& s, double alpha, std::int64_t builds_shown) {
+/// The folder, relative to nightly.html, of a campaign's replay pages: replay/<name>, the name's
+/// characters other than letters, digits, '-' and '_' replaced by '_'.
+std::string CampaignReplayFolder(const std::string& campaign) {
+  std::string slug;
+  for (char c : campaign) slug += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_') ? c : '_';
+  return std::string(kReplayFolder) + "/" + (slug.empty() ? "_" : slug);
+}
+
+std::string SeriesHtml(const HistorySeries& s, double alpha, std::int64_t builds_shown, ReplayLinks* links,
+                       const std::string& page_dir) {
   std::ostringstream h;
   const SeriesView v = ViewOf(s, builds_shown);
   SeriesHeader(s, v, h);
@@ -589,15 +616,16 @@ std::string SeriesHtml(const HistorySeries& s, double alpha, std::int64_t builds
   RuntimePlot(v, h);
   BuildsTable(v, h);
   RegressionList(s, alpha, h);
-  LatestChanges(s, h);
-  FailureAges(s, h);
+  LatestChanges(s, links, h);
+  FailureAges(s, links, h);
+  if (links) h << links->NoteHtml(page_dir);
   return h.str();
 }
 
 }  // namespace
 
 std::string NightlyHtml(const std::vector<HistorySeries>& series, const std::string& history_path, double alpha,
-                        std::int64_t builds_shown) {
+                        std::int64_t builds_shown, std::vector<ReplayLinks>* links, const std::string& page_dir) {
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>gaitproof nightly</title>\n<style>"
     << PageCss() << "</style></head><body>\n<h1>gaitproof nightly</h1>\n";
@@ -619,7 +647,11 @@ std::string NightlyHtml(const std::vector<HistorySeries>& series, const std::str
       << "</td></tr>\n";
   }
   h << "</table>\n";
-  for (const auto& s : series) h << SeriesHtml(s, alpha, builds_shown);
+  for (const auto& s : series) {
+    ReplayLinks campaign_links(Str(s.points.back().entry.summary, "database"), "", CampaignReplayFolder(s.campaign));
+    h << SeriesHtml(s, alpha, builds_shown, links ? &campaign_links : nullptr, page_dir);
+    if (links && !campaign_links.empty()) links->push_back(std::move(campaign_links));
+  }
   h << "</body></html>\n";
   return h.str();
 }
@@ -664,11 +696,23 @@ int RunHistoryReport(const HistoryReportOptions& options, std::ostream& out) {
   const auto entries = HistoryStore::OpenReadOnly(options.history_db)->ReadAll();
   if (entries.empty()) throw InputError(options.history_db + ": the history holds no build yet");
   const auto series = AnalyzeHistory(entries, options.alpha);
-  const std::string html = NightlyHtml(series, options.history_db, options.alpha, options.builds);
+  std::vector<ReplayLinks> links;
+  const std::string html = NightlyHtml(series, options.history_db, options.alpha, options.builds,
+                                       ReplayPagesAvailable() ? &links : nullptr, options.out_dir);
   const std::string json = NightlyJson(series, options.alpha).dump(2) + "\n";
   std::error_code ec;
   fs::create_directories(options.out_dir, ec);
   if (ec) throw RuntimeFailure(options.out_dir + ": cannot create the output folder: " + ec.message());
+  // The pages first: a page that cannot be made stops the command before nightly.html links it.
+  if (options.write_replay_pages) {
+    if (!ReplayPagesAvailable()) out << "note: this build makes no replay pages (docs/replay.md §5)\n";
+    for (const auto& l : links) {
+      const fs::path folder = l.Folder(options.out_dir);
+      fs::create_directories(folder.parent_path(), ec);  // OUT/replay; the page writer makes the rest
+      if (ec) throw RuntimeFailure(folder.parent_path().string() + ": cannot create the folder: " + ec.message());
+      options.write_replay_pages(l, folder.string());
+    }
+  }
   WriteFileAtomically((fs::path(options.out_dir) / "nightly.html").string(), html);
   WriteFileAtomically((fs::path(options.out_dir) / "nightly.json").string(), json);
   bool latest_flagged = false;
@@ -682,6 +726,8 @@ int RunHistoryReport(const HistoryReportOptions& options, std::ostream& out) {
   }
   out << "wrote " << (fs::path(options.out_dir) / "nightly.html").string() << " and "
       << (fs::path(options.out_dir) / "nightly.json").string() << "\n";
+  if (!options.write_replay_pages)
+    for (const auto& l : links) out << "replay pages (linked from nightly.html): " << l.Command(options.out_dir) << "\n";
   return latest_flagged ? 1 : 0;
 }
 

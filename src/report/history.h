@@ -24,16 +24,18 @@
 ///   build at which the regression appeared);
 /// * the failure age of each episode failing in the latest build: since which build it has
 ///   failed without a break (over consecutive builds of the same seed and protocol);
-/// * the newly failing and newly passing episodes of the latest build, with replay commands.
+/// * the newly failing and newly passing episodes of the latest build, with replay commands and
+///   (`history report --replay-pages`) links to their replay pages.
 #include <cstdint>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <ostream>
 #include <string>
 #include <vector>
 
-
 #include "report/analysis.h"
+#include "report/replay_page.h"
 #include "stats/stats.h"
 #include "store/history_store.h"
 
@@ -81,8 +83,13 @@ struct HistorySeries {
 /// Groups entries by campaign name and compares each build with the one before it.
 std::vector<HistorySeries> AnalyzeHistory(const std::vector<HistoryEntry>& entries, double alpha);
 
+/// The nightly page. With `links`, the latest build's newly failing episodes and the failing
+/// episodes of the failure-age table link their replay pages, one ReplayLinks per campaign that
+/// links any, in `replay/<campaign>/` beside the page (`page_dir`; docs/replay.md §3), at most 20
+/// per campaign.
 std::string NightlyHtml(const std::vector<HistorySeries>& series, const std::string& history_path,
-                        double alpha, std::int64_t builds_shown);
+                        double alpha, std::int64_t builds_shown, std::vector<ReplayLinks>* links = nullptr,
+                        const std::string& page_dir = ".");
 nlohmann::json NightlyJson(const std::vector<HistorySeries>& series, double alpha);
 
 struct HistoryAppendOptions {
@@ -99,6 +106,10 @@ struct HistoryReportOptions {
   std::string out_dir;
   double alpha{0.01};
   std::int64_t builds{60};
+  /// When set, called once per campaign whose episodes nightly.html links, after the page is
+  /// written, with the links and the folder of their pages: the CLI writes the replay pages
+  /// there (`history report --replay-pages`). When unset, the command for them is printed.
+  std::function<void(const ReplayLinks&, const std::string& folder)> write_replay_pages;
 };
 /// Writes nightly.html and nightly.json. Returns 1 when the latest build of any campaign is
 /// flagged as a regression, 0 otherwise.

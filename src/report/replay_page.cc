@@ -231,19 +231,23 @@ std::string ReplayPageHtml(const ReplayPageData& page) {
 
 std::string ReplayLinks::Link(std::int64_t index, const std::string& text) {
   if (std::find(episodes_.begin(), episodes_.end(), index) == episodes_.end()) episodes_.push_back(index);
-  return "<a href=\"" + std::string(kReplayFolder) + "/" + ReplayPageFileName(index) + "\">" + text + "</a>";
+  return "<a href=\"" + XmlEscape(folder_) + "/" + ReplayPageFileName(index) + "\">" + text + "</a>";
+}
+
+std::string ReplayLinks::Folder(const std::string& page_dir) const {
+  return (std::filesystem::path(page_dir) / folder_).string();
 }
 
 std::string ReplayLinks::Command(const std::string& page_dir) const {
   std::vector<std::int64_t> sorted = episodes_;
   std::sort(sorted.begin(), sorted.end());
-  return ReplayPagesCommand(db_, sorted, (std::filesystem::path(page_dir) / kReplayFolder).string(), against_);
+  return ReplayPagesCommand(db_, sorted, Folder(page_dir), against_);
 }
 
 std::string ReplayLinks::NoteHtml(const std::string& page_dir) const {
   if (episodes_.empty()) return {};
   return "<p class=\"note\">The replay pages linked here (" + std::to_string(episodes_.size()) +
-         " episodes, the episode in 3D: docs/replay.md) are written into the folder <code>" + kReplayFolder +
+         " episodes, the episode in 3D: docs/replay.md) are written into the folder <code>" + XmlEscape(folder_) +
          "/</code> beside this page by <code>" + XmlEscape(Command(page_dir)) + "</code></p>\n";
 }
 

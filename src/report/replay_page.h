@@ -63,12 +63,13 @@ std::string ReplayPagesCommand(const std::string& db_path, const std::vector<std
 
 /// The replay pages a report page links, made by one command (docs/replay.md §3): each linked
 /// episode is added once; the page's note and the report's output name the command, which
-/// writes them into the `replay` folder beside the page, where every link points.
+/// writes them into the `replay` folder beside the page (or `folder`, relative to the page),
+/// where every link points.
 class ReplayLinks {
  public:
   /// `against`: the pages show each episode of `db_path` beside the same episode of that database.
-  explicit ReplayLinks(std::string db_path, std::string against = "")
-      : db_(std::move(db_path)), against_(std::move(against)) {}
+  explicit ReplayLinks(std::string db_path, std::string against = "", std::string folder = kReplayFolder)
+      : db_(std::move(db_path)), against_(std::move(against)), folder_(std::move(folder)) {}
   /// An HTML link to episode `index`'s page with `text` (already HTML), adding the episode.
   std::string Link(std::int64_t index, const std::string& text);
   bool empty() const { return episodes_.empty(); }
@@ -77,9 +78,13 @@ class ReplayLinks {
   std::string Command(const std::string& page_dir) const;
   /// A paragraph naming the command (empty when nothing is linked).
   std::string NoteHtml(const std::string& page_dir) const;
+  const std::string& db() const { return db_; }
+  const std::string& against() const { return against_; }
+  /// The pages' folder below `page_dir`.
+  std::string Folder(const std::string& page_dir) const;
 
  private:
-  std::string db_, against_;
+  std::string db_, against_, folder_;
   std::vector<std::int64_t> episodes_;
 };
 

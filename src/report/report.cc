@@ -676,8 +676,10 @@ void RunReport(const ReportOptions& options, const TraceProvider& trace_provider
   if (!worst.trace) out << "note: worst episode trace unavailable: " << worst.unavailable_reason << "\n";
   if (!links.empty()) out << "replay pages (linked from report.html): " << links.Command(dir) << "\n";
   // A push-recovery envelope's database also gets its polar figures.
-  const std::string envelope = WriteEnvelopeReport(*ResultStore::Open(options.db_path, true), dir);
+  std::string envelope_pages;
+  const std::string envelope = WriteEnvelopeReport(*ResultStore::Open(options.db_path, true), dir, &envelope_pages);
   if (!envelope.empty()) out << "wrote " << envelope << "\n";
+  if (!envelope_pages.empty()) out << "replay pages (linked from envelope.html): " << envelope_pages << "\n";
   const std::string falsify = WriteFalsifyReport(*ResultStore::Open(options.db_path, true), dir);
   if (!falsify.empty()) out << "wrote " << falsify << "\n";
   // A sweep's database also gets its page (survival against each axis, paired points).

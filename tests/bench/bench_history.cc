@@ -88,7 +88,7 @@ void BM_HistoryReport(benchmark::State& state) {
   const std::string out = (fs::path(h).parent_path() / "page").string();
   for (auto _ : state) {
     std::ostringstream os;
-    benchmark::DoNotOptimize(gp::RunHistoryReport({h, out, 0.01, 60}, os));
+    benchmark::DoNotOptimize(gp::RunHistoryReport({h, out, 0.01, 60, {}}, os));
   }
   state.counters["html_bytes"] = static_cast<double>(fs::file_size(fs::path(out) / "nightly.html"));
 }

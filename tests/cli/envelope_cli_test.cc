@@ -67,6 +67,32 @@ TEST_CASE("gaitproof envelope writes the cells, the database and the figures, an
   const auto replay = Run("replay " + (out / "results.db").string() + " --episode 2");
   CHECK(replay.exit_code == 0);
   CHECK(replay.output.find("reproduces") != std::string::npos);
+  // Each cell's deciding episodes link their replay pages; the printed command writes exactly the
+  // pages linked (a build without the page script links none and prints no command).
+  const std::string html = Slurp(out / "envelope.html");
+  const std::string marker = "replay pages (linked from envelope.html): gaitproof ";
+  const auto at = r.output.find(marker);
+  if (at == std::string::npos) {
+    CHECK(html.find("href=\"replay/") == std::string::npos);
+  } else {
+    const std::string command = r.output.substr(at + marker.size(), r.output.find('\n', at) - at - marker.size());
+    const auto pages = Run(command);
+    INFO(pages.output);
+    REQUIRE(pages.exit_code == 0);
+    std::size_t links = 0;
+    for (auto p = html.find("href=\"replay/"); p != std::string::npos; p = html.find("href=\"replay/", p + 1)) {
+      const auto begin = p + 6;
+      const std::string href = html.substr(begin, html.find('"', begin) - begin);
+      INFO(href);
+      CHECK(std::filesystem::is_regular_file(out / href));
+      ++links;
+    }
+    // Three cells, each deciding on one survived and (below 3 N·s) one fallen episode.
+    CHECK(links >= 3);
+    std::size_t written = 0;
+    for (const auto& e : std::filesystem::directory_iterator(out / "replay")) written += e.is_regular_file() ? 1 : 0;
+    CHECK(written == links);
+  }
   // A second envelope into the same folder is refused.
   const auto again = Run("envelope " + Smoke() + " --out " + out.string() + " --quiet --directions 3 --phases 1");
   CHECK(again.exit_code == 2);

@@ -51,6 +51,17 @@ GAITPROOF_BASELINES="$work/baselines" bash "$root/scripts/nightly.sh" --budget s
   --campaigns paper_lipm_open_loop --threads 2 >"$work/regress.log" 2>&1 || rc=$?
 [ $rc -eq 1 ] || { cat "$work/regress.log"; fail "a regression exited $rc, expected 1"; }
 grep -q '<failure message="REGRESSION against' "$work/regress/junit.xml" || fail "the regression is not in junit.xml"
+# Every replay page nightly.html links was written (history report --replay-pages); the open
+# loop's failing episodes are linked when this build makes pages.
+for page in "$work/nightly/nightly.html" "$work/regress/nightly.html"; do
+  for href in $(grep -o 'href="replay/[^"]*"' "$page" | sed 's/^href="//; s/"$//'); do
+    test -s "$(dirname "$page")/$href" || fail "$page links $href, which was not written"
+  done
+done
+if "$exe" replay --help 2>&1 | grep -q -- '--html-dir' && [ -d "$root/web/node_modules" ]; then
+  grep -q 'href="replay/paper-lipm-open-loop/episode-' "$work/regress/nightly.html" ||
+    fail "the regression night's failing episodes link no replay page"
+fi
 
 rc=0
 bash "$root/scripts/nightly.sh" --budget tiny --out "$work/bad" >/dev/null 2>&1 || rc=$?

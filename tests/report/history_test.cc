@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "core/error.h"
@@ -112,7 +113,7 @@ TEST_CASE("history: a weakened build is flagged there and the regression dates f
 
   const std::string page_dir = dir + "/page";
   std::ostringstream rep;
-  CHECK(RunHistoryReport({hist, page_dir, 0.01, 60}, rep) == 0);  // the latest build is not flagged
+  CHECK(RunHistoryReport({hist, page_dir, 0.01, 60, {}}, rep) == 0);  // the latest build is not flagged
   const std::string html = Bytes(page_dir + "/nightly.html");
   CHECK(html.find("REGRESSION in effect since build 5") != std::string::npos);
   CHECK(html.find("build 5 (<code>v-" + Created(5) + "</code>): first build of a regression") != std::string::npos);
@@ -131,9 +132,38 @@ TEST_CASE("history: the latest build flagged makes the report exit 1, with its n
   RunHistoryAppend({hist, {a}, false}, out);
   RunHistoryAppend({hist, {b}, false}, out);
   std::ostringstream rep;
-  CHECK(RunHistoryReport({hist, dir + "/page", 0.01, 60}, rep) == 1);
+  CHECK(RunHistoryReport({hist, dir + "/page", 0.01, 60, {}}, rep) == 1);
   const std::string html = Bytes(dir + "/page/nightly.html");
   CHECK(html.find("gaitproof replay " + fs::absolute(b).lexically_normal().string() + " --episode 28") != std::string::npos);
+  if (!ReplayPagesAvailable()) {
+    CHECK(html.find("href=\"replay/") == std::string::npos);
+    return;
+  }
+  // Without --replay-pages the command for the linked pages is printed; with it, the pages are
+  // asked for before the page is written: the 40 newly failing episodes first, capped at 20.
+  CHECK(rep.str().find("replay pages (linked from nightly.html): gaitproof replay ") != std::string::npos);
+  std::vector<std::pair<std::vector<std::int64_t>, std::string>> asked;
+  HistoryReportOptions o{hist, dir + "/page2", 0.01, 60, {}};
+  o.write_replay_pages = [&](const ReplayLinks& links, const std::string& folder) {
+    CHECK_FALSE(fs::exists(dir + "/page2/nightly.html"));
+    CHECK(links.db() == fs::absolute(b).lexically_normal().string());
+    asked.push_back({links.episodes(), folder});
+  };
+  std::ostringstream rep2;
+  CHECK(RunHistoryReport(o, rep2) == 1);
+  CHECK(rep2.str().find("replay pages (linked from") == std::string::npos);
+  REQUIRE(asked.size() == 1);
+  CHECK(asked[0].second == (fs::path(dir + "/page2") / "replay" / "smoke").string());
+  REQUIRE(asked[0].first.size() == 20);
+  for (std::int64_t e : asked[0].first) CHECK(WeakFalls(e));
+  CHECK(asked[0].first.front() == 28);  // the first newly failing episode (i mod 40 = 28..35)
+  const std::string html2 = Bytes(dir + "/page2/nightly.html");
+  std::set<std::string> hrefs;
+  for (auto p = html2.find("href=\"replay/"); p != std::string::npos; p = html2.find("href=\"replay/", p + 1))
+    hrefs.insert(html2.substr(p + 6, html2.find('"', p + 6) - p - 6));
+  std::set<std::string> expected;
+  for (std::int64_t e : asked[0].first) expected.insert("replay/smoke/" + ReplayPageFileName(e));
+  CHECK(hrefs == expected);
 }
 
 TEST_CASE("history: runs of the same code at fresh seeds are compared unpaired and not flagged") {
@@ -202,7 +232,7 @@ TEST_CASE("history: a damaged or foreign history database is refused by name and
   REQUIRE(bytes.size() > 4096);
   for (std::size_t i = 100; i < bytes.size(); i += 7) bytes[i] = static_cast<char>(0x5a);
   { std::ofstream(hist, std::ios::binary) << bytes; }
-  msg = MessageOf([&] { RunHistoryReport({hist, dir + "/page", 0.01, 60}, out); });
+  msg = MessageOf([&] { RunHistoryReport({hist, dir + "/page", 0.01, 60, {}}, out); });
   CHECK(msg.find(hist) != std::string::npos);
   msg = MessageOf([&] { RunHistoryAppend({hist, {db}, false}, out); });
   CHECK(msg.find(hist) != std::string::npos);
@@ -231,7 +261,7 @@ TEST_CASE("history: the builds table shows each requirement's certification, inc
   RunHistoryAppend({hist, {a}, false}, out);
   RunHistoryAppend({hist, {b}, false}, out);
   std::ostringstream rep;
-  RunHistoryReport({hist, dir + "/page", 0.01, 60}, rep);
+  RunHistoryReport({hist, dir + "/page", 0.01, 60, {}}, rep);
   const std::string html = Bytes(dir + "/page/nightly.html");
   CHECK(html.find("<span class=\"fail\">FAILS</span>") != std::string::npos);
   CHECK(html.find("<span class=\"open\">inconclusive</span>") != std::string::npos);
@@ -247,7 +277,7 @@ TEST_CASE("history: nightly.html leads with what regressed and which gate caught
   const std::string hist = (fs::path(dir) / "history.db").string();
   std::ostringstream out, rep;
   RunHistoryAppend({hist, {Run(dir + "/a", "smoke", Created(1), 7, BaseFalls)}, false}, out);
-  CHECK(RunHistoryReport({hist, dir + "/one", 0.01, 60}, rep) == 0);
+  CHECK(RunHistoryReport({hist, dir + "/one", 0.01, 60, {}}, rep) == 0);
   const std::string one = Bytes(dir + "/one/nightly.html");
   CHECK(one.find("id=\"verdict\">Nothing regressed") != std::string::npos);
   // One build: its axis ticks at 1 only, never at 0.6 … 1.4.
@@ -255,7 +285,7 @@ TEST_CASE("history: nightly.html leads with what regressed and which gate caught
   CHECK(one.find("text-anchor=\"middle\">0.8</text>") == std::string::npos);
   CHECK(one.find("text-anchor=\"middle\">1.2</text>") == std::string::npos);
   RunHistoryAppend({hist, {Run(dir + "/b", "smoke", Created(2), 7, WeakFalls)}, false}, out);
-  CHECK(RunHistoryReport({hist, dir + "/two", 0.01, 60}, rep) == 1);
+  CHECK(RunHistoryReport({hist, dir + "/two", 0.01, 60, {}}, rep) == 1);
   const std::string two = Bytes(dir + "/two/nightly.html");
   const std::size_t lead = two.find("id=\"verdict\"");
   const std::size_t first_series = two.find("<h2");
