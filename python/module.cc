@@ -85,6 +85,11 @@ api::Scenario ScenarioFrom(const py::handle& s, const std::string& where) {
   return out;
 }
 
+/// Scenarios converted and validated once (Session.run's `_prepare`), run batch by batch.
+struct ScenarioBatch {
+  std::vector<api::Scenario> items;
+};
+
 std::vector<api::Scenario> ScenariosFrom(const py::iterable& scenarios) {
   std::vector<api::Scenario> out;
   for (const py::handle s : scenarios) out.push_back(ScenarioFrom(s, "scenario " + std::to_string(out.size())));
@@ -215,7 +220,8 @@ class Columns {
     Put("faults", r.faults.empty() ? py::object(py::none()) : py::object(faults));
     if (r.sweep) Put("sweep", SweepDict(*r.sweep));
     if (r.origin && r.origin->kind != "sampled") {
-      py::dict o = py::module_::import("json").attr("loads")(r.origin->fields_json);
+      if (!json_loads_) json_loads_ = py::module_::import("json").attr("loads");  // once per batch
+      py::dict o = json_loads_(r.origin->fields_json);
       o["kind"] = r.origin->kind;
       if (r.origin->index) o["index"] = *r.origin->index;
       Put("origin", o);
@@ -295,6 +301,7 @@ class Columns {
   }
 
   std::vector<Column> columns_;
+  py::object json_loads_;
   std::size_t next_{0};
   std::map<std::string, std::vector<std::string>> verdict_names_;
   std::size_t rows_{0};
@@ -352,6 +359,8 @@ PYBIND11_MODULE(_gaitproof, m) {
     }
   });
 
+  py::class_<ScenarioBatch>(m, "_ScenarioBatch").def("__len__", [](const ScenarioBatch& b) { return b.items.size(); });
+
   py::class_<api::Session>(m, "Session")
       .def(py::init([](const std::string& path, int threads, const std::string& db_path, const std::string& label) {
              api::SessionOptions o;
@@ -389,6 +398,31 @@ PYBIND11_MODULE(_gaitproof, m) {
       .def("validate", [](const api::Session& s, const py::handle& scenario) {
         s.Validate(ScenarioFrom(scenario, "scenario"));
       })
+      // Converts and validates every scenario (InputError "scenario i: ..." for the first that is
+      // not valid), so that no batch runs when one scenario is invalid and each is converted once.
+      .def("prepare", [](const api::Session& s, const py::iterable& scenarios) {
+        ScenarioBatch b;
+        for (const py::handle h : scenarios) {
+          const std::string where = "scenario " + std::to_string(b.items.size());
+          try {
+            b.items.push_back(ScenarioFrom(h, "scenario"));
+            s.Validate(b.items.back());
+          } catch (const api::InputError& e) {
+            throw api::InputError(where + ": " + e.what());
+          }
+        }
+        return b;
+      })
+      .def("run_prepared", [](api::Session& s, const ScenarioBatch& b, std::size_t begin, std::size_t end,
+                              std::int64_t index_offset) {
+        end = std::min(end, b.items.size());
+        const std::vector<api::Scenario> sc(b.items.begin() + static_cast<std::ptrdiff_t>(std::min(begin, end)),
+                                            b.items.begin() + static_cast<std::ptrdiff_t>(end));
+        std::pair<double, double> interval;
+        const auto r = WithoutGil([&] { return s.Run(sc); }, &interval);
+        if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+        return py::make_tuple(ColumnsOf(r, index_offset), interval);
+      }, py::arg("batch"), py::arg("begin"), py::arg("end"), py::arg("index_offset") = 0)
       .def("run", [](api::Session& s, const py::iterable& scenarios, std::int64_t index_offset) {
         const std::vector<api::Scenario> sc = ScenariosFrom(scenarios);
         std::pair<double, double> interval;

@@ -244,19 +244,14 @@ class Session:
         `out` add rows after it). Episodes run in batches of `batch`; between batches
         `progress(done, total)` is called and Ctrl-C stops the run (KeyboardInterrupt), the
         finished batches stored."""
-        scenarios = list(scenarios)
-        for i, s in enumerate(scenarios):
-            try:
-                self._core.validate(s)
-            except InputError as e:
-                raise InputError(f"scenario {i}: {e}") from None
+        prepared = self._core.prepare(scenarios)  # every scenario converted and validated once
         core = self._core if out is None else self._store(out)
         offset = 0 if out is None else None
 
         def run_one(part, start):
-            return core.run(part, start if offset is not None else 0)
+            return core.run_prepared(prepared, start, start + len(part), start if offset is not None else 0)
 
-        return self._run_batches(scenarios, run_one, batch, progress)
+        return self._run_batches(range(len(prepared)), run_one, batch, progress)
 
     def run_sampled(self, indices: Iterable[int], out=None, batch: Optional[int] = None,
                     progress: Optional[Callable[[int, int], None]] = None) -> pd.DataFrame:
