@@ -236,12 +236,7 @@ TEST_CASE("Every shipped GTX-III campaign uses the robot's requirement set and e
     INFO(entry.path().filename().string());
     const std::string plant = n["plant"] ? n["plant"].as<std::string>() : "lipm";
     const std::string req = n["requirements"].as<std::string>();
-    // paper_gtx3_open_loop.yaml keeps walking.yaml until its committed baseline
-    // (reports/baselines/paper_gtx3_open_loop.json) is regenerated with the robot's set.
-    if (plant == "gtx3" && entry.path().filename() == "paper_gtx3_open_loop.yaml") {
-      CHECK(req == "../spec/requirements/walking.yaml");
-      ++gtx3;
-    } else if (plant == "gtx3") {
+    if (plant == "gtx3") {
       CHECK(req == "../spec/requirements/walking_gtx3.yaml");
       ++gtx3;
     } else {
