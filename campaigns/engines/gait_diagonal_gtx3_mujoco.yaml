@@ -11,5 +11,5 @@ gait:
 duration_s: 20.0
 episodes: 20
 seed: 2025
-requirements: ../../spec/requirements/walking.yaml
+requirements: ../../spec/requirements/walking_gtx3.yaml
 faults: []                           # no pushes: the gait alone

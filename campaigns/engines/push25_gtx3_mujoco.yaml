@@ -11,7 +11,7 @@ gait:
 duration_s: 20.0
 episodes: 1000
 seed: 2025
-requirements: ../../spec/requirements/walking.yaml
+requirements: ../../spec/requirements/walking_gtx3.yaml
 faults:
   - channel: push.com
     trigger: {every: gait_cycle, from_s: 4.8}

@@ -230,17 +230,19 @@ TEST_CASE("An envelope-relative push records its k and phase in the episode's dr
 TEST_CASE("Every shipped GTX-III campaign uses the robot's requirement set and every LIPM campaign walking.yaml") {
   const std::string root = std::string(GAITPROOF_SOURCE_DIR) + "/campaigns/";
   int gtx3 = 0, lipm = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(root)) {
+  // campaigns/engines/ too: the same robot on MuJoCo, paired with the gtx3 campaigns by diff.
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(root)) {
     if (entry.path().extension() != ".yaml") continue;
     const YAML::Node n = YAML::LoadFile(entry.path().string());
-    INFO(entry.path().filename().string());
+    INFO(entry.path().string());
     const std::string plant = n["plant"] ? n["plant"].as<std::string>() : "lipm";
     const std::string req = n["requirements"].as<std::string>();
-    if (plant == "gtx3") {
-      CHECK(req == "../spec/requirements/walking_gtx3.yaml");
+    const std::string up = entry.path().parent_path().filename() == "engines" ? "../../" : "../";
+    if (plant == "gtx3" || plant == "gtx3_mujoco") {
+      CHECK(req == up + "spec/requirements/walking_gtx3.yaml");
       ++gtx3;
     } else {
-      CHECK(req == "../spec/requirements/walking.yaml");
+      CHECK(req == up + "spec/requirements/walking.yaml");
       ++lipm;
     }
   }
