@@ -26,11 +26,19 @@ for p in $plants; do
       grep -q "compensation: {${row#no_}: false}" "$dir/campaign.yaml" ||
         { echo "ablation-envelopes.sh: $dir/campaign.yaml: the controller line was not found" >&2; exit 3; }
     fi
-    if [ ! -f "$dir/env/envelope.json" ]; then
+    if [ ! -f "$dir/env/envelope.json" ] && [ ! -f "$dir/no_envelope.txt" ]; then
       rm -rf "$dir/env"
+      rc=0
       "$gp" envelope "$dir/campaign.yaml" --directions 24 --phases 4 --threads "${THREADS:-0}" --quiet \
-        --out "$dir/env" > "$dir/envelope.log"
+        --out "$dir/env" > "$dir/envelope.log" 2>&1 || rc=$?
+      if [ $rc -ne 0 ]; then
+        # An ablation that falls on the unpushed walk has no envelope (exit 3, saying so): kept
+        # as the row's result; any other failure stops the script.
+        grep -q "does not stand" "$dir/envelope.log" || { cat "$dir/envelope.log" >&2; exit $rc; }
+        cp "$dir/envelope.log" "$dir/no_envelope.txt"
+      fi
     fi
+    [ -f "$dir/no_envelope.txt" ] && continue
     if [ "$row" != full ] && [ ! -f "$dir/compare/envelope_compare.csv" ]; then
       "$gp" envelope-compare "$out/$p/full/env/envelope.json" "$dir/env/envelope.json" --labels full,"$row" \
         --out "$dir/compare" > "$dir/compare.log"

@@ -8,7 +8,8 @@ its mean, weakest and strongest boundary over the 24 x 4 cells (the largest impu
 the cells where no push was survived (boundary 0), and against the full controller the median
 ratio of the boundaries (row / full, over the cells where the full controller's is above 0) and
 the cells where the row's boundary is below the full controller's by more than the search's
-resolution.
+resolution. A row whose unpushed walk falls has no envelope (`gaitproof envelope` refuses it):
+its line says when it falls.
 """
 import json
 import os
@@ -33,6 +34,12 @@ def table(out, plant):
              "median ratio to full | cells below full |", "|---|---|---|---|---|---|---|---|"]
     for key, label in ROWS:
         path = os.path.join(out, plant, key, "env", "envelope.json")
+        none = os.path.join(out, plant, key, "no_envelope.txt")
+        if os.path.exists(none):
+            why = open(none).read().strip().splitlines()[-1]
+            why = why[why.find("falls at"):].split(")")[0] if "falls at" in why else why
+            lines.append("| %s | none: the unpushed walk %s | | | | | | |" % (label, why))
+            continue
         if not os.path.exists(path):
             continue
         env = json.load(open(path))
