@@ -61,11 +61,13 @@ mark "fuzz tests"
 # The browser tests drive Chromium over pages the Release suite already checks (the page's
 # writer runs under the sanitizers in the report tests); the Python module is not built here (a
 # sanitized extension cannot load into an unsanitized interpreter).
-# Three end-to-end tests repeat, many times over, commands the rest of the sanitized suite runs
-# once each; they are the Release suite's and stay out of this run (nightly.sh alone took 102 s of
-# it in CI): the shipped campaigns each mutated (every refusal path is also fuzzed), twenty runs
-# racing for one folder, and two nights of scripts/nightly.sh.
-LONG_E2E='shipped campaign, mutated|two runs into one folder, 20 times|nightly.sh at its smallest budget'
+# Four tests repeat, many times over, what the rest of the sanitized suite runs once each; they
+# are the Release suite's and stay out of this run (there the coverage study took 96 s and
+# nightly.sh 102 s): the shipped campaigns each mutated (every refusal path
+# is also fuzzed), twenty runs racing for one folder, two nights of scripts/nightly.sh, and the
+# rare-event estimators' coverage over 100 seeds (each estimator also runs sanitized in its own
+# tests).
+LONG_E2E='shipped campaign, mutated|two runs into one folder, 20 times|nightly.sh at its smallest budget|Coverage at p = 1e-4 over 100 seeds'
 (cd build-asan && ctest --output-on-failure -j"$(nproc)" -LE 'mpi|browser' -E "$LONG_E2E" "$@") || status=1
 mark "sanitized suite"
 # The MPI tests without leak detection: Open MPI unloads its plugins at MPI_Finalize, so the
